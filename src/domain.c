@@ -1,0 +1,133 @@
+#include "domain.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cells.h"
+#include "error.h"
+
+#define FIELDS 5 /* x, y, vx, vy, species */
+
+int domain_init(mpc_domain *d, MPI_Comm comm, int cells_x, int min_cols, char *err, size_t errlen)
+{
+    memset(d, 0, sizeof *d);
+    d->comm = comm;
+    MPI_Comm_rank(comm, &d->rank);
+    MPI_Comm_size(comm, &d->size);
+    d->cells_x = cells_x;
+    d->left = (d->rank - 1 + d->size) % d->size;
+    d->right = (d->rank + 1) % d->size;
+    d->col_start = mpc_malloc((size_t)(d->size + 1) * sizeof *d->col_start);
+    for (int r = 0; r <= d->size; r++)
+        d->col_start[r] = (int)((long)r * cells_x / d->size);
+    d->col0 = d->col_start[d->rank];
+    d->ncols = d->col_start[d->rank + 1] - d->col0;
+    int narrowest = cells_x / d->size;
+    if (d->size > 1 && narrowest < min_cols) {
+        snprintf(err, errlen,
+                 "box.cells_x = %d split over %d ranks gives slabs of %d columns, but a particle can "
+                 "cross up to %d columns in one step; use at most %d ranks, a longer box or a "
+                 "smaller solvent.dt",
+                 cells_x, d->size, narrowest, min_cols, cells_x / min_cols > 0 ? cells_x / min_cols : 1);
+        return -1;
+    }
+    return 0;
+}
+
+void domain_destroy(mpc_domain *d)
+{
+    free(d->col_start);
+    for (int k = 0; k < 2; k++) {
+        free(d->send[k]);
+        free(d->recv[k]);
+    }
+    memset(d, 0, sizeof *d);
+}
+
+int domain_owner(const mpc_domain *d, int col)
+{
+    int lo = 0, hi = d->size; /* col_start[lo] <= col < col_start[hi] */
+    while (hi - lo > 1) {
+        int mid = (lo + hi) / 2;
+        if (col >= d->col_start[mid])
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
+static void grow(double **buf, size_t *cap, size_t need)
+{
+    if (need <= *cap)
+        return;
+    size_t c = need + need / 2 + 64 * FIELDS;
+    *buf = mpc_realloc(*buf, c * sizeof **buf);
+    *cap = c;
+}
+
+void domain_migrate(mpc_domain *d, mpc_solvent *s, double sx, double lx)
+{
+    if (d->size == 1)
+        return;
+    size_t nsend[2] = {0, 0};
+    long far = 0;
+    char msg[300] = "";
+    const int c0 = d->col0, c1 = d->col0 + d->ncols;
+
+    for (size_t i = s->n; i-- > 0;) {
+        int col = cells_column(s->x[i], sx, lx);
+        if (col >= c0 && col < c1)
+            continue;
+        int owner = domain_owner(d, col), dir;
+        if (owner == d->left && owner == d->right)
+            dir = col < c0 ? 0 : 1;
+        else if (owner == d->left)
+            dir = 0;
+        else if (owner == d->right)
+            dir = 1;
+        else {
+            if (!far++)
+                snprintf(msg, sizeof msg,
+                         "a solvent particle (x = %.3f, v = (%.3g, %.3g)) jumped to column %d, more "
+                         "than one slab away from this rank's columns [%d, %d); reduce solvent.dt or "
+                         "use fewer ranks",
+                         s->x[i], s->vx[i], s->vy[i], col, c0, c1);
+            continue;
+        }
+        grow(&d->send[dir], &d->send_cap[dir], (nsend[dir] + 1) * FIELDS);
+        double *p = d->send[dir] + nsend[dir] * FIELDS;
+        p[0] = s->x[i];
+        p[1] = s->y[i];
+        p[2] = s->vx[i];
+        p[3] = s->vy[i];
+        p[4] = s->species[i];
+        nsend[dir]++;
+        solvent_remove(s, i);
+    }
+    mpc_check_all(d->comm, far > 0, msg);
+
+    /* Counts, then data: direction 0 goes to the left neighbour and arrives from the right one. */
+    long long out[2] = {(long long)nsend[0], (long long)nsend[1]}, in[2];
+    MPI_Sendrecv(&out[0], 1, MPI_LONG_LONG, d->left, 0, &in[0], 1, MPI_LONG_LONG, d->right, 0,
+                 d->comm, MPI_STATUS_IGNORE);
+    MPI_Sendrecv(&out[1], 1, MPI_LONG_LONG, d->right, 1, &in[1], 1, MPI_LONG_LONG, d->left, 1,
+                 d->comm, MPI_STATUS_IGNORE);
+    for (int k = 0; k < 2; k++)
+        grow(&d->recv[k], &d->recv_cap[k], (size_t)in[k] * FIELDS);
+    MPI_Request req[4];
+    MPI_Irecv(d->recv[0], (int)(in[0] * FIELDS), MPI_DOUBLE, d->right, 2, d->comm, &req[0]);
+    MPI_Irecv(d->recv[1], (int)(in[1] * FIELDS), MPI_DOUBLE, d->left, 3, d->comm, &req[1]);
+    MPI_Isend(d->send[0], (int)(nsend[0] * FIELDS), MPI_DOUBLE, d->left, 2, d->comm, &req[2]);
+    MPI_Isend(d->send[1], (int)(nsend[1] * FIELDS), MPI_DOUBLE, d->right, 3, d->comm, &req[3]);
+    MPI_Waitall(4, req, MPI_STATUSES_IGNORE);
+
+    solvent_reserve(s, s->n + (size_t)(in[0] + in[1]));
+    for (int k = 0; k < 2; k++)
+        for (long long j = 0; j < in[k]; j++) {
+            const double *p = d->recv[k] + j * FIELDS;
+            solvent_append(s, p[0], p[1], p[2], p[3], (int)p[4]);
+        }
+    d->sent_total += out[0] + out[1];
+}

@@ -1,0 +1,46 @@
+/* h5md.h — the run's output file in the H5MD 1.1 layout. Called on rank 0 only (serial HDF5 driver);
+ * every function is local, not collective.
+ *
+ *   h5md/            version = [1, 1]; author/name; creator/name, creator/version
+ *   parameters/      one group per scene section, one attribute per key (effective values,
+ *                    defaults included); derived/ (gamma_dot, eta_formula, mach, ranks, ...);
+ *                    scene: the raw scene text; overrides: the --set arguments
+ *   observables/X/   step [T] (int64), time [T], value [T] or [T][width], extendible
+ *
+ * Datasets are chunked and grow by one row per sample, so an interrupted run keeps what it wrote up
+ * to its last flush.
+ */
+#ifndef MPC_H5MD_H
+#define MPC_H5MD_H
+
+#include <hdf5.h>
+
+#include "scene.h"
+
+#define H5MD_MAX_SERIES 32
+
+typedef struct {
+    hid_t step, time, value;
+    int width; /* 0: scalar per sample */
+    hsize_t rows;
+} h5md_series;
+
+typedef struct {
+    hid_t file, observables, parameters;
+    int nseries;
+    h5md_series series[H5MD_MAX_SERIES];
+} mpc_h5md;
+
+/* Creates (truncates) path and writes h5md/ and parameters/. Returns 0, or -1 if the file cannot be
+ * created. */
+int h5md_create(mpc_h5md *h, const char *path, const mpc_scene *sc, const char *scene_text,
+                int noverrides, char *const *overrides);
+/* A numeric attribute under parameters/derived. */
+void h5md_derived(mpc_h5md *h, const char *name, double value);
+/* Declares observables/name; width 0 for a scalar per sample. Returns the series handle. */
+int h5md_series_create(mpc_h5md *h, const char *name, int width, const char *unit);
+void h5md_series_append(mpc_h5md *h, int id, long step, double time, const double *value);
+void h5md_flush(mpc_h5md *h);
+void h5md_close(mpc_h5md *h);
+
+#endif

@@ -1,0 +1,130 @@
+/* main.c — the mpcves command line.
+ *
+ *   mpcves run SCENE.ini [--set section.key=value]... [-o OUT.h5]
+ *   mpcves keys        print every scene key with default, range, unit and meaning
+ *
+ * Rank 0 reads the scene file and broadcasts its text; every rank parses the same text, so a bad
+ * scene stops every rank with the same verdict (printed once).
+ */
+#include <errno.h>
+#include <mpi.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "error.h"
+#include "scene.h"
+#include "sim.h"
+
+static const char USAGE[] =
+    "usage: mpcves run SCENE.ini [--set section.key=value]... [-o OUT.h5] [--quiet]\n"
+    "       mpcves keys     (list every scene key)\n"
+    "       mpcves --version\n";
+
+/* Collective: rank 0 reads path; every rank gets the text (NUL-terminated) or every rank stops. */
+static char *read_scene(MPI_Comm comm, const char *path)
+{
+    int rank;
+    MPI_Comm_rank(comm, &rank);
+    long len = -1;
+    char *text = NULL;
+    char why[256] = "";
+    if (rank == 0) {
+        FILE *f = fopen(path, "rb");
+        if (!f) {
+            snprintf(why, sizeof why, "%s", strerror(errno));
+        } else {
+            fseek(f, 0, SEEK_END);
+            len = ftell(f);
+            fseek(f, 0, SEEK_SET);
+            text = mpc_malloc((size_t)len + 1);
+            if (len < 0 || fread(text, 1, (size_t)len, f) != (size_t)len) {
+                snprintf(why, sizeof why, "read error");
+                len = -1;
+            } else {
+                text[len] = '\0';
+            }
+            fclose(f);
+        }
+    }
+    MPI_Bcast(&len, 1, MPI_LONG, 0, comm);
+    if (len < 0)
+        mpc_fail_all(comm, "cannot read scene file %s: %s; give the path of an .ini scene (see input/)",
+                     path, why);
+    if (rank)
+        text = mpc_malloc((size_t)len + 1);
+    MPI_Bcast(text, (int)len + 1, MPI_CHAR, 0, comm);
+    return text;
+}
+
+static int cmd_run(int argc, char **argv)
+{
+    MPI_Comm comm = MPI_COMM_WORLD;
+    const char *path = NULL;
+    int verbose = 1, nover = 0;
+    char **over = mpc_calloc((size_t)argc + 1, sizeof *over);
+    char *output_override = NULL;
+    for (int i = 2; i < argc; i++) {
+        if (!strcmp(argv[i], "--set") || !strcmp(argv[i], "-s")) {
+            if (i + 1 >= argc)
+                mpc_fail_all(comm, "--set needs an argument section.key=value, e.g. --set solvent.dt=0.1");
+            over[nover++] = argv[++i];
+        } else if (!strcmp(argv[i], "-o")) {
+            if (i + 1 >= argc)
+                mpc_fail_all(comm, "-o needs an output path, e.g. -o run.h5");
+            size_t n = strlen(argv[i + 1]) + 16;
+            output_override = mpc_malloc(n);
+            snprintf(output_override, n, "run.output=%s", argv[++i]);
+        } else if (!strcmp(argv[i], "--quiet")) {
+            verbose = 0;
+        } else if (argv[i][0] == '-' || path) {
+            mpc_fail_all(comm, "unexpected argument '%s'\n%s", argv[i], USAGE);
+        } else {
+            path = argv[i];
+        }
+    }
+    if (!path)
+        mpc_fail_all(comm, "no scene file given\n%s", USAGE);
+    if (output_override)
+        over[nover++] = output_override;
+
+    char *text = read_scene(comm, path);
+    mpc_scene sc;
+    char err[MPC_SCENE_ERRLEN];
+    if (scene_parse(path, text, nover, over, &sc, err, sizeof err))
+        mpc_fail_all(comm, "%s", err);
+
+    mpc_sim *sim = sim_create(comm, &sc, text, nover, over, verbose);
+    mpc_results res;
+    sim_run(sim, &res);
+    sim_destroy(&sim);
+    free(text);
+    free(output_override);
+    free(over);
+    return res.particles_start == res.particles_end && res.momentum_residual < 1e-8 ? 0 : 2;
+}
+
+int main(int argc, char **argv)
+{
+    MPI_Init(&argc, &argv);
+    int rank;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    int rc = 0;
+    if (argc >= 2 && !strcmp(argv[1], "run")) {
+        rc = cmd_run(argc, argv);
+    } else if (argc >= 2 && !strcmp(argv[1], "keys")) {
+        if (rank == 0)
+            scene_print_keys(stdout);
+    } else if (argc >= 2 && !strcmp(argv[1], "--version")) {
+        if (rank == 0)
+            printf("mpcves %s\n", MPCVES_VERSION);
+    } else if (argc >= 2 && (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h"))) {
+        if (rank == 0)
+            fputs(USAGE, stdout);
+    } else {
+        mpc_fail_all(MPI_COMM_WORLD, "%s%s", argc >= 2 ? "unknown command\n" : "no command given\n",
+                     USAGE);
+    }
+    MPI_Finalize();
+    return rc;
+}

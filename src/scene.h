@@ -1,0 +1,62 @@
+/* scene.h — the scene file: keys, parsing, validation and derived parameters.
+ *
+ * Every key is described once, in the table in scene.c (section, name, type, default, allowed
+ * range, unit, meaning). Parsing, validation, the `mpcves keys` listing, and the parameters/ group of
+ * the output are all driven by that table, so they cannot disagree. This module does no MPI: the
+ * driver reads the file on rank 0, broadcasts the text, and every rank parses the same text, so that
+ * every rank reaches the same verdict.
+ *
+ * Units: lengths in cells (a), masses in solvent-particle masses (m_out), energies in the unit in
+ * which solvent.kT is given (kT = 1 by default), times in a*sqrt(m_out/energy unit).
+ */
+#ifndef MPC_SCENE_H
+#define MPC_SCENE_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+typedef enum { MPC_AT_PLUS_A = 0, MPC_AT_MINUS_A = 1 } mpc_collision_rule;
+typedef enum { MPC_FLOW_STEADY = 0, MPC_FLOW_REST = 1 } mpc_initial_flow;
+
+typedef struct {
+    /* [box] */
+    int cells_x, cells_y;
+    /* [solvent] */
+    double density, dt, kT, body_force;
+    int collision;    /* mpc_collision_rule */
+    int grid_shift;   /* bool */
+    int initial_flow; /* mpc_initial_flow */
+    /* [walls] */
+    int walls_enabled;
+    double wall_velocity;
+    /* [run] */
+    long steps, sample_every, profile_every;
+    long seed;
+    double discard, progress_interval;
+    char output[512];
+
+    /* Derived (scene_derive): */
+    double gamma_dot;   /* 2 v_wall / L_y, 0 without walls */
+    double eta_formula; /* paper eq. (3) */
+    double mach;        /* v_wall / sqrt(2 kT / m_out) */
+
+    char path[512]; /* file the scene came from, for messages */
+} mpc_scene;
+
+#define MPC_SCENE_ERRLEN 1024
+
+/* Parses scene text (the file's contents; path only names it in messages), then applies each
+ * override "section.key=value" in order, validates every value and derives the rest.
+ * Returns 0 on success; otherwise writes one line into err and returns -1. */
+int scene_parse(const char *path, const char *text, int noverrides, char *const *overrides,
+                mpc_scene *scene, char *err, size_t errlen);
+
+/* Calls fn once for every key with its effective value as text (defaults included). */
+typedef void (*scene_visit_fn)(void *user, const char *section, const char *key, const char *value,
+                               const char *unit, const char *meaning);
+void scene_visit(const mpc_scene *scene, scene_visit_fn fn, void *user);
+
+/* Prints the key table (markdown) for the README and `mpcves keys`. */
+void scene_print_keys(FILE *out);
+
+#endif

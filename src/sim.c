@@ -1,0 +1,471 @@
+/* sim.c — the driver of one run (see sim.h). Talks MPI for reductions of the observables; the
+ * physics lives in the kernels it calls.
+ *
+ * Observables are accumulated locally every step (wall momentum) or every profile_every steps
+ * (velocity profile, temperature), and reduced to rank 0 once per sample window, so that nothing
+ * measured is thrown away and the per-step cost of observing is a few additions.
+ */
+#include "sim.h"
+
+#include <gsl/gsl_randist.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "error.h"
+#include "theory.h"
+
+/* Rows next to each wall left out of the profile fits: the no-slip layer is a cell or two thick. */
+#define FIT_SKIP_ROWS 2
+
+enum { S_VISCOSITY, S_STRESS, S_TEMPERATURE, S_PARTICLES, S_MOMENTUM, S_PROFILE, S_POISEUILLE,
+       S_COUNT };
+
+struct mpc_sim {
+    mpc_scene sc;
+    MPI_Comm comm;
+    int rank, size, verbose;
+    mpc_geometry geo;
+    mpc_domain dom;
+    mpc_solvent sol;
+    mpc_cells cells;
+    mpc_rng rng;
+    mpc_collision rule;
+    mpc_cell_scratch scratch;
+    mpc_timers timers;
+    long step;
+    double total_mass;
+
+    /* Window accumulators (local), and totals since the start for the momentum balance. */
+    mpc_wall_momentum dp_window, dp_total;
+    mpc_temperature_sums tsum;
+    double *prof_mass, *prof_mom; /* per row */
+    double *reduce_buf;
+    int reduce_len;
+
+    /* Start values (every rank). */
+    long long n_start;
+    double p_start[2];
+
+    /* Rank 0: output and the series kept for the summary. */
+    int have_output;
+    mpc_h5md out;
+    int sid[S_COUNT];
+    mpc_series eta, stress[2], temperature, eta_pois, slope;
+    double *profile_sum; /* sum over kept windows, then the mean */
+    long profile_windows;
+    double next_progress, t0;
+};
+
+static void total_momentum(const mpc_solvent *s, double p[2])
+{
+    p[0] = p[1] = 0;
+    for (size_t i = 0; i < s->n; i++) {
+        double m = s->mass[s->species[i]];
+        p[0] += m * s->vx[i];
+        p[1] += m * s->vy[i];
+    }
+}
+
+/* Largest distance in columns a particle can move in one step, plus the grid-shift change. */
+static int max_columns_per_step(const mpc_scene *sc)
+{
+    double umax = fabs(sc->wall_velocity);
+    if (sc->body_force != 0)
+        umax += fabs(sc->body_force) * sc->density * sc->cells_y * sc->cells_y / (8 * sc->eta_formula);
+    double reach = sc->dt * (6.0 * sqrt(sc->kT) + umax) + 0.5 * fabs(sc->body_force) * sc->dt * sc->dt;
+    return (int)ceil(reach + 1.0);
+}
+
+/* Steady flow the solvent starts from: Couette line plus Poiseuille parabola. */
+static double steady_flow(const mpc_scene *sc, double y)
+{
+    if (!sc->walls_enabled || sc->initial_flow == MPC_FLOW_REST)
+        return 0.0;
+    double ly = sc->cells_y;
+    return sc->wall_velocity * (2.0 * y / ly - 1.0) +
+           sc->density * sc->body_force / (2.0 * sc->eta_formula) * y * (ly - y);
+}
+
+static void fill_solvent(mpc_sim *s)
+{
+    const mpc_scene *sc = &s->sc;
+    double area = (double)s->dom.ncols * sc->cells_y;
+    size_t n = (size_t)llround(sc->density * area);
+    solvent_init(&s->sol, n + n / 4);
+    gsl_rng *r = s->rng.local;
+    double sd = sqrt(sc->kT);
+    for (size_t i = 0; i < n; i++) {
+        double x = s->dom.col0 + s->dom.ncols * gsl_rng_uniform(r);
+        double y = sc->cells_y * gsl_rng_uniform(r);
+        double vx = steady_flow(sc, y) + gsl_ran_gaussian_ziggurat(r, sd);
+        double vy = gsl_ran_gaussian_ziggurat(r, sd);
+        solvent_append(&s->sol, x, y, vx, vy, 0);
+    }
+}
+
+static void open_output(mpc_sim *s, const char *scene_text, int nover, char *const *over)
+{
+    const mpc_scene *sc = &s->sc;
+    s->have_output = strcmp(sc->output, "none") != 0;
+    if (!s->have_output)
+        return;
+    int failed = 0;
+    char msg[1400];
+    snprintf(msg, sizeof msg,
+             "%s: [run] output = %s cannot be created; check that its directory exists and is "
+             "writable, or pass -o PATH",
+             sc->path, sc->output);
+    if (s->rank == 0)
+        failed = h5md_create(&s->out, sc->output, sc, scene_text, nover, over) != 0;
+    MPI_Bcast(&failed, 1, MPI_INT, 0, s->comm);
+    if (failed)
+        mpc_fail_all(s->comm, "%s", msg);
+    if (s->rank)
+        return;
+    h5md_derived(&s->out, "gamma_dot", sc->gamma_dot);
+    h5md_derived(&s->out, "eta_formula", sc->eta_formula);
+    h5md_derived(&s->out, "mach", sc->mach);
+    h5md_derived(&s->out, "ranks", s->size);
+    h5md_derived(&s->out, "particles", (double)s->n_start);
+    h5md_derived(&s->out, "momentum_diffusion_time",
+                 sc->density * sc->cells_y * sc->cells_y / sc->eta_formula);
+    for (int k = 0; k < S_COUNT; k++)
+        s->sid[k] = -1;
+    if (sc->gamma_dot != 0)
+        s->sid[S_VISCOSITY] = h5md_series_create(&s->out, "viscosity", 0, "m_out/time");
+    if (sc->walls_enabled)
+        s->sid[S_STRESS] = h5md_series_create(&s->out, "wall_stress", 2, "m_out/time^2 (bottom, top)");
+    s->sid[S_TEMPERATURE] = h5md_series_create(&s->out, "temperature", 0, "energy");
+    s->sid[S_PARTICLES] = h5md_series_create(&s->out, "particles", 0, "count");
+    s->sid[S_MOMENTUM] = h5md_series_create(&s->out, "momentum", 2, "m_out a/time");
+    s->sid[S_PROFILE] = h5md_series_create(&s->out, "velocity_profile", sc->cells_y, "a/time");
+    if (sc->body_force != 0)
+        s->sid[S_POISEUILLE] = h5md_series_create(&s->out, "poiseuille_viscosity", 0, "m_out/time");
+}
+
+static void print_banner(const mpc_sim *s)
+{
+    const mpc_scene *sc = &s->sc;
+    double tmom = sc->density * sc->cells_y * sc->cells_y / sc->eta_formula;
+    printf("mpcves %s: %s on %d rank%s, slabs of %d-%d columns\n", MPCVES_VERSION, sc->path, s->size,
+           s->size > 1 ? "s" : "", sc->cells_x / s->size, (sc->cells_x + s->size - 1) / s->size);
+    printf("  box %d x %d cells, n = %g, %lld particles, dt = %g, kT = %g, %s%s\n", sc->cells_x,
+           sc->cells_y, sc->density, s->n_start, sc->dt, sc->kT,
+           sc->collision == MPC_AT_PLUS_A ? "AT+a" : "AT-a", sc->grid_shift ? "" : ", no grid shift");
+    if (sc->walls_enabled)
+        printf("  walls: v_wall = %g, shear rate %.6g, Ma = %.4f; body force %g\n", sc->wall_velocity,
+               sc->gamma_dot, sc->mach, sc->body_force);
+    else
+        printf("  no walls: y is periodic\n");
+    printf("  eta (formula) = %.6g; momentum diffusion time L_y^2 rho/eta = %.4g = %.0f steps\n",
+           sc->eta_formula, tmom, tmom / sc->dt);
+    printf("  %ld steps, sample every %ld, output %s\n", sc->steps, sc->sample_every, sc->output);
+    fflush(stdout);
+}
+
+mpc_sim *sim_create(MPI_Comm comm, const mpc_scene *sc, const char *scene_text, int noverrides,
+                    char *const *overrides, int verbose)
+{
+    mpc_sim *s = mpc_calloc(1, sizeof *s);
+    s->sc = *sc;
+    s->comm = comm;
+    s->verbose = verbose;
+    MPI_Comm_rank(comm, &s->rank);
+    MPI_Comm_size(comm, &s->size);
+
+    s->geo = (mpc_geometry){.lx = sc->cells_x, .ly = sc->cells_y, .walls = sc->walls_enabled,
+                            .wall_speed = sc->wall_velocity, .body_force = sc->body_force};
+    char err[MPC_SCENE_ERRLEN];
+    if (domain_init(&s->dom, comm, sc->cells_x, max_columns_per_step(sc), err, sizeof err))
+        mpc_fail_all(comm, "%s: %s", sc->path, err);
+    cells_init(&s->cells, &s->geo, s->dom.col0, s->dom.ncols);
+    rng_init(&s->rng, (unsigned long)sc->seed, s->rank);
+    s->rule = (mpc_collision){.angular = sc->collision == MPC_AT_PLUS_A, .kT = sc->kT,
+                              .density = sc->density};
+    fill_solvent(s);
+
+    long long nloc = (long long)s->sol.n;
+    MPI_Allreduce(&nloc, &s->n_start, 1, MPI_LONG_LONG, MPI_SUM, comm);
+    double p[2], mloc = 0;
+    total_momentum(&s->sol, p);
+    MPI_Allreduce(p, s->p_start, 2, MPI_DOUBLE, MPI_SUM, comm);
+    for (size_t i = 0; i < s->sol.n; i++)
+        mloc += s->sol.mass[s->sol.species[i]];
+    MPI_Allreduce(&mloc, &s->total_mass, 1, MPI_DOUBLE, MPI_SUM, comm);
+
+    int ly = sc->cells_y;
+    s->prof_mass = mpc_calloc((size_t)ly, sizeof(double));
+    s->prof_mom = mpc_calloc((size_t)ly, sizeof(double));
+    s->reduce_len = 9 + 2 * ly;
+    s->reduce_buf = mpc_calloc((size_t)s->reduce_len * 2, sizeof(double));
+    s->profile_sum = mpc_calloc((size_t)ly, sizeof(double));
+
+    open_output(s, scene_text, noverrides, overrides);
+    if (verbose && s->rank == 0)
+        print_banner(s);
+    return s;
+}
+
+static void accumulate_profile(mpc_sim *s)
+{
+    const mpc_solvent *sol = &s->sol;
+    int ly = s->sc.cells_y;
+    for (size_t i = 0; i < sol->n; i++) {
+        int row = (int)sol->y[i];
+        row = row < 0 ? 0 : row >= ly ? ly - 1 : row;
+        double m = sol->mass[sol->species[i]];
+        s->prof_mass[row] += m;
+        s->prof_mom[row] += m * sol->vx[i];
+    }
+}
+
+static void print_progress(mpc_sim *s, double now)
+{
+    const mpc_scene *sc = &s->sc;
+    double elapsed = now - s->t0, rate = (double)s->n_start * s->step / elapsed;
+    double eta_time = elapsed / s->step * (sc->steps - s->step);
+    printf("step %ld/%ld  t = %.6g", s->step, sc->steps, s->step * sc->dt);
+    if (s->eta.n)
+        printf("  <eta> = %.5g (formula %.5g)", stats_mean(s->eta.v, s->eta.n), sc->eta_formula);
+    if (s->temperature.n)
+        printf("  T = %.4f", s->temperature.v[s->temperature.n - 1]);
+    printf("  %.3g updates/s  ETA %.0f s\n", rate, eta_time);
+    fflush(stdout);
+}
+
+/* Collective: reduce the window to rank 0, which writes and keeps the sample. */
+static void sample(mpc_sim *s)
+{
+    const mpc_scene *sc = &s->sc;
+    int ly = sc->cells_y;
+    double *loc = s->reduce_buf, *glob = s->reduce_buf + s->reduce_len, p[2];
+    total_momentum(&s->sol, p);
+    double local[9] = {s->dp_window.bottom[0], s->dp_window.bottom[1], s->dp_window.top[0],
+                       s->dp_window.top[1], s->tsum.thermal_energy, s->tsum.dof,
+                       (double)s->sol.n, p[0], p[1]};
+    memcpy(loc, local, sizeof local);
+    memcpy(loc + 9, s->prof_mass, (size_t)ly * sizeof(double));
+    memcpy(loc + 9 + ly, s->prof_mom, (size_t)ly * sizeof(double));
+    MPI_Reduce(loc, glob, s->reduce_len, MPI_DOUBLE, MPI_SUM, 0, s->comm);
+
+    for (int k = 0; k < 2; k++) {
+        s->dp_total.bottom[k] += s->dp_window.bottom[k];
+        s->dp_total.top[k] += s->dp_window.top[k];
+    }
+    memset(&s->dp_window, 0, sizeof s->dp_window);
+    memset(&s->tsum, 0, sizeof s->tsum);
+    memset(s->prof_mass, 0, (size_t)ly * sizeof(double));
+    memset(s->prof_mom, 0, (size_t)ly * sizeof(double));
+    if (s->rank)
+        return;
+
+    double time = s->step * sc->dt, norm = sc->cells_x * sc->dt * (double)sc->sample_every;
+    double stress[2] = {-glob[0] / norm, glob[2] / norm};
+    double eta = sc->gamma_dot != 0 ? 0.5 * (stress[0] + stress[1]) / sc->gamma_dot : NAN;
+    double temp = glob[5] > 0 ? glob[4] / glob[5] : NAN;
+    double *u = loc; /* reuse: profile */
+    for (int j = 0; j < ly; j++)
+        u[j] = glob[9 + j] > 0 ? glob[9 + ly + j] / glob[9 + j] : 0.0;
+    double A = NAN, C = NAN, B = NAN, eta_p = NAN;
+    int curved = sc->body_force != 0;
+    if (sc->walls_enabled && stats_fit_profile(u, ly, FIT_SKIP_ROWS, curved, &A, &C, &B) == 0 &&
+        curved)
+        eta_p = sc->density * sc->body_force / (2.0 * A);
+
+    if (s->have_output) {
+        double mom[2] = {glob[7], glob[8]}, npart = glob[6];
+        if (s->sid[S_VISCOSITY] >= 0)
+            h5md_series_append(&s->out, s->sid[S_VISCOSITY], s->step, time, &eta);
+        if (s->sid[S_STRESS] >= 0)
+            h5md_series_append(&s->out, s->sid[S_STRESS], s->step, time, stress);
+        h5md_series_append(&s->out, s->sid[S_TEMPERATURE], s->step, time, &temp);
+        h5md_series_append(&s->out, s->sid[S_PARTICLES], s->step, time, &npart);
+        h5md_series_append(&s->out, s->sid[S_MOMENTUM], s->step, time, mom);
+        h5md_series_append(&s->out, s->sid[S_PROFILE], s->step, time, u);
+        if (s->sid[S_POISEUILLE] >= 0)
+            h5md_series_append(&s->out, s->sid[S_POISEUILLE], s->step, time, &eta_p);
+    }
+    if (s->step <= sc->discard * sc->steps)
+        return;
+    if (sc->gamma_dot != 0) {
+        series_push(&s->eta, eta);
+        series_push(&s->slope, C / sc->gamma_dot);
+    }
+    if (sc->walls_enabled)
+        for (int k = 0; k < 2; k++)
+            series_push(&s->stress[k], stress[k]);
+    series_push(&s->temperature, temp);
+    if (curved)
+        series_push(&s->eta_pois, eta_p);
+    for (int j = 0; j < ly; j++)
+        s->profile_sum[j] += u[j];
+    s->profile_windows++;
+}
+
+static void step(mpc_sim *s)
+{
+    const mpc_scene *sc = &s->sc;
+    timer_start(&s->timers, TIMER_STREAM);
+    stream_solvent(&s->sol, &s->geo, sc->dt, &s->dp_window);
+    timer_stop(&s->timers, TIMER_STREAM);
+
+    double sx = 0, sy = 0;
+    if (sc->grid_shift) {
+        sx = gsl_rng_uniform(s->rng.shared) - 0.5;
+        sy = gsl_rng_uniform(s->rng.shared) - 0.5;
+    }
+    timer_start(&s->timers, TIMER_MIGRATE);
+    domain_migrate(&s->dom, &s->sol, sx, sc->cells_x);
+    timer_stop(&s->timers, TIMER_MIGRATE);
+
+    timer_start(&s->timers, TIMER_BIN);
+    size_t outside = cells_bin(&s->cells, &s->sol, &s->geo, sx, sy, NULL);
+    timer_stop(&s->timers, TIMER_BIN);
+    if (outside)
+        MPC_DIE("%zu particles outside this rank's cells after migration (a bug)", outside);
+
+    s->step++;
+    int profile_step = s->step % sc->profile_every == 0;
+    timer_start(&s->timers, TIMER_COLLIDE);
+    collide_solvent(&s->sol, &s->cells, &s->geo, &s->rule, s->rng.local, &s->scratch,
+                    &s->dp_window, profile_step ? &s->tsum : NULL);
+    timer_stop(&s->timers, TIMER_COLLIDE);
+
+    timer_start(&s->timers, TIMER_OBSERVE);
+    if (profile_step)
+        accumulate_profile(s);
+    int sampling = s->step % sc->sample_every == 0;
+    if (sampling)
+        sample(s);
+    timer_stop(&s->timers, TIMER_OBSERVE);
+
+    if (sampling && s->rank == 0) {
+        timer_start(&s->timers, TIMER_OUTPUT);
+        double now = MPI_Wtime();
+        if (now >= s->next_progress) {
+            if (s->have_output)
+                h5md_flush(&s->out);
+            if (s->verbose)
+                print_progress(s, now);
+            s->next_progress = now + sc->progress_interval;
+        }
+        timer_stop(&s->timers, TIMER_OUTPUT);
+    }
+}
+
+static void mean_err(const mpc_series *v, double *mean, double *err)
+{
+    *mean = v->n ? stats_mean(v->v, v->n) : NAN;
+    *err = v->n ? stats_block_error(v->v, v->n) : NAN;
+}
+
+static void summarize(mpc_sim *s, mpc_results *res, double seconds)
+{
+    const mpc_scene *sc = &s->sc;
+    memset(res, 0, sizeof *res);
+    res->seconds = seconds;
+    long long nloc = (long long)s->sol.n;
+    MPI_Allreduce(&nloc, &res->particles_end, 1, MPI_LONG_LONG, MPI_SUM, s->comm);
+    res->particles_start = s->n_start;
+    double loc[4], glob[4], p[2];
+    total_momentum(&s->sol, p);
+    /* wall impulse: the sampled windows plus the unsampled tail */
+    loc[0] = p[0] - s->dp_total.bottom[0] - s->dp_total.top[0] - s->dp_window.bottom[0] -
+             s->dp_window.top[0];
+    loc[1] = p[1] - s->dp_total.bottom[1] - s->dp_total.top[1] - s->dp_window.bottom[1] -
+             s->dp_window.top[1];
+    loc[2] = loc[3] = 0;
+    MPI_Allreduce(loc, glob, 4, MPI_DOUBLE, MPI_SUM, s->comm);
+    double impulse = s->total_mass * sc->body_force * sc->dt * (double)s->step;
+    res->momentum_residual = hypot(glob[0] - s->p_start[0] - impulse, glob[1] - s->p_start[1]) /
+                             sqrt((double)s->n_start * sc->kT);
+    res->updates = (double)s->n_start * (double)s->step;
+
+    if (s->rank == 0) {
+        mean_err(&s->eta, &res->eta, &res->eta_err);
+        for (int k = 0; k < 2; k++)
+            mean_err(&s->stress[k], &res->stress[k], &res->stress_err[k]);
+        mean_err(&s->eta_pois, &res->eta_poiseuille, &res->eta_poiseuille_err);
+        mean_err(&s->slope, &res->slope_ratio, &res->slope_ratio_err);
+        mean_err(&s->temperature, &res->temperature, &res->temperature_err);
+        res->samples = (int)s->temperature.n;
+        for (int j = 0; j < sc->cells_y; j++)
+            s->profile_sum[j] /= s->profile_windows ? (double)s->profile_windows : 1.0;
+    }
+    MPI_Bcast(res, (int)sizeof *res, MPI_BYTE, 0, s->comm);
+    MPI_Bcast(s->profile_sum, sc->cells_y, MPI_DOUBLE, 0, s->comm);
+}
+
+static void print_summary(const mpc_sim *s, const mpc_results *r)
+{
+    const mpc_scene *sc = &s->sc;
+    printf("summary over %d samples (after discarding the first %.0f%% of the run):\n", r->samples,
+           100 * sc->discard);
+    if (sc->gamma_dot != 0) {
+        printf("  viscosity (wall stress)  eta = %.5g +- %.2g   formula %.5g   deviation %+.2f%% "
+               "(+- %.2f%%)\n",
+               r->eta, r->eta_err, sc->eta_formula, 100 * (r->eta / sc->eta_formula - 1),
+               100 * r->eta_err / sc->eta_formula);
+        printf("  profile slope / (2 v_wall/L_y) = %.4f +- %.4f  (slip %.2f%%)\n", r->slope_ratio,
+               r->slope_ratio_err, 100 * (1 - r->slope_ratio));
+    }
+    if (sc->walls_enabled)
+        printf("  wall stress: bottom %.5g +- %.2g, top %.5g +- %.2g\n", r->stress[0],
+               r->stress_err[0], r->stress[1], r->stress_err[1]);
+    if (sc->body_force != 0)
+        printf("  viscosity (Poiseuille fit) eta = %.5g +- %.2g   formula %.5g   deviation %+.2f%%\n",
+               r->eta_poiseuille, r->eta_poiseuille_err, sc->eta_formula,
+               100 * (r->eta_poiseuille / sc->eta_formula - 1));
+    printf("  temperature %.5f +- %.5f (kT = %g)\n", r->temperature, r->temperature_err, sc->kT);
+    printf("self-check: particles %lld -> %lld (%s); momentum balance residual %.2e sqrt(N kT) (%s)\n",
+           r->particles_start, r->particles_end,
+           r->particles_start == r->particles_end ? "ok" : "LOST",
+           r->momentum_residual, r->momentum_residual < 1e-8 ? "ok" : "FAILED");
+    printf("%.3g particle updates in %.3g s: %.3g updates/s, %.3g per core\n", r->updates,
+           r->seconds, r->updates / r->seconds, r->updates / r->seconds / s->size);
+}
+
+void sim_run(mpc_sim *s, mpc_results *res)
+{
+    s->t0 = MPI_Wtime();
+    s->next_progress = s->t0 + s->sc.progress_interval;
+    while (s->step < s->sc.steps)
+        step(s);
+    summarize(s, res, MPI_Wtime() - s->t0);
+    if (s->rank == 0 && s->have_output)
+        h5md_flush(&s->out);
+    if (s->verbose && s->rank == 0)
+        print_summary(s, res);
+    if (s->verbose)
+        timers_report(&s->timers, s->comm, res->updates, stdout);
+}
+
+const double *sim_profile(const mpc_sim *s) { return s->profile_sum; }
+
+void sim_destroy(mpc_sim **sp)
+{
+    mpc_sim *s = *sp;
+    if (!s)
+        return;
+    if (s->rank == 0 && s->have_output)
+        h5md_close(&s->out);
+    domain_destroy(&s->dom);
+    solvent_destroy(&s->sol);
+    cells_destroy(&s->cells);
+    rng_destroy(&s->rng);
+    cell_scratch_destroy(&s->scratch);
+    free(s->prof_mass);
+    free(s->prof_mom);
+    free(s->reduce_buf);
+    free(s->profile_sum);
+    series_destroy(&s->eta);
+    series_destroy(&s->stress[0]);
+    series_destroy(&s->stress[1]);
+    series_destroy(&s->temperature);
+    series_destroy(&s->eta_pois);
+    series_destroy(&s->slope);
+    free(s);
+    *sp = NULL;
+}

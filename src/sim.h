@@ -1,0 +1,55 @@
+/* sim.h — one simulation: the state of every stage and the collision-step loop. Collective.
+ *
+ * A step, in order (only the stages the scene calls for run):
+ *   1. stream the solvent, bounce back at the walls, count the wall momentum (sigma^s)
+ *   2. draw the grid shift (shared stream: the same on every rank)
+ *   3. migrate particles to the rank owning their shifted column
+ *   4. bin into cells; collide, with virtual wall particles in the cut cells (sigma^c)
+ *   5. accumulate the velocity profile; every sample_every steps reduce and write the observables
+ */
+#ifndef MPC_SIM_H
+#define MPC_SIM_H
+
+#include <mpi.h>
+
+#include "cells.h"
+#include "collide.h"
+#include "domain.h"
+#include "h5md.h"
+#include "rng.h"
+#include "scene.h"
+#include "solvent.h"
+#include "stats.h"
+#include "stream.h"
+#include "timers.h"
+
+/* End-of-run figures, identical on every rank. Means are over the samples after run.discard. */
+typedef struct {
+    long long particles_start, particles_end;
+    double momentum_residual; /* |P_end - P_start - wall impulse - body-force impulse| / sqrt(N kT) */
+    double eta, eta_err;      /* wall-stress viscosity (NaN without wall motion) */
+    double stress[2], stress_err[2]; /* bottom, top wall stress sigma_xy */
+    double eta_poiseuille, eta_poiseuille_err; /* from the fitted parabola (NaN without body force) */
+    double slope_ratio, slope_ratio_err;       /* fitted bulk slope / (2 v_wall / L_y) */
+    double temperature, temperature_err;
+    int samples;      /* samples entering the means */
+    double seconds;   /* wall-clock time of the loop */
+    double updates;   /* particle updates (particles x steps) */
+} mpc_results;
+
+typedef struct mpc_sim mpc_sim;
+
+/* Collective. Builds the initial state of scene sc. Stops every rank with a message if the scene
+ * cannot run on this many ranks or the output cannot be created. verbose: print the start banner,
+ * progress lines and the summary on rank 0. */
+mpc_sim *sim_create(MPI_Comm comm, const mpc_scene *sc, const char *scene_text, int noverrides,
+                    char *const *overrides, int verbose);
+/* Collective. Runs every step of the scene and fills *res. */
+void sim_run(mpc_sim *sim, mpc_results *res);
+/* Mean velocity profile u_x per cell row over the kept samples (length cells_y); valid after
+ * sim_run, on every rank. */
+const double *sim_profile(const mpc_sim *sim);
+/* Collective. Frees everything and clears *sim. */
+void sim_destroy(mpc_sim **sim);
+
+#endif

@@ -1,0 +1,60 @@
+#include "solvent.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "error.h"
+
+void solvent_init(mpc_solvent *s, size_t capacity)
+{
+    memset(s, 0, sizeof *s);
+    for (int k = 0; k < MPC_MAX_SPECIES; k++)
+        s->mass[k] = 1.0;
+    solvent_reserve(s, capacity);
+}
+
+void solvent_destroy(mpc_solvent *s)
+{
+    free(s->x);
+    free(s->y);
+    free(s->vx);
+    free(s->vy);
+    free(s->species);
+    memset(s, 0, sizeof *s);
+}
+
+void solvent_reserve(mpc_solvent *s, size_t n)
+{
+    if (n <= s->capacity && s->x)
+        return;
+    size_t cap = s->capacity ? s->capacity : 64;
+    while (cap < n)
+        cap += cap / 2 + 1;
+    s->x = mpc_realloc(s->x, cap * sizeof *s->x);
+    s->y = mpc_realloc(s->y, cap * sizeof *s->y);
+    s->vx = mpc_realloc(s->vx, cap * sizeof *s->vx);
+    s->vy = mpc_realloc(s->vy, cap * sizeof *s->vy);
+    s->species = mpc_realloc(s->species, cap * sizeof *s->species);
+    s->capacity = cap;
+}
+
+void solvent_append(mpc_solvent *s, double x, double y, double vx, double vy, int species)
+{
+    solvent_reserve(s, s->n + 1);
+    size_t i = s->n++;
+    s->x[i] = x;
+    s->y[i] = y;
+    s->vx[i] = vx;
+    s->vy[i] = vy;
+    s->species[i] = (unsigned char)species;
+}
+
+void solvent_remove(mpc_solvent *s, size_t i)
+{
+    size_t last = --s->n;
+    s->x[i] = s->x[last];
+    s->y[i] = s->y[last];
+    s->vx[i] = s->vx[last];
+    s->vy[i] = s->vy[last];
+    s->species[i] = s->species[last];
+}

@@ -1,0 +1,29 @@
+/* solvent.h — the solvent particles a rank holds, as plain structure-of-arrays.
+ *
+ * Positions are unshifted lab coordinates, x in [0, L_x), y in [0, L_y]. Each particle carries a
+ * species index; masses live in a per-species table so that the inner fluid of a vesicle (another
+ * mass) needs no extra per-particle array. Arrays grow geometrically and are never shrunk.
+ */
+#ifndef MPC_SOLVENT_H
+#define MPC_SOLVENT_H
+
+#include <stddef.h>
+
+#define MPC_MAX_SPECIES 2
+
+typedef struct {
+    size_t n, capacity;
+    double *x, *y, *vx, *vy;
+    unsigned char *species;
+    double mass[MPC_MAX_SPECIES]; /* mass of each species, in m_out */
+} mpc_solvent;
+
+void solvent_init(mpc_solvent *s, size_t capacity);
+void solvent_destroy(mpc_solvent *s);
+/* Makes room for at least n particles (contents kept). */
+void solvent_reserve(mpc_solvent *s, size_t n);
+void solvent_append(mpc_solvent *s, double x, double y, double vx, double vy, int species);
+/* Removes particle i by moving the last particle into its slot (order is not kept). */
+void solvent_remove(mpc_solvent *s, size_t i);
+
+#endif
