@@ -390,6 +390,15 @@ static void summarize(mpc_sim *s, mpc_results *res, double seconds)
         mean_err(&s->eta_pois, &res->eta_poiseuille, &res->eta_poiseuille_err);
         mean_err(&s->slope, &res->slope_ratio, &res->slope_ratio_err);
         mean_err(&s->temperature, &res->temperature, &res->temperature_err);
+        if (s->slope.n) {
+            /* eta_bulk = <sigma> / <slope>: a ratio of means, not a mean of noisy ratios */
+            double q = res->eta / res->slope_ratio;
+            res->eta_bulk = q;
+            res->eta_bulk_err = fabs(q) * hypot(res->eta_err / res->eta,
+                                                res->slope_ratio_err / res->slope_ratio);
+        } else {
+            res->eta_bulk = res->eta_bulk_err = NAN;
+        }
         res->samples = (int)s->temperature.n;
         for (int j = 0; j < sc->cells_y; j++)
             s->profile_sum[j] /= s->profile_windows ? (double)s->profile_windows : 1.0;
@@ -410,6 +419,8 @@ static void print_summary(const mpc_sim *s, const mpc_results *r)
                100 * r->eta_err / sc->eta_formula);
         printf("  profile slope / (2 v_wall/L_y) = %.4f +- %.4f  (slip %.2f%%)\n", r->slope_ratio,
                r->slope_ratio_err, 100 * (1 - r->slope_ratio));
+        printf("  viscosity (wall stress / bulk slope) eta = %.5g +- %.2g   deviation %+.2f%%\n",
+               r->eta_bulk, r->eta_bulk_err, 100 * (r->eta_bulk / sc->eta_formula - 1));
     }
     if (sc->walls_enabled)
         printf("  wall stress: bottom %.5g +- %.2g, top %.5g +- %.2g\n", r->stress[0],

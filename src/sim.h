@@ -27,7 +27,9 @@
 typedef struct {
     long long particles_start, particles_end;
     double momentum_residual; /* |P_end - P_start - wall impulse - body-force impulse| / sqrt(N kT) */
-    double eta, eta_err;      /* wall-stress viscosity (NaN without wall motion) */
+    double eta, eta_err;      /* wall stress / nominal shear rate 2 v_wall/L_y (NaN without walls
+                                 in motion) */
+    double eta_bulk, eta_bulk_err; /* wall stress / fitted bulk shear rate: free of wall slip */
     double stress[2], stress_err[2]; /* bottom, top wall stress sigma_xy */
     double eta_poiseuille, eta_poiseuille_err; /* from the fitted parabola (NaN without body force) */
     double slope_ratio, slope_ratio_err;       /* fitted bulk slope / (2 v_wall / L_y) */

@@ -1,1 +1,25 @@
+# Unit tests run as plain processes; MPI tests run under mpiexec on 2 (or 3) ranks. As root, Open MPI
+# needs the two OMPI_ALLOW_* variables; they are harmless otherwise.
+set(MPI_TEST_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;CK_FORK=no")
 
+function(mpc_unit_test name)
+  add_executable(${name} ${name}.c)
+  target_link_libraries(${name} PRIVATE mpccore PkgConfig::CHECK)
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 600)
+endfunction()
+
+function(mpc_mpi_test name ranks)
+  if(NOT TARGET ${name})
+    add_executable(${name} ${name}.c)
+    target_link_libraries(${name} PRIVATE mpccore PkgConfig::CHECK)
+  endif()
+  add_test(NAME ${name}_np${ranks}
+           COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} ${MPIEXEC_PREFLAGS}
+                   $<TARGET_FILE:${name}> ${MPIEXEC_POSTFLAGS})
+  set_tests_properties(${name}_np${ranks} PROPERTIES TIMEOUT 900 ENVIRONMENT "${MPI_TEST_ENV}"
+                       PROCESSORS ${ranks})
+endfunction()
+
+mpc_unit_test(test_kernels)
+mpc_unit_test(test_scene)

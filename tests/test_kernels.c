@@ -1,0 +1,341 @@
+/* Unit tests of the single-rank kernels on hand-built input: collision, streaming, binning,
+ * statistics. Conservation is checked to round-off. */
+#include <check.h>
+#include <gsl/gsl_randist.h>
+#include <math.h>
+#include <stdlib.h>
+
+#include "cells.h"
+#include "collide.h"
+#include "mpitest.h"
+#include "stats.h"
+#include "stream.h"
+#include "theory.h"
+
+#define MAXN 16
+
+typedef struct {
+    int n;
+    double rx[MAXN], ry[MAXN], vx[MAXN], vy[MAXN], m[MAXN];
+} cell;
+
+static void random_cell(cell *c, gsl_rng *r, int n)
+{
+    static const double masses[] = {1.0, 1.0, 2.5, 0.3, 7.0};
+    c->n = n;
+    for (int i = 0; i < n; i++) {
+        c->rx[i] = gsl_rng_uniform(r);
+        c->ry[i] = gsl_rng_uniform(r);
+        c->vx[i] = 0.7 + gsl_ran_gaussian(r, 1.3);
+        c->vy[i] = -0.4 + gsl_ran_gaussian(r, 0.8);
+        c->m[i] = masses[gsl_rng_uniform_int(r, 5)];
+    }
+}
+
+static void moments(const cell *c, double p[2], double *l)
+{
+    p[0] = p[1] = *l = 0;
+    for (int i = 0; i < c->n; i++) {
+        p[0] += c->m[i] * c->vx[i];
+        p[1] += c->m[i] * c->vy[i];
+        *l += c->m[i] * (c->rx[i] * c->vy[i] - c->ry[i] * c->vx[i]);
+    }
+}
+
+START_TEST(collision_conserves_momentum_and_angular_momentum)
+{
+    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    mpc_collision rule = {.angular = 1, .kT = 1.7, .density = 10};
+    double wx[MAXN], wy[MAXN];
+    for (int trial = 0; trial < 2000; trial++) {
+        cell c;
+        random_cell(&c, r, 2 + trial % 12);
+        double p0[2], l0, p1[2], l1;
+        moments(&c, p0, &l0);
+        collide_cell(c.n, c.rx, c.ry, c.vx, c.vy, c.m, &rule, r, wx, wy);
+        moments(&c, p1, &l1);
+        ck_assert_double_eq_tol(p1[0], p0[0], 1e-12 * (1 + fabs(p0[0])) * c.n);
+        ck_assert_double_eq_tol(p1[1], p0[1], 1e-12 * (1 + fabs(p0[1])) * c.n);
+        ck_assert_double_eq_tol(l1, l0, 1e-12 * (1 + fabs(l0)) * c.n);
+    }
+    gsl_rng_free(r);
+}
+END_TEST
+
+START_TEST(at_minus_a_conserves_momentum_only)
+{
+    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    mpc_collision rule = {.angular = 0, .kT = 1.0, .density = 10};
+    double wx[MAXN], wy[MAXN];
+    int changed = 0;
+    for (int trial = 0; trial < 500; trial++) {
+        cell c;
+        random_cell(&c, r, 3 + trial % 8);
+        double p0[2], l0, p1[2], l1;
+        moments(&c, p0, &l0);
+        collide_cell(c.n, c.rx, c.ry, c.vx, c.vy, c.m, &rule, r, wx, wy);
+        moments(&c, p1, &l1);
+        ck_assert_double_eq_tol(p1[0], p0[0], 1e-12 * (1 + fabs(p0[0])) * c.n);
+        ck_assert_double_eq_tol(p1[1], p0[1], 1e-12 * (1 + fabs(p0[1])) * c.n);
+        changed += fabs(l1 - l0) > 1e-3;
+    }
+    ck_assert_int_gt(changed, 450); /* AT-a must not conserve angular momentum */
+    gsl_rng_free(r);
+}
+END_TEST
+
+START_TEST(single_particle_cell_is_unchanged)
+{
+    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    mpc_collision rule = {.angular = 1, .kT = 1.0, .density = 10};
+    double rx = 0.3, ry = 0.6, vx = 1.25, vy = -0.5, m = 2, wx, wy;
+    collide_cell(1, &rx, &ry, &vx, &vy, &m, &rule, r, &wx, &wy);
+    ck_assert(vx == 1.25 && vy == -0.5);
+    gsl_rng_free(r);
+}
+END_TEST
+
+/* Cells of N = 6 at rest, 3 particles of mass 1 and 3 of mass 4, kT = 2.
+ * AT-a: <m_i |v_i'|^2> = 2 kT (1 - m_i / M) per species; <v'> = 0.
+ * AT+a: <sum m |v'|^2> = kT (2N - 3) (one degree of freedom goes to the conserved L = 0). */
+START_TEST(maxwell_boltzmann_draw_has_right_moments)
+{
+    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(r, 7);
+    const double kT = 2.0, M = 15.0;
+    const int trials = 200000;
+    for (int angular = 0; angular <= 1; angular++) {
+        mpc_collision rule = {.angular = angular, .kT = kT, .density = 10};
+        double e[2] = {0, 0}, e2[2] = {0, 0}, mean[2] = {0, 0}, tot = 0, tot2 = 0;
+        double wx[6], wy[6];
+        for (int t = 0; t < trials; t++) {
+            cell c;
+            c.n = 6;
+            for (int i = 0; i < 6; i++) {
+                c.rx[i] = gsl_rng_uniform(r);
+                c.ry[i] = gsl_rng_uniform(r);
+                c.vx[i] = c.vy[i] = 0;
+                c.m[i] = i < 3 ? 1.0 : 4.0;
+            }
+            collide_cell(6, c.rx, c.ry, c.vx, c.vy, c.m, &rule, r, wx, wy);
+            double sum = 0;
+            for (int i = 0; i < 6; i++) {
+                int s = i < 3 ? 0 : 1;
+                double k = c.m[i] * (c.vx[i] * c.vx[i] + c.vy[i] * c.vy[i]);
+                e[s] += k;
+                e2[s] += k * k;
+                mean[s] += c.vx[i];
+                sum += k;
+            }
+            tot += sum;
+            tot2 += sum * sum;
+        }
+        double n = 3.0 * trials;
+        if (!angular) {
+            for (int s = 0; s < 2; s++) {
+                double m = s ? 4.0 : 1.0, want = 2 * kT * (1 - m / M);
+                double avg = e[s] / n, err = sqrt((e2[s] / n - avg * avg) / n);
+                ck_assert_msg(fabs(avg - want) < 5 * err, "species %d: <m v^2> = %g, expected %g +- %g",
+                              s, avg, want, err);
+                ck_assert_msg(fabs(mean[s] / n) < 5 * sqrt(kT / m / n), "species %d: mean %g", s,
+                              mean[s] / n);
+            }
+        } else {
+            double avg = tot / trials, err = sqrt((tot2 / trials - avg * avg) / trials);
+            double want = kT * (2 * 6 - 3);
+            ck_assert_msg(fabs(avg - want) < 5 * err, "AT+a: <sum m v^2> = %g, expected %g +- %g", avg,
+                          want, err);
+        }
+    }
+    gsl_rng_free(r);
+}
+END_TEST
+
+START_TEST(bounce_back_reverses_velocity_and_counts_momentum)
+{
+    mpc_solvent s;
+    solvent_init(&s, 4);
+    s.mass[1] = 2.0;
+    mpc_geometry geo = {.lx = 10, .ly = 5, .walls = 1, .wall_speed = 0.2, .body_force = 0};
+    solvent_append(&s, 1.0, 0.1, 0.5, -1.0, 1); /* hits the bottom wall at t = 0.1 */
+    solvent_append(&s, 9.95, 4.9, 0.5, 1.0, 0); /* hits the top wall at t = 0.1, wraps in x */
+    mpc_wall_momentum dp = {{0, 0}, {0, 0}};
+    stream_solvent(&s, &geo, 0.3, &dp);
+    /* bottom: v -> 2 (-0.2, 0) - (0.5, -1) = (-0.9, 1); x = 1 + 0.05 - 0.18 */
+    ck_assert_double_eq_tol(s.x[0], 0.87, 1e-14);
+    ck_assert_double_eq_tol(s.y[0], 0.2, 1e-14);
+    ck_assert_double_eq_tol(s.vx[0], -0.9, 1e-14);
+    ck_assert_double_eq_tol(s.vy[0], 1.0, 1e-14);
+    ck_assert_double_eq_tol(dp.bottom[0], 2.0 * (-0.9 - 0.5), 1e-14);
+    ck_assert_double_eq_tol(dp.bottom[1], 2.0 * 2.0, 1e-14);
+    /* top: v -> 2 (0.2, 0) - (0.5, 1) = (-0.1, -1); x = 9.95 + 0.05 - 0.02 = 9.98 */
+    ck_assert_double_eq_tol(s.x[1], 9.98, 1e-13);
+    ck_assert_double_eq_tol(s.y[1], 4.8, 1e-14);
+    ck_assert_double_eq_tol(dp.top[0], -0.6, 1e-14);
+    ck_assert_double_eq_tol(dp.top[1], -2.0, 1e-14);
+
+    /* With a body force g = 0.5 the x motion is parabolic on both legs. */
+    s.n = 0;
+    geo.body_force = 0.5;
+    solvent_append(&s, 1.0, 0.1, 0.5, -1.0, 0);
+    mpc_wall_momentum dq = {{0, 0}, {0, 0}};
+    stream_solvent(&s, &geo, 0.3, &dq);
+    ck_assert_double_eq_tol(s.x[0], 1.0 + 0.0525 - 0.18, 1e-14);
+    ck_assert_double_eq_tol(s.vx[0], -0.85, 1e-14);
+    ck_assert_double_eq_tol(dq.bottom[0], -0.95 - 0.55, 1e-14);
+    solvent_destroy(&s);
+}
+END_TEST
+
+START_TEST(streaming_without_walls_is_periodic)
+{
+    mpc_solvent s;
+    solvent_init(&s, 2);
+    mpc_geometry geo = {.lx = 4, .ly = 3, .walls = 0};
+    solvent_append(&s, 3.9, 0.05, 0.5, -1.0, 0);
+    mpc_wall_momentum dp = {{0, 0}, {0, 0}};
+    stream_solvent(&s, &geo, 0.3, &dp);
+    ck_assert_double_eq_tol(s.x[0], 0.05, 1e-14);
+    ck_assert_double_eq_tol(s.y[0], 2.75, 1e-14);
+    ck_assert(dp.bottom[0] == 0 && dp.top[1] == 0);
+    solvent_destroy(&s);
+}
+END_TEST
+
+START_TEST(binning_sorts_by_shifted_cell)
+{
+    mpc_solvent s;
+    solvent_init(&s, 8);
+    mpc_geometry geo = {.lx = 6, .ly = 4, .walls = 1};
+    mpc_cells c;
+    cells_init(&c, &geo, 2, 3); /* columns 2, 3, 4 */
+    solvent_append(&s, 2.7, 0.1, 0, 0, 0);  /* x+sx = 3.0 -> col 3, y+sy = -0.2 -> row 0 */
+    solvent_append(&s, 1.9, 3.95, 0, 0, 0); /* 2.2 -> col 2, 3.65 -> row 4 */
+    solvent_append(&s, 4.5, 2.0, 0, 0, 0);  /* 4.8 -> col 4, row 2 */
+    solvent_append(&s, 5.8, 1.0, 0, 0, 0);  /* 6.1 -> wraps to col 0: not ours */
+    size_t outside = cells_bin(&c, &s, &geo, 0.3, -0.3, NULL);
+    ck_assert_int_eq((int)outside, 1);
+    ck_assert_int_eq(c.nrows, 6);
+    ck_assert_int_eq(c.cell[0], 1 * 6 + 0);
+    ck_assert_int_eq(c.cell[1], 0 * 6 + 4);
+    ck_assert_int_eq(c.cell[2], 2 * 6 + 2);
+    ck_assert_double_eq_tol(c.rx[1], 0.2, 1e-14);
+    ck_assert_double_eq_tol(c.ry[0], 0.8, 1e-14);
+    ck_assert_int_eq((int)(c.start[7] - c.start[6]), 1);
+    ck_assert_int_eq((int)c.order[c.start[6]], 0);
+    int bottom, top;
+    double f;
+    cells_wall_rows(&c, &bottom, &top, &f);
+    ck_assert_int_eq(bottom, 0);
+    ck_assert_int_eq(top, 4);
+    ck_assert_double_eq_tol(f, 0.7, 1e-14);
+    cells_destroy(&c);
+    solvent_destroy(&s);
+}
+END_TEST
+
+/* Collision over binned cells with walls: momentum changes only in the cut cells, and exactly by
+ * what is reported as the wall's share. */
+START_TEST(wall_collision_momentum_is_accounted)
+{
+    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    mpc_solvent s;
+    solvent_init(&s, 4000);
+    mpc_geometry geo = {.lx = 8, .ly = 6, .walls = 1, .wall_speed = 0.3};
+    for (int i = 0; i < 480; i++)
+        solvent_append(&s, 8 * gsl_rng_uniform(r), 6 * gsl_rng_uniform(r), gsl_ran_gaussian(r, 1),
+                       gsl_ran_gaussian(r, 1), i % 2);
+    s.mass[1] = 3.0;
+    mpc_cells c;
+    cells_init(&c, &geo, 0, 8);
+    mpc_collision rule = {.angular = 1, .kT = 1, .density = 10};
+    mpc_cell_scratch w = {0};
+    int active = 0;
+    for (int step = 0; step < 50; step++) {
+        double p0[2] = {0, 0}, p1[2] = {0, 0};
+        for (size_t i = 0; i < s.n; i++) {
+            p0[0] += s.mass[s.species[i]] * s.vx[i];
+            p0[1] += s.mass[s.species[i]] * s.vy[i];
+        }
+        cells_bin(&c, &s, &geo, gsl_rng_uniform(r) - 0.5, gsl_rng_uniform(r) - 0.5, NULL);
+        mpc_wall_momentum dp = {{0, 0}, {0, 0}};
+        collide_solvent(&s, &c, &geo, &rule, r, &w, &dp, NULL);
+        for (size_t i = 0; i < s.n; i++) {
+            p1[0] += s.mass[s.species[i]] * s.vx[i];
+            p1[1] += s.mass[s.species[i]] * s.vy[i];
+        }
+        ck_assert_double_eq_tol(p1[0] - p0[0], dp.bottom[0] + dp.top[0], 1e-10);
+        ck_assert_double_eq_tol(p1[1] - p0[1], dp.bottom[1] + dp.top[1], 1e-10);
+        active += dp.bottom[0] != 0 && dp.top[0] != 0;
+    }
+    /* Both walls exchange momentum, except in steps whose shift leaves a cut cell nearly empty. */
+    ck_assert_int_gt(active, 40);
+    cell_scratch_destroy(&w);
+    cells_destroy(&c);
+    solvent_destroy(&s);
+    gsl_rng_free(r);
+}
+END_TEST
+
+START_TEST(profile_fit_recovers_a_parabola)
+{
+    double u[20];
+    for (int j = 0; j < 20; j++) {
+        double y = j + 0.5;
+        u[j] = 0.003 * y * (20 - y) + 0.01 * (y - 10) - 0.2;
+    }
+    double A, C, B;
+    ck_assert_int_eq(stats_fit_profile(u, 20, 2, 1, &A, &C, &B), 0);
+    ck_assert_double_eq_tol(A, 0.003, 1e-12);
+    ck_assert_double_eq_tol(C, 0.01, 1e-12);
+    ck_assert_double_eq_tol(B, -0.2, 1e-12);
+    ck_assert_int_eq(stats_fit_profile(u, 4, 2, 1, &A, &C, &B), -1);
+}
+END_TEST
+
+START_TEST(block_error_of_independent_samples)
+{
+    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    enum { N = 4096 };
+    static double v[N];
+    for (int i = 0; i < N; i++)
+        v[i] = gsl_ran_gaussian(r, 2.0);
+    double e = stats_block_error(v, N), naive = 2.0 / sqrt(N);
+    ck_assert(e > 0.8 * naive && e < 1.6 * naive);
+    /* Correlated series (blocks of 64 equal values): the error must grow to the block scale. */
+    for (int i = 0; i < N; i++)
+        v[i] = (i % 64 == 0) ? gsl_ran_gaussian(r, 2.0) : v[i - 1];
+    e = stats_block_error(v, N);
+    ck_assert(e > 0.6 * 2.0 / sqrt(N / 64.0));
+    gsl_rng_free(r);
+}
+END_TEST
+
+START_TEST(theory_values)
+{
+    /* paper eq. (3) at n = 10, dt = 0.1: 0.01 (100/9 - 5)/0.1 + 8.6/2.4 */
+    ck_assert_double_eq_tol(theory_viscosity(10, 0.1, 1, 1), 0.1 * (100.0 / 9 - 5) + 8.6 / 2.4, 1e-12);
+    ck_assert_double_eq_tol(theory_retention(10, 1), 0.15 * (1 - exp(-10)) - 0.5 * exp(-10), 1e-15);
+    ck_assert_double_eq_tol(theory_diffusion(10, 1, 1, 1), 20 / (17 + 13 * exp(-10)) - 0.5, 1e-12);
+}
+END_TEST
+
+int main(void)
+{
+    Suite *s = suite_create("kernels");
+    TCase *tc = tcase_create("kernels");
+    tcase_set_timeout(tc, 120);
+    tcase_add_test(tc, collision_conserves_momentum_and_angular_momentum);
+    tcase_add_test(tc, at_minus_a_conserves_momentum_only);
+    tcase_add_test(tc, single_particle_cell_is_unchanged);
+    tcase_add_test(tc, maxwell_boltzmann_draw_has_right_moments);
+    tcase_add_test(tc, bounce_back_reverses_velocity_and_counts_momentum);
+    tcase_add_test(tc, streaming_without_walls_is_periodic);
+    tcase_add_test(tc, binning_sorts_by_shifted_cell);
+    tcase_add_test(tc, wall_collision_momentum_is_accounted);
+    tcase_add_test(tc, profile_fit_recovers_a_parabola);
+    tcase_add_test(tc, block_error_of_independent_samples);
+    tcase_add_test(tc, theory_values);
+    suite_add_tcase(s, tc);
+    return unittest_run(s);
+}
