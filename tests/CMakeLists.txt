@@ -23,3 +23,6 @@ endfunction()
 
 mpc_unit_test(test_kernels)
 mpc_unit_test(test_scene)
+mpc_unit_test(test_transport)
+mpc_mpi_test(test_migrate 2)
+mpc_mpi_test(test_migrate 3)
