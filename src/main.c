@@ -61,7 +61,7 @@ static int cmd_run(int argc, char **argv)
 {
     MPI_Comm comm = MPI_COMM_WORLD;
     const char *path = NULL;
-    int verbose = 1, nover = 0;
+    int verbose = 2, nover = 0;
     char **over = mpc_calloc((size_t)argc + 1, sizeof *over);
     char *output_override = NULL;
     for (int i = 2; i < argc; i++) {
@@ -76,7 +76,7 @@ static int cmd_run(int argc, char **argv)
             output_override = mpc_malloc(n);
             snprintf(output_override, n, "run.output=%s", argv[++i]);
         } else if (!strcmp(argv[i], "--quiet")) {
-            verbose = 0;
+            verbose = 1;
         } else if (argv[i][0] == '-' || path) {
             mpc_fail_all(comm, "unexpected argument '%s'\n%s", argv[i], USAGE);
         } else {

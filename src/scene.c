@@ -207,9 +207,9 @@ static void describe_range(const key_spec *ks, char *buf, size_t len)
     if (ks->min <= -BIG && ks->max >= BIG)
         snprintf(buf, len, "%s", what);
     else if (ks->max >= BIG)
-        snprintf(buf, len, "%s %s %g", what, ks->min_open ? ">" : ">=", ks->min);
+        snprintf(buf, len, "%s %s %.10g", what, ks->min_open ? ">" : ">=", ks->min);
     else
-        snprintf(buf, len, "%s in %c%g, %g%c", what, ks->min_open ? '(' : '[', ks->min, ks->max,
+        snprintf(buf, len, "%s in %c%.10g, %.10g%c", what, ks->min_open ? '(' : '[', ks->min, ks->max,
                  ks->max_open ? ')' : ']');
 }
 

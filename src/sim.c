@@ -203,7 +203,7 @@ mpc_sim *sim_create(MPI_Comm comm, const mpc_scene *sc, const char *scene_text, 
     s->profile_sum = mpc_calloc((size_t)ly, sizeof(double));
 
     open_output(s, scene_text, noverrides, overrides);
-    if (verbose && s->rank == 0)
+    if (verbose >= 2 && s->rank == 0)
         print_banner(s);
     return s;
 }
@@ -347,7 +347,7 @@ static void step(mpc_sim *s)
         if (now >= s->next_progress) {
             if (s->have_output)
                 h5md_flush(&s->out);
-            if (s->verbose)
+            if (s->verbose >= 2)
                 print_progress(s, now);
             s->next_progress = now + sc->progress_interval;
         }

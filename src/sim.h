@@ -42,8 +42,8 @@ typedef struct {
 typedef struct mpc_sim mpc_sim;
 
 /* Collective. Builds the initial state of scene sc. Stops every rank with a message if the scene
- * cannot run on this many ranks or the output cannot be created. verbose: print the start banner,
- * progress lines and the summary on rank 0. */
+ * cannot run on this many ranks or the output cannot be created. verbose (rank 0 prints): 0 nothing,
+ * 1 the end-of-run summary and timers, 2 also the start banner and progress lines. */
 mpc_sim *sim_create(MPI_Comm comm, const mpc_scene *sc, const char *scene_text, int noverrides,
                     char *const *overrides, int verbose);
 /* Collective. Runs every step of the scene and fills *res. */

@@ -1,0 +1,83 @@
+#!/usr/bin/env bash
+# Command-line checks on 2 ranks: bad input stops every rank with one clear line and a non-zero exit
+# (never a hang: each run has a time limit), and a good run writes an H5MD file that h5dump and h5py
+# read. Usage: cli.sh MPCVES MPIEXEC SOURCE_DIR
+set -u
+mpcves=$1 mpiexec=$2 src=$3
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+fails=0 passes=0
+
+cat > good.ini <<'INI'
+[box]
+cells_x = 24
+cells_y = 10
+[solvent]
+dt = 0.5
+[walls]
+velocity = 0.2
+[run]
+steps = 200
+sample_every = 20
+output = good.h5
+INI
+
+# expect_fail NAME RANKS 'PATTERN' ARGS...: non-zero exit, PATTERN in stderr exactly once.
+expect_fail() {
+    local name=$1 ranks=$2 pattern=$3
+    shift 3
+    timeout 60 "$mpiexec" -n "$ranks" "$mpcves" "$@" > out.txt 2> err.txt
+    local rc=$?
+    local count
+    count=$(grep -c -- "$pattern" err.txt)
+    if [ $rc -ne 0 ] && [ $rc -ne 124 ] && [ "$count" -eq 1 ]; then
+        passes=$((passes + 1))
+    else
+        echo "FAIL $name: rc=$rc, '$pattern' found $count times in:"; cat err.txt
+        fails=$((fails + 1))
+    fi
+}
+
+printf '[box]\ncells_x = 24\n' > missing.ini
+expect_fail missing-file 2 'cannot read scene file nope.ini' run nope.ini
+expect_fail missing-key 2 "missing.ini: required key 'cells_y' is missing from \[box\]" run missing.ini
+expect_fail unknown-key 2 "unknown key 'dtt' in \[solvent\]" run good.ini --set solvent.dtt=1
+expect_fail bad-number 2 "solvent.dt: \[solvent\] dt = '0.1.2' is not a number" run good.ini --set solvent.dt=0.1.2
+expect_fail out-of-range 2 "density = -3 is out of range" run good.ini --set solvent.density=-3
+expect_fail bad-enum 2 "collision = srd is not implemented yet" run good.ini --set solvent.collision=srd
+expect_fail bad-output 2 "output = /nonexistent/x.h5 cannot be created" run good.ini -o /nonexistent/x.h5
+expect_fail narrow-slabs 4 "split over 4 ranks gives slabs of 6 columns" run good.ini --set solvent.dt=2
+expect_fail no-command 2 "no command given" 
+expect_fail bad-option 2 "unexpected argument '--bogus'" run good.ini --bogus
+
+# A good run: exit 0, a summary line, and a readable H5MD file.
+if timeout 120 "$mpiexec" -n 2 "$mpcves" run good.ini > run.txt 2>&1 && grep -q 'self-check: particles 2400 -> 2400 (ok)' run.txt; then
+    passes=$((passes + 1))
+else
+    echo "FAIL good run:"; cat run.txt; fails=$((fails + 1))
+fi
+if h5dump -H good.h5 > dump.txt 2>&1 && grep -q 'GROUP "observables"' dump.txt; then
+    passes=$((passes + 1))
+else
+    echo "FAIL h5dump good.h5"; head -20 dump.txt; fails=$((fails + 1))
+fi
+if /usr/bin/python3 - <<'PY'
+import h5py, numpy as np
+f = h5py.File("good.h5", "r")
+assert list(f["h5md"].attrs["version"]) == [1, 1]
+assert f["h5md/creator"].attrs["name"] == b"mpcves" or f["h5md/creator"].attrs["name"] == "mpcves"
+for name in ["viscosity", "wall_stress", "temperature", "particles", "momentum", "velocity_profile"]:
+    g = f["observables/" + name]
+    assert g["step"].shape[0] == 10 and g["time"].shape[0] == 10, name
+assert f["observables/velocity_profile/value"].shape == (10, 10)
+assert f["observables/wall_stress/value"].shape == (10, 2)
+assert np.all(f["observables/particles/value"][:] == 2400)
+assert f["parameters/solvent"].attrs["dt"] == 0.5
+assert "cells_x = 24" in f["parameters/scene"][()].decode()
+PY
+then passes=$((passes + 1)); else echo "FAIL h5py read of good.h5"; fails=$((fails + 1)); fi
+
+echo "cli: $passes passed, $fails failed"
+[ $fails -eq 0 ]
