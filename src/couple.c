@@ -1,0 +1,154 @@
+#include "couple.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "error.h"
+
+void bead_grid_destroy(mpc_bead_grid *g)
+{
+    free(g->start);
+    free(g->order);
+    memset(g, 0, sizeof *g);
+}
+
+void bead_grid_build(mpc_bead_grid *g, const mpc_membrane *m, double rv, double lx)
+{
+    double xmin = m->x[0], xmax = xmin, ymin = m->y[0], ymax = ymin;
+    for (int i = 1; i < m->n; i++) {
+        xmin = fmin(xmin, m->x[i]);
+        xmax = fmax(xmax, m->x[i]);
+        ymin = fmin(ymin, m->y[i]);
+        ymax = fmax(ymax, m->y[i]);
+    }
+    g->rv = rv;
+    g->lx = lx;
+    g->h = 2 * rv;
+    g->x0 = xmin - rv;
+    g->y0 = ymin - rv;
+    g->nx = (int)((xmax - xmin + 2 * rv) / g->h) + 1;
+    g->ny = (int)((ymax - ymin + 2 * rv) / g->h) + 1;
+    size_t nbins = (size_t)g->nx * (size_t)g->ny;
+    if (nbins + 1 > g->bins_capacity) {
+        g->bins_capacity = nbins + 1 + nbins / 4;
+        g->start = mpc_realloc(g->start, g->bins_capacity * sizeof *g->start);
+    }
+    if (m->n > g->beads_capacity) {
+        g->beads_capacity = m->n;
+        g->order = mpc_realloc(g->order, (size_t)m->n * sizeof *g->order);
+    }
+    memset(g->start, 0, (nbins + 1) * sizeof *g->start);
+    for (int i = 0; i < m->n; i++) {
+        int bx = (int)((m->x[i] - g->x0) / g->h), by = (int)((m->y[i] - g->y0) / g->h);
+        g->start[(size_t)bx * g->ny + by + 1]++;
+    }
+    for (size_t b = 0; b < nbins; b++)
+        g->start[b + 1] += g->start[b];
+    for (int i = 0; i < m->n; i++) {
+        int bx = (int)((m->x[i] - g->x0) / g->h), by = (int)((m->y[i] - g->y0) / g->h);
+        g->order[g->start[(size_t)bx * g->ny + by]++] = i;
+    }
+    for (size_t b = nbins; b > 0; b--)
+        g->start[b] = g->start[b - 1];
+    g->start[0] = 0;
+}
+
+double bead_grid_image(const mpc_bead_grid *g, double x)
+{
+    return x + g->lx * floor((g->x0 + g->lx - x) / g->lx);
+}
+
+int bead_grid_nearest(const mpc_bead_grid *g, const mpc_membrane *m, double x, double y)
+{
+    double fx = (x - g->x0) / g->h, fy = (y - g->y0) / g->h;
+    if (fx < 0 || fy < 0 || fx >= g->nx || fy >= g->ny)
+        return -1;
+    int bx = (int)fx, by = (int)fy, best = -1;
+    double best_d2 = g->rv * g->rv;
+    for (int ix = bx - 1; ix <= bx + 1; ix++) {
+        if (ix < 0 || ix >= g->nx)
+            continue;
+        for (int iy = by - 1; iy <= by + 1; iy++) {
+            if (iy < 0 || iy >= g->ny)
+                continue;
+            size_t b = (size_t)ix * g->ny + iy;
+            for (int k = g->start[b]; k < g->start[b + 1]; k++) {
+                int j = g->order[k];
+                double dx = m->x[j] - x, dy = m->y[j] - y, d2 = dx * dx + dy * dy;
+                if (d2 < best_d2) {
+                    best_d2 = d2;
+                    best = j;
+                }
+            }
+        }
+    }
+    return best;
+}
+
+void couple_three_body(const double m[3], const double x[3], const double y[3], double vx[3],
+                       double vy[3])
+{
+    /* Positions relative to body 0 keep the lever arms (~r_v) free of the round-off of the
+     * absolute coordinates. */
+    double rx[3], ry[3], M = 0, cx = 0, cy = 0, px = 0, py = 0;
+    for (int l = 0; l < 3; l++) {
+        rx[l] = x[l] - x[0];
+        ry[l] = y[l] - y[0];
+        M += m[l];
+        cx += m[l] * rx[l];
+        cy += m[l] * ry[l];
+        px += m[l] * vx[l];
+        py += m[l] * vy[l];
+    }
+    cx /= M;
+    cy /= M;
+    double gx = px / M, gy = py / M, inertia = 0, lz = 0;
+    for (int l = 0; l < 3; l++) {
+        rx[l] -= cx;
+        ry[l] -= cy;
+        inertia += m[l] * (rx[l] * rx[l] + ry[l] * ry[l]);
+        lz += m[l] * (rx[l] * (vy[l] - gy) - ry[l] * (vx[l] - gx));
+    }
+    double omega = inertia > 0 ? lz / inertia : 0.0;
+    for (int l = 0; l < 3; l++) {
+        vx[l] = 2 * (gx - omega * ry[l]) - vx[l];
+        vy[l] = 2 * (gy + omega * rx[l]) - vy[l];
+    }
+}
+
+size_t couple_scatter(mpc_solvent *s, mpc_membrane *m, const mpc_bead_grid *g, double *dpx,
+                      double *dpy, unsigned char *skip)
+{
+    size_t events = 0;
+    const int n = m->n;
+    for (size_t i = 0; i < s->n; i++) {
+        double px = bead_grid_image(g, s->x[i]), py = s->y[i];
+        int j = bead_grid_nearest(g, m, px, py);
+        if (j < 0)
+            continue;
+        double dx = m->x[j] - px, dy = m->y[j] - py;
+        if (dx * (m->vx[j] - s->vx[i]) + dy * (m->vy[j] - s->vy[i]) >= 0)
+            continue; /* moving apart */
+        int a = j ? j - 1 : n - 1, b = j + 1 < n ? j + 1 : 0;
+        double da = hypot(m->x[a] - px, m->y[a] - py), db = hypot(m->x[b] - px, m->y[b] - py);
+        int k = da < db ? a : b;
+        double mass[3] = {s->mass[s->species[i]], m->mass, m->mass};
+        double x[3] = {px, m->x[j], m->x[k]}, y[3] = {py, m->y[j], m->y[k]};
+        double vx[3] = {s->vx[i], m->vx[j], m->vx[k]}, vy[3] = {s->vy[i], m->vy[j], m->vy[k]};
+        couple_three_body(mass, x, y, vx, vy);
+        dpx[j] += m->mass * (vx[1] - m->vx[j]);
+        dpy[j] += m->mass * (vy[1] - m->vy[j]);
+        dpx[k] += m->mass * (vx[2] - m->vx[k]);
+        dpy[k] += m->mass * (vy[2] - m->vy[k]);
+        s->vx[i] = vx[0];
+        s->vy[i] = vy[0];
+        m->vx[j] = vx[1];
+        m->vy[j] = vy[1];
+        m->vx[k] = vx[2];
+        m->vy[k] = vy[2];
+        skip[i] = 1;
+        events++;
+    }
+    return events;
+}

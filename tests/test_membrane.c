@@ -1,0 +1,257 @@
+/* Membrane kernels on hand-built rings: forces against central differences of the energies,
+ * energy conservation of Verlet, exact conservation in the rough-disk scattering, the mode
+ * decomposition on a known shape, and shape observables. */
+#include <check.h>
+#include <gsl/gsl_randist.h>
+#include <math.h>
+#include <stdio.h>
+
+#include "couple.h"
+#include "membrane.h"
+#include "modes.h"
+#include "mpitest.h"
+
+static void irregular_ring(mpc_membrane *m, gsl_rng *r, int n)
+{
+    membrane_init(m, n);
+    membrane_ellipse(m, 2.0, 0.8, 5.0, 3.0);
+    for (int i = 0; i < n; i++) {
+        m->x[i] += 0.2 * m->r0 * (gsl_rng_uniform(r) - 0.5);
+        m->y[i] += 0.2 * m->r0 * (gsl_rng_uniform(r) - 0.5);
+    }
+    m->mass = 3;
+}
+
+static void check_forces(double kappa_h, double kappa, double kappa_s)
+{
+    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    mpc_membrane m;
+    irregular_ring(&m, r, 40);
+    m.kappa_h = kappa_h;
+    m.kappa = kappa;
+    m.kappa_s = kappa_s;
+    m.s0 = 0.9 * polygon_area(m.n, m.x, m.y);
+    membrane_forces(&m, NULL);
+    double fmax = 0;
+    for (int i = 0; i < m.n; i++)
+        fmax = fmax > hypot(m.fx[i], m.fy[i]) ? fmax : hypot(m.fx[i], m.fy[i]);
+    ck_assert(fmax > 0);
+    const double h = 1e-6 * m.r0;
+    double fx[40], fy[40];
+    for (int i = 0; i < m.n; i++) {
+        fx[i] = m.fx[i];
+        fy[i] = m.fy[i];
+    }
+    for (int i = 0; i < m.n; i++)
+        for (int c = 0; c < 2; c++) {
+            double *q = c ? &m.y[i] : &m.x[i], q0 = *q;
+            *q = q0 + h;
+            double ep = membrane_forces(&m, NULL);
+            *q = q0 - h;
+            double em = membrane_forces(&m, NULL);
+            *q = q0;
+            double fd = -(ep - em) / (2 * h), f = c ? fy[i] : fx[i];
+            ck_assert_msg(fabs(fd - f) < 1e-6 * fmax, "bead %d comp %d: force %.10g, -dU/dr %.10g", i,
+                          c, f, fd);
+        }
+    membrane_destroy(&m);
+    gsl_rng_free(r);
+}
+
+START_TEST(bond_force_is_minus_gradient) { check_forces(300, 0, 0); }
+END_TEST
+START_TEST(bending_force_is_minus_gradient) { check_forces(0, 13.2, 0); }
+END_TEST
+START_TEST(area_force_is_minus_gradient) { check_forces(0, 0, 4e-4); }
+END_TEST
+START_TEST(all_forces_are_minus_gradient) { check_forces(300, 50, 4e-4); }
+END_TEST
+
+/* Isolated ring with thermal velocities: total energy under Verlet stays bounded, no drift, over
+ * hundreds of periods of the fastest mode. */
+START_TEST(verlet_conserves_energy)
+{
+    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    mpc_membrane m;
+    membrane_init(&m, 96);
+    membrane_ellipse(&m, 3.0, 0.9, 10, 10);
+    m.mass = 3;
+    m.kappa_h = 300;
+    m.kappa = 6.58 * 3.0;
+    m.kappa_s = 4e-4;
+    m.s0 = 0.9 * M_PI * 9;
+    for (int i = 0; i < m.n; i++) {
+        m.vx[i] = gsl_ran_gaussian(r, sqrt(1 / m.mass));
+        m.vy[i] = gsl_ran_gaussian(r, sqrt(1 / m.mass));
+    }
+    mpc_geometry geo = {.lx = 100, .ly = 100, .walls = 0};
+    mpc_wall_momentum dp = {{0, 0}, {0, 0}};
+    /* fastest mode: bending 4 sqrt(kappa / (m r0^3)); dtp gives omega dtp = 0.2 */
+    double omega = 4 * sqrt(m.kappa / (m.mass * pow(m.r0, 3)));
+    double dtp = 0.2 / omega;
+    double e0 = membrane_forces(&m, NULL) + membrane_kinetic(&m), k0 = membrane_kinetic(&m);
+    double first = 0, last = 0, dev = 0;
+    const int blocks = 200, per = 100;
+    for (int b = 0; b < blocks; b++) {
+        membrane_verlet(&m, dtp, per, &geo, &dp);
+        double e = membrane_forces(&m, NULL) + membrane_kinetic(&m);
+        dev = fmax(dev, fabs(e - e0));
+        if (b < 20)
+            first += e / 20;
+        if (b >= blocks - 20)
+            last += e / 20;
+    }
+    printf("verlet: %d substeps (%.0f periods of the fastest mode), max |E - E0| = %.2e of K0, "
+           "drift %.2e of K0\n",
+           blocks * per, blocks * per * dtp * omega / (2 * M_PI), dev / k0, fabs(last - first) / k0);
+    ck_assert(dev < 5e-3 * k0);
+    ck_assert(fabs(last - first) < 1e-3 * k0);
+    membrane_destroy(&m);
+    gsl_rng_free(r);
+}
+END_TEST
+
+START_TEST(three_body_scattering_conserves_exactly)
+{
+    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    for (int t = 0; t < 1000; t++) {
+        double m[3] = {0.1 + 10 * gsl_rng_uniform(r), 3, 3}, x[3], y[3], vx[3], vy[3];
+        for (int l = 0; l < 3; l++) {
+            x[l] = 5 + 0.1 * gsl_rng_uniform(r);
+            y[l] = 3 + 0.1 * gsl_rng_uniform(r);
+            vx[l] = gsl_ran_gaussian(r, 1);
+            vy[l] = gsl_ran_gaussian(r, 1);
+        }
+        double p0[2] = {0, 0}, l0 = 0, e0 = 0, p1[2] = {0, 0}, l1 = 0, e1 = 0;
+        for (int l = 0; l < 3; l++) {
+            p0[0] += m[l] * vx[l];
+            p0[1] += m[l] * vy[l];
+            l0 += m[l] * (x[l] * vy[l] - y[l] * vx[l]);
+            e0 += 0.5 * m[l] * (vx[l] * vx[l] + vy[l] * vy[l]);
+        }
+        double vx0 = vx[0];
+        couple_three_body(m, x, y, vx, vy);
+        for (int l = 0; l < 3; l++) {
+            p1[0] += m[l] * vx[l];
+            p1[1] += m[l] * vy[l];
+            l1 += m[l] * (x[l] * vy[l] - y[l] * vx[l]);
+            e1 += 0.5 * m[l] * (vx[l] * vx[l] + vy[l] * vy[l]);
+        }
+        ck_assert_double_eq_tol(p1[0], p0[0], 1e-12);
+        ck_assert_double_eq_tol(p1[1], p0[1], 1e-12);
+        ck_assert_double_eq_tol(l1, l0, 1e-11);
+        ck_assert_double_eq_tol(e1, e0, 1e-12 * (1 + e0));
+        ck_assert(vx[0] != vx0);
+    }
+    gsl_rng_free(r);
+}
+END_TEST
+
+/* A particle flying into a bead scatters once, is flagged, and the total momentum (solvent plus
+ * beads, the beads' change also reported in dp) is kept; one flying away is left alone. */
+START_TEST(scatter_finds_approaching_particles)
+{
+    mpc_membrane m;
+    membrane_init(&m, 64);
+    membrane_ellipse(&m, 1.0, 0.95, 0.5, 5.0); /* straddles x = 0 of a periodic box of 20 */
+    m.mass = 3;
+    mpc_bead_grid g = {0};
+    double rv = m.r0;
+    bead_grid_build(&g, &m, rv, 20.0);
+    mpc_solvent s;
+    solvent_init(&s, 4);
+    /* just inside bead 0's disk, moving towards it; and one moving away; and one far away */
+    solvent_append(&s, m.x[0] - 0.5 * rv, m.y[0], 1.0, 0.0, 0);
+    solvent_append(&s, m.x[0] - 0.5 * rv, m.y[0], -1.0, 0.0, 0);
+    solvent_append(&s, 10.0, 5.0, 1.0, 0.0, 0);
+    /* a bead at x < 0 is found from a particle wrapped to x near 20 */
+    int jn = 0;
+    for (int i = 0; i < m.n; i++)
+        if (m.x[i] < m.x[jn])
+            jn = i;
+    ck_assert(m.x[jn] < 0);
+    solvent_append(&s, m.x[jn] + 20 + 0.5 * rv, m.y[jn], -1.0, 0.0, 0);
+    double dpx[64] = {0}, dpy[64] = {0};
+    unsigned char skip[4] = {0};
+    double p0 = s.vx[0] + s.vx[1] + s.vx[2] + s.vx[3];
+    size_t events = couple_scatter(&s, &m, &g, dpx, dpy, skip);
+    ck_assert_int_eq((int)events, 2);
+    ck_assert(skip[0] && !skip[1] && !skip[2] && skip[3]);
+    double p1 = s.vx[0] + s.vx[1] + s.vx[2] + s.vx[3], pb = 0;
+    for (int i = 0; i < 64; i++)
+        pb += dpx[i];
+    ck_assert_double_eq_tol(p1 + pb, p0, 1e-12);
+    ck_assert(s.vx[0] < 1.0);
+    solvent_destroy(&s);
+    bead_grid_destroy(&g);
+    membrane_destroy(&m);
+}
+END_TEST
+
+START_TEST(modes_recover_a_known_shape)
+{
+    const int n = 128;
+    mpc_membrane m;
+    membrane_init(&m, n);
+    for (int i = 0; i < n; i++) {
+        double phi = 2 * M_PI * (i + 0.3 * sin(3.0 * i)) / n;
+        double rad = 2.0 * (1 + 0.05 * cos(3 * phi) + 0.02 * sin(5 * phi));
+        m.x[i] = 7 + rad * cos(phi);
+        m.y[i] = 4 + rad * sin(phi);
+    }
+    mpc_modes *md = modes_create(n, 10);
+    double a[11], b[11];
+    double R = modes_compute(md, &m, a, b);
+    ck_assert_double_eq_tol(R, 2.0, 2e-3);
+    ck_assert_double_eq_tol(a[3], 0.05, 2e-3);
+    ck_assert_double_eq_tol(b[5], 0.02, 2e-3);
+    ck_assert_double_eq_tol(a[2], 0, 2e-3);
+    ck_assert_double_eq_tol(b[3], 0, 2e-3);
+    modes_destroy(&md);
+    membrane_destroy(&m);
+}
+END_TEST
+
+START_TEST(ellipse_and_shape_observables)
+{
+    mpc_membrane m;
+    membrane_init(&m, 480);
+    membrane_ellipse(&m, 7.6, 0.8, 20, 10);
+    mpc_shape s;
+    membrane_shape(&m, &s);
+    ck_assert_double_eq_tol(s.length / (2 * M_PI * 7.6), 1, 1e-4);
+    ck_assert_double_eq_tol(s.area / (0.8 * M_PI * 7.6 * 7.6), 1, 1e-3);
+    ck_assert_double_eq_tol(s.cx, 20, 1e-9);
+    ck_assert_double_eq_tol(s.theta, 0, 1e-9);
+    ck_assert(s.big > s.small);
+    /* rotate by 30 degrees: the inclination follows */
+    for (int i = 0; i < m.n; i++) {
+        double dx = m.x[i] - 20, dy = m.y[i] - 10, c = cos(M_PI / 6), sn = sin(M_PI / 6);
+        m.x[i] = 20 + c * dx - sn * dy;
+        m.y[i] = 10 + sn * dx + c * dy;
+    }
+    membrane_shape(&m, &s);
+    ck_assert_double_eq_tol(s.theta, M_PI / 6, 1e-9);
+    ck_assert(polygon_contains(m.n, m.x, m.y, 20, 10));
+    ck_assert(!polygon_contains(m.n, m.x, m.y, 20, 25));
+    membrane_destroy(&m);
+}
+END_TEST
+
+int main(void)
+{
+    Suite *s = suite_create("membrane");
+    TCase *tc = tcase_create("membrane");
+    tcase_set_timeout(tc, 120);
+    tcase_add_test(tc, bond_force_is_minus_gradient);
+    tcase_add_test(tc, bending_force_is_minus_gradient);
+    tcase_add_test(tc, area_force_is_minus_gradient);
+    tcase_add_test(tc, all_forces_are_minus_gradient);
+    tcase_add_test(tc, verlet_conserves_energy);
+    tcase_add_test(tc, three_body_scattering_conserves_exactly);
+    tcase_add_test(tc, scatter_finds_approaching_particles);
+    tcase_add_test(tc, modes_recover_a_known_shape);
+    tcase_add_test(tc, ellipse_and_shape_observables);
+    suite_add_tcase(s, tc);
+    return unittest_run(s);
+}
