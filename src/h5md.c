@@ -133,11 +133,16 @@ void h5md_derived(mpc_h5md *h, const char *name, double value)
     H5Gclose(g);
 }
 
-static hid_t extendible(hid_t loc, const char *name, hid_t type, int width)
+static hid_t extendible(hid_t loc, const char *name, hid_t type, int ninner, const hsize_t *inner)
 {
-    int rank = width ? 2 : 1;
-    hsize_t dims[2] = {0, (hsize_t)width}, maxdims[2] = {H5S_UNLIMITED, (hsize_t)width};
-    hsize_t chunk[2] = {width ? (width > 256 ? 16 : 128) : 1024, (hsize_t)width};
+    int rank = 1 + ninner;
+    hsize_t dims[3] = {0}, maxdims[3] = {H5S_UNLIMITED}, chunk[3];
+    hsize_t per_row = 1;
+    for (int k = 0; k < ninner; k++) {
+        dims[k + 1] = maxdims[k + 1] = chunk[k + 1] = inner[k];
+        per_row *= inner[k];
+    }
+    chunk[0] = per_row >= 4096 ? 1 : per_row >= 256 ? 16 : 1024 / per_row + 1;
     hid_t space = H5Screate_simple(rank, dims, maxdims);
     hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
     CHECK(H5Pset_chunk(dcpl, rank, chunk));
@@ -148,27 +153,94 @@ static hid_t extendible(hid_t loc, const char *name, hid_t type, int width)
     return d;
 }
 
-int h5md_series_create(mpc_h5md *h, const char *name, int width, const char *unit)
+static int series_in(mpc_h5md *h, hid_t parent, const char *name, int ninner, const hsize_t *inner,
+                     const char *unit)
 {
     if (h->nseries == H5MD_MAX_SERIES)
         MPC_DIE("too many observables (raise H5MD_MAX_SERIES)");
-    hid_t g = group(h->observables, name);
+    hid_t g = group(parent, name);
     h5md_series *s = &h->series[h->nseries];
-    s->width = width;
+    s->ninner = ninner;
+    for (int k = 0; k < ninner; k++)
+        s->inner[k] = inner[k];
     s->rows = 0;
-    s->step = extendible(g, "step", H5T_NATIVE_LLONG, 0);
-    s->time = extendible(g, "time", H5T_NATIVE_DOUBLE, 0);
-    s->value = extendible(g, "value", H5T_NATIVE_DOUBLE, width);
+    s->step = extendible(g, "step", H5T_NATIVE_LLONG, 0, NULL);
+    s->time = extendible(g, "time", H5T_NATIVE_DOUBLE, 0, NULL);
+    s->value = extendible(g, "value", H5T_NATIVE_DOUBLE, ninner, inner);
     if (unit)
         attr_string(s->value, "unit", unit);
     H5Gclose(g);
     return h->nseries++;
 }
 
-static void append_row(hid_t d, hid_t type, hsize_t row, int width, const void *data)
+int h5md_series_create(mpc_h5md *h, const char *name, int width, const char *unit)
 {
-    int rank = width ? 2 : 1;
-    hsize_t dims[2] = {row + 1, (hsize_t)width}, start[2] = {row, 0}, count[2] = {1, (hsize_t)width};
+    hsize_t inner[1] = {(hsize_t)width};
+    return series_in(h, h->observables, name, width ? 1 : 0, inner, unit);
+}
+
+int h5md_ring_create(mpc_h5md *h, const char *name, int n, double lx, double ly)
+{
+    hid_t particles = H5Lexists(h->file, "particles", H5P_DEFAULT) > 0
+                          ? H5Gopen2(h->file, "particles", H5P_DEFAULT)
+                          : group(h->file, "particles");
+    hid_t g = group(particles, name);
+    hid_t box = group(g, "box");
+    hid_t space = H5Screate(H5S_SCALAR);
+    hid_t a = H5Acreate2(box, "dimension", H5T_NATIVE_INT, space, H5P_DEFAULT, H5P_DEFAULT);
+    int dim = 2;
+    CHECK(H5Awrite(a, H5T_NATIVE_INT, &dim));
+    H5Aclose(a);
+    H5Sclose(space);
+    hid_t type = H5Tcopy(H5T_C_S1);
+    H5Tset_size(type, 9);
+    hsize_t two = 2;
+    space = H5Screate_simple(1, &two, NULL);
+    a = H5Acreate2(box, "boundary", type, space, H5P_DEFAULT, H5P_DEFAULT);
+    char boundary[2][9] = {"periodic", "none"};
+    CHECK(H5Awrite(a, type, boundary));
+    H5Aclose(a);
+    H5Tclose(type);
+    hid_t d = H5Dcreate2(box, "edges", H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    double edges[2] = {lx, ly};
+    CHECK(H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, edges));
+    H5Dclose(d);
+    H5Sclose(space);
+    H5Gclose(box);
+    hsize_t inner[2] = {(hsize_t)n, 2};
+    int id = series_in(h, g, "position", 2, inner, "a (x unwrapped)");
+    H5Gclose(g);
+    H5Gclose(particles);
+
+    hid_t conn = H5Lexists(h->file, "connectivity", H5P_DEFAULT) > 0
+                     ? H5Gopen2(h->file, "connectivity", H5P_DEFAULT)
+                     : group(h->file, "connectivity");
+    hsize_t dims[2] = {(hsize_t)n, 2};
+    int *bonds = mpc_malloc(2 * (size_t)n * sizeof *bonds);
+    for (int i = 0; i < n; i++) {
+        bonds[2 * i] = i ? i - 1 : n - 1;
+        bonds[2 * i + 1] = i;
+    }
+    space = H5Screate_simple(2, dims, NULL);
+    d = H5Dcreate2(conn, name, H5T_NATIVE_INT, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    CHECK(H5Dwrite(d, H5T_NATIVE_INT, H5S_ALL, H5S_ALL, H5P_DEFAULT, bonds));
+    attr_string(d, "particles_group", "/particles/membrane");
+    H5Dclose(d);
+    H5Sclose(space);
+    H5Gclose(conn);
+    free(bonds);
+    return id;
+}
+
+static void append_row(hid_t d, hid_t type, hsize_t row, int ninner, const hsize_t *inner,
+                       const void *data)
+{
+    int rank = 1 + ninner;
+    hsize_t dims[3] = {row + 1}, start[3] = {row}, count[3] = {1};
+    for (int k = 0; k < ninner; k++) {
+        dims[k + 1] = count[k + 1] = inner[k];
+        start[k + 1] = 0;
+    }
     CHECK(H5Dset_extent(d, dims));
     hid_t fs = H5Dget_space(d);
     CHECK(H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL));
@@ -182,9 +254,9 @@ void h5md_series_append(mpc_h5md *h, int id, long step, double time, const doubl
 {
     h5md_series *s = &h->series[id];
     long long st = step;
-    append_row(s->step, H5T_NATIVE_LLONG, s->rows, 0, &st);
-    append_row(s->time, H5T_NATIVE_DOUBLE, s->rows, 0, &time);
-    append_row(s->value, H5T_NATIVE_DOUBLE, s->rows, s->width, value);
+    append_row(s->step, H5T_NATIVE_LLONG, s->rows, 0, NULL, &st);
+    append_row(s->time, H5T_NATIVE_DOUBLE, s->rows, 0, NULL, &time);
+    append_row(s->value, H5T_NATIVE_DOUBLE, s->rows, s->ninner, s->inner, value);
     s->rows++;
 }
 

@@ -6,6 +6,7 @@
  *                    defaults included); derived/ (gamma_dot, eta_formula, mach, ranks, ...);
  *                    scene: the raw scene text; overrides: the --set arguments
  *   observables/X/   step [T] (int64), time [T], value [T] or [T][width], extendible
+ *   particles/membrane/  box, position/{step,time,value [T][N_p][2]}; connectivity/membrane [N_p][2]
  *
  * Datasets are chunked and grow by one row per sample, so an interrupted run keeps what it wrote up
  * to its last flush.
@@ -21,7 +22,8 @@
 
 typedef struct {
     hid_t step, time, value;
-    int width; /* 0: scalar per sample */
+    int ninner;        /* dimensions of one sample: 0 (scalar), 1 or 2 */
+    hsize_t inner[2];
     hsize_t rows;
 } h5md_series;
 
@@ -39,6 +41,9 @@ int h5md_create(mpc_h5md *h, const char *path, const mpc_scene *sc, const char *
 void h5md_derived(mpc_h5md *h, const char *name, double value);
 /* Declares observables/name; width 0 for a scalar per sample. Returns the series handle. */
 int h5md_series_create(mpc_h5md *h, const char *name, int width, const char *unit);
+/* particles/<group>: box (2D, boundary [periodic, none], edges) and position [T][n][2]; bonds i-1 -> i
+ * of a ring in connectivity/<group>. Returns the series handle of the positions. */
+int h5md_ring_create(mpc_h5md *h, const char *group, int n, double lx, double ly);
 void h5md_series_append(mpc_h5md *h, int id, long step, double time, const double *value);
 void h5md_flush(mpc_h5md *h);
 void h5md_close(mpc_h5md *h);

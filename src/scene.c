@@ -18,7 +18,8 @@
 #include "error.h"
 #include "theory.h"
 
-typedef enum { K_INT, K_LONG, K_REAL, K_BOOL, K_STRING, K_ENUM } key_kind;
+typedef enum { K_INT, K_LONG, K_REAL, K_REAL_AUTO, K_BOOL, K_STRING, K_ENUM } key_kind;
+/* K_REAL_AUTO: a real, or 'auto' (stored as NaN) for a value the program derives. */
 
 typedef struct {
     const char *section, *name;
@@ -56,6 +57,10 @@ static const key_spec KEYS[] = {
      "start from the steady profile (Couette line plus Poiseuille parabola) or at rest",
      OFF(initial_flow)},
 
+    {"solvent", "mach", K_REAL_AUTO, "auto", 0, 1, 1, 0, NULL, "-",
+     "target Mach number v_wall/sqrt(2 kT/m_out); with a vesicle it sets dt (auto: dt is given)",
+     OFF(mach_target)},
+
     {"walls", "enabled", K_BOOL, "true", 0, 0, 0, 0, NULL, "-",
      "walls at y = 0 and y = L_y; false makes y periodic (bulk fluid)", OFF(walls_enabled)},
     {"walls", "velocity", K_REAL, "0", -BIG, BIG, 0, 0, NULL, "a/time",
@@ -74,7 +79,40 @@ static const key_spec KEYS[] = {
     {"run", "progress_interval", K_REAL, "10", 0, 1e9, 1, 0, NULL, "s (wall clock)",
      "a progress line is printed at most this often", OFF(progress_interval)},
     {"run", "output", K_STRING, "mpcves.h5", 0, 0, 0, 0, NULL, "path",
-     "H5MD output file (overwritten); -o on the command line overrides it", OFF(output)},
+     "H5MD output file (overwritten, 'none' for no file); -o on the command line overrides it",
+     OFF(output)},
+
+    {"vesicle", "reduced_area", K_REAL, "0.8", 0.3, 1, 0, 0, NULL, "-",
+     "S* = S0 / (pi R0^2)", OFF(reduced_area)},
+    {"vesicle", "radius", K_REAL, "7.6", 0, 1e4, 1, 0, NULL, "cells",
+     "R0 = L0 / (2 pi), L0 the contour length", OFF(radius)},
+    {"vesicle", "beads", K_INT, "480", 8, 1e6, 0, 0, NULL, "-", "N_p, beads on the ring",
+     OFF(beads)},
+    {"vesicle", "viscosity_contrast", K_REAL, "1", 0, 1e3, 1, 0, NULL, "-",
+     "lambda = m_in / m_out, mass of the inner fluid's particles", OFF(viscosity_contrast)},
+    {"vesicle", "bending", K_REAL, "6.58", 0, 1e6, 1, 0, NULL, "-", "kappa / (kT R0)",
+     OFF(bending)},
+    {"vesicle", "reduced_shear_rate", K_REAL, "1", 0, 1e6, 0, 0, NULL, "-",
+     "gamma_dot* = gamma_dot tau_c; sets v_wall", OFF(reduced_shear_rate)},
+    {"vesicle", "substeps", K_INT, "64", 1, 1e6, 0, 0, NULL, "-",
+     "n_sub = dt_s / dt_p, Verlet substeps per collision step", OFF(substeps)},
+    {"vesicle", "bead_mass", K_REAL, "3", 0, 1e6, 1, 0, NULL, "m_out", "m_p", OFF(bead_mass)},
+    {"vesicle", "bond_stiffness", K_REAL, "300", 0, 1e9, 1, 0, NULL, "kT", "kappa_h",
+     OFF(bond_stiffness)},
+    {"vesicle", "area_stiffness", K_REAL, "4e-4", 0, 1e9, 0, 0, NULL, "kT", "kappa_S",
+     OFF(area_stiffness)},
+    {"vesicle", "x0", K_REAL_AUTO, "auto", -1e9, 1e9, 0, 0, NULL, "cells",
+     "initial centre x (auto: L_x / 2)", OFF(x0)},
+    {"vesicle", "y0", K_REAL_AUTO, "auto", -1e9, 1e9, 0, 0, NULL, "cells",
+     "initial centre height (auto: L_y / 2)", OFF(y0)},
+    {"vesicle", "eta_out", K_REAL_AUTO, "auto", 0, 1e9, 1, 0, NULL, "m_out/time",
+     "reference outer viscosity, e.g. from a matching solvent run (auto: the formula)",
+     OFF(eta_out_given)},
+    {"vesicle", "modes", K_INT, "16", 2, 1e4, 0, 0, NULL, "-",
+     "highest Fourier mode of the shape spectrum", OFF(modes)},
+    {"vesicle", "accept_limits", K_BOOL, "false", 0, 0, 0, 0, NULL, "-",
+     "run even if Re > 0.15, Ma > 0.25 or omega dt_p > 0.5 (never past omega dt_p >= 2)",
+     OFF(accept_limits)},
 };
 #define NKEYS ((int)(sizeof KEYS / sizeof KEYS[0]))
 
@@ -85,7 +123,10 @@ typedef struct {
     char *err;
     size_t errlen;
     int failed;
+    int has_vesicle; /* the text has a [vesicle] header or a vesicle.* override */
 } parse_state;
+
+static int given(const parse_state *ps, const char *section, const char *name);
 
 static void fail(parse_state *ps, const char *fmt, ...)
 {
@@ -103,6 +144,12 @@ static char *copy_text(const char *t)
     size_t n = strlen(t) + 1;
     return memcpy(mpc_malloc(n), t, n);
 }
+
+#define FAIL_RETURN(...)                                                                           \
+    do {                                                                                           \
+        fail(__VA_ARGS__);                                                                         \
+        return;                                                                                    \
+    } while (0)
 
 static int find_key(const char *section, const char *name)
 {
@@ -159,7 +206,7 @@ static void set_value(parse_state *ps, const char *section, const char *name, co
             fail(ps, "%s: unknown key '%s' in [%s]; the keys of [%s] are: %s", origin, name,
                  section, section, known);
         } else {
-            fail(ps, "%s: unknown section [%s] (key '%s'); sections are [box], [solvent], [walls], [run]",
+            fail(ps, "%s: unknown section [%s] (key '%s'); sections are [box], [solvent], [walls], [run], [vesicle]",
                  origin, section, name);
         }
         return;
@@ -186,6 +233,13 @@ static void describe_range(const key_spec *ks, char *buf, size_t len)
 {
     switch (ks->kind) {
     case K_BOOL: snprintf(buf, len, "true or false"); return;
+    case K_REAL_AUTO:
+        if (ks->min <= -1e9 && ks->max >= 1e9)
+            snprintf(buf, len, "auto or a real");
+        else
+            snprintf(buf, len, "auto or a real in %c%.10g, %.10g%c", ks->min_open ? '(' : '[',
+                     ks->min, ks->max, ks->max_open ? ')' : ']');
+        return;
     case K_STRING: snprintf(buf, len, "a non-empty text"); return;
     case K_ENUM: {
         snprintf(buf, len, "one of: ");
@@ -287,10 +341,15 @@ static void convert(parse_state *ps, int k, mpc_scene *sc)
         return;
     }
     double v;
-    int bad = ks->kind == K_REAL ? parse_real(s, &v) : parse_integer(s, &v);
+    if (ks->kind == K_REAL_AUTO && !strcmp(s, "auto")) {
+        *(double *)field = NAN;
+        return;
+    }
+    int real = ks->kind == K_REAL || ks->kind == K_REAL_AUTO;
+    int bad = real ? parse_real(s, &v) : parse_integer(s, &v);
     if (bad) {
         fail(ps, "%s: [%s] %s = '%s' is not %s number; expected %s (%s), e.g. %s = %s",
-             ps->origin[k], ks->section, ks->name, s, ks->kind == K_REAL ? "a" : "an integer", range,
+             ps->origin[k], ks->section, ks->name, s, real ? "a" : "an integer", range,
              ks->unit, ks->name, *def ? def : "1");
         return;
     }
@@ -307,6 +366,105 @@ static void convert(parse_state *ps, int k, mpc_scene *sc)
         *(long *)field = (long)v;
     else
         *(double *)field = v;
+}
+
+static int given(const parse_state *ps, const char *section, const char *name)
+{
+    int k = find_key(section, name);
+    return k >= 0 && ps->value[k] && !strstr(ps->origin[k], "(default)");
+}
+
+/* Derived parameters of a vesicle scene (paper section 2): the shear follows from gamma_dot*, dt from a
+ * target Mach number if one is given; the paper's limits and the integrator's stability are checked. */
+static void derive_vesicle(parse_state *ps, mpc_scene *sc)
+{
+    const char *p = ps->path;
+    const double R0 = sc->radius, kT = sc->kT, n = sc->density;
+    if (!sc->walls_enabled)
+        FAIL_RETURN(ps, "%s: a [vesicle] needs walls; set [walls] enabled = true", p);
+    if (given(ps, "walls", "velocity"))
+        FAIL_RETURN(ps, "%s: with a [vesicle], v_wall follows from vesicle.reduced_shear_rate; "
+                        "remove [walls] velocity", p);
+    if (sc->body_force != 0)
+        FAIL_RETURN(ps, "%s: [solvent] body_force is not supported with a [vesicle]; set it to 0", p);
+    sc->kappa = sc->bending * kT * R0;
+    sc->l0 = 2 * M_PI * R0;
+    sc->r0 = sc->l0 / sc->beads;
+    sc->disk_radius = sc->r0;
+    sc->s0 = sc->reduced_area * M_PI * R0 * R0;
+    const double ly = sc->cells_y, R3 = R0 * R0 * R0;
+    if (!isnan(sc->mach_target)) {
+        if (!isnan(sc->eta_out_given))
+            FAIL_RETURN(ps, "%s: [solvent] mach derives dt through the formula viscosity; it cannot be "
+                            "combined with [vesicle] eta_out: give solvent.dt instead", p);
+        /* eta(dt) = A dt + B/dt must equal the eta that gives v_wall = Ma sqrt(2 kT). */
+        double A = kT * (n * n / (n - 1) - 0.5 * n), B = (n - 1.4) / 24.0;
+        double target = sc->reduced_shear_rate * sc->kappa * ly / (2 * R3 * sc->mach_target * sqrt(2 * kT));
+        double disc = target * target - 4 * A * B;
+        if (disc < 0)
+            FAIL_RETURN(ps, "%s: [solvent] mach = %g cannot be reached: it needs eta = %.4g but the "
+                            "formula viscosity at n = %g is at least %.4g; lower the Mach number",
+                        p, sc->mach_target, target, n, 2 * sqrt(A * B));
+        sc->dt = (target - sqrt(disc)) / (2 * A); /* the small-dt (collisional) branch */
+        sc->eta_formula = theory_viscosity(n, sc->dt, kT, 1.0);
+    }
+    sc->eta_out_from_formula = isnan(sc->eta_out_given);
+    sc->eta_out = sc->eta_out_from_formula ? sc->eta_formula : sc->eta_out_given;
+    sc->gamma_dot = sc->reduced_shear_rate * sc->kappa / (sc->eta_out * R3);
+    sc->wall_velocity = 0.5 * sc->gamma_dot * ly;
+    sc->mach = sc->wall_velocity / sqrt(2 * kT);
+    sc->tau_c = sc->eta_out * R3 / sc->kappa;
+    sc->reynolds = sc->gamma_dot * n * R0 * R0 / sc->eta_out;
+    sc->peclet = 4 * M_PI * sc->reduced_shear_rate * sc->bending;
+    sc->phi = sc->s0 / (sc->cells_x * ly);
+    if (isnan(sc->x0))
+        sc->x0 = 0.5 * sc->cells_x;
+    if (isnan(sc->y0))
+        sc->y0 = 0.5 * ly;
+
+    /* Fastest membrane modes (see DESIGN.md): bonds, bending, area breathing. */
+    double mp = sc->bead_mass, r0 = sc->r0;
+    double w_bond = 2 * sqrt(sc->bond_stiffness / (r0 * r0) / mp);
+    double w_bend = 4 * sqrt(sc->kappa / (mp * r0 * r0 * r0));
+    double w_area = r0 * sqrt(sc->beads * sc->area_stiffness / (r0 * r0 * r0 * r0) / mp);
+    sc->omega_max = w_bond;
+    sc->omega_mode = "bond";
+    if (w_bend > sc->omega_max) {
+        sc->omega_max = w_bend;
+        sc->omega_mode = "bending";
+    }
+    if (w_area > sc->omega_max) {
+        sc->omega_max = w_area;
+        sc->omega_mode = "area";
+    }
+    sc->omega_dtp = sc->omega_max * sc->dt / sc->substeps;
+
+    double half_height = sqrt(sc->reduced_area) * R0 + sc->disk_radius; /* b <= sqrt(S*) R0 */
+    if (sc->y0 - half_height <= 0 || sc->y0 + half_height >= ly)
+        FAIL_RETURN(ps, "%s: [vesicle] y0 = %g puts the vesicle (half height %.3g) outside the channel "
+                        "0 < y < %g; choose y0 in (%.3g, %.3g)",
+                    p, sc->y0, half_height, ly, half_height, ly - half_height);
+    if (4 * R0 >= sc->cells_x)
+        FAIL_RETURN(ps, "%s: [box] cells_x = %d is too short for a vesicle of radius %g; use at least "
+                        "%d", p, sc->cells_x, R0, (int)ceil(4 * R0) + 1);
+    if (sc->omega_dtp >= 2)
+        FAIL_RETURN(ps, "%s: the membrane integrator is unstable: %s mode omega = %.4g, omega dt_p = "
+                        "%.3g >= 2; raise [vesicle] substeps to at least %d",
+                    p, sc->omega_mode, sc->omega_max, sc->omega_dtp,
+                    (int)ceil(sc->omega_max * sc->dt / 0.3));
+    if (sc->accept_limits)
+        return;
+    if (sc->reynolds > 0.15)
+        FAIL_RETURN(ps, "%s: Re = %.3g exceeds the paper's limit 0.15; lower the shear (vesicle."
+                        "reduced_shear_rate), raise the viscosity (smaller solvent.dt), or set "
+                        "[vesicle] accept_limits = true", p, sc->reynolds);
+    if (sc->mach > 0.25)
+        FAIL_RETURN(ps, "%s: Ma = %.3g exceeds the paper's limit 0.25; use a smaller solvent.dt (or "
+                        "solvent.mach), or set [vesicle] accept_limits = true", p, sc->mach);
+    if (sc->omega_dtp > 0.5)
+        FAIL_RETURN(ps, "%s: the membrane integrator is inaccurate: %s mode omega dt_p = %.3g > 0.5; "
+                        "raise [vesicle] substeps to %d, or set [vesicle] accept_limits = true",
+                    p, sc->omega_mode, sc->omega_dtp, (int)ceil(sc->omega_max * sc->dt / 0.3));
 }
 
 /* Checks between keys, and the derived parameters. */
@@ -326,8 +484,12 @@ static void derive(parse_state *ps, mpc_scene *sc)
     if (sc->sample_every > sc->steps)
         fail(ps, "%s: [run] sample_every = %ld exceeds steps = %ld; nothing would be sampled", p,
              sc->sample_every, sc->steps);
-    sc->gamma_dot = sc->walls_enabled ? 2.0 * sc->wall_velocity / sc->cells_y : 0.0;
+    if (!sc->has_vesicle && !isnan(sc->mach_target))
+        fail(ps, "%s: [solvent] mach derives dt only in a scene with a [vesicle]; give solvent.dt", p);
     sc->eta_formula = theory_viscosity(sc->density, sc->dt, sc->kT, 1.0);
+    if (sc->has_vesicle && !ps->failed)
+        derive_vesicle(ps, sc);
+    sc->gamma_dot = sc->walls_enabled ? 2.0 * sc->wall_velocity / sc->cells_y : 0.0;
     sc->mach = fabs(sc->wall_velocity) / sqrt(2.0 * sc->kT);
 }
 
@@ -342,6 +504,18 @@ int scene_parse(const char *path, const char *text, int noverrides, char *const 
     int line = ini_parse_string(text, on_ini_entry, &ps);
     if (line > 0 && !ps.failed)
         fail(&ps, "%s:%d: not a 'key = value' line or a [section] header", path, line);
+
+    /* A [vesicle] header (even with no keys under it) or a vesicle.* override turns the vesicle on. */
+    for (const char *p = text; (p = strstr(p, "[vesicle]")); p++) {
+        const char *q = p;
+        while (q > text && (q[-1] == ' ' || q[-1] == '\t'))
+            q--;
+        if (q == text || q[-1] == '\n')
+            ps.has_vesicle = 1;
+    }
+    for (int i = 0; i < noverrides; i++)
+        if (!strncmp(overrides[i], "vesicle.", 8))
+            ps.has_vesicle = 1;
 
     for (int i = 0; i < noverrides && !ps.failed; i++) {
         const char *o = overrides[i];
@@ -372,6 +546,7 @@ int scene_parse(const char *path, const char *text, int noverrides, char *const 
         }
         convert(&ps, k, sc);
     }
+    sc->has_vesicle = ps.has_vesicle;
     if (!ps.failed)
         derive(&ps, sc);
     for (int k = 0; k < NKEYS; k++)
@@ -388,7 +563,15 @@ void scene_visit(const mpc_scene *sc, scene_visit_fn fn, void *user)
         switch (ks->kind) {
         case K_INT: snprintf(buf, sizeof buf, "%d", *(const int *)field); break;
         case K_LONG: snprintf(buf, sizeof buf, "%ld", *(const long *)field); break;
-        case K_REAL: snprintf(buf, sizeof buf, "%.17g", *(const double *)field); break;
+        case K_REAL:
+        case K_REAL_AUTO: {
+            double v = *(const double *)field;
+            if (isnan(v))
+                snprintf(buf, sizeof buf, "auto");
+            else
+                snprintf(buf, sizeof buf, "%.17g", v);
+            break;
+        }
         case K_BOOL: snprintf(buf, sizeof buf, "%s", *(const int *)field ? "true" : "false"); break;
         case K_STRING: snprintf(buf, sizeof buf, "%s", field); break;
         case K_ENUM: {

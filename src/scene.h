@@ -26,6 +26,7 @@ typedef struct {
     int collision;    /* mpc_collision_rule */
     int grid_shift;   /* bool */
     int initial_flow; /* mpc_initial_flow */
+    double mach_target; /* target Mach number: derives dt (vesicle scenes); NaN = use dt */
     /* [walls] */
     int walls_enabled;
     double wall_velocity;
@@ -34,6 +35,21 @@ typedef struct {
     long seed;
     double discard, progress_interval;
     char output[512];
+
+    /* [vesicle]: present only if the scene has a [vesicle] section */
+    int has_vesicle;
+    double reduced_area, radius, viscosity_contrast, bending, reduced_shear_rate, bead_mass;
+    double bond_stiffness, area_stiffness, x0, y0, eta_out_given; /* NaN = auto */
+    int beads, substeps, modes, accept_limits;
+
+    /* Derived with a vesicle (see scene.c derive()): */
+    double kappa;       /* bending rigidity, bending * kT * R0 */
+    double eta_out;     /* outer viscosity used for gamma_dot and eta_I */
+    int eta_out_from_formula;
+    double tau_c, reynolds, peclet, phi; /* tau_c = eta_out R0^3/kappa; phi = S0/(L_x L_y) */
+    double r0, disk_radius, s0, l0;
+    double omega_max, omega_dtp; /* fastest membrane mode and omega * dt_p */
+    const char *omega_mode;
 
     /* Derived (scene_derive): */
     double gamma_dot;   /* 2 v_wall / L_y, 0 without walls */

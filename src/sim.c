@@ -15,12 +15,14 @@
 
 #include "error.h"
 #include "theory.h"
+#include "vesicle.h"
 
 /* Rows next to each wall left out of the profile fits: the no-slip layer is a cell or two thick. */
 #define FIT_SKIP_ROWS 2
 
 enum { S_VISCOSITY, S_STRESS, S_TEMPERATURE, S_PARTICLES, S_MOMENTUM, S_PROFILE, S_POISEUILLE,
-       S_COUNT };
+       S_ETA_I, S_INCLINATION, S_GYRATION, S_ASPHERICITY, S_COM, S_AREA, S_LENGTH, S_LEAKS,
+       S_MEMBRANE_T, S_BOND_VAR, S_MODES, S_POSITION, S_COUNT };
 
 struct mpc_sim {
     mpc_scene sc;
@@ -56,11 +58,33 @@ struct mpc_sim {
     double *profile_sum; /* sum over kept windows, then the mean */
     long profile_windows;
     double next_progress, t0;
+
+    /* Vesicle (has_vesicle only). Shape observables and the spectrum live on rank 0, the owner. */
+    mpc_vesicle ves;
+    unsigned char *skip;
+    size_t skip_capacity;
+    mpc_modes *modes;
+    int nmodes;
+    double *mode_a, *mode_b, *mode_window, *mode_total; /* window / run sums of a_n^2, b_n^2 */
+    long mode_window_count, mode_total_count;
+    double radius_total;
+    double *pos_buf;
+    mpc_series eta_i, theta, asph, ycm, mem_t, bond_var;
+    double area_err_max, length_err_max;
+    long long leaks_max;
 };
 
-static void total_momentum(const mpc_solvent *s, double p[2])
+static void total_momentum(const mpc_sim *sim, double p[2])
 {
+    const mpc_solvent *s = &sim->sol;
     p[0] = p[1] = 0;
+    if (sim->sc.has_vesicle && sim->rank == sim->ves.owner) {
+        const mpc_membrane *m = &sim->ves.mem;
+        for (int i = 0; i < m->n; i++) {
+            p[0] += m->mass * m->vx[i];
+            p[1] += m->mass * m->vy[i];
+        }
+    }
     for (size_t i = 0; i < s->n; i++) {
         double m = s->mass[s->species[i]];
         p[0] += m * s->vx[i];
@@ -96,12 +120,21 @@ static void fill_solvent(mpc_sim *s)
     solvent_init(&s->sol, n + n / 4);
     gsl_rng *r = s->rng.local;
     double sd = sqrt(sc->kT);
+    if (sc->has_vesicle)
+        s->sol.mass[1] = sc->viscosity_contrast;
     for (size_t i = 0; i < n; i++) {
         double x = s->dom.col0 + s->dom.ncols * gsl_rng_uniform(r);
         double y = sc->cells_y * gsl_rng_uniform(r);
-        double vx = steady_flow(sc, y) + gsl_ran_gaussian_ziggurat(r, sd);
-        double vy = gsl_ran_gaussian_ziggurat(r, sd);
-        solvent_append(&s->sol, x, y, vx, vy, 0);
+        int species = 0;
+        if (sc->has_vesicle) {
+            if (vesicle_overlaps(&s->ves, x, y))
+                continue; /* no particle starts inside a bead's disk */
+            species = vesicle_inside(&s->ves, x, y);
+        }
+        double sdv = sd / sqrt(s->sol.mass[species]);
+        double vx = steady_flow(sc, y) + gsl_ran_gaussian_ziggurat(r, sdv);
+        double vy = gsl_ran_gaussian_ziggurat(r, sdv);
+        solvent_append(&s->sol, x, y, vx, vy, species);
     }
 }
 
@@ -143,6 +176,35 @@ static void open_output(mpc_sim *s, const char *scene_text, int nover, char *con
     s->sid[S_PROFILE] = h5md_series_create(&s->out, "velocity_profile", sc->cells_y, "a/time");
     if (sc->body_force != 0)
         s->sid[S_POISEUILLE] = h5md_series_create(&s->out, "poiseuille_viscosity", 0, "m_out/time");
+    if (!sc->has_vesicle)
+        return;
+    h5md_derived(&s->out, "kappa", sc->kappa);
+    h5md_derived(&s->out, "eta_out", sc->eta_out);
+    h5md_derived(&s->out, "eta_out_from_formula", sc->eta_out_from_formula);
+    h5md_derived(&s->out, "wall_velocity", sc->wall_velocity);
+    h5md_derived(&s->out, "dt", sc->dt);
+    h5md_derived(&s->out, "tau_c", sc->tau_c);
+    h5md_derived(&s->out, "reynolds", sc->reynolds);
+    h5md_derived(&s->out, "peclet", sc->peclet);
+    h5md_derived(&s->out, "phi", sc->phi);
+    h5md_derived(&s->out, "r0", sc->r0);
+    h5md_derived(&s->out, "disk_radius", sc->disk_radius);
+    h5md_derived(&s->out, "s0", sc->s0);
+    h5md_derived(&s->out, "l0", sc->l0);
+    h5md_derived(&s->out, "omega_dtp", sc->omega_dtp);
+    s->sid[S_ETA_I] = h5md_series_create(&s->out, "eta_intrinsic", 0, "-");
+    s->sid[S_INCLINATION] = h5md_series_create(&s->out, "inclination", 0, "rad");
+    s->sid[S_GYRATION] = h5md_series_create(&s->out, "gyration_eigenvalues", 2, "a^2 (major, minor)");
+    s->sid[S_ASPHERICITY] = h5md_series_create(&s->out, "asphericity", 0, "-");
+    s->sid[S_COM] = h5md_series_create(&s->out, "center_of_mass", 2, "a (x unwrapped, y)");
+    s->sid[S_AREA] = h5md_series_create(&s->out, "area", 0, "a^2");
+    s->sid[S_LENGTH] = h5md_series_create(&s->out, "contour_length", 0, "a");
+    s->sid[S_LEAKS] = h5md_series_create(&s->out, "leaks", 0, "count");
+    s->sid[S_MEMBRANE_T] = h5md_series_create(&s->out, "membrane_temperature", 0, "energy");
+    s->sid[S_BOND_VAR] = h5md_series_create(&s->out, "bond_variance", 0, "a^2");
+    s->sid[S_MODES] = h5md_series_create(&s->out, "mode_spectrum", 2 * (s->nmodes + 1),
+                                         "window mean a_n^2 (n = 0..nmax), then b_n^2");
+    s->sid[S_POSITION] = h5md_ring_create(&s->out, "membrane", sc->beads, sc->cells_x, sc->cells_y);
 }
 
 static void print_banner(const mpc_sim *s)
@@ -161,6 +223,20 @@ static void print_banner(const mpc_sim *s)
         printf("  no walls: y is periodic\n");
     printf("  eta (formula) = %.6g; momentum diffusion time L_y^2 rho/eta = %.4g = %.0f steps\n",
            sc->eta_formula, tmom, tmom / sc->dt);
+    if (sc->has_vesicle) {
+        printf("  vesicle: R0 = %g, S* = %g, N_p = %d, r0 = r_v = %.4g, lambda = %g (m_in), "
+               "kappa = %.5g (kappa/(kT R0) = %g)\n",
+               sc->radius, sc->reduced_area, sc->beads, sc->r0, sc->viscosity_contrast, sc->kappa,
+               sc->bending);
+        printf("  eta_out = %.5g (%s), gamma_dot* = %g -> gamma_dot = %.5g, v_wall = %.5g\n",
+               sc->eta_out, sc->eta_out_from_formula ? "formula" : "scene", sc->reduced_shear_rate,
+               sc->gamma_dot, sc->wall_velocity);
+        printf("  Re = %.4f, Ma = %.4f, Pe = %.4g, tau_c = %.5g = %.0f steps, phi = %.4f\n",
+               sc->reynolds, sc->mach, sc->peclet, sc->tau_c, sc->tau_c / sc->dt, sc->phi);
+        printf("  membrane: dt_p = dt/%d, fastest mode %s omega = %.4g, omega dt_p = %.3f\n",
+               sc->substeps, sc->omega_mode, sc->omega_max, sc->omega_dtp);
+        printf("  run: %.4g tau_c\n", sc->steps * sc->dt / sc->tau_c);
+    }
     printf("  %ld steps, sample every %ld, output %s\n", sc->steps, sc->sample_every, sc->output);
     fflush(stdout);
 }
@@ -184,21 +260,34 @@ mpc_sim *sim_create(MPI_Comm comm, const mpc_scene *sc, const char *scene_text, 
     rng_init(&s->rng, (unsigned long)sc->seed, s->rank);
     s->rule = (mpc_collision){.angular = sc->collision == MPC_AT_PLUS_A, .kT = sc->kT,
                               .density = sc->density};
+    if (sc->has_vesicle) {
+        vesicle_init(&s->ves, sc, comm, s->rng.local, steady_flow);
+        s->nmodes = sc->modes < sc->beads / 2 ? sc->modes : sc->beads / 2;
+        size_t nm = (size_t)s->nmodes + 1;
+        s->mode_a = mpc_calloc(nm, sizeof(double));
+        s->mode_b = mpc_calloc(nm, sizeof(double));
+        s->mode_window = mpc_calloc(2 * nm, sizeof(double));
+        s->mode_total = mpc_calloc(2 * nm, sizeof(double));
+        s->pos_buf = mpc_malloc(2 * (size_t)sc->beads * sizeof(double));
+        if (s->rank == s->ves.owner)
+            s->modes = modes_create(sc->beads, s->nmodes);
+    }
     fill_solvent(s);
 
     long long nloc = (long long)s->sol.n;
     MPI_Allreduce(&nloc, &s->n_start, 1, MPI_LONG_LONG, MPI_SUM, comm);
     double p[2], mloc = 0;
-    total_momentum(&s->sol, p);
+    total_momentum(s, p);
     MPI_Allreduce(p, s->p_start, 2, MPI_DOUBLE, MPI_SUM, comm);
     for (size_t i = 0; i < s->sol.n; i++)
         mloc += s->sol.mass[s->sol.species[i]];
+    /* the body force acts on the solvent only (and is refused with a vesicle) */
     MPI_Allreduce(&mloc, &s->total_mass, 1, MPI_DOUBLE, MPI_SUM, comm);
 
     int ly = sc->cells_y;
     s->prof_mass = mpc_calloc((size_t)ly, sizeof(double));
     s->prof_mom = mpc_calloc((size_t)ly, sizeof(double));
-    s->reduce_len = 9 + 2 * ly;
+    s->reduce_len = 10 + 2 * ly;
     s->reduce_buf = mpc_calloc((size_t)s->reduce_len * 2, sizeof(double));
     s->profile_sum = mpc_calloc((size_t)ly, sizeof(double));
 
@@ -235,19 +324,96 @@ static void print_progress(mpc_sim *s, double now)
     fflush(stdout);
 }
 
+/* Rank 0 (the owner): the vesicle's shape observables at this step, the window's spectrum. */
+static void sample_vesicle(mpc_sim *s, double time, double eta, double leaks, int kept)
+{
+    const mpc_scene *sc = &s->sc;
+    const mpc_membrane *m = &s->ves.mem;
+    mpc_shape sh;
+    membrane_shape(m, &sh);
+    double eta_i = (eta - sc->eta_out) / (sc->eta_out * sc->phi);
+    double vcx = 0, vcy = 0, kin = 0, bvar = 0;
+    for (int i = 0; i < m->n; i++) {
+        vcx += m->vx[i] / m->n;
+        vcy += m->vy[i] / m->n;
+    }
+    for (int i = 0; i < m->n; i++) {
+        double dx = m->vx[i] - vcx, dy = m->vy[i] - vcy;
+        kin += m->mass * (dx * dx + dy * dy);
+        int im = i ? i - 1 : m->n - 1;
+        double b = hypot(m->x[i] - m->x[im], m->y[i] - m->y[im]) - m->r0;
+        bvar += b * b / m->n;
+    }
+    double mem_t = kin / (2.0 * (m->n - 1));
+    int nm = s->nmodes + 1;
+    for (int k = 0; k < 2 * nm; k++)
+        s->mode_window[k] /= s->mode_window_count ? (double)s->mode_window_count : 1.0;
+    if (s->have_output) {
+        double gyr[2] = {sh.big, sh.small}, com[2] = {sh.cx, sh.cy};
+        h5md_series_append(&s->out, s->sid[S_ETA_I], s->step, time, &eta_i);
+        h5md_series_append(&s->out, s->sid[S_INCLINATION], s->step, time, &sh.theta);
+        h5md_series_append(&s->out, s->sid[S_GYRATION], s->step, time, gyr);
+        h5md_series_append(&s->out, s->sid[S_ASPHERICITY], s->step, time, &sh.asphericity);
+        h5md_series_append(&s->out, s->sid[S_COM], s->step, time, com);
+        h5md_series_append(&s->out, s->sid[S_AREA], s->step, time, &sh.area);
+        h5md_series_append(&s->out, s->sid[S_LENGTH], s->step, time, &sh.length);
+        h5md_series_append(&s->out, s->sid[S_LEAKS], s->step, time, &leaks);
+        h5md_series_append(&s->out, s->sid[S_MEMBRANE_T], s->step, time, &mem_t);
+        h5md_series_append(&s->out, s->sid[S_BOND_VAR], s->step, time, &bvar);
+        h5md_series_append(&s->out, s->sid[S_MODES], s->step, time, s->mode_window);
+        for (int i = 0; i < m->n; i++) {
+            s->pos_buf[2 * i] = m->x[i];
+            s->pos_buf[2 * i + 1] = m->y[i];
+        }
+        h5md_series_append(&s->out, s->sid[S_POSITION], s->step, time, s->pos_buf);
+    }
+    if ((long long)leaks > s->leaks_max)
+        s->leaks_max = (long long)leaks;
+    if (kept) {
+        series_push(&s->eta_i, eta_i);
+        series_push(&s->theta, sh.theta);
+        series_push(&s->asph, sh.asphericity);
+        series_push(&s->ycm, sh.cy);
+        series_push(&s->mem_t, mem_t);
+        series_push(&s->bond_var, bvar);
+        s->area_err_max = fmax(s->area_err_max, fabs(sh.area / sc->s0 - 1));
+        s->length_err_max = fmax(s->length_err_max, fabs(sh.length / sc->l0 - 1));
+        for (int k = 0; k < 2 * nm; k++)
+            s->mode_total[k] += s->mode_window[k] * s->mode_window_count;
+        s->mode_total_count += s->mode_window_count;
+    }
+    memset(s->mode_window, 0, 2 * (size_t)nm * sizeof(double));
+    s->mode_window_count = 0;
+}
+
+/* Owner: add the current shape's a_n^2, b_n^2 to the window sums. */
+static void accumulate_modes(mpc_sim *s)
+{
+    double R = modes_compute(s->modes, &s->ves.mem, s->mode_a, s->mode_b);
+    int nm = s->nmodes + 1;
+    for (int q = 0; q < nm; q++) {
+        s->mode_window[q] += s->mode_a[q] * s->mode_a[q];
+        s->mode_window[nm + q] += s->mode_b[q] * s->mode_b[q];
+    }
+    s->mode_window_count++;
+    if (s->step > s->sc.discard * s->sc.steps)
+        s->radius_total += R;
+}
+
 /* Collective: reduce the window to rank 0, which writes and keeps the sample. */
 static void sample(mpc_sim *s)
 {
     const mpc_scene *sc = &s->sc;
     int ly = sc->cells_y;
     double *loc = s->reduce_buf, *glob = s->reduce_buf + s->reduce_len, p[2];
-    total_momentum(&s->sol, p);
-    double local[9] = {s->dp_window.bottom[0], s->dp_window.bottom[1], s->dp_window.top[0],
-                       s->dp_window.top[1], s->tsum.thermal_energy, s->tsum.dof,
-                       (double)s->sol.n, p[0], p[1]};
+    total_momentum(s, p);
+    double leaks = sc->has_vesicle ? (double)vesicle_leaks(&s->ves, &s->sol) : 0.0;
+    double local[10] = {s->dp_window.bottom[0], s->dp_window.bottom[1], s->dp_window.top[0],
+                        s->dp_window.top[1], s->tsum.thermal_energy, s->tsum.dof,
+                        (double)s->sol.n, p[0], p[1], leaks};
     memcpy(loc, local, sizeof local);
-    memcpy(loc + 9, s->prof_mass, (size_t)ly * sizeof(double));
-    memcpy(loc + 9 + ly, s->prof_mom, (size_t)ly * sizeof(double));
+    memcpy(loc + 10, s->prof_mass, (size_t)ly * sizeof(double));
+    memcpy(loc + 10 + ly, s->prof_mom, (size_t)ly * sizeof(double));
     MPI_Reduce(loc, glob, s->reduce_len, MPI_DOUBLE, MPI_SUM, 0, s->comm);
 
     for (int k = 0; k < 2; k++) {
@@ -267,7 +433,7 @@ static void sample(mpc_sim *s)
     double temp = glob[5] > 0 ? glob[4] / glob[5] : NAN;
     double *u = loc; /* reuse: profile */
     for (int j = 0; j < ly; j++)
-        u[j] = glob[9 + j] > 0 ? glob[9 + ly + j] / glob[9 + j] : 0.0;
+        u[j] = glob[10 + j] > 0 ? glob[10 + ly + j] / glob[10 + j] : 0.0;
     double A = NAN, C = NAN, B = NAN, eta_p = NAN;
     int curved = sc->body_force != 0;
     if (sc->walls_enabled && stats_fit_profile(u, ly, FIT_SKIP_ROWS, curved, &A, &C, &B) == 0 &&
@@ -287,7 +453,10 @@ static void sample(mpc_sim *s)
         if (s->sid[S_POISEUILLE] >= 0)
             h5md_series_append(&s->out, s->sid[S_POISEUILLE], s->step, time, &eta_p);
     }
-    if (s->step <= sc->discard * sc->steps)
+    int kept = s->step > sc->discard * sc->steps;
+    if (sc->has_vesicle)
+        sample_vesicle(s, time, eta, glob[9], kept);
+    if (!kept)
         return;
     if (sc->gamma_dot != 0) {
         series_push(&s->eta, eta);
@@ -307,6 +476,14 @@ static void sample(mpc_sim *s)
 static void step(mpc_sim *s)
 {
     const mpc_scene *sc = &s->sc;
+    if (sc->has_vesicle) {
+        timer_start(&s->timers, TIMER_MEMBRANE);
+        vesicle_md(&s->ves, &s->geo, &s->dp_window);
+        timer_stop(&s->timers, TIMER_MEMBRANE);
+        timer_start(&s->timers, TIMER_COUPLE);
+        vesicle_share(&s->ves);
+        timer_stop(&s->timers, TIMER_COUPLE);
+    }
     timer_start(&s->timers, TIMER_STREAM);
     stream_solvent(&s->sol, &s->geo, sc->dt, &s->dp_window);
     timer_stop(&s->timers, TIMER_STREAM);
@@ -320,8 +497,23 @@ static void step(mpc_sim *s)
     domain_migrate(&s->dom, &s->sol, sx, sc->cells_x);
     timer_stop(&s->timers, TIMER_MIGRATE);
 
+    /* Scattering after migration: the same physics as before it (positions are unshifted), and the
+     * skip flags then need not travel with the particles. */
+    unsigned char *skip = NULL;
+    if (sc->has_vesicle) {
+        timer_start(&s->timers, TIMER_COUPLE);
+        if (s->sol.n > s->skip_capacity) {
+            s->skip_capacity = s->sol.n + s->sol.n / 4 + 64;
+            s->skip = mpc_realloc(s->skip, s->skip_capacity);
+        }
+        memset(s->skip, 0, s->sol.n);
+        vesicle_scatter(&s->ves, &s->sol, s->skip);
+        vesicle_gather(&s->ves);
+        skip = s->skip;
+        timer_stop(&s->timers, TIMER_COUPLE);
+    }
     timer_start(&s->timers, TIMER_BIN);
-    size_t outside = cells_bin(&s->cells, &s->sol, &s->geo, sx, sy, NULL);
+    size_t outside = cells_bin(&s->cells, &s->sol, &s->geo, sx, sy, skip);
     timer_stop(&s->timers, TIMER_BIN);
     if (outside)
         MPC_DIE("%zu particles outside this rank's cells after migration (a bug)", outside);
@@ -336,6 +528,8 @@ static void step(mpc_sim *s)
     timer_start(&s->timers, TIMER_OBSERVE);
     if (profile_step)
         accumulate_profile(s);
+    if (profile_step && sc->has_vesicle && s->rank == s->ves.owner)
+        accumulate_modes(s);
     int sampling = s->step % sc->sample_every == 0;
     if (sampling)
         sample(s);
@@ -361,6 +555,38 @@ static void mean_err(const mpc_series *v, double *mean, double *err)
     *err = v->n ? stats_block_error(v->v, v->n) : NAN;
 }
 
+static double spread(const mpc_series *v)
+{
+    if (v->n < 2)
+        return NAN;
+    double m = stats_mean(v->v, v->n), q = 0;
+    for (size_t i = 0; i < v->n; i++)
+        q += (v->v[i] - m) * (v->v[i] - m);
+    return sqrt(q / (double)(v->n - 1));
+}
+
+static void summarize_vesicle(mpc_sim *s, mpc_results *res)
+{
+    const mpc_scene *sc = &s->sc;
+    mean_err(&s->eta_i, &res->eta_intrinsic, &res->eta_intrinsic_err);
+    mean_err(&s->theta, &res->theta, &res->theta_err);
+    res->theta_sd = spread(&s->theta);
+    mean_err(&s->asph, &res->asphericity, &res->asphericity_err);
+    mean_err(&s->ycm, &res->ycm, &res->ycm_err);
+    res->ycm_sd = spread(&s->ycm);
+    double e;
+    mean_err(&s->mem_t, &res->membrane_kT, &e);
+    mean_err(&s->bond_var, &res->bond_variance, &e);
+    res->area_error_max = s->area_err_max;
+    res->length_error_max = s->length_err_max;
+    res->leaks_max = s->leaks_max;
+    int nm = s->nmodes + 1;
+    for (int k = 0; k < 2 * nm; k++)
+        s->mode_total[k] /= s->mode_total_count ? (double)s->mode_total_count : 1.0;
+    s->radius_total /= s->mode_total_count ? (double)s->mode_total_count : 1.0;
+    (void)sc;
+}
+
 static void summarize(mpc_sim *s, mpc_results *res, double seconds)
 {
     const mpc_scene *sc = &s->sc;
@@ -370,7 +596,7 @@ static void summarize(mpc_sim *s, mpc_results *res, double seconds)
     MPI_Allreduce(&nloc, &res->particles_end, 1, MPI_LONG_LONG, MPI_SUM, s->comm);
     res->particles_start = s->n_start;
     double loc[4], glob[4], p[2];
-    total_momentum(&s->sol, p);
+    total_momentum(s, p);
     /* wall impulse: the sampled windows plus the unsampled tail */
     loc[0] = p[0] - s->dp_total.bottom[0] - s->dp_total.top[0] - s->dp_window.bottom[0] -
              s->dp_window.top[0];
@@ -400,10 +626,19 @@ static void summarize(mpc_sim *s, mpc_results *res, double seconds)
             res->eta_bulk = res->eta_bulk_err = NAN;
         }
         res->samples = (int)s->temperature.n;
+        if (sc->has_vesicle)
+            summarize_vesicle(s, res);
         for (int j = 0; j < sc->cells_y; j++)
             s->profile_sum[j] /= s->profile_windows ? (double)s->profile_windows : 1.0;
     }
+    long long ev = sc->has_vesicle ? s->ves.events : 0, ev_all = 0;
+    MPI_Reduce(&ev, &ev_all, 1, MPI_LONG_LONG, MPI_SUM, 0, s->comm);
+    res->scatter_events = ev_all;
     MPI_Bcast(res, (int)sizeof *res, MPI_BYTE, 0, s->comm);
+    if (sc->has_vesicle) {
+        MPI_Bcast(s->mode_total, 2 * (s->nmodes + 1), MPI_DOUBLE, 0, s->comm);
+        MPI_Bcast(&s->radius_total, 1, MPI_DOUBLE, 0, s->comm);
+    }
     MPI_Bcast(s->profile_sum, sc->cells_y, MPI_DOUBLE, 0, s->comm);
 }
 
@@ -430,10 +665,27 @@ static void print_summary(const mpc_sim *s, const mpc_results *r)
                r->eta_poiseuille, r->eta_poiseuille_err, sc->eta_formula,
                100 * (r->eta_poiseuille / sc->eta_formula - 1));
     printf("  temperature %.5f +- %.5f (kT = %g)\n", r->temperature, r->temperature_err, sc->kT);
-    printf("self-check: particles %lld -> %lld (%s); momentum balance residual %.2e sqrt(N kT) (%s)\n",
+    if (sc->has_vesicle) {
+        printf("  vesicle over %.4g tau_c: <eta_I> = %.4g +- %.2g (eta_out %.5g from the %s), "
+               "<Theta> = %.4f +- %.4f rad, sigma_Theta = %.4f\n",
+               sc->steps * (1 - sc->discard) * sc->dt / sc->tau_c, r->eta_intrinsic,
+               r->eta_intrinsic_err, sc->eta_out, sc->eta_out_from_formula ? "formula" : "scene",
+               r->theta, r->theta_err, r->theta_sd);
+        printf("  <A> = %.4f +- %.4f, <y_cm> = %.4f +- %.4f, sigma_cm = %.4f; max |S/S0-1| = %.2e, "
+               "max |L/L0-1| = %.2e\n",
+               r->asphericity, r->asphericity_err, r->ycm, r->ycm_err, r->ycm_sd, r->area_error_max,
+               r->length_error_max);
+        printf("  membrane kT %.4f, bond variance %.3g (kT/k_s = %.3g), %lld scattering events\n",
+               r->membrane_kT, r->bond_variance, sc->kT * sc->r0 * sc->r0 / sc->bond_stiffness,
+               r->scatter_events);
+    }
+    printf("self-check: particles %lld -> %lld (%s); momentum balance residual %.2e sqrt(N kT) (%s)",
            r->particles_start, r->particles_end,
            r->particles_start == r->particles_end ? "ok" : "LOST",
            r->momentum_residual, r->momentum_residual < 1e-8 ? "ok" : "FAILED");
+    if (sc->has_vesicle)
+        printf("; leaks %lld (%s)", r->leaks_max, r->leaks_max ? "LEAKING" : "ok");
+    printf("\n");
     printf("%.3g particle updates in %.3g s: %.3g updates/s, %.3g per core\n", r->updates,
            r->seconds, r->updates / r->seconds, r->updates / r->seconds / s->size);
 }
@@ -454,6 +706,13 @@ void sim_run(mpc_sim *s, mpc_results *res)
 }
 
 const double *sim_profile(const mpc_sim *s) { return s->profile_sum; }
+
+const double *sim_mode_spectrum(const mpc_sim *s, int *nmax, double *radius)
+{
+    *nmax = s->nmodes;
+    *radius = s->radius_total;
+    return s->sc.has_vesicle ? s->mode_total : NULL;
+}
 
 void sim_destroy(mpc_sim **sp)
 {
@@ -477,6 +736,19 @@ void sim_destroy(mpc_sim **sp)
     series_destroy(&s->temperature);
     series_destroy(&s->eta_pois);
     series_destroy(&s->slope);
+    if (s->sc.has_vesicle) {
+        vesicle_destroy(&s->ves);
+        modes_destroy(&s->modes);
+        free(s->mode_a);
+        free(s->mode_b);
+        free(s->mode_window);
+        free(s->mode_total);
+        free(s->pos_buf);
+        free(s->skip);
+        mpc_series *all[] = {&s->eta_i, &s->theta, &s->asph, &s->ycm, &s->mem_t, &s->bond_var};
+        for (size_t k = 0; k < sizeof all / sizeof all[0]; k++)
+            series_destroy(all[k]);
+    }
     free(s);
     *sp = NULL;
 }

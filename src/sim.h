@@ -35,6 +35,15 @@ typedef struct {
     double slope_ratio, slope_ratio_err;       /* fitted bulk slope / (2 v_wall / L_y) */
     double temperature, temperature_err;
     int samples;      /* samples entering the means */
+    /* With a vesicle (NaN otherwise): */
+    double eta_intrinsic, eta_intrinsic_err;
+    double theta, theta_err, theta_sd;   /* inclination: mean, its error, spread */
+    double asphericity, asphericity_err;
+    double ycm, ycm_err, ycm_sd;
+    double area_error_max, length_error_max; /* max |S/S0 - 1|, |L/L0 - 1| over samples */
+    double membrane_kT, bond_variance;    /* bead kinetic temperature, <(b - r0)^2> */
+    long long leaks_max;                  /* largest leak count seen at a sample */
+    long long scatter_events;
     double seconds;   /* wall-clock time of the loop */
     double updates;   /* particle updates (particles x steps) */
 } mpc_results;
@@ -51,6 +60,9 @@ void sim_run(mpc_sim *sim, mpc_results *res);
 /* Mean velocity profile u_x per cell row over the kept samples (length cells_y); valid after
  * sim_run, on every rank. */
 const double *sim_profile(const mpc_sim *sim);
+/* Time-averaged <a_n^2> and <b_n^2>, n = 0..nmax (NULL without a vesicle), and the mean radius;
+ * valid after sim_run on every rank. */
+const double *sim_mode_spectrum(const mpc_sim *sim, int *nmax, double *radius);
 /* Collective. Frees everything and clears *sim. */
 void sim_destroy(mpc_sim **sim);
 

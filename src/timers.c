@@ -1,6 +1,6 @@
 #include "timers.h"
 
-const char *const TIMER_NAMES[TIMER_COUNT] = {"stream", "migrate", "bin", "collide", "observe",
+const char *const TIMER_NAMES[TIMER_COUNT] = {"membrane", "couple", "stream", "migrate", "bin", "collide", "observe",
                                               "output"};
 
 void timers_report(const mpc_timers *t, MPI_Comm comm, double updates, FILE *out)

@@ -6,6 +6,8 @@
 #include <stdio.h>
 
 typedef enum {
+    TIMER_MEMBRANE,
+    TIMER_COUPLE,
     TIMER_STREAM,
     TIMER_MIGRATE,
     TIMER_BIN,

@@ -1,0 +1,138 @@
+#include "vesicle.h"
+
+#include <gsl/gsl_randist.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "error.h"
+
+void vesicle_init(mpc_vesicle *v, const mpc_scene *sc, MPI_Comm comm, gsl_rng *owner_rng,
+                  double (*flow)(const mpc_scene *, double))
+{
+    memset(v, 0, sizeof *v);
+    v->comm = comm;
+    MPI_Comm_rank(comm, &v->rank);
+    v->owner = 0;
+    int n = sc->beads;
+    mpc_membrane *m = &v->mem;
+    membrane_init(m, n);
+    membrane_ellipse(m, sc->radius, sc->reduced_area, sc->x0, sc->y0);
+    m->mass = sc->bead_mass;
+    m->kappa_h = sc->bond_stiffness * sc->kT;
+    m->kappa = sc->kappa;
+    m->kappa_s = sc->area_stiffness * sc->kT;
+    m->s0 = sc->s0;
+    m->r0 = sc->r0;
+    v->nsub = sc->substeps;
+    v->dtp = sc->dt / sc->substeps;
+    v->rv = sc->disk_radius;
+    v->lx = sc->cells_x;
+    v->share = mpc_malloc(4 * (size_t)n * sizeof(double));
+    v->v0x = mpc_malloc((size_t)n * sizeof(double));
+    v->v0y = mpc_malloc((size_t)n * sizeof(double));
+    v->dp = mpc_calloc(2 * (size_t)n, sizeof(double));
+    v->dp_sum = mpc_calloc(2 * (size_t)n, sizeof(double));
+    if (v->rank == v->owner) {
+        double sd = sqrt(sc->kT / m->mass), mx = 0, my = 0;
+        for (int i = 0; i < n; i++) {
+            m->vx[i] = gsl_ran_gaussian_ziggurat(owner_rng, sd);
+            m->vy[i] = gsl_ran_gaussian_ziggurat(owner_rng, sd);
+            mx += m->vx[i] / n;
+            my += m->vy[i] / n;
+        }
+        for (int i = 0; i < n; i++) {
+            m->vx[i] += flow(sc, m->y[i]) - mx;
+            m->vy[i] -= my;
+        }
+        membrane_forces(m, NULL);
+    }
+    vesicle_share(v);
+}
+
+void vesicle_destroy(mpc_vesicle *v)
+{
+    membrane_destroy(&v->mem);
+    bead_grid_destroy(&v->grid);
+    free(v->share);
+    free(v->v0x);
+    free(v->v0y);
+    free(v->dp);
+    free(v->dp_sum);
+    memset(v, 0, sizeof *v);
+}
+
+void vesicle_md(mpc_vesicle *v, const mpc_geometry *geo, mpc_wall_momentum *dp)
+{
+    if (v->rank != v->owner)
+        return;
+    membrane_verlet(&v->mem, v->dtp, v->nsub, geo, dp);
+}
+
+void vesicle_share(mpc_vesicle *v)
+{
+    mpc_membrane *m = &v->mem;
+    size_t n = (size_t)m->n;
+    if (v->rank == v->owner) {
+        memcpy(v->share, m->x, n * sizeof(double));
+        memcpy(v->share + n, m->y, n * sizeof(double));
+        memcpy(v->share + 2 * n, m->vx, n * sizeof(double));
+        memcpy(v->share + 3 * n, m->vy, n * sizeof(double));
+    }
+    MPI_Bcast(v->share, 4 * m->n, MPI_DOUBLE, v->owner, v->comm);
+    if (v->rank != v->owner) {
+        memcpy(m->x, v->share, n * sizeof(double));
+        memcpy(m->y, v->share + n, n * sizeof(double));
+        memcpy(m->vx, v->share + 2 * n, n * sizeof(double));
+        memcpy(m->vy, v->share + 3 * n, n * sizeof(double));
+    }
+    memcpy(v->v0x, m->vx, n * sizeof(double));
+    memcpy(v->v0y, m->vy, n * sizeof(double));
+    bead_grid_build(&v->grid, m, v->rv, v->lx);
+}
+
+size_t vesicle_scatter(mpc_vesicle *v, mpc_solvent *s, unsigned char *skip)
+{
+    int n = v->mem.n;
+    memset(v->dp, 0, 2 * (size_t)n * sizeof(double));
+    size_t events = couple_scatter(s, &v->mem, &v->grid, v->dp, v->dp + n, skip);
+    v->events += (long long)events;
+    return events;
+}
+
+void vesicle_gather(mpc_vesicle *v)
+{
+    mpc_membrane *m = &v->mem;
+    int n = m->n;
+    MPI_Reduce(v->dp, v->dp_sum, 2 * n, MPI_DOUBLE, MPI_SUM, v->owner, v->comm);
+    if (v->rank != v->owner)
+        return;
+    for (int i = 0; i < n; i++) {
+        m->vx[i] = v->v0x[i] + v->dp_sum[i] / m->mass;
+        m->vy[i] = v->v0y[i] + v->dp_sum[n + i] / m->mass;
+    }
+}
+
+int vesicle_inside(const mpc_vesicle *v, double x, double y)
+{
+    return polygon_contains(v->mem.n, v->mem.x, v->mem.y, bead_grid_image(&v->grid, x), y);
+}
+
+int vesicle_overlaps(const mpc_vesicle *v, double x, double y)
+{
+    return bead_grid_nearest(&v->grid, &v->mem, bead_grid_image(&v->grid, x), y) >= 0;
+}
+
+long vesicle_leaks(const mpc_vesicle *v, const mpc_solvent *s)
+{
+    const mpc_bead_grid *g = &v->grid;
+    double x1 = g->x0 + g->nx * g->h, y1 = g->y0 + g->ny * g->h;
+    long leaks = 0;
+    for (size_t i = 0; i < s->n; i++) {
+        double x = bead_grid_image(g, s->x[i]), y = s->y[i];
+        int inside = x >= g->x0 && x < x1 && y >= g->y0 && y < y1 &&
+                     polygon_contains(v->mem.n, v->mem.x, v->mem.y, x, y);
+        leaks += inside != (s->species[i] == 1);
+    }
+    return leaks;
+}
