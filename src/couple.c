@@ -56,10 +56,16 @@ void bead_grid_build(mpc_bead_grid *g, const mpc_membrane *m, double rv, double 
 
 double bead_grid_image(const mpc_bead_grid *g, double x)
 {
-    return x + g->lx * floor((g->x0 + g->lx - x) / g->lx);
+    /* x in [0, lx) and x0 within one period of it: at most one shift either way */
+    if (x < g->x0)
+        return x + g->lx;
+    if (x >= g->x0 + g->lx)
+        return x - g->lx;
+    return x;
 }
 
-int bead_grid_nearest(const mpc_bead_grid *g, const mpc_membrane *m, double x, double y)
+int bead_grid_nearest(const mpc_bead_grid *g, const mpc_membrane *m, double x, double y,
+                      const double *v)
 {
     double fx = (x - g->x0) / g->h, fy = (y - g->y0) / g->h;
     if (fx < 0 || fy < 0 || fx >= g->nx || fy >= g->ny)
@@ -76,7 +82,8 @@ int bead_grid_nearest(const mpc_bead_grid *g, const mpc_membrane *m, double x, d
             for (int k = g->start[b]; k < g->start[b + 1]; k++) {
                 int j = g->order[k];
                 double dx = m->x[j] - x, dy = m->y[j] - y, d2 = dx * dx + dy * dy;
-                if (d2 < best_d2) {
+                if (d2 < best_d2 &&
+                    (!v || dx * (m->vx[j] - v[0]) + dy * (m->vy[j] - v[1]) < 0)) {
                     best_d2 = d2;
                     best = j;
                 }
@@ -122,14 +129,16 @@ size_t couple_scatter(mpc_solvent *s, mpc_membrane *m, const mpc_bead_grid *g, d
 {
     size_t events = 0;
     const int n = m->n;
+    const double y1 = g->y0 + g->ny * g->h;
     for (size_t i = 0; i < s->n; i++) {
-        double px = bead_grid_image(g, s->x[i]), py = s->y[i];
-        int j = bead_grid_nearest(g, m, px, py);
+        double py = s->y[i];
+        if (py < g->y0 || py >= y1)
+            continue; /* most particles: above or below the membrane's box */
+        double px = bead_grid_image(g, s->x[i]);
+        double v[2] = {s->vx[i], s->vy[i]};
+        int j = bead_grid_nearest(g, m, px, py, v);
         if (j < 0)
             continue;
-        double dx = m->x[j] - px, dy = m->y[j] - py;
-        if (dx * (m->vx[j] - s->vx[i]) + dy * (m->vy[j] - s->vy[i]) >= 0)
-            continue; /* moving apart */
         int a = j ? j - 1 : n - 1, b = j + 1 < n ? j + 1 : 0;
         double da = hypot(m->x[a] - px, m->y[a] - py), db = hypot(m->x[b] - px, m->y[b] - py);
         int k = da < db ? a : b;

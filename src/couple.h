@@ -1,7 +1,7 @@
 /* couple.h — solvent-membrane coupling by rough hard disks (plain arrays, no MPI).
  *
  * Each bead is a disk of radius r_v. A solvent particle i and a bead j scatter when
- * |r_j - r_i| < r_v and (r_j - r_i).(v_j - v_i) < 0 (nearest such bead). With k = j +- 1 the
+ * |r_j - r_i| < r_v and (r_j - r_i).(v_j - v_i) < 0 (the nearest such bead). With k = j +- 1 the
  * neighbour of j nearest to i, the three bodies take
  *     v_l' = 2 (v_G + Omega z x r_lc) - v_l,   l in {i, j, k},
  * v_G and Omega the centre-of-mass and rigid-rotation velocities of the three: a mass-weighted
@@ -33,8 +33,10 @@ void bead_grid_destroy(mpc_bead_grid *g);
 void bead_grid_build(mpc_bead_grid *g, const mpc_membrane *m, double rv, double lx);
 /* Nearest image of a solvent x for the grid's box. */
 double bead_grid_image(const mpc_bead_grid *g, double x);
-/* Index of a bead within rv of (x, y) (x already imaged), or -1: the nearest one if any. */
-int bead_grid_nearest(const mpc_bead_grid *g, const mpc_membrane *m, double x, double y);
+/* Index of the nearest bead within rv of (x, y) (x already imaged), or -1. With (vx, vy) not NULL,
+ * only beads the particle is approaching count: (r_j - r).(v_j - v) < 0. */
+int bead_grid_nearest(const mpc_bead_grid *g, const mpc_membrane *m, double x, double y,
+                      const double *v);
 
 /* The three-body rule on masses m, positions (x, y), velocities (vx, vy) updated in place. */
 void couple_three_body(const double m[3], const double x[3], const double y[3], double vx[3],

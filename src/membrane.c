@@ -79,44 +79,50 @@ void membrane_ellipse(mpc_membrane *m, double radius, double s_star, double x0, 
 double membrane_forces(mpc_membrane *m, mpc_membrane_energy *e)
 {
     const int n = m->n;
-    const double *x = m->x, *y = m->y;
-    double *fx = m->fx, *fy = m->fy;
+    const double *restrict x = m->x, *restrict y = m->y;
+    double *restrict fx = m->fx, *restrict fy = m->fy;
     const double r0 = m->r0, kb = m->kappa_h / (r0 * r0), kbend = m->kappa / r0;
-    double ebond = 0, ebend = 0;
+    const double ka = m->kappa_s / (r0 * r0 * r0 * r0);
+    double ebond = 0, ebend = 0, area2 = 0;
     memset(fx, 0, (size_t)n * sizeof *fx);
     memset(fy, 0, (size_t)n * sizeof *fy);
 
+    /* One pass over the beads: bond (i-1, i), bending at i, and the area sum. The bond vector into
+     * bead i is carried over from the previous iteration. */
+    double dx = x[0] - x[n - 1], dy = y[0] - y[n - 1];
+    double b = sqrt(dx * dx + dy * dy);
     for (int i = 0; i < n; i++) {
         int im = i ? i - 1 : n - 1, ip = i + 1 < n ? i + 1 : 0;
-        /* bond im -> i */
-        double dx = x[i] - x[im], dy = y[i] - y[im], b = hypot(dx, dy), ext = b - r0;
+        double ext = b - r0;
         ebond += 0.5 * kb * ext * ext;
         double f = -kb * ext / b;
         fx[i] += f * dx;
         fy[i] += f * dy;
         fx[im] -= f * dx;
         fy[im] -= f * dy;
-        /* bend at i between t1 = r_i - r_im and t2 = r_ip - r_i */
-        double t2x = x[ip] - x[i], t2y = y[ip] - y[i], b2 = hypot(t2x, t2y);
+        /* bend at i between t1 = r_i - r_im and t2 = r_ip - r_i; F = kbend dcos(beta)/dr */
+        double t2x = x[ip] - x[i], t2y = y[ip] - y[i], b2 = sqrt(t2x * t2x + t2y * t2y);
         double inv = 1.0 / (b * b2), c = (dx * t2x + dy * t2y) * inv;
         ebend += kbend * (1.0 - c);
-        double g1x = t2x * inv - c * dx / (b * b), g1y = t2y * inv - c * dy / (b * b);
-        double g2x = dx * inv - c * t2x / (b2 * b2), g2y = dy * inv - c * t2y / (b2 * b2);
-        /* F = -dU/dr = kbend dcos/dr */
+        double c1 = c / (b * b), c2 = c / (b2 * b2);
+        double g1x = t2x * inv - c1 * dx, g1y = t2y * inv - c1 * dy;
+        double g2x = dx * inv - c2 * t2x, g2y = dy * inv - c2 * t2y;
         fx[im] -= kbend * g1x;
         fy[im] -= kbend * g1y;
         fx[i] += kbend * (g1x - g2x);
         fy[i] += kbend * (g1y - g2y);
         fx[ip] += kbend * g2x;
         fy[ip] += kbend * g2y;
+        area2 += x[i] * y[ip] - x[ip] * y[i];
+        dx = t2x;
+        dy = t2y;
+        b = b2;
     }
-    double s = polygon_area(n, x, y), ds = s - m->s0;
-    double ka = m->kappa_s / (r0 * r0 * r0 * r0);
-    double earea = 0.5 * ka * ds * ds;
+    double ds = 0.5 * area2 - m->s0, earea = 0.5 * ka * ds * ds, g = 0.5 * ka * ds;
     for (int i = 0; i < n; i++) {
         int im = i ? i - 1 : n - 1, ip = i + 1 < n ? i + 1 : 0;
-        fx[i] -= ka * ds * 0.5 * (y[ip] - y[im]);
-        fy[i] -= ka * ds * 0.5 * (x[im] - x[ip]);
+        fx[i] -= g * (y[ip] - y[im]);
+        fy[i] -= g * (x[im] - x[ip]);
     }
     if (e) {
         e->bond = ebond;

@@ -120,7 +120,7 @@ int vesicle_inside(const mpc_vesicle *v, double x, double y)
 
 int vesicle_overlaps(const mpc_vesicle *v, double x, double y)
 {
-    return bead_grid_nearest(&v->grid, &v->mem, bead_grid_image(&v->grid, x), y) >= 0;
+    return bead_grid_nearest(&v->grid, &v->mem, bead_grid_image(&v->grid, x), y, NULL) >= 0;
 }
 
 long vesicle_leaks(const mpc_vesicle *v, const mpc_solvent *s)
@@ -130,8 +130,12 @@ long vesicle_leaks(const mpc_vesicle *v, const mpc_solvent *s)
     long leaks = 0;
     for (size_t i = 0; i < s->n; i++) {
         double x = bead_grid_image(g, s->x[i]), y = s->y[i];
-        int inside = x >= g->x0 && x < x1 && y >= g->y0 && y < y1 &&
-                     polygon_contains(v->mem.n, v->mem.x, v->mem.y, x, y);
+        int near = x >= g->x0 && x < x1 && y >= g->y0 && y < y1;
+        /* A particle inside a bead's disk is in the membrane: it may sit on either side of the
+         * line through the bead centres without having crossed. */
+        if (near && bead_grid_nearest(g, &v->mem, x, y, NULL) >= 0)
+            continue;
+        int inside = near && polygon_contains(v->mem.n, v->mem.x, v->mem.y, x, y);
         leaks += inside != (s->species[i] == 1);
     }
     return leaks;

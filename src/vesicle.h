@@ -53,7 +53,8 @@ void vesicle_gather(mpc_vesicle *v);
 /* Local, using this rank's copy of the beads: */
 int vesicle_inside(const mpc_vesicle *v, double x, double y); /* geometric inside of the ring */
 int vesicle_overlaps(const mpc_vesicle *v, double x, double y); /* within r_v of a bead */
-/* Particles near the ring whose species disagrees with their geometric side. */
+/* Particles whose species disagrees with their geometric side of the ring; particles inside a
+ * bead's disk (in the membrane) are not counted. */
 long vesicle_leaks(const mpc_vesicle *v, const mpc_solvent *s);
 
 #endif
