@@ -56,12 +56,10 @@ void bead_grid_build(mpc_bead_grid *g, const mpc_membrane *m, double rv, double 
 
 double bead_grid_image(const mpc_bead_grid *g, double x)
 {
-    /* x in [0, lx) and x0 within one period of it: at most one shift either way */
-    if (x < g->x0)
-        return x + g->lx;
-    if (x >= g->x0 + g->lx)
-        return x - g->lx;
-    return x;
+    /* the image in [x0, x0 + lx); the ring's unwrapped x may be many periods away */
+    double k = ceil((g->x0 - x) / g->lx);
+    double xi = x + k * g->lx;
+    return xi >= g->x0 + g->lx ? xi - g->lx : xi;
 }
 
 int bead_grid_nearest(const mpc_bead_grid *g, const mpc_membrane *m, double x, double y,

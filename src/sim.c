@@ -65,11 +65,14 @@ struct mpc_sim {
     size_t skip_capacity;
     mpc_modes *modes;
     int nmodes;
-    double *mode_a, *mode_b, *mode_window, *mode_total; /* window / run sums of a_n^2, b_n^2 */
-    long mode_window_count, mode_total_count;
+    double *mode_a, *mode_b, *mode_window; /* window sums of a_n^2 (n = 0..nmax), then b_n^2 */
+    long mode_window_count;
+    mpc_series *mode_series; /* per n: window means of (a_n^2 + b_n^2) / 2, kept samples */
+    double *mode_mean, *mode_err; /* at the end, every rank */
     double radius_total;
+    long radius_count;
     double *pos_buf;
-    mpc_series eta_i, theta, asph, ycm, mem_t, bond_var;
+    mpc_series eta_i, theta, asph, ycm, mem_t, bond_var, area, length;
     double area_err_max, length_err_max;
     long long leaks_max;
 };
@@ -267,7 +270,9 @@ mpc_sim *sim_create(MPI_Comm comm, const mpc_scene *sc, const char *scene_text, 
         s->mode_a = mpc_calloc(nm, sizeof(double));
         s->mode_b = mpc_calloc(nm, sizeof(double));
         s->mode_window = mpc_calloc(2 * nm, sizeof(double));
-        s->mode_total = mpc_calloc(2 * nm, sizeof(double));
+        s->mode_series = mpc_calloc(nm, sizeof(mpc_series));
+        s->mode_mean = mpc_calloc(nm, sizeof(double));
+        s->mode_err = mpc_calloc(nm, sizeof(double));
         s->pos_buf = mpc_malloc(2 * (size_t)sc->beads * sizeof(double));
         if (s->rank == s->ves.owner)
             s->modes = modes_create(sc->beads, s->nmodes);
@@ -376,11 +381,12 @@ static void sample_vesicle(mpc_sim *s, double time, double eta, double leaks, in
         series_push(&s->ycm, sh.cy);
         series_push(&s->mem_t, mem_t);
         series_push(&s->bond_var, bvar);
+        series_push(&s->area, sh.area / sc->s0 - 1);
+        series_push(&s->length, sh.length / sc->l0 - 1);
         s->area_err_max = fmax(s->area_err_max, fabs(sh.area / sc->s0 - 1));
         s->length_err_max = fmax(s->length_err_max, fabs(sh.length / sc->l0 - 1));
-        for (int k = 0; k < 2 * nm; k++)
-            s->mode_total[k] += s->mode_window[k] * s->mode_window_count;
-        s->mode_total_count += s->mode_window_count;
+        for (int q = 0; q < nm; q++)
+            series_push(&s->mode_series[q], 0.5 * (s->mode_window[q] + s->mode_window[nm + q]));
     }
     memset(s->mode_window, 0, 2 * (size_t)nm * sizeof(double));
     s->mode_window_count = 0;
@@ -396,8 +402,10 @@ static void accumulate_modes(mpc_sim *s)
         s->mode_window[nm + q] += s->mode_b[q] * s->mode_b[q];
     }
     s->mode_window_count++;
-    if (s->step > s->sc.discard * s->sc.steps)
+    if (s->step > s->sc.discard * s->sc.steps) {
         s->radius_total += R;
+        s->radius_count++;
+    }
 }
 
 /* Collective: reduce the window to rank 0, which writes and keeps the sample. */
@@ -507,9 +515,8 @@ static void step(mpc_sim *s)
             s->skip = mpc_realloc(s->skip, s->skip_capacity);
         }
         memset(s->skip, 0, s->sol.n);
-        vesicle_scatter(&s->ves, &s->sol, s->skip);
-        vesicle_gather(&s->ves);
-        skip = s->skip;
+        vesicle_scatter(&s->ves, &s->sol, s->skip, s->dom.col0, s->dom.ncols);
+        skip = sc->skip_collision ? s->skip : NULL;
         timer_stop(&s->timers, TIMER_COUPLE);
     }
     timer_start(&s->timers, TIMER_BIN);
@@ -580,10 +587,11 @@ static void summarize_vesicle(mpc_sim *s, mpc_results *res)
     res->area_error_max = s->area_err_max;
     res->length_error_max = s->length_err_max;
     res->leaks_max = s->leaks_max;
-    int nm = s->nmodes + 1;
-    for (int k = 0; k < 2 * nm; k++)
-        s->mode_total[k] /= s->mode_total_count ? (double)s->mode_total_count : 1.0;
-    s->radius_total /= s->mode_total_count ? (double)s->mode_total_count : 1.0;
+    mean_err(&s->area, &res->area_error, &e);
+    mean_err(&s->length, &res->length_error, &e);
+    for (int q = 0; q <= s->nmodes; q++)
+        mean_err(&s->mode_series[q], &s->mode_mean[q], &s->mode_err[q]);
+    s->radius_total /= s->radius_count ? (double)s->radius_count : 1.0;
     (void)sc;
 }
 
@@ -636,7 +644,8 @@ static void summarize(mpc_sim *s, mpc_results *res, double seconds)
     res->scatter_events = ev_all;
     MPI_Bcast(res, (int)sizeof *res, MPI_BYTE, 0, s->comm);
     if (sc->has_vesicle) {
-        MPI_Bcast(s->mode_total, 2 * (s->nmodes + 1), MPI_DOUBLE, 0, s->comm);
+        MPI_Bcast(s->mode_mean, s->nmodes + 1, MPI_DOUBLE, 0, s->comm);
+        MPI_Bcast(s->mode_err, s->nmodes + 1, MPI_DOUBLE, 0, s->comm);
         MPI_Bcast(&s->radius_total, 1, MPI_DOUBLE, 0, s->comm);
     }
     MPI_Bcast(s->profile_sum, sc->cells_y, MPI_DOUBLE, 0, s->comm);
@@ -671,10 +680,10 @@ static void print_summary(const mpc_sim *s, const mpc_results *r)
                sc->steps * (1 - sc->discard) * sc->dt / sc->tau_c, r->eta_intrinsic,
                r->eta_intrinsic_err, sc->eta_out, sc->eta_out_from_formula ? "formula" : "scene",
                r->theta, r->theta_err, r->theta_sd);
-        printf("  <A> = %.4f +- %.4f, <y_cm> = %.4f +- %.4f, sigma_cm = %.4f; max |S/S0-1| = %.2e, "
-               "max |L/L0-1| = %.2e\n",
-               r->asphericity, r->asphericity_err, r->ycm, r->ycm_err, r->ycm_sd, r->area_error_max,
-               r->length_error_max);
+        printf("  <A> = %.4f +- %.4f, <y_cm> = %.4f +- %.4f, sigma_cm = %.4f\n", r->asphericity,
+               r->asphericity_err, r->ycm, r->ycm_err, r->ycm_sd);
+        printf("  area <S/S0-1> = %+.2e (max |S/S0-1| %.2e), contour <L/L0-1> = %+.2e (max %.2e)\n",
+               r->area_error, r->area_error_max, r->length_error, r->length_error_max);
         printf("  membrane kT %.4f, bond variance %.3g (kT/k_s = %.3g), %lld scattering events\n",
                r->membrane_kT, r->bond_variance, sc->kT * sc->r0 * sc->r0 / sc->bond_stiffness,
                r->scatter_events);
@@ -707,11 +716,14 @@ void sim_run(mpc_sim *s, mpc_results *res)
 
 const double *sim_profile(const mpc_sim *s) { return s->profile_sum; }
 
-const double *sim_mode_spectrum(const mpc_sim *s, int *nmax, double *radius)
+int sim_mode_spectrum(const mpc_sim *s, double *radius, const double **mean, const double **err)
 {
-    *nmax = s->nmodes;
+    if (!s->sc.has_vesicle)
+        return -1;
     *radius = s->radius_total;
-    return s->sc.has_vesicle ? s->mode_total : NULL;
+    *mean = s->mode_mean;
+    *err = s->mode_err;
+    return s->nmodes;
 }
 
 void sim_destroy(mpc_sim **sp)
@@ -742,10 +754,15 @@ void sim_destroy(mpc_sim **sp)
         free(s->mode_a);
         free(s->mode_b);
         free(s->mode_window);
-        free(s->mode_total);
+        for (int q = 0; q <= s->nmodes; q++)
+            series_destroy(&s->mode_series[q]);
+        free(s->mode_series);
+        free(s->mode_mean);
+        free(s->mode_err);
         free(s->pos_buf);
         free(s->skip);
-        mpc_series *all[] = {&s->eta_i, &s->theta, &s->asph, &s->ycm, &s->mem_t, &s->bond_var};
+        mpc_series *all[] = {&s->eta_i, &s->theta, &s->asph, &s->ycm,
+                             &s->mem_t, &s->bond_var, &s->area, &s->length};
         for (size_t k = 0; k < sizeof all / sizeof all[0]; k++)
             series_destroy(all[k]);
     }

@@ -40,6 +40,7 @@ typedef struct {
     double theta, theta_err, theta_sd;   /* inclination: mean, its error, spread */
     double asphericity, asphericity_err;
     double ycm, ycm_err, ycm_sd;
+    double area_error, length_error;         /* <S/S0 - 1>, <L/L0 - 1> */
     double area_error_max, length_error_max; /* max |S/S0 - 1|, |L/L0 - 1| over samples */
     double membrane_kT, bond_variance;    /* bead kinetic temperature, <(b - r0)^2> */
     long long leaks_max;                  /* largest leak count seen at a sample */
@@ -60,9 +61,9 @@ void sim_run(mpc_sim *sim, mpc_results *res);
 /* Mean velocity profile u_x per cell row over the kept samples (length cells_y); valid after
  * sim_run, on every rank. */
 const double *sim_profile(const mpc_sim *sim);
-/* Time-averaged <a_n^2> and <b_n^2>, n = 0..nmax (NULL without a vesicle), and the mean radius;
- * valid after sim_run on every rank. */
-const double *sim_mode_spectrum(const mpc_sim *sim, int *nmax, double *radius);
+/* The shape spectrum <(a_n^2 + b_n^2) / 2>, n = 0..nmax, with block-averaged errors, and the mean
+ * radius R; valid after sim_run on every rank. Returns nmax, or -1 without a vesicle. */
+int sim_mode_spectrum(const mpc_sim *sim, double *radius, const double **mean, const double **err);
 /* Collective. Frees everything and clears *sim. */
 void sim_destroy(mpc_sim **sim);
 

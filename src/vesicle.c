@@ -29,10 +29,7 @@ void vesicle_init(mpc_vesicle *v, const mpc_scene *sc, MPI_Comm comm, gsl_rng *o
     v->rv = sc->disk_radius;
     v->lx = sc->cells_x;
     v->share = mpc_malloc(4 * (size_t)n * sizeof(double));
-    v->v0x = mpc_malloc((size_t)n * sizeof(double));
-    v->v0y = mpc_malloc((size_t)n * sizeof(double));
     v->dp = mpc_calloc(2 * (size_t)n, sizeof(double));
-    v->dp_sum = mpc_calloc(2 * (size_t)n, sizeof(double));
     if (v->rank == v->owner) {
         double sd = sqrt(sc->kT / m->mass), mx = 0, my = 0;
         for (int i = 0; i < n; i++) {
@@ -55,10 +52,8 @@ void vesicle_destroy(mpc_vesicle *v)
     membrane_destroy(&v->mem);
     bead_grid_destroy(&v->grid);
     free(v->share);
-    free(v->v0x);
-    free(v->v0y);
     free(v->dp);
-    free(v->dp_sum);
+    free(v->meets);
     memset(v, 0, sizeof *v);
 }
 
@@ -86,31 +81,64 @@ void vesicle_share(mpc_vesicle *v)
         memcpy(m->vx, v->share + 2 * n, n * sizeof(double));
         memcpy(m->vy, v->share + 3 * n, n * sizeof(double));
     }
-    memcpy(v->v0x, m->vx, n * sizeof(double));
-    memcpy(v->v0y, m->vy, n * sizeof(double));
     bead_grid_build(&v->grid, m, v->rv, v->lx);
 }
 
-size_t vesicle_scatter(mpc_vesicle *v, mpc_solvent *s, unsigned char *skip)
+/* Whether this rank's slab [col0, col0 + ncols) (lab x within half a cell of it, by the grid
+ * shift) can hold a particle inside the beads' box. */
+static int slab_meets_box(const mpc_vesicle *v, int col0, int ncols)
 {
-    int n = v->mem.n;
-    memset(v->dp, 0, 2 * (size_t)n * sizeof(double));
-    size_t events = couple_scatter(s, &v->mem, &v->grid, v->dp, v->dp + n, skip);
-    v->events += (long long)events;
-    return events;
+    const mpc_bead_grid *g = &v->grid;
+    double lo = col0 - 1.0, hi = col0 + ncols + 1.0, w = g->nx * g->h;
+    for (int k = -1; k <= 1; k++) {
+        /* the box's x-range [x0, x0 + w) imaged into the lab frame [0, lx) */
+        double b0 = g->x0 - v->lx * floor(g->x0 / v->lx) + k * v->lx;
+        if (b0 < hi && b0 + w > lo)
+            return 1;
+    }
+    return 0;
 }
 
-void vesicle_gather(mpc_vesicle *v)
+size_t vesicle_scatter(mpc_vesicle *v, mpc_solvent *s, unsigned char *skip, int col0, int ncols)
 {
     mpc_membrane *m = &v->mem;
-    int n = m->n;
-    MPI_Reduce(v->dp, v->dp_sum, 2 * n, MPI_DOUBLE, MPI_SUM, v->owner, v->comm);
-    if (v->rank != v->owner)
-        return;
-    for (int i = 0; i < n; i++) {
-        m->vx[i] = v->v0x[i] + v->dp_sum[i] / m->mass;
-        m->vy[i] = v->v0y[i] + v->dp_sum[n + i] / m->mass;
+    int size, n = m->n;
+    MPI_Comm_size(v->comm, &size);
+    int mine = slab_meets_box(v, col0, ncols);
+    if (v->meets_capacity < size) {
+        v->meets = mpc_realloc(v->meets, (size_t)size * sizeof *v->meets);
+        v->meets_capacity = size;
     }
+    MPI_Allgather(&mine, 1, MPI_INT, v->meets, 1, MPI_INT, v->comm);
+    int prev = -1, next = -1, last = -1;
+    for (int r = 0; r < size; r++)
+        if (v->meets[r]) {
+            if (r < v->rank)
+                prev = r;
+            if (r > v->rank && next < 0)
+                next = r;
+            last = r;
+        }
+    size_t events = 0;
+    if (mine) {
+        if (prev >= 0) {
+            MPI_Recv(m->vx, n, MPI_DOUBLE, prev, 10, v->comm, MPI_STATUS_IGNORE);
+            MPI_Recv(m->vy, n, MPI_DOUBLE, prev, 11, v->comm, MPI_STATUS_IGNORE);
+        }
+        memset(v->dp, 0, 2 * (size_t)n * sizeof(double));
+        events = couple_scatter(s, m, &v->grid, v->dp, v->dp + n, skip);
+        int to = next >= 0 ? next : v->owner;
+        if (to != v->rank) {
+            MPI_Send(m->vx, n, MPI_DOUBLE, to, 10, v->comm);
+            MPI_Send(m->vy, n, MPI_DOUBLE, to, 11, v->comm);
+        }
+    }
+    if (v->rank == v->owner && last >= 0 && last != v->owner) {
+        MPI_Recv(m->vx, n, MPI_DOUBLE, last, 10, v->comm, MPI_STATUS_IGNORE);
+        MPI_Recv(m->vy, n, MPI_DOUBLE, last, 11, v->comm, MPI_STATUS_IGNORE);
+    }
+    v->events += (long long)events;
+    return events;
 }
 
 int vesicle_inside(const mpc_vesicle *v, double x, double y)

@@ -2,11 +2,12 @@
  * every rank scatters its own solvent particles off the beads. Talks MPI.
  *
  * Per collision step: the owner runs n_sub Verlet substeps (vesicle_md); the bead positions and
- * velocities are broadcast (vesicle_share, one buffer of 4 N_p doubles); each rank scatters its
- * particles off its copy, updating that copy's velocities as it goes and recording the momentum each
- * bead received (vesicle_scatter); the momenta are summed onto the owner (vesicle_gather), whose bead
- * velocities become the shared ones plus the sum. Momentum is exact; a bead hit on two ranks in the
- * same step has each rank see the bead as it was before the other's hits (rare: slab edges only).
+ * velocities are broadcast (vesicle_share, one buffer of 4 N_p doubles); then the ranks whose slab
+ * meets the vesicle scatter their particles one after the other, in rank order, each handing the
+ * updated bead velocities to the next and the last to the owner (vesicle_scatter). So the result is
+ * that of one rank scattering every particle in turn: momentum and energy are exact. (Summing
+ * independent per-rank momentum changes instead lets a bead hit from both sides of a slab edge
+ * overshoot, and that runs away.) Only the 1-3 ranks the vesicle spans take part in the chain.
  */
 #ifndef MPC_VESICLE_H
 #define MPC_VESICLE_H
@@ -26,8 +27,8 @@ typedef struct {
     int rank, owner;
     mpc_membrane mem;
     double *share;    /* 4 N_p: x, y, vx, vy */
-    double *v0x, *v0y; /* bead velocities as shared, before scattering */
-    double *dp, *dp_sum; /* 2 N_p: momentum received from scattering (x then y) */
+    double *dp;       /* 2 N_p: momentum the beads received from this rank's scattering */
+    int *meets, meets_capacity; /* per rank: does its slab meet the vesicle this step */
     mpc_bead_grid grid;
     int nsub;
     double dtp, rv, lx;
@@ -44,11 +45,10 @@ void vesicle_destroy(mpc_vesicle *v);
 void vesicle_md(mpc_vesicle *v, const mpc_geometry *geo, mpc_wall_momentum *dp);
 /* Collective: broadcast beads from the owner. */
 void vesicle_share(mpc_vesicle *v);
-/* Local: scatters the particles of s; sets skip[i] (length s->n, cleared by the caller) for each
- * scattered particle. Returns the number of events. */
-size_t vesicle_scatter(mpc_vesicle *v, mpc_solvent *s, unsigned char *skip);
-/* Collective: sums the scattering momenta onto the owner's beads. */
-void vesicle_gather(mpc_vesicle *v);
+/* Collective: scatters the particles of s (this rank holds shifted columns [col0, col0 + ncols));
+ * sets skip[i] (length s->n, cleared by the caller) for each scattered particle; leaves the final
+ * bead velocities on the owner. Returns this rank's number of events. */
+size_t vesicle_scatter(mpc_vesicle *v, mpc_solvent *s, unsigned char *skip, int col0, int ncols);
 
 /* Local, using this rank's copy of the beads: */
 int vesicle_inside(const mpc_vesicle *v, double x, double y); /* geometric inside of the ring */

@@ -171,6 +171,15 @@ START_TEST(scatter_finds_approaching_particles)
             jn = i;
     ck_assert(m.x[jn] < 0);
     solvent_append(&s, m.x[jn] + 20 + 0.5 * rv, m.y[jn], -1.0, 0.0, 0);
+    /* the same from a ring three periods away (its unwrapped x after drifting) */
+    mpc_bead_grid far = {0};
+    for (int i = 0; i < m.n; i++)
+        m.x[i] += 60;
+    bead_grid_build(&far, &m, rv, 20.0);
+    ck_assert_int_eq(bead_grid_nearest(&far, &m, bead_grid_image(&far, s.x[3]), s.y[3], NULL), jn);
+    for (int i = 0; i < m.n; i++)
+        m.x[i] -= 60;
+    bead_grid_destroy(&far);
     double dpx[64] = {0}, dpy[64] = {0};
     unsigned char skip[4] = {0};
     double p0 = s.vx[0] + s.vx[1] + s.vx[2] + s.vx[3];
