@@ -111,6 +111,79 @@ START_TEST(verlet_conserves_energy)
 }
 END_TEST
 
+/* The ring's Hamiltonian sampled canonically (velocity Verlet with an Andersen thermostat on the
+ * beads, no solvent): the shape spectrum follows <(a_n^2 + b_n^2)/2> = kT R / (pi kappa (n^2-1)^2)
+ * (the paper's soft area term leaves the tension ~0), bond extensions have variance kT / k_s and
+ * beads kinetic energy kT. kappa/(kT R0) = 65.8 keeps the amplitudes in the linear regime. */
+START_TEST(canonical_ring_spectrum_follows_theory)
+{
+    const int n = 96;
+    const double R0 = 3.0, kT = 1.0;
+    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(r, 3);
+    mpc_membrane m;
+    membrane_init(&m, n);
+    membrane_ellipse(&m, R0, 0.996, 50, 50);
+    m.mass = 3;
+    m.kappa_h = 300 * kT;
+    m.kappa = 65.8 * kT * R0;
+    m.kappa_s = 4e-4 * kT;
+    m.s0 = 0.996 * M_PI * R0 * R0;
+    mpc_geometry geo = {.lx = 1000, .ly = 1000, .walls = 0};
+    mpc_wall_momentum dp = {{0, 0}, {0, 0}};
+    double omega = 4 * sqrt(m.kappa / (m.mass * pow(m.r0, 3))), dtp = 0.2 / omega;
+    membrane_forces(&m, NULL);
+    mpc_modes *md = modes_create(n, 12);
+    enum { BLOCKS = 40 };
+    double a[13], b[13], block[BLOCKS][11] = {{0}}, kin = 0, bond = 0, radius = 0;
+    long samples = 0;
+    const long equil = 100000, per_block = 110000, every = 100;
+    for (long step = 0; step < equil + BLOCKS * per_block; step++) {
+        membrane_verlet(&m, dtp, 1, &geo, &dp);
+        for (int i = 0; i < n; i++)
+            if (gsl_rng_uniform(r) < 0.001) {
+                m.vx[i] = gsl_ran_gaussian(r, sqrt(kT / m.mass));
+                m.vy[i] = gsl_ran_gaussian(r, sqrt(kT / m.mass));
+            }
+        if (step < equil || step % every)
+            continue;
+        int k = (int)((step - equil) / per_block);
+        radius += modes_compute(md, &m, a, b);
+        for (int q = 2; q <= 10; q++)
+            block[k][q] += 0.5 * (a[q] * a[q] + b[q] * b[q]) / (per_block / every);
+        kin += membrane_kinetic(&m) / n;
+        for (int i = 0; i < n; i++) {
+            int im = i ? i - 1 : n - 1;
+            double e = hypot(m.x[i] - m.x[im], m.y[i] - m.y[im]) - m.r0;
+            bond += e * e / n;
+        }
+        samples++;
+    }
+    radius /= samples;
+    double c = kT * radius / (M_PI * m.kappa);
+    for (int q = 2; q <= 10; q++) {
+        double mean = 0, sq = 0;
+        for (int k = 0; k < BLOCKS; k++) {
+            mean += block[k][q] / BLOCKS;
+            sq += block[k][q] * block[k][q] / BLOCKS;
+        }
+        double err = sqrt((sq - mean * mean) / (BLOCKS - 1)), th = c / ((q * q - 1.0) * (q * q - 1.0));
+        printf("canonical ring n = %2d: %.4e +- %.1e, theory %.4e (%+.1f%%)\n", q, mean, err, th,
+               100 * (mean / th - 1));
+        ck_assert(err < 0.1 / 3 * th);
+        ck_assert_msg(fabs(mean / th - 1) < 0.10, "mode %d off by %.1f%%", q, 100 * (mean / th - 1));
+    }
+    double ks = m.kappa_h / (m.r0 * m.r0);
+    printf("canonical ring: bead kinetic energy %.4f kT, bond variance %.4f kT/k_s\n", kin / samples,
+           bond / samples * ks / kT);
+    ck_assert(fabs(kin / samples / kT - 1) < 0.02);
+    ck_assert(fabs(bond / samples * ks / kT - 1) < 0.05);
+    modes_destroy(&md);
+    membrane_destroy(&m);
+    gsl_rng_free(r);
+}
+END_TEST
+
 START_TEST(three_body_scattering_conserves_exactly)
 {
     gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
@@ -257,6 +330,7 @@ int main(void)
     tcase_add_test(tc, area_force_is_minus_gradient);
     tcase_add_test(tc, all_forces_are_minus_gradient);
     tcase_add_test(tc, verlet_conserves_energy);
+    tcase_add_test(tc, canonical_ring_spectrum_follows_theory);
     tcase_add_test(tc, three_body_scattering_conserves_exactly);
     tcase_add_test(tc, scatter_finds_approaching_particles);
     tcase_add_test(tc, modes_recover_a_known_shape);
