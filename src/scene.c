@@ -110,6 +110,8 @@ static const key_spec KEYS[] = {
      OFF(eta_out_given)},
     {"vesicle", "modes", K_INT, "16", 2, 1e4, 0, 0, NULL, "-",
      "highest Fourier mode of the shape spectrum", OFF(modes)},
+    {"vesicle", "disk_radius", K_REAL, "1", 0.5, 5, 0, 0, NULL, "r0",
+     "r_v, radius of the beads' rough disks (the paper: r_v = r0)", OFF(disk_factor)},
     {"vesicle", "skip_collision", K_BOOL, "true", 0, 0, 0, 0, NULL, "-",
      "solvent particles that scattered off a bead skip that step's collision (the paper's rule)",
      OFF(skip_collision)},
@@ -393,7 +395,7 @@ static void derive_vesicle(parse_state *ps, mpc_scene *sc)
     sc->kappa = sc->bending * kT * R0;
     sc->l0 = 2 * M_PI * R0;
     sc->r0 = sc->l0 / sc->beads;
-    sc->disk_radius = sc->r0;
+    sc->disk_radius = sc->disk_factor * sc->r0;
     sc->s0 = sc->reduced_area * M_PI * R0 * R0;
     const double ly = sc->cells_y, R3 = R0 * R0 * R0;
     if (!isnan(sc->mach_target)) {

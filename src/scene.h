@@ -40,6 +40,7 @@ typedef struct {
     int has_vesicle;
     double reduced_area, radius, viscosity_contrast, bending, reduced_shear_rate, bead_mass;
     double bond_stiffness, area_stiffness, x0, y0, eta_out_given; /* NaN = auto */
+    double disk_factor; /* r_v / r0 */
     int beads, substeps, modes, accept_limits, skip_collision;
 
     /* Derived with a vesicle (see scene.c derive()): */

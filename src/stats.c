@@ -48,7 +48,7 @@ double stats_block_error_level(const double *v, size_t n, int k)
 int stats_block_levels(size_t n)
 {
     int k = 0;
-    while ((n >> k) >= 16)
+    while ((n >> k) >= 8)
         k++;
     return k;
 }

@@ -2,8 +2,8 @@
  *
  * The error bar of a mean of correlated samples is taken from blocking (Flyvbjerg & Petersen): the
  * series is halved into blocks of 2^k samples, the standard error of the block means is computed at
- * each level, and the largest value among the levels that still have at least 16 blocks is reported.
- * That is a conservative reading of the plateau; with fewer than 32 samples the naive standard error
+ * each level, and the largest value among the levels that still have at least 8 blocks is reported.
+ * That is a conservative reading of the plateau; with fewer than 16 samples the naive standard error
  * is returned and flagged by stats_block_levels() < 1.
  */
 #ifndef MPC_STATS_H
@@ -22,7 +22,7 @@ void series_destroy(mpc_series *s);
 double stats_mean(const double *v, size_t n);
 /* Block-averaged standard error of the mean of v[0..n). */
 double stats_block_error(const double *v, size_t n);
-/* Number of blocking levels with at least 16 blocks. */
+/* Number of blocking levels with at least 8 blocks. */
 int stats_block_levels(size_t n);
 /* Standard error at blocking level k (blocks of 2^k samples); returns 0 if fewer than 2 blocks. */
 double stats_block_error_level(const double *v, size_t n, int k);

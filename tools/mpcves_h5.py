@@ -1,0 +1,349 @@
+#!/usr/bin/python3
+"""mpcves_h5 — shared reading and statistics code for the mpcves analysis tools.
+
+Reads one mpcves output file (H5MD 1.1): the parameters/<section> attributes and the
+observables/<name> time series (each a group with step, time, value).  The statistics follow the C
+code (src/stats.c, src/sim.c):
+
+* a sample is kept for statistics when its step > discard * steps (parameters/run), as in the
+  end-of-run summary;
+* the error bar of a mean is the Flyvbjerg-Petersen blocking estimate: the series is halved into
+  blocks of 2^k samples, the standard error of the block means is computed at each level, and the
+  largest value among the levels that still have at least 8 blocks is reported (with fewer than 8
+  samples, the naive standard error).
+
+The scripts in this directory import it after putting their own directory on sys.path.
+"""
+
+import os
+import sys
+
+os.environ.setdefault("HDF5_USE_FILE_LOCKING", "FALSE")  # read files that are still being written
+
+import argparse  # noqa: E402
+import signal  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+try:
+    import h5py  # noqa: E402
+except ImportError:  # pragma: no cover
+    sys.exit("mpcves tools: h5py is missing; run the tools with Debian's /usr/bin/python3 "
+             "(apt-get install python3-h5py python3-numpy python3-matplotlib)")
+
+MIN_BLOCKS = 8  # as stats_block_levels() in src/stats.c
+
+if hasattr(signal, "SIGPIPE"):  # quiet exit when the output goes to e.g. head
+    signal.signal(signal.SIGPIPE, signal.SIG_DFL)
+
+
+# ----------------------------------------------------------------------------------------------
+# Blocking (Flyvbjerg & Petersen), identical to src/stats.c
+
+def block_levels(n):
+    """Number of blocking levels k (blocks of 2^k samples) with at least MIN_BLOCKS blocks."""
+    k = 0
+    while (n >> k) >= MIN_BLOCKS:
+        k += 1
+    return k
+
+
+def block_error_level(v, k):
+    """Standard error of the mean from the means of blocks of 2^k samples (0 if < 2 blocks)."""
+    v = np.asarray(v, dtype=float)
+    b = 1 << k
+    nb = len(v) // b
+    if nb < 2:
+        return 0.0
+    m = v[:nb * b].reshape(nb, b).mean(axis=1)
+    mean = m.mean()
+    var = (m * m).mean() - mean * mean
+    return float(np.sqrt(var / (nb - 1))) if var > 0 else 0.0
+
+
+def block_error(v):
+    """Block-averaged standard error: the largest over the levels with >= MIN_BLOCKS blocks."""
+    v = np.asarray(v, dtype=float)
+    levels = block_levels(len(v))
+    if levels < 1:
+        return block_error_level(v, 0)
+    return max(block_error_level(v, k) for k in range(levels))
+
+
+def blocking_table(v):
+    """Rows (k, block size, blocks, standard error, its uncertainty, used for the plateau) for
+    every level that still has at least two blocks."""
+    v = np.asarray(v, dtype=float)
+    n, levels, rows, k = len(v), block_levels(len(v)), [], 0
+    while (n >> k) >= 2:
+        nb = n >> k
+        e = block_error_level(v, k)
+        rows.append((k, 1 << k, nb, e, e / np.sqrt(2.0 * (nb - 1)), k < levels))
+        k += 1
+    return rows
+
+
+def mean_err(v):
+    """(mean, block error, number of samples) of the finite values of v."""
+    v = np.asarray(v, dtype=float)
+    v = v[np.isfinite(v)]
+    if len(v) == 0:
+        return float("nan"), float("nan"), 0
+    return float(v.mean()), block_error(v), len(v)
+
+
+def running_mean(v):
+    v = np.asarray(v, dtype=float)
+    return np.cumsum(v) / np.arange(1, len(v) + 1) if len(v) else v
+
+
+def fmt(mean, err, digits=2):
+    """'mean +- err' with the mean given to the error's precision (plus one digit)."""
+    if not np.isfinite(mean):
+        return "nan"
+    if not np.isfinite(err) or err <= 0:
+        return "%.6g +- %s" % (mean, "nan" if not np.isfinite(err) else "0")
+    lead = int(np.floor(np.log10(err)))
+    dec = max(0, digits - 1 - lead)
+    if dec > 12:
+        return "%.6g +- %.2g" % (mean, err)
+    return "%.*f +- %.*f" % (dec, mean, dec, err)
+
+
+# ----------------------------------------------------------------------------------------------
+# Reading
+
+def _decode(x):
+    if isinstance(x, (bytes, np.bytes_)):
+        return x.decode("utf-8", "replace")
+    if isinstance(x, np.ndarray) and x.shape == ():
+        return _decode(x[()])
+    if isinstance(x, np.generic):
+        return x.item()
+    return x
+
+
+class Series:
+    """One observables/<name> group: step [T], time [T], value [T] or [T][k]."""
+
+    def __init__(self, name, step, time, value, unit, kept):
+        self.name, self.step, self.time, self.value, self.unit = name, step, time, value, unit
+        self.kept = kept  # boolean mask: sample used for statistics
+
+    def __len__(self):
+        return len(self.step)
+
+    def kept_value(self):
+        return self.value[self.kept]
+
+
+class Run:
+    """An open mpcves output file."""
+
+    def __init__(self, path, discard=None):
+        self.path = path
+        try:
+            self.f = h5py.File(path, "r")
+        except OSError as e:
+            raise SystemExit("%s: cannot open as HDF5 (%s)" % (path, e))
+        if "observables" not in self.f or "parameters" not in self.f:
+            raise SystemExit("%s: not an mpcves output file (no observables/ or parameters/)" % path)
+        self.discard = float(self.param("run", "discard", 0.1)) if discard is None else discard
+        self.steps = self.param("run", "steps", None)
+        self._fallback_warned = False
+
+    def close(self):
+        self.f.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *a):
+        self.close()
+
+    # parameters --------------------------------------------------------------------------------
+    def param(self, section, key, default=None):
+        g = self.f.get("parameters/" + section)
+        if g is None or key not in g.attrs:
+            return default
+        return _decode(g.attrs[key])
+
+    def pnum(self, section, key, default=float("nan")):
+        """A numeric parameter (NaN, or default, if absent or text such as 'auto')."""
+        v = self.param(section, key, None)
+        try:
+            return float(v)
+        except (TypeError, ValueError):
+            return default
+
+    def text(self, name):
+        """parameters/scene or parameters/overrides as text."""
+        d = self.f.get("parameters/" + name)
+        return "" if d is None else str(_decode(d[()]))
+
+    @property
+    def has_vesicle(self):
+        # parameters/vesicle is written for every run (defaults); the observables tell.
+        return "observables/eta_intrinsic" in self.f
+
+    @property
+    def cells_x(self):
+        return int(self.pnum("box", "cells_x"))
+
+    @property
+    def cells_y(self):
+        return int(self.pnum("box", "cells_y"))
+
+    @property
+    def dt(self):
+        d = self.pnum("derived", "dt")
+        return d if np.isfinite(d) else self.pnum("solvent", "dt")
+
+    @property
+    def kT(self):
+        return self.pnum("solvent", "kT", 1.0)
+
+    @property
+    def tau_c(self):
+        return self.pnum("derived", "tau_c") if self.has_vesicle else float("nan")
+
+    @property
+    def wall_velocity(self):
+        v = self.pnum("derived", "wall_velocity")
+        return v if np.isfinite(v) else self.pnum("walls", "velocity", 0.0)
+
+    @property
+    def walls(self):
+        return str(self.param("walls", "enabled", "true")).lower() != "false"
+
+    # time series -------------------------------------------------------------------------------
+    def has(self, name):
+        return "observables/" + name in self.f
+
+    def series(self, name, column=None):
+        """The observables/<name> series, trimmed to the rows present in step, time and value
+        (a file still being written may have them of different lengths)."""
+        key = "observables/" + name
+        if key not in self.f:
+            raise KeyError("%s: no %s (observables: %s)" % (self.path, key,
+                           ", ".join(sorted(self.f["observables"].keys()))))
+        return self._series(self.f[key], name, column)
+
+    def _series(self, g, name, column=None):
+        n = min(len(g["step"]), len(g["time"]), len(g["value"]))
+        step = g["step"][:n]
+        time = g["time"][:n]
+        value = g["value"][:n]
+        if column is not None:
+            value = value[:, column]
+        unit = _decode(g["value"].attrs.get("unit", ""))
+        return Series(name, step, time, np.asarray(value, dtype=float), unit, self.kept_mask(step))
+
+    def positions(self):
+        """particles/membrane/position as a Series (value [T][N_p][2], x unwrapped)."""
+        g = self.f.get("particles/membrane/position")
+        if g is None:
+            raise KeyError("%s: no particles/membrane/position" % self.path)
+        return self._series(g, "position")
+
+    def kept_mask(self, step):
+        """Samples used for statistics: step > discard * steps (src/sim.c).  If that keeps nothing
+        (a file read early in its run), the leading discard fraction of the present rows is left
+        out instead, with a warning."""
+        step = np.asarray(step)
+        if self.steps is not None and np.isfinite(float(self.steps)):
+            kept = step > self.discard * float(self.steps)
+            if kept.any() or len(step) == 0:
+                return kept
+        if not self._fallback_warned:
+            print("warning: %s: no sample past the discard point yet; leaving out the first %g of "
+                  "the %d samples present" % (self.path, self.discard, len(step)), file=sys.stderr)
+            self._fallback_warned = True
+        return np.arange(len(step)) >= int(np.ceil(self.discard * len(step)))
+
+    def discard_step(self):
+        return self.discard * float(self.steps) if self.steps is not None else 0.0
+
+    # time axis ---------------------------------------------------------------------------------
+    def time_axis(self, time):
+        """(t, label): in units of tau_c with a vesicle, else in simulation time."""
+        tc = self.tau_c
+        if self.has_vesicle and np.isfinite(tc) and tc > 0:
+            return np.asarray(time) / tc, r"$t/\tau_c$"
+        return np.asarray(time), r"$t$  [$a\sqrt{m/k_BT}$]"
+
+    def header(self, out=sys.stdout):
+        """A few lines describing the run."""
+        print("file: %s" % self.path, file=out)
+        desc = "box %d x %d, dt = %g, n = %g, kT = %g" % (
+            self.cells_x, self.cells_y, self.dt, self.pnum("solvent", "density"), self.kT)
+        if self.has_vesicle:
+            desc += (", vesicle R0 = %g, S* = %g, lambda = %g, kappa/(kT R0) = %g, tau_c = %.5g"
+                     % (self.pnum("vesicle", "radius"), self.pnum("vesicle", "reduced_area"),
+                        self.pnum("vesicle", "viscosity_contrast"), self.pnum("vesicle", "bending"),
+                        self.tau_c))
+        else:
+            desc += ", v_wall = %g" % self.wall_velocity if self.walls else ", no walls"
+        print("run: " + desc, file=out)
+        ov = " ".join(s for s in self.text("overrides").split("\n") if s and
+                      not s.startswith("run.output="))
+        if ov:
+            print("overrides: " + ov, file=out)
+        if "observables/temperature" in self.f:
+            s = self.series("temperature")
+            print("samples: %d, %d kept (step > %g = discard %g x %s steps)"
+                  % (len(s), int(s.kept.sum()), self.discard_step(), self.discard,
+                     "%d" % float(self.steps) if self.steps is not None else "?"), file=out)
+
+    def short_title(self):
+        name = os.path.basename(self.path)
+        if self.has_vesicle:
+            return (r"%s: $\lambda$=%g, $\kappa^*$=%g, $S^*$=%g, $\dot\gamma^*$=%g"
+                    % (name, self.pnum("vesicle", "viscosity_contrast"),
+                       self.pnum("vesicle", "bending"), self.pnum("vesicle", "reduced_area"),
+                       self.pnum("vesicle", "reduced_shear_rate")))
+        return "%s: %d x %d cells, dt = %g" % (name, self.cells_x, self.cells_y, self.dt)
+
+
+# ----------------------------------------------------------------------------------------------
+# Command line helpers
+
+def parser(description, multi=False):
+    p = argparse.ArgumentParser(description=description,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    if multi:
+        p.add_argument("files", nargs="+", metavar="FILE.h5", help="mpcves output files")
+    else:
+        p.add_argument("files", nargs="+", metavar="FILE.h5",
+                       help="mpcves output file(s); with several, each gets its own PNGs named "
+                            "<file stem>_<name>.png unless --prefix is given")
+    p.add_argument("-o", "--outdir", metavar="OUTDIR",
+                   help="directory for the PNGs (default: the directory of the (first) input file)")
+    p.add_argument("--prefix", default=None,
+                   help="text put before each output file name (default: none for one input file)")
+    p.add_argument("--discard", type=float, default=None, metavar="F",
+                   help="leading fraction of the run left out of the statistics "
+                        "(default: parameters/run discard of the file, as the C summary)")
+    return p
+
+
+def out_path(args, path, name, multi_inputs):
+    d = args.outdir or os.path.dirname(os.path.abspath(path))
+    os.makedirs(d, exist_ok=True)
+    if args.prefix is not None:
+        pre = args.prefix
+    elif multi_inputs:
+        pre = os.path.splitext(os.path.basename(path))[0] + "_"
+    else:
+        pre = ""
+    return os.path.join(d, pre + name)
+
+
+def setup_matplotlib():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    plt.rcParams.update({"figure.dpi": 110, "savefig.dpi": 110, "font.size": 10,
+                         "axes.grid": True, "grid.alpha": 0.3, "legend.fontsize": 8,
+                         "legend.framealpha": 0.85})
+    return plt
