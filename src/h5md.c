@@ -126,8 +126,59 @@ int h5md_create(mpc_h5md *h, const char *path, const mpc_scene *sc, const char *
     return 0;
 }
 
+int h5md_open_append(mpc_h5md *h, const char *path, long rows)
+{
+    memset(h, 0, sizeof *h);
+    H5E_BEGIN_TRY
+    {
+        h->file = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
+        if (h->file >= 0) {
+            h->parameters = H5Gopen2(h->file, "parameters", H5P_DEFAULT);
+            h->observables = H5Gopen2(h->file, "observables", H5P_DEFAULT);
+        }
+    }
+    H5E_END_TRY;
+    if (h->file < 0 || h->parameters < 0 || h->observables < 0)
+        return -1;
+    h->append = 1;
+    h->append_rows = (hsize_t)rows;
+    return 0;
+}
+
+/* Opens an existing series group for appending and cuts it back to h->append_rows samples. */
+static int series_reopen(mpc_h5md *h, hid_t parent, const char *name)
+{
+    hid_t g;
+    H5E_BEGIN_TRY { g = H5Gopen2(parent, name, H5P_DEFAULT); }
+    H5E_END_TRY;
+    if (g < 0)
+        MPC_DIE("the output file lacks the series %s: it was not written by this scene", name);
+    h5md_series *s = &h->series[h->nseries];
+    s->step = H5Dopen2(g, "step", H5P_DEFAULT);
+    s->time = H5Dopen2(g, "time", H5P_DEFAULT);
+    s->value = H5Dopen2(g, "value", H5P_DEFAULT);
+    CHECK(s->value);
+    hid_t fs = H5Dget_space(s->value);
+    hsize_t dims[3] = {0};
+    int nd = H5Sget_simple_extent_dims(fs, dims, NULL);
+    H5Sclose(fs);
+    s->ninner = nd - 1;
+    for (int k = 0; k < s->ninner; k++)
+        s->inner[k] = dims[k + 1];
+    s->rows = dims[0] < h->append_rows ? dims[0] : h->append_rows;
+    dims[0] = s->rows;
+    hsize_t one = s->rows;
+    CHECK(H5Dset_extent(s->step, &one));
+    CHECK(H5Dset_extent(s->time, &one));
+    CHECK(H5Dset_extent(s->value, dims));
+    H5Gclose(g);
+    return h->nseries++;
+}
+
 void h5md_derived(mpc_h5md *h, const char *name, double value)
 {
+    if (h->append)
+        return;
     hid_t g = H5Gopen2(h->parameters, "derived", H5P_DEFAULT);
     attr_double(g, name, value);
     H5Gclose(g);
@@ -158,6 +209,8 @@ static int series_in(mpc_h5md *h, hid_t parent, const char *name, int ninner, co
 {
     if (h->nseries == H5MD_MAX_SERIES)
         MPC_DIE("too many observables (raise H5MD_MAX_SERIES)");
+    if (h->append)
+        return series_reopen(h, parent, name);
     hid_t g = group(parent, name);
     h5md_series *s = &h->series[h->nseries];
     s->ninner = ninner;
@@ -181,6 +234,15 @@ int h5md_series_create(mpc_h5md *h, const char *name, int width, const char *uni
 
 int h5md_ring_create(mpc_h5md *h, const char *name, int n, double lx, double ly)
 {
+    if (h->append) {
+        char path[128];
+        snprintf(path, sizeof path, "particles/%s", name);
+        hid_t g = H5Gopen2(h->file, path, H5P_DEFAULT);
+        CHECK(g);
+        int id = series_reopen(h, g, "position");
+        H5Gclose(g);
+        return id;
+    }
     hid_t particles = H5Lexists(h->file, "particles", H5P_DEFAULT) > 0
                           ? H5Gopen2(h->file, "particles", H5P_DEFAULT)
                           : group(h->file, "particles");

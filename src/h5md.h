@@ -29,6 +29,8 @@ typedef struct {
 
 typedef struct {
     hid_t file, observables, parameters;
+    int append;          /* reopened for a restart: series are opened, not created */
+    hsize_t append_rows; /* ... and cut back to this many samples */
     int nseries;
     h5md_series series[H5MD_MAX_SERIES];
 } mpc_h5md;
@@ -37,6 +39,10 @@ typedef struct {
  * created. */
 int h5md_create(mpc_h5md *h, const char *path, const mpc_scene *sc, const char *scene_text,
                 int noverrides, char *const *overrides);
+/* Reopens an existing output for a restart at sample `rows`: the series calls below then open the
+ * existing datasets and cut them back to `rows` samples (a run killed after its last checkpoint may
+ * have written more). Returns -1 if the file cannot be opened for writing. */
+int h5md_open_append(mpc_h5md *h, const char *path, long rows);
 /* A numeric attribute under parameters/derived. */
 void h5md_derived(mpc_h5md *h, const char *name, double value);
 /* Declares observables/name; width 0 for a scalar per sample. Returns the series handle. */

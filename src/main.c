@@ -8,6 +8,7 @@
  */
 #include <errno.h>
 #include <mpi.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -17,7 +18,7 @@
 #include "sim.h"
 
 static const char USAGE[] =
-    "usage: mpcves run SCENE.ini [--set section.key=value]... [-o OUT.h5] [--quiet]\n"
+    "usage: mpcves run SCENE.ini [--set section.key=value]... [-o OUT.h5] [--restart CKPT.h5] [--quiet]\n"
     "       mpcves keys     (list every scene key)\n"
     "       mpcves --version\n";
 
@@ -64,6 +65,7 @@ static int cmd_run(int argc, char **argv)
     int verbose = 2, nover = 0;
     char **over = mpc_calloc((size_t)argc + 1, sizeof *over);
     char *output_override = NULL;
+    const char *restart = NULL;
     for (int i = 2; i < argc; i++) {
         if (!strcmp(argv[i], "--set") || !strcmp(argv[i], "-s")) {
             if (i + 1 >= argc)
@@ -75,6 +77,10 @@ static int cmd_run(int argc, char **argv)
             size_t n = strlen(argv[i + 1]) + 16;
             output_override = mpc_malloc(n);
             snprintf(output_override, n, "run.output=%s", argv[++i]);
+        } else if (!strcmp(argv[i], "--restart")) {
+            if (i + 1 >= argc)
+                mpc_fail_all(comm, "--restart needs a checkpoint file, e.g. --restart run.ckpt.h5");
+            restart = argv[++i];
         } else if (!strcmp(argv[i], "--quiet")) {
             verbose = 1;
         } else if (argv[i][0] == '-' || path) {
@@ -94,7 +100,10 @@ static int cmd_run(int argc, char **argv)
     if (scene_parse(path, text, nover, over, &sc, err, sizeof err))
         mpc_fail_all(comm, "%s", err);
 
-    mpc_sim *sim = sim_create(comm, &sc, text, nover, over, verbose);
+    /* SIGUSR1 / SIGTERM (SLURM: --signal=USR1@120, or scancel): finish the step, checkpoint, exit 0 */
+    signal(SIGUSR1, sim_request_stop);
+    signal(SIGTERM, sim_request_stop);
+    mpc_sim *sim = sim_create(comm, &sc, text, nover, over, verbose, restart);
     mpc_results res;
     sim_run(sim, &res);
     sim_destroy(&sim);

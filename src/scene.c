@@ -82,6 +82,15 @@ static const key_spec KEYS[] = {
      "H5MD output file (overwritten, 'none' for no file); -o on the command line overrides it",
      OFF(output)},
 
+    {"run", "checkpoint", K_STRING, "auto", 0, 0, 0, 0, NULL, "path",
+     "checkpoint file (auto: the output's name with .ckpt.h5; none: no checkpoints)",
+     OFF(checkpoint)},
+    {"run", "checkpoint_every", K_LONG, "0", 0, 1e15, 0, 0, NULL, "steps",
+     "write a checkpoint every this many steps (0: only at the end and when told to stop)",
+     OFF(checkpoint_every)},
+    {"run", "max_hours", K_REAL, "0", 0, 1e6, 0, 0, NULL, "h (wall clock)",
+     "stop with a checkpoint before this much time has passed (0: no limit)", OFF(max_hours)},
+
     {"vesicle", "reduced_area", K_REAL, "0.8", 0.3, 1, 0, 0, NULL, "-",
      "S* = S0 / (pi R0^2)", OFF(reduced_area)},
     {"vesicle", "radius", K_REAL, "7.6", 0, 1e4, 1, 0, NULL, "cells",
@@ -496,6 +505,38 @@ static void derive(parse_state *ps, mpc_scene *sc)
         derive_vesicle(ps, sc);
     sc->gamma_dot = sc->walls_enabled ? 2.0 * sc->wall_velocity / sc->cells_y : 0.0;
     sc->mach = fabs(sc->wall_velocity) / sqrt(2.0 * sc->kT);
+    if (!strcmp(sc->checkpoint, "auto")) {
+        size_t n = strlen(sc->output);
+        if (!strcmp(sc->output, "none"))
+            snprintf(sc->checkpoint, sizeof sc->checkpoint, "none");
+        else if (n > 3 && !strcmp(sc->output + n - 3, ".h5"))
+            snprintf(sc->checkpoint, sizeof sc->checkpoint, "%.*s.ckpt.h5", (int)(n - 3), sc->output);
+        else
+            snprintf(sc->checkpoint, sizeof sc->checkpoint, "%.500s.ckpt.h5", sc->output);
+    }
+}
+
+int scene_fingerprint(const mpc_scene *sc, char *buf, size_t len)
+{
+    buf[0] = '\0';
+    for (int k = 0; k < NKEYS; k++) {
+        const key_spec *ks = &KEYS[k];
+        /* keys that may change between the legs of a run */
+        static const char *const free_keys[] = {"steps", "output", "checkpoint", "checkpoint_every",
+                                                "max_hours", "progress_interval", NULL};
+        int skip = 0;
+        for (int f = 0; free_keys[f] && !strcmp(ks->section, "run"); f++)
+            skip |= !strcmp(ks->name, free_keys[f]);
+        if (skip || (!sc->has_vesicle && !strcmp(ks->section, "vesicle")))
+            continue;
+        char one[700];
+        scene_value(sc, k, one, sizeof one);
+        size_t used = strlen(buf);
+        int w = snprintf(buf + used, len - used, "%s.%s=%s\n", ks->section, ks->name, one);
+        if (w < 0 || (size_t)w >= len - used)
+            return -1;
+    }
+    return 0;
 }
 
 int scene_parse(const char *path, const char *text, int noverrides, char *const *overrides,
@@ -559,36 +600,41 @@ int scene_parse(const char *path, const char *text, int noverrides, char *const 
     return ps.failed ? -1 : 0;
 }
 
+void scene_value(const mpc_scene *sc, int k, char *buf, size_t len)
+{
+    const key_spec *ks = &KEYS[k];
+    const char *field = (const char *)sc + ks->offset;
+    switch (ks->kind) {
+    case K_INT: snprintf(buf, len, "%d", *(const int *)field); break;
+    case K_LONG: snprintf(buf, len, "%ld", *(const long *)field); break;
+    case K_REAL:
+    case K_REAL_AUTO: {
+        double v = *(const double *)field;
+        if (isnan(v))
+            snprintf(buf, len, "auto");
+        else
+            snprintf(buf, len, "%.17g", v);
+        break;
+    }
+    case K_BOOL: snprintf(buf, len, "%s", *(const int *)field ? "true" : "false"); break;
+    case K_STRING: snprintf(buf, len, "%s", field); break;
+    case K_ENUM: {
+        int idx = *(const int *)field;
+        const char *c = ks->choices;
+        for (int i = 0; i < idx; i++)
+            c += strcspn(c, "|") + 1;
+        snprintf(buf, len, "%.*s", (int)strcspn(c, "|"), c);
+        break;
+    }
+    }
+}
+
 void scene_visit(const mpc_scene *sc, scene_visit_fn fn, void *user)
 {
     for (int k = 0; k < NKEYS; k++) {
-        const key_spec *ks = &KEYS[k];
-        const char *field = (const char *)sc + ks->offset;
         char buf[600];
-        switch (ks->kind) {
-        case K_INT: snprintf(buf, sizeof buf, "%d", *(const int *)field); break;
-        case K_LONG: snprintf(buf, sizeof buf, "%ld", *(const long *)field); break;
-        case K_REAL:
-        case K_REAL_AUTO: {
-            double v = *(const double *)field;
-            if (isnan(v))
-                snprintf(buf, sizeof buf, "auto");
-            else
-                snprintf(buf, sizeof buf, "%.17g", v);
-            break;
-        }
-        case K_BOOL: snprintf(buf, sizeof buf, "%s", *(const int *)field ? "true" : "false"); break;
-        case K_STRING: snprintf(buf, sizeof buf, "%s", field); break;
-        case K_ENUM: {
-            int idx = *(const int *)field;
-            const char *c = ks->choices;
-            for (int i = 0; i < idx; i++)
-                c += strcspn(c, "|") + 1;
-            snprintf(buf, sizeof buf, "%.*s", (int)strcspn(c, "|"), c);
-            break;
-        }
-        }
-        fn(user, ks->section, ks->name, buf, ks->unit, ks->meaning);
+        scene_value(sc, k, buf, sizeof buf);
+        fn(user, KEYS[k].section, KEYS[k].name, buf, KEYS[k].unit, KEYS[k].meaning);
     }
 }
 

@@ -35,6 +35,9 @@ typedef struct {
     long seed;
     double discard, progress_interval;
     char output[512];
+    char checkpoint[512]; /* "auto": OUTPUT with .h5 -> .ckpt.h5; "none": never */
+    long checkpoint_every; /* steps; 0: only at the end and when stopped */
+    double max_hours;      /* wall-clock limit of this job; 0: none */
 
     /* [vesicle]: present only if the scene has a [vesicle] section */
     int has_vesicle;
@@ -72,6 +75,14 @@ int scene_parse(const char *path, const char *text, int noverrides, char *const 
 typedef void (*scene_visit_fn)(void *user, const char *section, const char *key, const char *value,
                                const char *unit, const char *meaning);
 void scene_visit(const mpc_scene *scene, scene_visit_fn fn, void *user);
+
+/* The effective value of key number k as text. */
+void scene_value(const mpc_scene *scene, int k, char *buf, size_t len);
+
+/* "section.key=value" lines of every key that must not change across a restart (all but run.steps,
+ * run.output, the checkpoint keys, run.max_hours and run.progress_interval). Returns -1 if buf is
+ * too short. */
+int scene_fingerprint(const mpc_scene *scene, char *buf, size_t len);
 
 /* Prints the key table (markdown) for the README and `mpcves keys`. */
 void scene_print_keys(FILE *out);

@@ -16,66 +16,13 @@
 #include "error.h"
 #include "theory.h"
 #include "vesicle.h"
+#include "sim_internal.h"
+#include "checkpoint.h"
+#include <signal.h>
 
 /* Rows next to each wall left out of the profile fits: the no-slip layer is a cell or two thick. */
 #define FIT_SKIP_ROWS 2
 
-enum { S_VISCOSITY, S_STRESS, S_TEMPERATURE, S_PARTICLES, S_MOMENTUM, S_PROFILE, S_POISEUILLE,
-       S_ETA_I, S_INCLINATION, S_GYRATION, S_ASPHERICITY, S_COM, S_AREA, S_LENGTH, S_LEAKS,
-       S_MEMBRANE_T, S_BOND_VAR, S_MODES, S_POSITION, S_COUNT };
-
-struct mpc_sim {
-    mpc_scene sc;
-    MPI_Comm comm;
-    int rank, size, verbose;
-    mpc_geometry geo;
-    mpc_domain dom;
-    mpc_solvent sol;
-    mpc_cells cells;
-    mpc_rng rng;
-    mpc_collision rule;
-    mpc_cell_scratch scratch;
-    mpc_timers timers;
-    long step;
-    double total_mass;
-
-    /* Window accumulators (local), and totals since the start for the momentum balance. */
-    mpc_wall_momentum dp_window, dp_total;
-    mpc_temperature_sums tsum;
-    double *prof_mass, *prof_mom; /* per row */
-    double *reduce_buf;
-    int reduce_len;
-
-    /* Start values (every rank). */
-    long long n_start;
-    double p_start[2];
-
-    /* Rank 0: output and the series kept for the summary. */
-    int have_output;
-    mpc_h5md out;
-    int sid[S_COUNT];
-    mpc_series eta, stress[2], temperature, eta_pois, slope;
-    double *profile_sum; /* sum over kept windows, then the mean */
-    long profile_windows;
-    double next_progress, t0;
-
-    /* Vesicle (has_vesicle only). Shape observables and the spectrum live on rank 0, the owner. */
-    mpc_vesicle ves;
-    unsigned char *skip;
-    size_t skip_capacity;
-    mpc_modes *modes;
-    int nmodes;
-    double *mode_a, *mode_b, *mode_window; /* window sums of a_n^2 (n = 0..nmax), then b_n^2 */
-    long mode_window_count;
-    mpc_series *mode_series; /* per n: window means of (a_n^2 + b_n^2) / 2, kept samples */
-    double *mode_mean, *mode_err; /* at the end, every rank */
-    double radius_total;
-    long radius_count;
-    double *pos_buf;
-    mpc_series eta_i, theta, asph, ycm, mem_t, bond_var, area, length;
-    double area_err_max, length_err_max;
-    long long leaks_max;
-};
 
 static void total_momentum(const mpc_sim *sim, double p[2])
 {
@@ -141,7 +88,8 @@ static void fill_solvent(mpc_sim *s)
     }
 }
 
-static void open_output(mpc_sim *s, const char *scene_text, int nover, char *const *over)
+static void open_output(mpc_sim *s, const char *scene_text, int nover, char *const *over,
+                        int append)
 {
     const mpc_scene *sc = &s->sc;
     s->have_output = strcmp(sc->output, "none") != 0;
@@ -150,11 +98,14 @@ static void open_output(mpc_sim *s, const char *scene_text, int nover, char *con
     int failed = 0;
     char msg[1400];
     snprintf(msg, sizeof msg,
-             "%s: [run] output = %s cannot be created; check that its directory exists and is "
-             "writable, or pass -o PATH",
+             append ? "%s: [run] output = %s cannot be reopened to continue; restart with the output "
+                      "of the run that wrote the checkpoint (-o PATH)"
+                    : "%s: [run] output = %s cannot be created; check that its directory exists and "
+                      "is writable, or pass -o PATH",
              sc->path, sc->output);
     if (s->rank == 0)
-        failed = h5md_create(&s->out, sc->output, sc, scene_text, nover, over) != 0;
+        failed = append ? h5md_open_append(&s->out, sc->output, s->step / sc->sample_every) != 0
+                        : h5md_create(&s->out, sc->output, sc, scene_text, nover, over) != 0;
     MPI_Bcast(&failed, 1, MPI_INT, 0, s->comm);
     if (failed)
         mpc_fail_all(s->comm, "%s", msg);
@@ -245,7 +196,7 @@ static void print_banner(const mpc_sim *s)
 }
 
 mpc_sim *sim_create(MPI_Comm comm, const mpc_scene *sc, const char *scene_text, int noverrides,
-                    char *const *overrides, int verbose)
+                    char *const *overrides, int verbose, const char *restart)
 {
     mpc_sim *s = mpc_calloc(1, sizeof *s);
     s->sc = *sc;
@@ -253,6 +204,7 @@ mpc_sim *sim_create(MPI_Comm comm, const mpc_scene *sc, const char *scene_text, 
     s->verbose = verbose;
     MPI_Comm_rank(comm, &s->rank);
     MPI_Comm_size(comm, &s->size);
+    s->wall_start = MPI_Wtime();
 
     s->geo = (mpc_geometry){.lx = sc->cells_x, .ly = sc->cells_y, .walls = sc->walls_enabled,
                             .wall_speed = sc->wall_velocity, .body_force = sc->body_force};
@@ -296,7 +248,9 @@ mpc_sim *sim_create(MPI_Comm comm, const mpc_scene *sc, const char *scene_text, 
     s->reduce_buf = mpc_calloc((size_t)s->reduce_len * 2, sizeof(double));
     s->profile_sum = mpc_calloc((size_t)ly, sizeof(double));
 
-    open_output(s, scene_text, noverrides, overrides);
+    if (restart)
+        checkpoint_read(s, restart);
+    open_output(s, scene_text, noverrides, overrides, restart != NULL);
     if (verbose >= 2 && s->rank == 0)
         print_banner(s);
     return s;
@@ -699,13 +653,65 @@ static void print_summary(const mpc_sim *s, const mpc_results *r)
            r->seconds, r->updates / r->seconds, r->updates / r->seconds / s->size);
 }
 
+static volatile sig_atomic_t stop_signal = 0;
+
+void sim_request_stop(int signal_number) { stop_signal = signal_number; }
+
+/* Collective (every STOP_CHECK steps): has a rank been signalled, or is the wall-clock limit near?
+ * The limit keeps a margin of 5 % (at most a minute) for the checkpoint. */
+#define STOP_CHECK 10
+static int must_stop(mpc_sim *s, int *why)
+{
+    int local[2] = {stop_signal, 0}, all[2];
+    double limit = s->sc.max_hours * 3600.0;
+    if (limit > 0 && s->rank == 0) {
+        double margin = fmin(60.0, 0.05 * limit);
+        local[1] = MPI_Wtime() - s->wall_start > limit - margin;
+    }
+    MPI_Allreduce(local, all, 2, MPI_INT, MPI_MAX, s->comm);
+    *why = all[0] ? all[0] : -1;
+    return all[0] || all[1];
+}
+
+static void write_checkpoint(mpc_sim *s)
+{
+    if (!strcmp(s->sc.checkpoint, "none"))
+        return;
+    timer_start(&s->timers, TIMER_OUTPUT);
+    if (s->rank == 0 && s->have_output)
+        h5md_flush(&s->out);
+    checkpoint_write(s, s->sc.checkpoint);
+    timer_stop(&s->timers, TIMER_OUTPUT);
+}
+
 void sim_run(mpc_sim *s, mpc_results *res)
 {
+    const mpc_scene *sc = &s->sc;
     s->t0 = MPI_Wtime();
-    s->next_progress = s->t0 + s->sc.progress_interval;
-    while (s->step < s->sc.steps)
+    s->next_progress = s->t0 + sc->progress_interval;
+    long start_step = s->step;
+    int stopped = 0, why = 0;
+    while (s->step < sc->steps) {
         step(s);
+        if (sc->checkpoint_every && s->step % sc->checkpoint_every == 0 && s->step < sc->steps)
+            write_checkpoint(s);
+        if (s->step % STOP_CHECK == 0 && s->step < sc->steps && must_stop(s, &why)) {
+            stopped = 1;
+            break;
+        }
+    }
+    write_checkpoint(s);
+    if (stopped && s->rank == 0 && s->verbose)
+        printf("stopped at step %ld of %ld (%s); checkpoint %s; continue with: mpcves run %s "
+               "--restart %s\n",
+               s->step, sc->steps,
+               why == SIGTERM ? "SIGTERM" : why == SIGUSR1 ? "SIGUSR1" : why > 0 ? "signal"
+                                                                                 : "run.max_hours",
+               sc->checkpoint, sc->path, sc->checkpoint);
     summarize(s, res, MPI_Wtime() - s->t0);
+    res->stopped = stopped;
+    res->step = s->step;
+    res->updates = (double)s->n_start * (double)(s->step - start_step);
     if (s->rank == 0 && s->have_output)
         h5md_flush(&s->out);
     if (s->verbose && s->rank == 0)

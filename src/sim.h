@@ -46,17 +46,22 @@ typedef struct {
     long long leaks_max;                  /* largest leak count seen at a sample */
     long long scatter_events;
     double seconds;   /* wall-clock time of the loop */
+    long step;        /* step reached */
+    int stopped;      /* 1: stopped early by a signal or run.max_hours (a checkpoint was written) */
     double updates;   /* particle updates (particles x steps) */
 } mpc_results;
 
 typedef struct mpc_sim mpc_sim;
 
-/* Collective. Builds the initial state of scene sc. Stops every rank with a message if the scene
+/* Collective. Builds the initial state of scene sc, or, with restart not NULL, the state of that
+ * checkpoint (the output file is then appended to). Stops every rank with a message if the scene
  * cannot run on this many ranks or the output cannot be created. verbose (rank 0 prints): 0 nothing,
  * 1 the end-of-run summary and timers, 2 also the start banner and progress lines. */
 mpc_sim *sim_create(MPI_Comm comm, const mpc_scene *sc, const char *scene_text, int noverrides,
-                    char *const *overrides, int verbose);
-/* Collective. Runs every step of the scene and fills *res. */
+                    char *const *overrides, int verbose, const char *restart);
+/* Asks the run to stop at the next check (every 10 steps): safe to call from a signal handler. */
+void sim_request_stop(int signal_number);
+/* Collective. Runs every step of the scene (or until told to stop) and fills *res. */
 void sim_run(mpc_sim *sim, mpc_results *res);
 /* Mean velocity profile u_x per cell row over the kept samples (length cells_y); valid after
  * sim_run, on every rank. */

@@ -61,7 +61,7 @@ START_TEST(periodic_run_conserves_particles_and_momentum)
 {
     char *over[] = {"walls.enabled=false", NULL};
     mpc_scene sc = test_scene(BULK, over);
-    mpc_sim *sim = sim_create(MPI_COMM_WORLD, &sc, BULK, 0, NULL, 0);
+    mpc_sim *sim = sim_create(MPI_COMM_WORLD, &sc, BULK, 0, NULL, 0, NULL);
     mpc_results r;
     sim_run(sim, &r);
     ck_assert(r.particles_end == r.particles_start);
@@ -74,7 +74,7 @@ START_TEST(channel_run_balances_momentum_with_the_walls)
 {
     char *over[] = {"walls.velocity=0.2", "solvent.body_force=0.001", "solvent.dt=0.5", NULL};
     mpc_scene sc = test_scene(BULK, over);
-    mpc_sim *sim = sim_create(MPI_COMM_WORLD, &sc, BULK, 0, NULL, 0);
+    mpc_sim *sim = sim_create(MPI_COMM_WORLD, &sc, BULK, 0, NULL, 0, NULL);
     mpc_results r;
     sim_run(sim, &r);
     ck_assert(r.particles_end == r.particles_start);

@@ -93,7 +93,8 @@ def analyse(run, names, png):
     nplot = len(results)
     ncol = 1 if nplot <= 3 else 2
     nrow = (nplot + ncol - 1) // ncol
-    fig, axes = plt.subplots(nrow, ncol, figsize=(5.6 * ncol if ncol > 1 else 6.4, 1.2 + 2.4 * nrow), squeeze=False)
+    width = 5.6 * ncol if ncol > 1 else 6.4
+    fig, axes = plt.subplots(nrow, ncol, figsize=(width, 1.2 + 2.4 * nrow), squeeze=False)
     for ax in axes.flat[nplot:]:
         ax.set_visible(False)
     for ax, (label, s, mean, err, rows) in zip(axes.flat, results):
@@ -156,4 +157,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    m.guarded(main)

@@ -147,7 +147,8 @@ class Run:
         except OSError as e:
             raise SystemExit("%s: cannot open as HDF5 (%s)" % (path, e))
         if "observables" not in self.f or "parameters" not in self.f:
-            raise SystemExit("%s: not an mpcves output file (no observables/ or parameters/)" % path)
+            raise SystemExit("%s: not an mpcves output file (no observables/ or parameters/)"
+                             % path)
         self.discard = float(self.param("run", "discard", 0.1)) if discard is None else discard
         self.steps = self.param("run", "steps", None)
         self._fallback_warned = False
@@ -229,22 +230,23 @@ class Run:
                            ", ".join(sorted(self.f["observables"].keys()))))
         return self._series(self.f[key], name, column)
 
-    def _series(self, g, name, column=None):
+    def _series(self, g, name, column=None, lazy=False):
         n = min(len(g["step"]), len(g["time"]), len(g["value"]))
         step = g["step"][:n]
         time = g["time"][:n]
-        value = g["value"][:n]
-        if column is not None:
-            value = value[:, column]
         unit = _decode(g["value"].attrs.get("unit", ""))
+        if lazy:  # the h5py dataset itself (rows beyond n may exist in a file being written)
+            return Series(name, step, time, g["value"], unit, self.kept_mask(step))
+        value = g["value"][:n] if column is None else g["value"][:n, column]
         return Series(name, step, time, np.asarray(value, dtype=float), unit, self.kept_mask(step))
 
     def positions(self):
-        """particles/membrane/position as a Series (value [T][N_p][2], x unwrapped)."""
+        """particles/membrane/position as a Series whose value is the h5py dataset
+        [T][N_p][2] (x unwrapped), read on demand: it can be large."""
         g = self.f.get("particles/membrane/position")
         if g is None:
             raise KeyError("%s: no particles/membrane/position" % self.path)
-        return self._series(g, "position")
+        return self._series(g, "position", lazy=True)
 
     def kept_mask(self, step):
         """Samples used for statistics: step > discard * steps (src/sim.c).  If that keeps nothing
@@ -337,6 +339,14 @@ def out_path(args, path, name, multi_inputs):
     else:
         pre = ""
     return os.path.join(d, pre + name)
+
+
+def guarded(main):
+    """Run main(); a missing dataset or parameter ends with one line, not a traceback."""
+    try:
+        main()
+    except KeyError as e:
+        sys.exit("%s: %s" % (os.path.basename(sys.argv[0]), e.args[0] if e.args else e))
 
 
 def setup_matplotlib():

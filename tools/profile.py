@@ -73,11 +73,12 @@ def analyse(run, png):
     if np.isfinite(ratio):
         print("bulk slope ratio C / (2 v_wall/L_y) = %s  (slip %.2f%%)"
               % (m.fmt(ratio, ratio_err, 3), 100 * (1 - ratio)))
-        if curved and coef is not None and coef[2] != 0:
-            print("Poiseuille viscosity from the mean profile: rho g / (2 A) = %.5g"
-                  % (run.pnum("solvent", "density") * g / (2 * coef[2])))
     else:
         print("bulk slope ratio: n/a (no moving walls)")
+    if curved and coef is not None and coef[2] != 0:
+        print("Poiseuille viscosity from the mean profile: rho g / (2 A) = %.5g (formula %.5g)"
+              % (run.pnum("solvent", "density") * g / (2 * coef[2]),
+                 run.pnum("derived", "eta_formula")))
 
     fig, (ax, ax2) = plt.subplots(1, 2, figsize=(9.0, 4.6), sharey=True,
                                   gridspec_kw={"width_ratios": [1.25, 1]})
@@ -104,7 +105,7 @@ def analyse(run, png):
     ax.set_ylim(-0.02 * ly, 1.02 * ly)
     ax.set_xlabel(r"$u_x$  [$a/t$]")
     ax.set_ylabel(r"$y$  [$a$]")
-    ax.legend(loc="upper left", fontsize=7.5)
+    ax.legend(loc="best", fontsize=7.5)
     ax.set_title(run.short_title() + "\n%d samples after discard" % len(u), fontsize=9)
 
     ax2.errorbar(umean - nominal, y, xerr=uerr, fmt="o", color="C0", ms=4, capsize=2)
@@ -132,4 +133,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    m.guarded(main)

@@ -26,8 +26,19 @@ import mpcves_h5 as m  # noqa: E402
 import numpy as np  # noqa: E402
 
 
-def eigenframe(p):
+def unwrap_ring(p, lx):
+    """The file's x is unwrapped; should a bond still span more than L_x/2, rejoin the ring."""
+    d = np.diff(p[:, 0])
+    if lx > 0 and np.any(np.abs(d) > 0.5 * lx):
+        p = p.copy()
+        d -= lx * np.round(d / lx)
+        p[1:, 0] = p[0, 0] + np.cumsum(d)
+    return p
+
+
+def eigenframe(p, lx=0.0):
     """Beads p [N][2] -> (beads in the eigenframe [N][2], Theta, (major, minor) eigenvalues)."""
+    p = unwrap_ring(p, lx)
     c = p - p.mean(axis=0)
     gxx, gyy, gxy = (c[:, 0] ** 2).mean(), (c[:, 1] ** 2).mean(), (c[:, 0] * c[:, 1]).mean()
     theta = 0.5 * np.arctan2(2 * gxy, gxx - gyy)
@@ -57,21 +68,26 @@ def shape_figure(run, args, png):
     if len(idx) == 0:
         raise SystemExit("shape.py: %s: no position samples after the discard fraction" % run.path)
     R0 = run.pnum("vesicle", "radius")
+    lx = float(run.cells_x)
     nb = args.bins
     phib = -np.pi + (np.arange(nb) + 0.5) * 2 * np.pi / nb
     rsum = np.zeros(nb)
     r2sum = np.zeros(nb)
     thetas, asph, eig = [], [], []
     nonstar = 0
-    for i in idx:
-        q, th, (big, small) = eigenframe(np.asarray(pos.value[i], dtype=float))
-        r, star = radius_on_grid(q, phib)
-        nonstar += not star
-        rsum += r
-        r2sum += r * r
-        thetas.append(th)
-        eig.append((big, small))
-        asph.append(((big - small) / (big + small)) ** 2)
+    chunk = 2048  # samples read at a time (the kept samples are a contiguous tail)
+    for c0 in range(0, len(idx), chunk):
+        sel = idx[c0:c0 + chunk]
+        block = np.asarray(pos.value[sel[0]:sel[-1] + 1], dtype=float)[sel - sel[0]]
+        for p in block:
+            q, th, (big, small) = eigenframe(p, lx)
+            r, star = radius_on_grid(q, phib)
+            nonstar += not star
+            rsum += r
+            r2sum += r * r
+            thetas.append(th)
+            eig.append((big, small))
+            asph.append(((big - small) / (big + small)) ** 2)
     ns = len(idx)
     rmean = rsum / ns
     rsd = np.sqrt(np.maximum(r2sum / ns - rmean ** 2, 0))
@@ -99,15 +115,16 @@ def shape_figure(run, args, png):
     A_obs, A_err, _ = m.mean_err(s_as.kept_value())
     A_pos, A_pos_err, _ = m.mean_err(asph)
     th_obs = run.series("inclination")
-    d_th = np.abs(np.angle(np.exp(2j * (thetas - th_obs.value[th_obs.kept][:ns])))) / 2 \
-        if th_obs.kept.sum() == ns else np.array([np.nan])
+    same = np.array_equal(th_obs.step[th_obs.kept], pos.step[idx])
+    d_th = (np.abs(np.angle(np.exp(2j * (thetas - th_obs.value[th_obs.kept])))) / 2 if same
+            else np.array([np.nan]))
 
     print("shape samples: %d (of %d; positions every %d steps), %d angle bins"
           % (ns, len(pos), int(np.diff(pos.step[:2])[0]) if len(pos) > 1 else 0, nb))
     if nonstar:
         print("warning: %d of %d contours are not star-shaped about their centre; r(phi) is "
               "approximate for them" % (nonstar, ns))
-    print("mean shape semi-axes: a = %.4f a.u. (%.4f R0), b = %.4f (%.4f R0), b/a = %.4f, "
+    print("mean shape semi-axes: a = %.4f cells (%.4f R0), b = %.4f cells (%.4f R0), b/a = %.4f, "
           "D = (a-b)/(a+b) = %.4f" % (a, a / R0, b, b / R0, b / a, (a - b) / (a + b)))
     print("mean shape area %.4f (S0 = %.4f), asphericity of the mean shape %.4f"
           % (area_mean, run.pnum("derived", "s0"), a_meanshape))
@@ -121,7 +138,7 @@ def shape_figure(run, args, png):
     fig, ax = plt.subplots(figsize=(6.4, 6.2))
     nshow = min(args.instantaneous, ns)
     for j, i in enumerate(np.linspace(0, ns - 1, nshow).round().astype(int) if nshow else []):
-        q, _, _ = eigenframe(np.asarray(pos.value[idx[i]], dtype=float))
+        q, _, _ = eigenframe(np.asarray(pos.value[idx[i]], dtype=float), lx)
         q = np.vstack((q, q[:1])) / R0
         ax.plot(q[:, 0], q[:, 1], "-", color="0.7", lw=0.8,
                 label="instantaneous (%d)" % nshow if j == 0 else None)
@@ -136,7 +153,8 @@ def shape_figure(run, args, png):
                 np.append(rr * np.sin(phib), rr[0] * np.sin(phib[0])) / R0, ":", color="C0",
                 lw=0.9, label=r"mean $\pm$ s.d. of $r(\phi)$" if sgn > 0 else None)
     t = np.linspace(0, 2 * np.pi, 200)
-    ax.plot(np.cos(t), np.sin(t), "--", color="C1", lw=0.9, label=r"circle of radius $R_0$ (same contour length)")
+    ax.plot(np.cos(t), np.sin(t), "--", color="C1", lw=0.9,
+            label=r"circle of radius $R_0$ (same contour length)")
     ax.plot([-a / R0, a / R0], [0, 0], "-", color="k", lw=0.6)
     ax.plot([0, 0], [-b / R0, b / R0], "-", color="k", lw=0.6)
     ax.set_aspect("equal")
@@ -172,7 +190,8 @@ def spectrum_figure(run, png):
     means = np.array([m.mean_err(q[:, k])[0] for k in n])
     errs = np.array([m.mean_err(q[:, k])[1] for k in n])
     print()
-    print("mode spectrum over %d windows (kT = %g, kappa = %.5g, R0 = %g):" % (len(v), kT, kappa, R0))
+    print("mode spectrum over %d windows (kT = %g, kappa = %.5g, R0 = %g):"
+          % (len(v), kT, kappa, R0))
     print("%4s %12s %12s %26s %12s %8s" % ("n", "<a_n^2>", "<b_n^2>", "<(a_n^2+b_n^2)/2>",
                                             "theory", "ratio"))
     for k in n[1:]:
@@ -223,4 +242,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    m.guarded(main)

@@ -26,7 +26,7 @@ import numpy as np  # noqa: E402
 COLUMNS = ["file", "vesicle", "viscosity_contrast", "bending", "reduced_area", "dt", "seed",
            "cells_x", "cells_y", "samples", "span_tau_c",
            "eta_I", "eta_I_err", "theta", "theta_err", "A", "A_err", "y_cm", "y_cm_err",
-           "eta", "eta_err", "eta_formula"]
+           "eta", "eta_err", "eta_poiseuille", "eta_poiseuille_err", "eta_formula"]
 
 
 def row_of(path, discard):
@@ -43,6 +43,9 @@ def row_of(path, discard):
             r["eta"], r["eta_err"], r["samples"] = m.mean_err(s.kept_value())
         else:
             r["samples"] = int(run.series("temperature").kept.sum())
+        if run.has("poiseuille_viscosity"):
+            s = run.series("poiseuille_viscosity")
+            r["eta_poiseuille"], r["eta_poiseuille_err"], _ = m.mean_err(s.kept_value())
         if run.has_vesicle:
             for key in ("viscosity_contrast", "bending", "reduced_area"):
                 r[key] = run.pnum("vesicle", key)
@@ -79,7 +82,11 @@ def print_table(rows):
                  "-" if not np.isfinite(r["span_tau_c"]) else "%.3g" % r["span_tau_c"],
                  cell(r["eta_I"], r["eta_I_err"]), cell(r["theta"], r["theta_err"]),
                  cell(r["A"], r["A_err"]), cell(r["y_cm"], r["y_cm_err"]),
-                 cell(r["eta"], r["eta_err"])))
+                 cell(r["eta"], r["eta_err"]) if np.isfinite(r["eta"]) else
+                 (cell(r["eta_poiseuille"], r["eta_poiseuille_err"]) + " P"
+                  if np.isfinite(r["eta_poiseuille"]) else "-")))
+    if any(not np.isfinite(r["eta"]) and np.isfinite(r["eta_poiseuille"]) for r in rows):
+        print("(P: no moving walls; eta from the Poiseuille fit)")
 
 
 def combine(vals, errs):
@@ -96,7 +103,10 @@ def plot(rows, png):
         for r in ves:
             key = (r["bending"], r["reduced_area"], r["dt"] if len(dts) > 1 else None)
             groups.setdefault(key, []).append(r)
-        fig, axes = plt.subplots(1, 2, figsize=(10.0, 4.3))
+        fig, axes = plt.subplots(1, 2, figsize=(10.0, 4.6))
+        ng = len(groups)
+        lam_all = sorted({r["viscosity_contrast"] for r in ves})
+        logx = len(lam_all) > 1 and lam_all[-1] / lam_all[0] >= 8
         for gi, (key, rs) in enumerate(sorted(groups.items(), key=lambda kv: kv[0][:2])):
             lams = sorted({r["viscosity_contrast"] for r in rs})
             label = r"$\kappa^*$ = %g, $S^*$ = %g" % key[:2]
@@ -109,23 +119,33 @@ def plot(rows, png):
                 pts = [combine([r[q] for r in rs if r["viscosity_contrast"] == lam],
                                [r[q + "_err"] for r in rs if r["viscosity_contrast"] == lam])
                        for lam in lams]
-                ax.errorbar(lams, [p[0] for p in pts], [p[1] for p in pts], fmt="o-", ms=4,
+                # a small sideways shift keeps the error bars of different lines apart
+                shift = 0.015 * (gi - 0.5 * (ng - 1))
+                xs = [lam * (1 + shift) if logx else lam + shift * (lam_all[-1] - lam_all[0] or 1)
+                      for lam in lams]
+                ax.errorbar(xs, [p[0] for p in pts], [p[1] for p in pts], fmt="o-", ms=4,
                             capsize=3, color="C%d" % gi, label=label)
         axes[0].set_ylabel(r"$\langle\eta_I\rangle$")
         axes[0].axhline(0, color="k", lw=0.6)
         axes[1].set_ylabel(r"$\langle\Theta\rangle$  [rad]")
-        lam_all = sorted({r["viscosity_contrast"] for r in ves})
         for ax in axes:
             ax.set_xlabel(r"viscosity contrast $\lambda$")
-            if len(lam_all) > 1 and lam_all[-1] / lam_all[0] >= 8:
+            if logx:
                 ax.set_xscale("log")
                 ax.set_xticks(lam_all)
                 ax.set_xticklabels(["%g" % v for v in lam_all])
                 ax.minorticks_off()
             ax.margins(x=0.08)
-        axes[0].legend(loc="best")
+        handles, labels = axes[0].get_legend_handles_labels()
+        height = fig.get_size_inches()[1]
         fig.suptitle("sweep of %d vesicle run%s (means over the samples after discard, "
-                     "block errors)" % (len(ves), "s" if len(ves) > 1 else ""), fontsize=10)
+                     "block errors)" % (len(ves), "s" if len(ves) > 1 else ""), fontsize=10,
+                     y=1 - 0.08 / height, va="top")
+        ncol = min(len(handles), 3)
+        fig.legend(handles, labels, loc="upper center", ncol=ncol, frameon=False,
+                   bbox_to_anchor=(0.5, 1 - 0.33 / height))
+        fig.tight_layout()
+        fig.subplots_adjust(top=1 - (0.75 + 0.2 * ((len(handles) - 1) // ncol)) / height)
     else:
         sol = [r for r in rows if np.isfinite(r["eta"])]
         fig, ax = plt.subplots(figsize=(6.0, 4.3))
@@ -136,9 +156,13 @@ def plot(rows, png):
                         label="measured (wall stress)")
             ax.plot([r["dt"] for r in sol], [r["eta_formula"] for r in sol], "s--", ms=3,
                     color="C3", lw=1.0, label="formula")
-            if len({r["dt"] for r in sol}) > 1 and sol[-1]["dt"] / sol[0]["dt"] >= 8:
+            dts = sorted({r["dt"] for r in sol})
+            if len(dts) > 1 and dts[-1] / dts[0] >= 8:
                 ax.set_xscale("log")
-                ax.set_yscale("log")
+                ax.set_xticks(dts)
+                ax.set_xticklabels(["%g" % d for d in dts])
+                ax.minorticks_off()
+            ax.margins(x=0.08)
             ax.legend(loc="best")
         else:
             ax.text(0.5, 0.5, "no viscosity in these files", ha="center", va="center",
@@ -147,7 +171,7 @@ def plot(rows, png):
         ax.set_ylabel(r"$\langle\eta\rangle$  [$m/t$]")
         ax.set_title("sweep of %d solvent run%s" % (len(rows), "s" if len(rows) > 1 else ""),
                      fontsize=10)
-    fig.tight_layout()
+        fig.tight_layout()
     fig.savefig(png)
     plt.close(fig)
 
@@ -191,4 +215,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    m.guarded(main)

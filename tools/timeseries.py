@@ -115,7 +115,8 @@ def analyse(run, png):
     if run.has_vesicle:
         s = run.series("inclination")
         if s.kept.any():
-            print("kept span: %.4g tau_c" % ((s.time[-1] - run.discard_step() * run.dt) / run.tau_c))
+            span = (s.time[-1] - run.discard_step() * run.dt) / run.tau_c
+            print("kept span: %.4g tau_c" % span)
     print("wrote %s" % png)
 
 
@@ -130,4 +131,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    m.guarded(main)

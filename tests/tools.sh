@@ -1,0 +1,109 @@
+#!/usr/bin/env bash
+# Checks of the analysis tools in tools/ (Python, Debian's /usr/bin/python3 with numpy, h5py and
+# matplotlib): a tiny vesicle run and a tiny solvent run on 1 rank, each a few seconds, then every
+# tool on them; each must exit 0 and write its non-empty PNGs.  Usage: tools.sh MPCVES MPIEXEC
+set -u
+if [ $# -ne 2 ]; then
+    echo "usage: $0 MPCVES MPIEXEC" >&2
+    exit 2
+fi
+mpcves=$1 mpiexec=$2
+here=$(cd "$(dirname "$0")" && pwd)
+input=$here/../input
+tools=$here/../tools
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+export HDF5_USE_FILE_LOCKING=FALSE
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+export MPLCONFIGDIR=$work/mplconfig
+cd "$work" || exit 1
+passes=0 fails=0
+
+pass() { passes=$((passes + 1)); }
+fail() { echo "FAIL $1"; [ -n "${2:-}" ] && [ -f "$2" ] && sed 's/^/    /' "$2"; fails=$((fails + 1)); }
+
+# The interpreter the tools name in their first line.
+if /usr/bin/python3 -c 'import numpy, h5py, matplotlib' > py.txt 2>&1; then
+    pass
+else
+    fail "python: /usr/bin/python3 lacks numpy, h5py or matplotlib" py.txt
+fi
+
+# run NAME ARGS...: a simulation that must exit 0 and leave NAME.h5.
+run() {
+    local name=$1
+    shift
+    if timeout 120 "$mpiexec" -n 1 "$mpcves" run "$@" -o "$work/$name.h5" --quiet > "$name.run.txt" 2>&1 \
+        && [ -s "$work/$name.h5" ]; then
+        pass
+    else
+        fail "simulation $name (rc $?)" "$name.run.txt"
+    fi
+}
+run ves "$input/vesicle_demo.ini" --set run.steps=3000 --set run.sample_every=100
+run sol "$input/demo.ini" --set run.steps=2000
+
+# tool LABEL OUTDIR "PNG ..." TOOL ARGS...: exit 0, no traceback, every listed file non-empty.
+tool() {
+    local label=$1 outdir=$2 files=$3 script=$4
+    shift 4
+    local log="$work/$label.txt"
+    mkdir -p "$outdir"
+    timeout 300 "$tools/$script" "$@" -o "$outdir" > "$log" 2>&1
+    local rc=$? missing="" f
+    for f in $files; do
+        [ -s "$outdir/$f" ] || missing="$missing $f"
+    done
+    if [ $rc -eq 0 ] && [ -z "$missing" ] && ! grep -q Traceback "$log"; then
+        pass
+    else
+        fail "$label: rc $rc${missing:+, missing or empty:$missing}" "$log"
+    fi
+}
+tool timeseries-ves "$work/ves" timeseries.png timeseries.py ves.h5
+tool timeseries-sol "$work/sol" timeseries.png timeseries.py sol.h5
+tool blocking-ves "$work/ves" blocking.png blocking.py ves.h5
+tool blocking-sol "$work/sol" blocking.png blocking.py sol.h5 --observable viscosity \
+    --observable 'wall_stress[1]'
+tool shape-ves "$work/ves" "shape.png spectrum.png" shape.py ves.h5
+tool profile-ves "$work/ves" profile.png profile.py ves.h5
+tool profile-sol "$work/sol" profile.png profile.py sol.h5
+tool sweep "$work/sweep" "sweep.png sweep.csv" sweep.py ves.h5 sol.h5
+
+# The printed means are finite (no NaN from a missing or empty series).
+for label in timeseries-ves timeseries-sol profile-ves profile-sol sweep; do
+    if [ -f "$label.txt" ] && grep -Eiq '(^|[^a-z])nan([^a-z]|$)' "$label.txt"; then
+        fail "$label printed NaN" "$label.txt"
+    else
+        pass
+    fi
+done
+
+# The sweep table has one row per run and the CSV a header plus two rows.
+if [ -f sweep.txt ] && grep -q '^ves.h5 ' sweep.txt && grep -q '^sol.h5 ' sweep.txt \
+    && [ "$(wc -l < "$work/sweep/sweep.csv" 2> /dev/null)" = 3 ]; then
+    pass
+else
+    fail "sweep table or CSV rows" sweep.txt
+fi
+
+# shape.py on a run without a vesicle: a one-line error and a non-zero exit, no traceback.
+if "$tools/shape.py" sol.h5 -o "$work/sol" > shape-sol.txt 2>&1; then
+    fail "shape.py accepted a file without a vesicle" shape-sol.txt
+elif grep -q Traceback shape-sol.txt || ! grep -q 'has no vesicle' shape-sol.txt; then
+    fail "shape.py on a file without a vesicle: no clear message" shape-sol.txt
+else
+    pass
+fi
+
+# Every tool answers --help.
+for t in timeseries blocking shape profile sweep; do
+    if "$tools/$t.py" --help > help.txt 2>&1 && grep -q usage help.txt; then
+        pass
+    else
+        fail "$t.py --help" help.txt
+    fi
+done
+
+echo "tools: $passes passed, $fails failed"
+[ "$fails" -eq 0 ]
