@@ -62,8 +62,9 @@ static int root_series(mpc_sim *s, mpc_series **list, char names[][32])
     ADD(&s->stress[0], "stress_bottom");
     ADD(&s->stress[1], "stress_top");
     ADD(&s->temperature, "temperature");
-    ADD(&s->eta_pois, "eta_poiseuille");
+    ADD(&s->curvature, "curvature");
     ADD(&s->slope, "slope");
+    ADD(&s->profiles, "profiles");
     if (s->sc.has_vesicle) {
         ADD(&s->eta_i, "eta_intrinsic");
         ADD(&s->theta, "inclination");
@@ -73,6 +74,7 @@ static int root_series(mpc_sim *s, mpc_series **list, char names[][32])
         ADD(&s->bond_var, "bond_variance");
         ADD(&s->area, "area");
         ADD(&s->length, "length");
+        ADD(&s->radius, "radius");
         for (int q = 0; q <= s->nmodes; q++) {
             char nm[32];
             snprintf(nm, sizeof nm, "mode_%d", q);
@@ -83,13 +85,12 @@ static int root_series(mpc_sim *s, mpc_series **list, char names[][32])
     return n;
 }
 
-#define NSCALARS 12
+#define NSCALARS 8
 static void pack_scalars(const mpc_sim *s, double *v)
 {
-    double a[NSCALARS] = {(double)s->n_start,   s->p_start[0],       s->p_start[1],
-                          s->total_mass,        (double)s->profile_windows, (double)s->leaks_max,
-                          s->area_err_max,      s->length_err_max,   s->radius_total,
-                          (double)s->radius_count, (double)s->mode_window_count, (double)s->step};
+    double a[NSCALARS] = {(double)s->n_start,    s->p_start[0],       s->p_start[1],
+                          s->total_mass,         (double)s->leaks_max, s->radius_window,
+                          (double)s->mode_window_count, (double)s->step};
     memcpy(v, a, sizeof a);
 }
 
@@ -235,7 +236,6 @@ void checkpoint_write(mpc_sim *s, const char *path)
     double sc[NSCALARS];
     pack_scalars(s, sc);
     put_root(g, "scalars", H5T_NATIVE_DOUBLE, r, NSCALARS, sc);
-    put_root(g, "profile_sum", H5T_NATIVE_DOUBLE, r, (hsize_t)s->sc.cells_y, s->profile_sum);
     mpc_series *list[64];
     char names[64][32];
     int ns = root_series(s, list, names);
@@ -524,21 +524,16 @@ void checkpoint_read(mpc_sim *s, const char *path)
 
     /* Rank 0's summary state (every rank reads the scalars). */
     double sc[NSCALARS];
-    hsize_t nsc = NSCALARS, ly = (hsize_t)s->sc.cells_y;
+    hsize_t nsc = NSCALARS;
     get(&rd, "root/scalars", H5T_NATIVE_DOUBLE, 1, &nsc, &z, &nsc, sc);
     s->n_start = (long long)sc[0];
     s->p_start[0] = sc[1];
     s->p_start[1] = sc[2];
     s->total_mass = sc[3];
-    s->profile_windows = (long)sc[4];
-    s->leaks_max = (long long)sc[5];
-    s->area_err_max = sc[6];
-    s->length_err_max = sc[7];
-    s->radius_total = sc[8];
-    s->radius_count = (long)sc[9];
-    s->mode_window_count = (long)sc[10];
-    s->step = (long)sc[11];
-    get(&rd, "root/profile_sum", H5T_NATIVE_DOUBLE, 1, &ly, &z, &ly, s->profile_sum);
+    s->leaks_max = (long long)sc[4];
+    s->radius_window = sc[5];
+    s->mode_window_count = (long)sc[6];
+    s->step = (long)sc[7];
     mpc_series *list[64];
     char names[64][32];
     int ns = root_series(s, list, names);

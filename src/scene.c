@@ -613,7 +613,7 @@ void scene_value(const mpc_scene *sc, int k, char *buf, size_t len)
         if (isnan(v))
             snprintf(buf, len, "auto");
         else
-            snprintf(buf, len, "%.17g", v);
+            snprintf(buf, len, "%.15g", v);
         break;
     }
     case K_BOOL: snprintf(buf, len, "%s", *(const int *)field ? "true" : "false"); break;

@@ -246,7 +246,7 @@ mpc_sim *sim_create(MPI_Comm comm, const mpc_scene *sc, const char *scene_text, 
     s->prof_mom = mpc_calloc((size_t)ly, sizeof(double));
     s->reduce_len = 10 + 2 * ly;
     s->reduce_buf = mpc_calloc((size_t)s->reduce_len * 2, sizeof(double));
-    s->profile_sum = mpc_calloc((size_t)ly, sizeof(double));
+    s->profile_mean = mpc_calloc((size_t)ly, sizeof(double));
 
     if (restart)
         checkpoint_read(s, restart);
@@ -284,7 +284,7 @@ static void print_progress(mpc_sim *s, double now)
 }
 
 /* Rank 0 (the owner): the vesicle's shape observables at this step, the window's spectrum. */
-static void sample_vesicle(mpc_sim *s, double time, double eta, double leaks, int kept)
+static void sample_vesicle(mpc_sim *s, double time, double eta, double leaks)
 {
     const mpc_scene *sc = &s->sc;
     const mpc_membrane *m = &s->ves.mem;
@@ -328,22 +328,20 @@ static void sample_vesicle(mpc_sim *s, double time, double eta, double leaks, in
     }
     if ((long long)leaks > s->leaks_max)
         s->leaks_max = (long long)leaks;
-    if (kept) {
-        series_push(&s->eta_i, eta_i);
-        series_push(&s->theta, sh.theta);
-        series_push(&s->asph, sh.asphericity);
-        series_push(&s->ycm, sh.cy);
-        series_push(&s->mem_t, mem_t);
-        series_push(&s->bond_var, bvar);
-        series_push(&s->area, sh.area / sc->s0 - 1);
-        series_push(&s->length, sh.length / sc->l0 - 1);
-        s->area_err_max = fmax(s->area_err_max, fabs(sh.area / sc->s0 - 1));
-        s->length_err_max = fmax(s->length_err_max, fabs(sh.length / sc->l0 - 1));
-        for (int q = 0; q < nm; q++)
-            series_push(&s->mode_series[q], 0.5 * (s->mode_window[q] + s->mode_window[nm + q]));
-    }
+    series_push(&s->eta_i, eta_i);
+    series_push(&s->theta, sh.theta);
+    series_push(&s->asph, sh.asphericity);
+    series_push(&s->ycm, sh.cy);
+    series_push(&s->mem_t, mem_t);
+    series_push(&s->bond_var, bvar);
+    series_push(&s->area, sh.area / sc->s0 - 1);
+    series_push(&s->length, sh.length / sc->l0 - 1);
+    for (int q = 0; q < nm; q++)
+        series_push(&s->mode_series[q], 0.5 * (s->mode_window[q] + s->mode_window[nm + q]));
+    series_push(&s->radius, s->mode_window_count ? s->radius_window / s->mode_window_count : NAN);
     memset(s->mode_window, 0, 2 * (size_t)nm * sizeof(double));
     s->mode_window_count = 0;
+    s->radius_window = 0;
 }
 
 /* Owner: add the current shape's a_n^2, b_n^2 to the window sums. */
@@ -356,10 +354,7 @@ static void accumulate_modes(mpc_sim *s)
         s->mode_window[nm + q] += s->mode_b[q] * s->mode_b[q];
     }
     s->mode_window_count++;
-    if (s->step > s->sc.discard * s->sc.steps) {
-        s->radius_total += R;
-        s->radius_count++;
-    }
+    s->radius_window += R;
 }
 
 /* Collective: reduce the window to rank 0, which writes and keeps the sample. */
@@ -415,11 +410,9 @@ static void sample(mpc_sim *s)
         if (s->sid[S_POISEUILLE] >= 0)
             h5md_series_append(&s->out, s->sid[S_POISEUILLE], s->step, time, &eta_p);
     }
-    int kept = s->step > sc->discard * sc->steps;
+    /* Every sample is kept; the summary leaves out the leading run.discard fraction. */
     if (sc->has_vesicle)
-        sample_vesicle(s, time, eta, glob[9], kept);
-    if (!kept)
-        return;
+        sample_vesicle(s, time, eta, glob[9]);
     if (sc->gamma_dot != 0) {
         series_push(&s->eta, eta);
         series_push(&s->slope, C / sc->gamma_dot);
@@ -429,10 +422,9 @@ static void sample(mpc_sim *s)
             series_push(&s->stress[k], stress[k]);
     series_push(&s->temperature, temp);
     if (curved)
-        series_push(&s->eta_pois, eta_p);
+        series_push(&s->curvature, A);
     for (int j = 0; j < ly; j++)
-        s->profile_sum[j] += u[j];
-    s->profile_windows++;
+        series_push(&s->profiles, u[j]);
 }
 
 static void step(mpc_sim *s)
@@ -510,43 +502,58 @@ static void step(mpc_sim *s)
     }
 }
 
-static void mean_err(const mpc_series *v, double *mean, double *err)
+/* Samples left out of the statistics: those at steps <= run.discard * run.steps. */
+static size_t skipped(const mpc_sim *s, size_t n)
 {
-    *mean = v->n ? stats_mean(v->v, v->n) : NAN;
-    *err = v->n ? stats_block_error(v->v, v->n) : NAN;
+    size_t k = (size_t)(s->sc.discard * (double)s->sc.steps / (double)s->sc.sample_every);
+    return k < n ? k : n;
 }
 
-static double spread(const mpc_series *v)
+static void mean_err(const mpc_sim *s, const mpc_series *v, double *mean, double *err)
 {
-    if (v->n < 2)
+    size_t k = skipped(s, v->n), n = v->n - k;
+    *mean = n ? stats_mean(v->v + k, n) : NAN;
+    *err = n ? stats_block_error(v->v + k, n) : NAN;
+}
+
+static double spread(const mpc_sim *s, const mpc_series *v)
+{
+    size_t k = skipped(s, v->n), n = v->n - k;
+    if (n < 2)
         return NAN;
-    double m = stats_mean(v->v, v->n), q = 0;
-    for (size_t i = 0; i < v->n; i++)
+    double m = stats_mean(v->v + k, n), q = 0;
+    for (size_t i = k; i < v->n; i++)
         q += (v->v[i] - m) * (v->v[i] - m);
-    return sqrt(q / (double)(v->n - 1));
+    return sqrt(q / (double)(n - 1));
+}
+
+static double largest_deviation(const mpc_sim *s, const mpc_series *v)
+{
+    double big = 0;
+    for (size_t i = skipped(s, v->n); i < v->n; i++)
+        big = fmax(big, fabs(v->v[i]));
+    return big;
 }
 
 static void summarize_vesicle(mpc_sim *s, mpc_results *res)
 {
-    const mpc_scene *sc = &s->sc;
-    mean_err(&s->eta_i, &res->eta_intrinsic, &res->eta_intrinsic_err);
-    mean_err(&s->theta, &res->theta, &res->theta_err);
-    res->theta_sd = spread(&s->theta);
-    mean_err(&s->asph, &res->asphericity, &res->asphericity_err);
-    mean_err(&s->ycm, &res->ycm, &res->ycm_err);
-    res->ycm_sd = spread(&s->ycm);
+    mean_err(s, &s->eta_i, &res->eta_intrinsic, &res->eta_intrinsic_err);
+    mean_err(s, &s->theta, &res->theta, &res->theta_err);
+    res->theta_sd = spread(s, &s->theta);
+    mean_err(s, &s->asph, &res->asphericity, &res->asphericity_err);
+    mean_err(s, &s->ycm, &res->ycm, &res->ycm_err);
+    res->ycm_sd = spread(s, &s->ycm);
     double e;
-    mean_err(&s->mem_t, &res->membrane_kT, &e);
-    mean_err(&s->bond_var, &res->bond_variance, &e);
-    res->area_error_max = s->area_err_max;
-    res->length_error_max = s->length_err_max;
+    mean_err(s, &s->mem_t, &res->membrane_kT, &e);
+    mean_err(s, &s->bond_var, &res->bond_variance, &e);
+    mean_err(s, &s->area, &res->area_error, &e);
+    mean_err(s, &s->length, &res->length_error, &e);
+    res->area_error_max = largest_deviation(s, &s->area);
+    res->length_error_max = largest_deviation(s, &s->length);
     res->leaks_max = s->leaks_max;
-    mean_err(&s->area, &res->area_error, &e);
-    mean_err(&s->length, &res->length_error, &e);
     for (int q = 0; q <= s->nmodes; q++)
-        mean_err(&s->mode_series[q], &s->mode_mean[q], &s->mode_err[q]);
-    s->radius_total /= s->radius_count ? (double)s->radius_count : 1.0;
-    (void)sc;
+        mean_err(s, &s->mode_series[q], &s->mode_mean[q], &s->mode_err[q]);
+    mean_err(s, &s->radius, &s->radius_mean, &e);
 }
 
 static void summarize(mpc_sim *s, mpc_results *res, double seconds)
@@ -572,12 +579,16 @@ static void summarize(mpc_sim *s, mpc_results *res, double seconds)
     res->updates = (double)s->n_start * (double)s->step;
 
     if (s->rank == 0) {
-        mean_err(&s->eta, &res->eta, &res->eta_err);
+        mean_err(s, &s->eta, &res->eta, &res->eta_err);
         for (int k = 0; k < 2; k++)
-            mean_err(&s->stress[k], &res->stress[k], &res->stress_err[k]);
-        mean_err(&s->eta_pois, &res->eta_poiseuille, &res->eta_poiseuille_err);
-        mean_err(&s->slope, &res->slope_ratio, &res->slope_ratio_err);
-        mean_err(&s->temperature, &res->temperature, &res->temperature_err);
+            mean_err(s, &s->stress[k], &res->stress[k], &res->stress_err[k]);
+        mean_err(s, &s->slope, &res->slope_ratio, &res->slope_ratio_err);
+        mean_err(s, &s->temperature, &res->temperature, &res->temperature_err);
+        /* Poiseuille eta = rho g / (2 <A>): from the mean curvature, not a mean of noisy ratios */
+        double A, eA;
+        mean_err(s, &s->curvature, &A, &eA);
+        res->eta_poiseuille = sc->density * sc->body_force / (2.0 * A);
+        res->eta_poiseuille_err = fabs(res->eta_poiseuille) * eA / fabs(A);
         if (s->slope.n) {
             /* eta_bulk = <sigma> / <slope>: a ratio of means, not a mean of noisy ratios */
             double q = res->eta / res->slope_ratio;
@@ -587,11 +598,17 @@ static void summarize(mpc_sim *s, mpc_results *res, double seconds)
         } else {
             res->eta_bulk = res->eta_bulk_err = NAN;
         }
-        res->samples = (int)s->temperature.n;
+        res->samples = (int)(s->temperature.n - skipped(s, s->temperature.n));
         if (sc->has_vesicle)
             summarize_vesicle(s, res);
-        for (int j = 0; j < sc->cells_y; j++)
-            s->profile_sum[j] /= s->profile_windows ? (double)s->profile_windows : 1.0;
+        int ly = sc->cells_y;
+        size_t windows = s->profiles.n / (size_t)ly, k0 = skipped(s, windows);
+        for (int j = 0; j < ly; j++) {
+            double sum = 0;
+            for (size_t w = k0; w < windows; w++)
+                sum += s->profiles.v[w * (size_t)ly + (size_t)j];
+            s->profile_mean[j] = windows > k0 ? sum / (double)(windows - k0) : NAN;
+        }
     }
     long long ev = sc->has_vesicle ? s->ves.events : 0, ev_all = 0;
     MPI_Reduce(&ev, &ev_all, 1, MPI_LONG_LONG, MPI_SUM, 0, s->comm);
@@ -600,9 +617,9 @@ static void summarize(mpc_sim *s, mpc_results *res, double seconds)
     if (sc->has_vesicle) {
         MPI_Bcast(s->mode_mean, s->nmodes + 1, MPI_DOUBLE, 0, s->comm);
         MPI_Bcast(s->mode_err, s->nmodes + 1, MPI_DOUBLE, 0, s->comm);
-        MPI_Bcast(&s->radius_total, 1, MPI_DOUBLE, 0, s->comm);
+        MPI_Bcast(&s->radius_mean, 1, MPI_DOUBLE, 0, s->comm);
     }
-    MPI_Bcast(s->profile_sum, sc->cells_y, MPI_DOUBLE, 0, s->comm);
+    MPI_Bcast(s->profile_mean, sc->cells_y, MPI_DOUBLE, 0, s->comm);
 }
 
 static void print_summary(const mpc_sim *s, const mpc_results *r)
@@ -720,13 +737,13 @@ void sim_run(mpc_sim *s, mpc_results *res)
         timers_report(&s->timers, s->comm, res->updates, stdout);
 }
 
-const double *sim_profile(const mpc_sim *s) { return s->profile_sum; }
+const double *sim_profile(const mpc_sim *s) { return s->profile_mean; }
 
 int sim_mode_spectrum(const mpc_sim *s, double *radius, const double **mean, const double **err)
 {
     if (!s->sc.has_vesicle)
         return -1;
-    *radius = s->radius_total;
+    *radius = s->radius_mean;
     *mean = s->mode_mean;
     *err = s->mode_err;
     return s->nmodes;
@@ -747,12 +764,13 @@ void sim_destroy(mpc_sim **sp)
     free(s->prof_mass);
     free(s->prof_mom);
     free(s->reduce_buf);
-    free(s->profile_sum);
+    free(s->profile_mean);
     series_destroy(&s->eta);
     series_destroy(&s->stress[0]);
     series_destroy(&s->stress[1]);
     series_destroy(&s->temperature);
-    series_destroy(&s->eta_pois);
+    series_destroy(&s->curvature);
+    series_destroy(&s->profiles);
     series_destroy(&s->slope);
     if (s->sc.has_vesicle) {
         vesicle_destroy(&s->ves);
@@ -767,8 +785,8 @@ void sim_destroy(mpc_sim **sp)
         free(s->mode_err);
         free(s->pos_buf);
         free(s->skip);
-        mpc_series *all[] = {&s->eta_i, &s->theta, &s->asph, &s->ycm,
-                             &s->mem_t, &s->bond_var, &s->area, &s->length};
+        mpc_series *all[] = {&s->eta_i, &s->theta, &s->asph,   &s->ycm,   &s->mem_t,
+                             &s->bond_var, &s->area, &s->length, &s->radius};
         for (size_t k = 0; k < sizeof all / sizeof all[0]; k++)
             series_destroy(all[k]);
     }

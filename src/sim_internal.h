@@ -41,9 +41,10 @@ struct mpc_sim {
     int have_output;
     mpc_h5md out;
     int sid[S_COUNT];
-    mpc_series eta, stress[2], temperature, eta_pois, slope;
-    double *profile_sum; /* sum over kept windows, then the mean */
-    long profile_windows;
+    /* One value per sample (profiles: L_y values per sample); the summary skips the leading
+     * run.discard fraction, so that it does not depend on where a run was restarted. */
+    mpc_series eta, stress[2], temperature, curvature, slope, profiles;
+    double *profile_mean; /* at the end, every rank */
     double next_progress, t0;
 
     /* Vesicle (has_vesicle only). Shape observables and the spectrum live on rank 0, the owner. */
@@ -54,13 +55,12 @@ struct mpc_sim {
     int nmodes;
     double *mode_a, *mode_b, *mode_window; /* window sums of a_n^2 (n = 0..nmax), then b_n^2 */
     long mode_window_count;
-    mpc_series *mode_series; /* per n: window means of (a_n^2 + b_n^2) / 2, kept samples */
+    mpc_series *mode_series; /* per n: window means of (a_n^2 + b_n^2) / 2 */
     double *mode_mean, *mode_err; /* at the end, every rank */
-    double radius_total;
-    long radius_count;
+    double radius_window, radius_mean;
+    mpc_series radius;
     double *pos_buf;
     mpc_series eta_i, theta, asph, ycm, mem_t, bond_var, area, length;
-    double area_err_max, length_err_max;
     long long leaks_max;
 };
 

@@ -123,12 +123,27 @@ def _decode(x):
     return x
 
 
+def monotonic_rows(step):
+    """Indices of the rows that form the latest strictly increasing history of step: a row is
+    dropped when a later row has the same or a smaller step (output appended after a restart
+    from an earlier checkpoint)."""
+    step = np.asarray(step)
+    if len(step) < 2 or np.all(np.diff(step) > 0):
+        return np.arange(len(step))
+    later_min = np.minimum.accumulate(step[::-1])[::-1]  # min over rows i..end
+    keep = np.ones(len(step), dtype=bool)
+    keep[:-1] = step[:-1] < later_min[1:]
+    return np.flatnonzero(keep)
+
+
 class Series:
     """One observables/<name> group: step [T], time [T], value [T] or [T][k]."""
 
-    def __init__(self, name, step, time, value, unit, kept):
+    def __init__(self, name, step, time, value, unit, kept, rows=None):
         self.name, self.step, self.time, self.value, self.unit = name, step, time, value, unit
         self.kept = kept  # boolean mask: sample used for statistics
+        # for a lazily read value (an h5py dataset): its row of each sample
+        self.rows = np.arange(len(step)) if rows is None else rows
 
     def __len__(self):
         return len(self.step)
@@ -146,12 +161,16 @@ class Run:
             self.f = h5py.File(path, "r")
         except OSError as e:
             raise SystemExit("%s: cannot open as HDF5 (%s)" % (path, e))
+        if "observables" not in self.f and "rng" in self.f and "root" in self.f:
+            raise SystemExit("%s: a checkpoint (for mpcves run --restart), not an output file"
+                             % path)
         if "observables" not in self.f or "parameters" not in self.f:
             raise SystemExit("%s: not an mpcves output file (no observables/ or parameters/)"
                              % path)
         self.discard = float(self.param("run", "discard", 0.1)) if discard is None else discard
         self.steps = self.param("run", "steps", None)
         self._fallback_warned = False
+        self._rewind_warned = False
 
     def close(self):
         self.f.close()
@@ -235,10 +254,19 @@ class Run:
         step = g["step"][:n]
         time = g["time"][:n]
         unit = _decode(g["value"].attrs.get("unit", ""))
+        rows = monotonic_rows(step)
+        if len(rows) < n and not self._rewind_warned:
+            print("warning: %s: %s has steps that do not increase (output appended after a "
+                  "restart from an earlier checkpoint?); using the latest history, %d of %d rows "
+                  "(likewise in every series)" % (self.path, g.name, len(rows), n),
+                  file=sys.stderr)
+            self._rewind_warned = True
+        step, time = step[rows], time[rows]
         if lazy:  # the h5py dataset itself (rows beyond n may exist in a file being written)
-            return Series(name, step, time, g["value"], unit, self.kept_mask(step))
+            return Series(name, step, time, g["value"], unit, self.kept_mask(step), rows)
         value = g["value"][:n] if column is None else g["value"][:n, column]
-        return Series(name, step, time, np.asarray(value, dtype=float), unit, self.kept_mask(step))
+        return Series(name, step, time, np.asarray(value, dtype=float)[rows], unit,
+                      self.kept_mask(step))
 
     def positions(self):
         """particles/membrane/position as a Series whose value is the h5py dataset

@@ -21,6 +21,7 @@ example:  tools/shape.py run.h5 --instantaneous 8
 import os
 import sys
 
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import mpcves_h5 as m  # noqa: E402
 import numpy as np  # noqa: E402
@@ -77,7 +78,7 @@ def shape_figure(run, args, png):
     nonstar = 0
     chunk = 2048  # samples read at a time (the kept samples are a contiguous tail)
     for c0 in range(0, len(idx), chunk):
-        sel = idx[c0:c0 + chunk]
+        sel = pos.rows[idx[c0:c0 + chunk]]
         block = np.asarray(pos.value[sel[0]:sel[-1] + 1], dtype=float)[sel - sel[0]]
         for p in block:
             q, th, (big, small) = eigenframe(p, lx)
@@ -138,7 +139,7 @@ def shape_figure(run, args, png):
     fig, ax = plt.subplots(figsize=(6.4, 6.2))
     nshow = min(args.instantaneous, ns)
     for j, i in enumerate(np.linspace(0, ns - 1, nshow).round().astype(int) if nshow else []):
-        q, _, _ = eigenframe(np.asarray(pos.value[idx[i]], dtype=float), lx)
+        q, _, _ = eigenframe(np.asarray(pos.value[pos.rows[idx[i]]], dtype=float), lx)
         q = np.vstack((q, q[:1])) / R0
         ax.plot(q[:, 0], q[:, 1], "-", color="0.7", lw=0.8,
                 label="instantaneous (%d)" % nshow if j == 0 else None)

@@ -10,7 +10,8 @@ the files differ in dt); runs with the same parameters and lambda (e.g. seeds) a
 errors combined as independent.  Without vesicle runs, sweep.png shows <eta> against dt with the
 formula instead.
 
-A file that cannot be read (e.g. not yet written) is reported and left out.
+A file that cannot be read (e.g. not yet written) is reported and left out; checkpoints
+(*.ckpt.h5, which a glob such as runs/*.h5 also matches) are skipped.
 
 example:  tools/sweep.py runs/lambda_*.h5 -o plots/
 """
@@ -19,6 +20,7 @@ import csv
 import os
 import sys
 
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import mpcves_h5 as m  # noqa: E402
 import numpy as np  # noqa: E402
@@ -182,7 +184,11 @@ def main():
                    help="CSV output (default: OUTDIR/[prefix]sweep.csv)")
     args = p.parse_args()
     rows, failed = [], 0
-    for path in args.files:
+    ckpt = [f for f in args.files if f.endswith(".ckpt.h5")]
+    if ckpt:
+        print("note: %d checkpoint file%s (*.ckpt.h5) skipped" % (len(ckpt), "s" if len(ckpt) > 1
+                                                                 else ""), file=sys.stderr)
+    for path in (f for f in args.files if not f.endswith(".ckpt.h5")):
         try:
             rows.append(row_of(path, args.discard))
         except (SystemExit, KeyError, OSError, ValueError) as e:
