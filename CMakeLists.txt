@@ -27,7 +27,7 @@ add_compile_options(-Wall -Wextra -Wshadow -Wno-unused-parameter)
 add_library(mpccore STATIC
   src/error.c src/scene.c src/solvent.c src/stream.c src/cells.c src/collide.c
   src/domain.c src/rng.c src/theory.c src/stats.c src/timers.c
-  src/h5md.c src/sim.c src/membrane.c src/couple.c src/modes.c src/vesicle.c src/checkpoint.c)
+  src/h5md.c src/sim.c src/membrane.c src/couple.c src/modes.c src/vesicle.c src/checkpoint.c src/fields.c src/xdmf.c)
 target_include_directories(mpccore PUBLIC src ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(mpccore PUBLIC _DEFAULT_SOURCE ${HDF5_DEFINITIONS} MPCVES_VERSION="${PROJECT_VERSION}")
 target_link_libraries(mpccore PUBLIC MPI::MPI_C ${HDF5_C_LIBRARIES} GSL::gsl

@@ -228,6 +228,18 @@ void checkpoint_write(mpc_sim *s, const char *path)
     g = H5Gcreate2(f, "local", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     hsize_t da[2] = {(hsize_t)P, (hsize_t)K}, sa[2] = {(hsize_t)r, 0}, ca[2] = {1, (hsize_t)K};
     put(g, "acc", H5T_NATIVE_DOUBLE, 2, da, sa, ca, acc);
+    if (s->have_fields) {
+        /* per-rank field window, padded to the widest slab */
+        int mine = fields_acc_len(&s->fields), widest;
+        MPI_Allreduce(&mine, &widest, 1, MPI_INT, MPI_MAX, s->comm);
+        double *fa = mpc_calloc((size_t)widest + 1, sizeof *fa);
+        memcpy(fa, s->fields.acc, (size_t)mine * sizeof *fa);
+        fa[widest] = (double)s->fields.windows;
+        hsize_t df[2] = {(hsize_t)P, (hsize_t)widest + 1}, sf[2] = {(hsize_t)r, 0},
+                cf[2] = {1, (hsize_t)widest + 1};
+        put(g, "fields", H5T_NATIVE_DOUBLE, 2, df, sf, cf, fa);
+        free(fa);
+    }
     H5Gclose(g);
     free(acc);
 
@@ -521,6 +533,24 @@ void checkpoint_read(mpc_sim *s, const char *path)
             add_acc(s, acc);
     }
     free(acc);
+
+    if (s->have_fields) {
+        /* the fields file continues at the checkpoint's slice; its window is restored on the same
+         * ranks and restarted otherwise */
+        fields_close(&s->fields);
+        fields_open(&s->fields, &s->sc, &s->dom, s->fields_file, (long)(step / s->sc.fields_every));
+        int mine = fields_acc_len(&s->fields), widest;
+        MPI_Allreduce(&mine, &widest, 1, MPI_INT, MPI_MAX, s->comm);
+        if (same) {
+            double *fa = mpc_malloc(((size_t)widest + 1) * sizeof *fa);
+            hsize_t df[2] = {(hsize_t)P, (hsize_t)widest + 1}, sf[2] = {(hsize_t)r, 0},
+                    cf[2] = {1, (hsize_t)widest + 1};
+            get(&rd, "local/fields", H5T_NATIVE_DOUBLE, 2, df, sf, cf, fa);
+            memcpy(s->fields.acc, fa, (size_t)mine * sizeof *fa);
+            s->fields.windows = (long)fa[widest];
+            free(fa);
+        }
+    }
 
     /* Rank 0's summary state (every rank reads the scalars). */
     double sc[NSCALARS];

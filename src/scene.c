@@ -91,6 +91,10 @@ static const key_spec KEYS[] = {
     {"run", "max_hours", K_REAL, "0", 0, 1e6, 0, 0, NULL, "h (wall clock)",
      "stop with a checkpoint before this much time has passed (0: no limit)", OFF(max_hours)},
 
+    {"run", "fields_every", K_LONG, "0", 0, 1e15, 0, 0, NULL, "steps",
+     "write time-averaged flow fields (OUTPUT.fields.h5, OUTPUT.xdmf) every this many steps; "
+     "0: none; a multiple of sample_every", OFF(fields_every)},
+
     {"vesicle", "reduced_area", K_REAL, "0.8", 0.3, 1, 0, 0, NULL, "-",
      "S* = S0 / (pi R0^2)", OFF(reduced_area)},
     {"vesicle", "radius", K_REAL, "7.6", 0, 1e4, 1, 0, NULL, "cells",
@@ -498,6 +502,9 @@ static void derive(parse_state *ps, mpc_scene *sc)
     if (sc->sample_every > sc->steps)
         fail(ps, "%s: [run] sample_every = %ld exceeds steps = %ld; nothing would be sampled", p,
              sc->sample_every, sc->steps);
+    if (sc->fields_every && sc->fields_every % sc->sample_every)
+        fail(ps, "%s: [run] fields_every = %ld must be a multiple of sample_every = %ld (so that each "
+                 "field slice has a membrane sample beside it)", p, sc->fields_every, sc->sample_every);
     if (!sc->has_vesicle && !isnan(sc->mach_target))
         fail(ps, "%s: [solvent] mach derives dt only in a scene with a [vesicle]; give solvent.dt", p);
     sc->eta_formula = theory_viscosity(sc->density, sc->dt, sc->kT, 1.0);

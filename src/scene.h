@@ -38,6 +38,7 @@ typedef struct {
     char checkpoint[512]; /* "auto": OUTPUT with .h5 -> .ckpt.h5; "none": never */
     long checkpoint_every; /* steps; 0: only at the end and when stopped */
     double max_hours;      /* wall-clock limit of this job; 0: none */
+    long fields_every;     /* steps between flow-field slices; 0: no fields file */
 
     /* [vesicle]: present only if the scene has a [vesicle] section */
     int has_vesicle;

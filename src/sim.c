@@ -18,6 +18,7 @@
 #include "vesicle.h"
 #include "sim_internal.h"
 #include "checkpoint.h"
+#include "xdmf.h"
 #include <signal.h>
 
 /* Rows next to each wall left out of the profile fits: the no-slip layer is a cell or two thick. */
@@ -248,6 +249,11 @@ mpc_sim *sim_create(MPI_Comm comm, const mpc_scene *sc, const char *scene_text, 
     s->reduce_buf = mpc_calloc((size_t)s->reduce_len * 2, sizeof(double));
     s->profile_mean = mpc_calloc((size_t)ly, sizeof(double));
 
+    s->have_fields = sc->fields_every > 0 && strcmp(sc->output, "none") != 0;
+    if (s->have_fields) {
+        fields_path(sc->output, s->fields_file, sizeof s->fields_file);
+        fields_open(&s->fields, sc, &s->dom, s->fields_file, -1);
+    }
     if (restart)
         checkpoint_read(s, restart);
     open_output(s, scene_text, noverrides, overrides, restart != NULL);
@@ -483,9 +489,19 @@ static void step(mpc_sim *s)
         accumulate_profile(s);
     if (profile_step && sc->has_vesicle && s->rank == s->ves.owner)
         accumulate_modes(s);
+    if (profile_step && s->have_fields)
+        fields_accumulate(&s->fields, &s->sol);
     int sampling = s->step % sc->sample_every == 0;
     if (sampling)
         sample(s);
+    if (s->have_fields && s->step % sc->fields_every == 0) {
+        fields_write(&s->fields, s->step, s->step * sc->dt);
+        if (s->rank == 0) {
+            if (s->have_output)
+                h5md_flush(&s->out); /* the sidecar points at the membrane samples */
+            xdmf_write(sc, s->fields_file, (long)s->fields.rows, s->fields.nfields);
+        }
+    }
     timer_stop(&s->timers, TIMER_OBSERVE);
 
     if (sampling && s->rank == 0) {
@@ -756,6 +772,8 @@ void sim_destroy(mpc_sim **sp)
         return;
     if (s->rank == 0 && s->have_output)
         h5md_close(&s->out);
+    if (s->have_fields)
+        fields_close(&s->fields);
     domain_destroy(&s->dom);
     solvent_destroy(&s->sol);
     cells_destroy(&s->cells);

@@ -5,6 +5,7 @@
 
 #include "sim.h"
 #include "vesicle.h"
+#include "fields.h"
 
 enum { S_VISCOSITY, S_STRESS, S_TEMPERATURE, S_PARTICLES, S_MOMENTUM, S_PROFILE, S_POISEUILLE,
        S_ETA_I, S_INCLINATION, S_GYRATION, S_ASPHERICITY, S_COM, S_AREA, S_LENGTH, S_LEAKS,
@@ -46,6 +47,11 @@ struct mpc_sim {
     mpc_series eta, stress[2], temperature, curvature, slope, profiles;
     double *profile_mean; /* at the end, every rank */
     double next_progress, t0;
+
+    /* Flow fields (run.fields_every > 0 and an output file). */
+    int have_fields;
+    mpc_fields fields;
+    char fields_file[600];
 
     /* Vesicle (has_vesicle only). Shape observables and the spectrum live on rank 0, the owner. */
     mpc_vesicle ves;

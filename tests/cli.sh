@@ -79,5 +79,25 @@ assert "cells_x = 24" in f["parameters/scene"][()].decode()
 PY
 then passes=$((passes + 1)); else echo "FAIL h5py read of good.h5"; fails=$((fails + 1)); fi
 
+# Flow fields: the right shape, density n on average, and a linear mean Couette profile in y.
+if timeout 120 "$mpiexec" -n 2 "$mpcves" run good.ini --set run.steps=2000 --set run.fields_every=500 -o fields.h5 > f.txt 2>&1 &&
+   [ -f fields.xdmf ] && grep -q 'fields.fields.h5:/fields/velocity_x' fields.xdmf &&
+   /usr/bin/python3 - <<'PY'
+import h5py, numpy as np
+f = h5py.File("fields.fields.h5", "r")
+for name in ["density", "velocity_x", "velocity_y"]:
+    assert f["fields/" + name].shape == (4, 24, 10), (name, f["fields/" + name].shape)
+assert list(f["fields/step"][:]) == [500, 1000, 1500, 2000]
+d = f["fields/density"][:]
+assert abs(d.mean() - 10) < 1e-5, d.mean()
+u = f["fields/velocity_x"][:].mean(axis=(0, 1))
+y = np.arange(10) + 0.5
+slope, icpt = np.polyfit(y[2:-2], u[2:-2], 1)
+resid = u[2:-2] - (slope * y[2:-2] + icpt)
+assert abs(slope / (2 * 0.2 / 10) - 1) < 0.1, slope
+assert np.abs(resid).max() < 0.02, resid
+PY
+then passes=$((passes + 1)); else echo "FAIL fields file"; cat f.txt | tail -5; fails=$((fails + 1)); fi
+
 echo "cli: $passes passed, $fails failed"
 [ $fails -eq 0 ]

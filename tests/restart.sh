@@ -21,13 +21,15 @@ bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
 run() { timeout 300 "$mpiexec" -n "$1" "$mpcves" run "$scene" --set run.sample_every=100 "${@:2}"; }
 
 # 1. bitwise continuation
-run 2 --set run.steps=2000 -o full.h5 > full.txt 2>&1 || bad "full run"
-run 2 --set run.steps=1000 -o half.h5 > half1.txt 2>&1 || bad "first leg"
+F="--set run.fields_every=500"
+run 2 --set run.steps=2000 $F -o full.h5 > full.txt 2>&1 || bad "full run"
+run 2 --set run.steps=1250 $F -o half.h5 > half1.txt 2>&1 || bad "first leg"
 cp half.ckpt.h5 leg1.ckpt.h5
 cp half.h5 leg1.h5
-run 2 --set run.steps=2000 -o half.h5 --restart half.ckpt.h5 > half2.txt 2>&1 || bad "second leg"
-grep -q "restarted from half.ckpt.h5 at step 1000 (same ranks" half2.txt || bad "restart message"
-if h5diff full.h5 half.h5 /observables /observables && h5diff full.h5 half.h5 /particles /particles; then ok; else bad "restart is not bitwise identical"; fi
+run 2 --set run.steps=2000 $F -o half.h5 --restart half.ckpt.h5 > half2.txt 2>&1 || bad "second leg"
+grep -q "restarted from half.ckpt.h5 at step 1250 (same ranks" half2.txt || bad "restart message"
+if h5diff full.h5 half.h5 /observables /observables && h5diff full.h5 half.h5 /particles /particles &&
+   h5diff full.fields.h5 half.fields.h5 /fields /fields; then ok; else bad "restart is not bitwise identical"; fi
 if diff <(grep -E "eta_I|<A>|viscosity \(wall" full.txt) <(grep -E "eta_I|<A>|viscosity \(wall" half2.txt) > /dev/null; then ok; else bad "summaries differ"; fi
 # h5diff can tell two runs apart (so the check above can fail)
 run 2 --set run.steps=2000 --set run.seed=9 -o other.h5 > /dev/null 2>&1
@@ -68,13 +70,14 @@ expect_refusal not-hdf5 "notes.txt: cannot be opened as HDF5" --restart notes.tx
 expect_refusal not-checkpoint "full.h5: is not an mpcves checkpoint" --restart full.h5
 head -c 3000 leg1.ckpt.h5 > truncated.h5
 expect_refusal truncated "truncated.h5: " --restart truncated.h5
-expect_refusal other-scene "comes from another scene (the checkpoint has solvent.dt=0.015" --set solvent.dt=0.012 --restart leg1.ckpt.h5
+expect_refusal other-scene "comes from another scene (the checkpoint has solvent.dt=0.015" $F --set solvent.dt=0.012 --restart leg1.ckpt.h5
 expect_refusal missing "nothere.h5: cannot be opened" --restart nothere.h5
 
 # 6. another number of ranks
 cp leg1.ckpt.h5 one.ckpt.h5
 cp leg1.h5 one.h5
-run 1 --set run.steps=1500 -o one.h5 --restart one.ckpt.h5 > one.txt 2>&1
+cp half.fields.h5 one.fields.h5
+run 1 --set run.steps=1500 $F -o one.h5 --restart one.ckpt.h5 > one.txt 2>&1
 if [ $? -eq 0 ] && grep -q "written on another number of ranks: particles redistributed and random streams reseeded" one.txt && grep -q "self-check: particles 5039 -> 5039 (ok)" one.txt; then ok; else bad "restart on 1 rank"; cat one.txt | head; fi
 
 echo "restart: $passes passed, $fails failed"

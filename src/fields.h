@@ -1,0 +1,49 @@
+/* fields.h — time-averaged flow fields on the cell grid, written collectively with parallel HDF5
+ * (MPI-IO) to OUTPUT.fields.h5. Talks MPI.
+ *
+ * Every profile_every steps each rank adds, per lab-frame cell (floor x, floor y), the mass and the
+ * momentum of its particles (all species, and the inner fluid apart when there is one). A rank holds
+ * the columns of its slab plus one on each side, because the grid shift lets a particle of its
+ * shifted columns sit in a neighbour's lab column; before writing, those halo columns are sent to
+ * the neighbour and added. Every run.fields_every steps the window means are written as one
+ * time slice of fields/<name>/value [T][cells_x][cells_y], each rank writing its slab's hyperslab.
+ * Names: density (particles per cell), velocity_x, velocity_y (mass-weighted), and with an inner
+ * fluid density_inner, velocity_x_inner, velocity_y_inner.
+ */
+#ifndef MPC_FIELDS_H
+#define MPC_FIELDS_H
+
+#include <hdf5.h>
+#include <mpi.h>
+
+#include "domain.h"
+#include "scene.h"
+#include "solvent.h"
+
+#define FIELDS_MAX 6
+
+typedef struct {
+    MPI_Comm comm;
+    int rank, left, right, size;
+    int lx, ly, col0, ncols, groups; /* groups: 1 (all) or 2 (all, inner) */
+    double *acc;                      /* [(ncols + 2) * ly][3 * groups]: count, mass, px, py... */
+    double *halo_out[2], *halo_in[2];
+    long windows;                     /* accumulations in the current window */
+    hid_t file, value[FIELDS_MAX], step, time;
+    hsize_t rows;
+    int nfields;
+} mpc_fields;
+
+/* Accumulator length per rank (for checkpoints). */
+int fields_acc_len(const mpc_fields *f);
+/* Collective. Creates (or, for a restart, reopens and cuts back to `rows` slices) path. */
+void fields_open(mpc_fields *f, const mpc_scene *sc, const mpc_domain *dom, const char *path,
+                 long append_rows);
+void fields_accumulate(mpc_fields *f, const mpc_solvent *s);
+/* Collective: writes the window means as a new time slice and clears the window. */
+void fields_write(mpc_fields *f, long step, double time);
+void fields_close(mpc_fields *f);
+/* The fields file of an output file name ("run.h5" -> "run.fields.h5"). */
+void fields_path(const char *output, char *buf, size_t len);
+
+#endif
