@@ -6,7 +6,8 @@
  * the columns of its slab plus one on each side, because the grid shift lets a particle of its
  * shifted columns sit in a neighbour's lab column; before writing, those halo columns are sent to
  * the neighbour and added. Every run.fields_every steps the window means are written as one
- * time slice of fields/<name>/value [T][cells_x][cells_y], each rank writing its slab's hyperslab.
+ * time slice of fields/<name> [T][cells_x][cells_y] (with fields/step and fields/time), each rank
+ * writing its slab's hyperslab.
  * Names: density (particles per cell), velocity_x, velocity_y (mass-weighted), and with an inner
  * fluid density_inner, velocity_x_inner, velocity_y_inner.
  */

@@ -154,7 +154,7 @@ static void check_hard_case(const char *label, char *const *over)
 {
     static const char SMALL[] =
         "[box]\ncells_x = 32\ncells_y = 16\n[solvent]\ndt = 0.015\n"
-        "[vesicle]\nradius = 3\nbeads = 96\nsubsteps = 16\narea_stiffness = 0.05\ndisk_radius = 1.5\n"
+        "[vesicle]\nradius = 3\nbeads = 96\nsubsteps = 16\narea_stiffness = 0.2\ndisk_radius = 1.5\n"
         "[run]\nsteps = 6000\nsample_every = 100\ndiscard = 0\noutput = none\n";
     mpc_scene sc = test_scene(SMALL, over);
     mpc_sim *sim = sim_create(MPI_COMM_WORLD, &sc, SMALL, 0, NULL, 0, NULL);
@@ -190,12 +190,15 @@ int main(int argc, char **argv)
 {
     MPI_Init(&argc, &argv);
     Suite *s = suite_create("vesicle");
-    TCase *tc = tcase_create("vesicle");
-    tcase_set_timeout(tc, 900);
-    tcase_add_test(tc, equilibrium_spectrum_in_solvent);
-    tcase_add_test(tc, paper_case_holds_area_length_and_membrane);
-    tcase_add_test(tc, one_and_two_ranks_agree_with_a_vesicle);
-    tcase_add_test(tc, hard_cases_stay_stable);
-    suite_add_tcase(s, tc);
+    /* one case each, so that CK_RUN_CASE=hard (for example) runs one alone */
+    const char *names[] = {"spectrum", "paper", "ranks", "hard"};
+    const TTest *tests[] = {equilibrium_spectrum_in_solvent, paper_case_holds_area_length_and_membrane,
+                            one_and_two_ranks_agree_with_a_vesicle, hard_cases_stay_stable};
+    for (int k = 0; k < 4; k++) {
+        TCase *tc = tcase_create(names[k]);
+        tcase_set_timeout(tc, 900);
+        tcase_add_test(tc, tests[k]);
+        suite_add_tcase(s, tc);
+    }
     return mpitest_run(s);
 }

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Checks of the analysis tools in tools/ (Python, Debian's /usr/bin/python3 with numpy, h5py and
-# matplotlib): a tiny vesicle run and a tiny solvent run on 1 rank, each a few seconds, then every
-# tool on them; each must exit 0 and write its non-empty PNGs.  Usage: tools.sh MPCVES MPIEXEC
+# matplotlib): a tiny vesicle run and a tiny solvent run on 1 rank, each a few seconds (both also
+# writing flow fields, NAME.fields.h5), then every tool on them; each must exit 0 and write its
+# non-empty PNGs.  Usage: tools.sh MPCVES MPIEXEC
 set -u
 if [ $# -ne 2 ]; then
     echo "usage: $0 MPCVES MPIEXEC" >&2
@@ -40,8 +41,16 @@ run() {
         fail "simulation $name (rc $?)" "$name.run.txt"
     fi
 }
-run ves "$input/vesicle_demo.ini" --set run.steps=3000 --set run.sample_every=100
-run sol "$input/demo.ini" --set run.steps=2000
+run ves "$input/vesicle_demo.ini" --set run.steps=3000 --set run.sample_every=100 \
+    --set run.fields_every=1000
+run sol "$input/demo.ini" --set run.steps=2000 --set run.fields_every=500
+for name in ves sol; do
+    if [ -s "$work/$name.fields.h5" ]; then
+        pass
+    else
+        fail "simulation $name wrote no $name.fields.h5" "$name.run.txt"
+    fi
+done
 
 # tool LABEL OUTDIR "PNG ..." TOOL ARGS...: exit 0, no traceback, every listed file non-empty.
 tool() {
@@ -69,9 +78,13 @@ tool shape-ves "$work/ves" "shape.png spectrum.png" shape.py ves.h5
 tool profile-ves "$work/ves" profile.png profile.py ves.h5
 tool profile-sol "$work/sol" profile.png profile.py sol.h5
 tool sweep "$work/sweep" "sweep.png sweep.csv" sweep.py ves.h5 sol.h5
+tool fields-ves "$work/ves" "fields.png fields_profile.png" fields.py ves.h5
+tool fields-sol "$work/sol" "fields.png fields_profile.png" fields.py sol.h5
+tool fields-direct "$work/direct" "fields.png fields_profile.png" fields.py sol.fields.h5 \
+    --discard 0.5
 
 # The printed means are finite (no NaN from a missing or empty series).
-for label in timeseries-ves timeseries-sol profile-ves profile-sol sweep; do
+for label in timeseries-ves timeseries-sol profile-ves profile-sol sweep fields-ves fields-sol; do
     if [ -f "$label.txt" ] && grep -Eiq '(^|[^a-z])nan([^a-z]|$)' "$label.txt"; then
         fail "$label printed NaN" "$label.txt"
     else
@@ -87,6 +100,32 @@ else
     fail "sweep table or CSV rows" sweep.txt
 fi
 
+# fields.py printed its numbers: the vesicle run's inner fluid, the solvent run's mean density
+# (particles are conserved: exactly n = 10) and its bulk slope within 20% of 2 v_wall/L_y.
+if [ -f fields-ves.txt ] && grep -q '^inner fluid: <N_in> = ' fields-ves.txt \
+    && grep -q '^max |u_y| of the mean field = ' fields-ves.txt; then
+    pass
+else
+    fail "fields.py on the vesicle run: no inner-fluid or u_y line" fields-ves.txt
+fi
+if [ -f fields-sol.txt ] && grep -q '^mean density 10 particles/cell' fields-sol.txt \
+    && awk '/^slope ratio / { r = $(NF - 4) } END { exit !(r > 0.8 && r < 1.2) }' fields-sol.txt
+then
+    pass
+else
+    fail "fields.py on the solvent run: mean density or slope ratio" fields-sol.txt
+fi
+
+# fields.py on a run without a fields file: a one-line error and a non-zero exit, no traceback.
+cp sol.h5 nofields.h5
+if "$tools/fields.py" nofields.h5 -o "$work/nofields" > fields-none.txt 2>&1; then
+    fail "fields.py accepted a run without a fields file" fields-none.txt
+elif grep -q Traceback fields-none.txt || ! grep -q 'no fields file' fields-none.txt; then
+    fail "fields.py without a fields file: no clear message" fields-none.txt
+else
+    pass
+fi
+
 # shape.py on a run without a vesicle: a one-line error and a non-zero exit, no traceback.
 if "$tools/shape.py" sol.h5 -o "$work/sol" > shape-sol.txt 2>&1; then
     fail "shape.py accepted a file without a vesicle" shape-sol.txt
@@ -97,7 +136,7 @@ else
 fi
 
 # Every tool answers --help.
-for t in timeseries blocking shape profile sweep; do
+for t in timeseries blocking shape profile sweep fields; do
     if "$tools/$t.py" --help > help.txt 2>&1 && grep -q usage help.txt; then
         pass
     else
