@@ -96,6 +96,9 @@ slope, icpt = np.polyfit(y[2:-2], u[2:-2], 1)
 resid = u[2:-2] - (slope * y[2:-2] + icpt)
 assert abs(slope / (2 * 0.2 / 10) - 1) < 0.1, slope
 assert np.abs(resid).max() < 0.02, resid
+import xml.dom.minidom
+doc = xml.dom.minidom.parse("fields.xdmf")   # well-formed, one time step per slice
+assert len(doc.getElementsByTagName("Time")) == 4
 PY
 then passes=$((passes + 1)); else echo "FAIL fields file"; cat f.txt | tail -5; fails=$((fails + 1)); fi
 
