@@ -121,6 +121,8 @@ static const key_spec KEYS[] = {
     {"vesicle", "eta_out", K_REAL_AUTO, "auto", 0, 1e9, 1, 0, NULL, "m_out/time",
      "reference outer viscosity, e.g. from a matching solvent run (auto: the formula)",
      OFF(eta_out_given)},
+    {"vesicle", "eta_out_error", K_REAL, "0", 0, 1e9, 0, 0, NULL, "m_out/time",
+     "error bar of vesicle.eta_out; it enters the error bar of <eta_I>", OFF(eta_out_error)},
     {"vesicle", "modes", K_INT, "16", 2, 1e4, 0, 0, NULL, "-",
      "highest Fourier mode of the shape spectrum", OFF(modes)},
     {"vesicle", "disk_radius", K_REAL, "1", 0.5, 5, 0, 0, NULL, "r0",

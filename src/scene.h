@@ -45,6 +45,7 @@ typedef struct {
     double reduced_area, radius, viscosity_contrast, bending, reduced_shear_rate, bead_mass;
     double bond_stiffness, area_stiffness, x0, y0, eta_out_given; /* NaN = auto */
     double disk_factor; /* r_v / r0 */
+    double eta_out_error; /* error bar of a scene-given eta_out */
     int beads, substeps, modes, accept_limits, skip_collision;
 
     /* Derived with a vesicle (see scene.c derive()): */

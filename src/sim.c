@@ -554,6 +554,11 @@ static double largest_deviation(const mpc_sim *s, const mpc_series *v)
 static void summarize_vesicle(mpc_sim *s, mpc_results *res)
 {
     mean_err(s, &s->eta_i, &res->eta_intrinsic, &res->eta_intrinsic_err);
+    /* the reference viscosity's own error: d eta_I / d eta_out = -eta / (eta_out^2 phi) */
+    double eta_mean, e_eta;
+    mean_err(s, &s->eta, &eta_mean, &e_eta);
+    double deriv = eta_mean / (s->sc.eta_out * s->sc.eta_out * s->sc.phi);
+    res->eta_intrinsic_err = hypot(res->eta_intrinsic_err, deriv * s->sc.eta_out_error);
     mean_err(s, &s->theta, &res->theta, &res->theta_err);
     res->theta_sd = spread(s, &s->theta);
     mean_err(s, &s->asph, &res->asphericity, &res->asphericity_err);
