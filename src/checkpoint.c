@@ -302,10 +302,8 @@ static void refuse(const reader *rd, const char *what)
                  rd->path, what);
 }
 
-/* Reads count elements at start of dataset name (whole 1D dataset if start/count NULL); checks its
- * size. Every rank must call it (metadata reads are collective-safe; data read independently). */
-static void get(const reader *rd, const char *name, hid_t type, int nd, const hsize_t *dims,
-                const hsize_t *start, const hsize_t *count, void *buf)
+/* Collective: every rank sees the same metadata, so every rank refuses together. */
+static hid_t open_or_refuse(const reader *rd, const char *name)
 {
     hid_t d;
     H5E_BEGIN_TRY { d = H5Dopen2(rd->f, name, H5P_DEFAULT); }
@@ -315,6 +313,15 @@ static void get(const reader *rd, const char *name, hid_t type, int nd, const hs
         snprintf(msg, sizeof msg, "no dataset %s (truncated, or not a checkpoint)", name);
         refuse(rd, msg);
     }
+    return d;
+}
+
+/* Reads count elements at start of dataset name (whole 1D dataset if start/count NULL); checks its
+ * size. Every rank must call it (metadata reads are collective-safe; data read independently). */
+static void get(const reader *rd, const char *name, hid_t type, int nd, const hsize_t *dims,
+                const hsize_t *start, const hsize_t *count, void *buf)
+{
+    hid_t d = open_or_refuse(rd, name);
     hid_t fs = H5Dget_space(d);
     hsize_t have[3] = {0}, elements = 1;
     int ndh = H5Sget_simple_extent_dims(fs, have, NULL);
@@ -363,14 +370,7 @@ static void get(const reader *rd, const char *name, hid_t type, int nd, const hs
 
 static long long dataset_length(const reader *rd, const char *name)
 {
-    hid_t d;
-    H5E_BEGIN_TRY { d = H5Dopen2(rd->f, name, H5P_DEFAULT); }
-    H5E_END_TRY;
-    if (d < 0) {
-        char msg[300];
-        snprintf(msg, sizeof msg, "no dataset %s (truncated, or not a checkpoint)", name);
-        refuse(rd, msg);
-    }
+    hid_t d = open_or_refuse(rd, name);
     hid_t fs = H5Dget_space(d);
     hsize_t n = 0;
     H5Sget_simple_extent_dims(fs, &n, NULL);
