@@ -67,6 +67,8 @@ static void write_key(void *user, const char *section, const char *key, const ch
         g = H5Gopen2(ctx->parameters, section, H5P_DEFAULT);
     else
         g = group(ctx->parameters, section);
+    if (H5Aexists(g, key) > 0) /* a restart updates what may change between legs */
+        H5Adelete(g, key);
     char *end;
     double v = strtod(value, &end);
     if (*value && !*end)
@@ -126,7 +128,7 @@ int h5md_create(mpc_h5md *h, const char *path, const mpc_scene *sc, const char *
     return 0;
 }
 
-int h5md_open_append(mpc_h5md *h, const char *path, long rows)
+int h5md_open_append(mpc_h5md *h, const char *path, long rows, const mpc_scene *sc)
 {
     memset(h, 0, sizeof *h);
     H5E_BEGIN_TRY
@@ -142,6 +144,8 @@ int h5md_open_append(mpc_h5md *h, const char *path, long rows)
         return -1;
     h->append = 1;
     h->append_rows = (hsize_t)rows;
+    visit_ctx ctx = {h->parameters};
+    scene_visit(sc, write_key, &ctx); /* run.steps and the like of this leg */
     return 0;
 }
 

@@ -41,8 +41,9 @@ int h5md_create(mpc_h5md *h, const char *path, const mpc_scene *sc, const char *
                 int noverrides, char *const *overrides);
 /* Reopens an existing output for a restart at sample `rows`: the series calls below then open the
  * existing datasets and cut them back to `rows` samples (a run killed after its last checkpoint may
- * have written more). Returns -1 if the file cannot be opened for writing. */
-int h5md_open_append(mpc_h5md *h, const char *path, long rows);
+ * have written more); parameters/<section> is updated to this leg's keys (run.steps may have grown;
+ * the physics keys cannot differ). Returns -1 if the file cannot be opened for writing. */
+int h5md_open_append(mpc_h5md *h, const char *path, long rows, const mpc_scene *sc);
 /* A numeric attribute under parameters/derived. */
 void h5md_derived(mpc_h5md *h, const char *name, double value);
 /* Declares observables/name; width 0 for a scalar per sample. Returns the series handle. */

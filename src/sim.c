@@ -105,7 +105,7 @@ static void open_output(mpc_sim *s, const char *scene_text, int nover, char *con
                       "is writable, or pass -o PATH",
              sc->path, sc->output);
     if (s->rank == 0)
-        failed = append ? h5md_open_append(&s->out, sc->output, s->step / sc->sample_every) != 0
+        failed = append ? h5md_open_append(&s->out, sc->output, s->step / sc->sample_every, sc) != 0
                         : h5md_create(&s->out, sc->output, sc, scene_text, nover, over) != 0;
     MPI_Bcast(&failed, 1, MPI_INT, 0, s->comm);
     if (failed)
