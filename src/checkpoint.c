@@ -48,6 +48,12 @@ static void add_acc(mpc_sim *s, const double *a)
     }
 }
 
+/* How many series root_series lists (the capacity its arrays need). */
+static int root_series_count(const mpc_sim *s)
+{
+    return 7 + (s->sc.has_vesicle ? 9 + s->nmodes + 1 : 0);
+}
+
 /* The series rank 0 keeps, by name, in a fixed order. */
 static int root_series(mpc_sim *s, mpc_series **list, char names[][32])
 {
@@ -82,6 +88,9 @@ static int root_series(mpc_sim *s, mpc_series **list, char names[][32])
         }
     }
 #undef ADD
+    if (n != root_series_count(s))
+        MPC_DIE("checkpoint series count %d != %d (root_series_count out of date)", n,
+                root_series_count(s));
     return n;
 }
 
@@ -248,8 +257,9 @@ void checkpoint_write(mpc_sim *s, const char *path)
     double sc[NSCALARS];
     pack_scalars(s, sc);
     put_root(g, "scalars", H5T_NATIVE_DOUBLE, r, NSCALARS, sc);
-    mpc_series *list[64];
-    char names[64][32];
+    int cap = root_series_count(s);
+    mpc_series **list = mpc_malloc((size_t)cap * sizeof *list);
+    char (*names)[32] = mpc_malloc((size_t)cap * sizeof *names);
     int ns = root_series(s, list, names);
     hid_t gs = H5Gcreate2(g, "series", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     for (int k = 0; k < ns; k++) {
@@ -258,6 +268,8 @@ void checkpoint_write(mpc_sim *s, const char *path)
         put_root(gs, names[k], H5T_NATIVE_DOUBLE, r, (hsize_t)len, list[k]->v);
     }
     H5Gclose(gs);
+    free(list);
+    free(names);
     if (s->sc.has_vesicle)
         put_root(g, "mode_window", H5T_NATIVE_DOUBLE, r, 2 * (hsize_t)(s->nmodes + 1), s->mode_window);
     H5Gclose(g);
@@ -324,8 +336,9 @@ static void get(const reader *rd, const char *name, hid_t type, int nd, const hs
     hid_t d = open_or_refuse(rd, name);
     hid_t fs = H5Dget_space(d);
     hsize_t have[3] = {0}, elements = 1;
-    int ndh = H5Sget_simple_extent_dims(fs, have, NULL);
-    int ok = ndh == nd;
+    int ok = H5Sget_simple_extent_ndims(fs) == nd; /* before reading the extents into have[] */
+    if (ok)
+        H5Sget_simple_extent_dims(fs, have, NULL);
     for (int k = 0; ok && k < nd; k++) {
         ok = have[k] == dims[k];
         elements *= dims[k];
@@ -373,6 +386,11 @@ static long long dataset_length(const reader *rd, const char *name)
     hid_t d = open_or_refuse(rd, name);
     hid_t fs = H5Dget_space(d);
     hsize_t n = 0;
+    if (H5Sget_simple_extent_ndims(fs) != 1) {
+        char msg[300];
+        snprintf(msg, sizeof msg, "dataset %s has the wrong shape", name);
+        refuse(rd, msg);
+    }
     H5Sget_simple_extent_dims(fs, &n, NULL);
     H5Sclose(fs);
     H5Dclose(d);
@@ -448,8 +466,9 @@ void checkpoint_read(mpc_sim *s, const char *path)
     free(theirs);
     free(ours);
     long long step = 0, ranks = 0;
-    if (read_attr_ll(rd.f, "step", &step) || read_attr_ll(rd.f, "ranks", &ranks))
-        refuse(&rd, "has no step or ranks attribute");
+    if (read_attr_ll(rd.f, "step", &step) || read_attr_ll(rd.f, "ranks", &ranks) || ranks < 1 ||
+        step < 0)
+        refuse(&rd, "has no valid step or ranks attribute");
     if (step > s->sc.steps) {
         char msg[200];
         snprintf(msg, sizeof msg, "is at step %lld, beyond run.steps = %ld; raise run.steps", step,
@@ -564,8 +583,9 @@ void checkpoint_read(mpc_sim *s, const char *path)
     s->radius_window = sc[5];
     s->mode_window_count = (long)sc[6];
     s->step = (long)sc[7];
-    mpc_series *list[64];
-    char names[64][32];
+    int cap = root_series_count(s);
+    mpc_series **list = mpc_malloc((size_t)cap * sizeof *list);
+    char (*names)[32] = mpc_malloc((size_t)cap * sizeof *names);
     int ns = root_series(s, list, names);
     for (int k = 0; k < ns; k++) {
         char full[64];
@@ -578,6 +598,8 @@ void checkpoint_read(mpc_sim *s, const char *path)
             series_push(list[k], v[i]);
         free(v);
     }
+    free(list);
+    free(names);
     if (s->sc.has_vesicle) {
         hsize_t nm = 2 * (hsize_t)(s->nmodes + 1), nb = (hsize_t)s->sc.beads;
         get(&rd, "root/mode_window", H5T_NATIVE_DOUBLE, 1, &nm, &z, &nm, s->mode_window);

@@ -125,7 +125,7 @@ void collide_solvent(mpc_solvent *s, const mpc_cells *c, const mpc_geometry *geo
         scratch_reserve(w, (size_t)n);
 
         double p0x = 0, p0y = 0;
-        if (n != nreal)
+        if (row == bottom || row == top)
             for (int j = 0; j < nreal; j++) {
                 p0x += w->m[j] * w->vx[j];
                 p0y += w->m[j] * w->vy[j];
@@ -141,10 +141,10 @@ void collide_solvent(mpc_solvent *s, const mpc_cells *c, const mpc_geometry *geo
             p1y += w->m[j] * w->vy[j];
             mr += w->m[j];
         }
-        if (row == bottom && n != nreal) {
-            bx += p1x - p0x;
+        if (row == bottom) {
+            bx += p1x - p0x; /* zero when the draw gave no virtual particle */
             by += p1y - p0y;
-        } else if (row == top && n != nreal) {
+        } else if (row == top) {
             tx += p1x - p0x;
             ty += p1y - p0y;
         } else if (t && nreal >= 2) {

@@ -84,8 +84,9 @@ double modes_compute(mpc_modes *md, const mpc_membrane *m, double *a, double *b)
     a[0] = b[0] = 0;
     for (int q = 1; q <= md->nmax; q++) {
         double sign = (q % 2) ? -1.0 : 1.0;
-        a[q] = sign * 2 * md->out[q][0] / (n * R);
-        b[q] = -sign * 2 * md->out[q][1] / (n * R);
+        double f = 2 * q == n ? 1.0 : 2.0; /* the Nyquist term appears once in a real series */
+        a[q] = sign * f * md->out[q][0] / (n * R);
+        b[q] = -sign * f * md->out[q][1] / (n * R);
     }
     return R;
 }

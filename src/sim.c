@@ -252,7 +252,8 @@ mpc_sim *sim_create(MPI_Comm comm, const mpc_scene *sc, const char *scene_text, 
     s->have_fields = sc->fields_every > 0 && strcmp(sc->output, "none") != 0;
     if (s->have_fields) {
         fields_path(sc->output, s->fields_file, sizeof s->fields_file);
-        fields_open(&s->fields, sc, &s->dom, s->fields_file, -1);
+        if (!restart) /* a restart reopens it for appending, in checkpoint_read */
+            fields_open(&s->fields, sc, &s->dom, s->fields_file, -1);
     }
     if (restart)
         checkpoint_read(s, restart);
@@ -278,8 +279,9 @@ static void accumulate_profile(mpc_sim *s)
 static void print_progress(mpc_sim *s, double now)
 {
     const mpc_scene *sc = &s->sc;
-    double elapsed = now - s->t0, rate = (double)s->n_start * s->step / elapsed;
-    double eta_time = elapsed / s->step * (sc->steps - s->step);
+    long done = s->step - s->start_step; /* this leg's steps: t0 is this leg's start */
+    double elapsed = now - s->t0, rate = (double)s->n_start * done / elapsed;
+    double eta_time = done ? elapsed / done * (sc->steps - s->step) : 0;
     printf("step %ld/%ld  t = %.6g", s->step, sc->steps, s->step * sc->dt);
     if (s->eta.n)
         printf("  <eta> = %.5g (formula %.5g)", stats_mean(s->eta.v, s->eta.n), sc->eta_formula);
@@ -728,6 +730,7 @@ void sim_run(mpc_sim *s, mpc_results *res)
     s->t0 = MPI_Wtime();
     s->next_progress = s->t0 + sc->progress_interval;
     long start_step = s->step;
+    s->start_step = start_step;
     int stopped = 0, why = 0;
     while (s->step < sc->steps) {
         step(s);

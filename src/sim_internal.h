@@ -23,7 +23,7 @@ struct mpc_sim {
     mpc_collision rule;
     mpc_cell_scratch scratch;
     mpc_timers timers;
-    long step;
+    long step, start_step; /* start_step: where this leg (run or restart) began */
     double wall_start; /* MPI_Wtime at sim_create: run.max_hours counts from here */
     double total_mass;
 

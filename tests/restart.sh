@@ -28,7 +28,14 @@ cp half.ckpt.h5 leg1.ckpt.h5
 cp half.h5 leg1.h5
 run 2 --set run.steps=2000 $F -o half.h5 --restart half.ckpt.h5 > half2.txt 2>&1 || bad "second leg"
 grep -q "restarted from half.ckpt.h5 at step 1250 (same ranks" half2.txt || bad "restart message"
-if h5diff full.h5 half.h5 /observables /observables && h5diff full.h5 half.h5 /particles /particles &&
+# h5diff passes datasets of different shapes as "not comparable": check the lengths first
+if /usr/bin/python3 -c '
+import h5py
+for f in ("full", "half"):
+    assert h5py.File(f + ".h5")["observables/viscosity/step"].shape == (20,), f
+    assert h5py.File(f + ".fields.h5")["fields/step"].shape == (4,), f
+    assert h5py.File(f + ".fields.h5")["fields/density"].shape == (4, 32, 16), f
+' && h5diff full.h5 half.h5 /observables /observables && h5diff full.h5 half.h5 /particles /particles &&
    h5diff full.fields.h5 half.fields.h5 /fields /fields; then ok; else bad "restart is not bitwise identical"; fi
 if diff <(grep -E "eta_I|<A>|viscosity \(wall" full.txt) <(grep -E "eta_I|<A>|viscosity \(wall" half2.txt) > /dev/null; then ok; else bad "summaries differ"; fi
 # h5diff can tell two runs apart (so the check above can fail)
