@@ -9,7 +9,8 @@
 
 #define FIELDS 5 /* x, y, vx, vy, species */
 
-int domain_init(mpc_domain *d, MPI_Comm comm, int cells_x, int min_cols, char *err, size_t errlen)
+int domain_init(mpc_domain *d, MPI_Comm comm, int cells_x, int min_cols, double owner_load, char *err,
+                size_t errlen)
 {
     memset(d, 0, sizeof *d);
     d->comm = comm;
@@ -19,11 +20,26 @@ int domain_init(mpc_domain *d, MPI_Comm comm, int cells_x, int min_cols, char *e
     d->left = (d->rank - 1 + d->size) % d->size;
     d->right = (d->rank + 1) % d->size;
     d->col_start = mpc_malloc((size_t)(d->size + 1) * sizeof *d->col_start);
-    for (int r = 0; r <= d->size; r++)
-        d->col_start[r] = (int)((long)r * cells_x / d->size);
+    /* Equal work: (cells_x + owner_load) / size per rank, rank 0's columns reduced by owner_load
+     * (but never below min_cols, nor below an even share's half). */
+    double share = (cells_x + owner_load) / d->size;
+    int first = d->size > 1 ? (int)(share - owner_load + 0.5) : cells_x;
+    int floor_cols = min_cols > cells_x / (2 * d->size) ? min_cols : cells_x / (2 * d->size);
+    if (first < floor_cols)
+        first = floor_cols;
+    if (owner_load <= 0 || first > cells_x / d->size)
+        first = cells_x / d->size;
+    d->col_start[0] = 0;
+    for (int r = 1; r <= d->size; r++)
+        d->col_start[r] = first + (int)((long)(r - 1) * (cells_x - first) / (d->size - 1 > 0 ? d->size - 1 : 1));
+    if (d->size == 1)
+        d->col_start[1] = cells_x;
     d->col0 = d->col_start[d->rank];
     d->ncols = d->col_start[d->rank + 1] - d->col0;
-    int narrowest = cells_x / d->size;
+    int narrowest = cells_x;
+    for (int r = 0; r < d->size; r++)
+        if (d->col_start[r + 1] - d->col_start[r] < narrowest)
+            narrowest = d->col_start[r + 1] - d->col_start[r];
     if (d->size > 1 && narrowest < min_cols) {
         snprintf(err, errlen,
                  "box.cells_x = %d split over %d ranks gives slabs of %d columns, but a particle can "

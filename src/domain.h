@@ -1,6 +1,7 @@
 /* domain.h — slab decomposition along x and migration of solvent particles. Talks MPI.
  *
- * Rank r owns the shifted-grid columns [col_start[r], col_start[r+1]), an even split of cells_x.
+ * Rank r owns the shifted-grid columns [col_start[r], col_start[r+1]): an even split of cells_x, or,
+ * with a vesicle, one that leaves rank 0 fewer columns for the membrane it integrates alone.
  * After streaming and the grid shift, every particle whose shifted column another rank owns is packed
  * (x, y, vx, vy, species as five doubles) into the buffer for the left or right neighbour; counts are
  * exchanged first, then data. With two ranks both neighbours are the same rank: the two directions
@@ -26,9 +27,12 @@ typedef struct {
     long long sent_total; /* particles this rank has sent, for the log */
 } mpc_domain;
 
-/* Collective. Splits cells_x over the ranks of comm. Returns 0, or -1 with a message in err when a
- * slab would be narrower than min_cols columns. */
-int domain_init(mpc_domain *d, MPI_Comm comm, int cells_x, int min_cols, char *err, size_t errlen);
+/* Collective. Splits cells_x over the ranks of comm so that each carries the same work, rank 0
+ * carrying owner_load columns' worth besides its own (the vesicle's serial membrane); 0 gives an
+ * even split. Returns 0, or -1 with a message in err when a slab would be narrower than min_cols
+ * columns. */
+int domain_init(mpc_domain *d, MPI_Comm comm, int cells_x, int min_cols, double owner_load, char *err,
+                size_t errlen);
 void domain_destroy(mpc_domain *d);
 
 /* Rank that owns shifted column col. */

@@ -53,6 +53,19 @@ static int max_columns_per_step(const mpc_scene *sc)
     return (int)ceil(reach + 1.0);
 }
 
+/* The owner's membrane work in columns of solvent work: N_p n_sub bead substeps against
+ * L_y n particle updates per column, a bead substep costing MEMBRANE_COST of a particle update
+ * (measured on the paper's case: 21 ns against 59 ns). */
+#ifndef MEMBRANE_COST
+#define MEMBRANE_COST 0.36
+#endif
+static double owner_load(const mpc_scene *sc)
+{
+    if (!sc->has_vesicle)
+        return 0;
+    return MEMBRANE_COST * sc->beads * sc->substeps / (sc->cells_y * sc->density);
+}
+
 /* Steady flow the solvent starts from: Couette line plus Poiseuille parabola. */
 static double steady_flow(const mpc_scene *sc, double y)
 {
@@ -210,7 +223,8 @@ mpc_sim *sim_create(MPI_Comm comm, const mpc_scene *sc, const char *scene_text, 
     s->geo = (mpc_geometry){.lx = sc->cells_x, .ly = sc->cells_y, .walls = sc->walls_enabled,
                             .wall_speed = sc->wall_velocity, .body_force = sc->body_force};
     char err[MPC_SCENE_ERRLEN];
-    if (domain_init(&s->dom, comm, sc->cells_x, max_columns_per_step(sc), err, sizeof err))
+    if (domain_init(&s->dom, comm, sc->cells_x, max_columns_per_step(sc), owner_load(sc), err,
+                    sizeof err))
         mpc_fail_all(comm, "%s: %s", sc->path, err);
     cells_init(&s->cells, &s->geo, s->dom.col0, s->dom.ncols);
     rng_init(&s->rng, (unsigned long)sc->seed, s->rank);

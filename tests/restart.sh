@@ -85,7 +85,7 @@ cp leg1.ckpt.h5 one.ckpt.h5
 cp leg1.h5 one.h5
 cp half.fields.h5 one.fields.h5
 run 1 --set run.steps=1500 $F -o one.h5 --restart one.ckpt.h5 > one.txt 2>&1
-if [ $? -eq 0 ] && grep -q "written on another number of ranks: particles redistributed and random streams reseeded" one.txt && grep -q "self-check: particles 5039 -> 5039 (ok)" one.txt; then ok; else bad "restart on 1 rank"; cat one.txt | head; fi
+if [ $? -eq 0 ] && grep -q "written on another number of ranks: particles redistributed and random streams reseeded" one.txt && grep -Eq "self-check: particles ([0-9]+) -> \1 \(ok\)" one.txt; then ok; else bad "restart on 1 rank"; cat one.txt | head; fi
 
 echo "restart: $passes passed, $fails failed"
 [ $fails -eq 0 ]

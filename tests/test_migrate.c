@@ -17,7 +17,7 @@ START_TEST(particles_reach_their_owner_exactly_once)
     const int lx = 30;
     mpc_domain d;
     char err[256];
-    ck_assert_int_eq(domain_init(&d, MPI_COMM_WORLD, lx, 3, err, sizeof err), 0);
+    ck_assert_int_eq(domain_init(&d, MPI_COMM_WORLD, lx, 3, 0, err, sizeof err), 0);
     mpc_rng rng;
     rng_init(&rng, 5, d.rank);
     mpc_solvent s;
