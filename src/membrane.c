@@ -219,16 +219,22 @@ int polygon_contains(int n, const double *x, const double *y, double px, double 
     return inside;
 }
 
+void membrane_center(const mpc_membrane *m, double *cx, double *cy)
+{
+    double sx = 0, sy = 0;
+    for (int i = 0; i < m->n; i++) {
+        sx += m->x[i];
+        sy += m->y[i];
+    }
+    *cx = sx / m->n;
+    *cy = sy / m->n;
+}
+
 void membrane_shape(const mpc_membrane *m, mpc_shape *s)
 {
     const int n = m->n;
-    double cx = 0, cy = 0;
-    for (int i = 0; i < n; i++) {
-        cx += m->x[i];
-        cy += m->y[i];
-    }
-    cx /= n;
-    cy /= n;
+    double cx, cy;
+    membrane_center(m, &cx, &cy);
     double gxx = 0, gxy = 0, gyy = 0;
     for (int i = 0; i < n; i++) {
         double dx = m->x[i] - cx, dy = m->y[i] - cy;

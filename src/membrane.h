@@ -56,5 +56,7 @@ typedef struct {
 } mpc_shape;
 
 void membrane_shape(const mpc_membrane *m, mpc_shape *s);
+/* Centre of mass of the beads (equal masses; x unwrapped). */
+void membrane_center(const mpc_membrane *m, double *cx, double *cy);
 
 #endif

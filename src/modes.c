@@ -53,13 +53,8 @@ static int by_angle(const void *a, const void *b)
 double modes_compute(mpc_modes *md, const mpc_membrane *m, double *a, double *b)
 {
     const int n = md->n;
-    double cx = 0, cy = 0;
-    for (int i = 0; i < n; i++) {
-        cx += m->x[i];
-        cy += m->y[i];
-    }
-    cx /= n;
-    cy /= n;
+    double cx, cy;
+    membrane_center(m, &cx, &cy);
     for (int i = 0; i < n; i++) {
         md->phi[i] = atan2(m->y[i] - cy, m->x[i] - cx);
         md->rad[i] = hypot(m->x[i] - cx, m->y[i] - cy);
