@@ -1,12 +1,14 @@
 # Unit tests run as plain processes; MPI tests run under mpiexec on 2 (or 3) ranks. As root, Open MPI
-# needs the two OMPI_ALLOW_* variables; they are harmless otherwise.
+# needs the two OMPI_ALLOW_* variables; they are harmless otherwise. Every test has a label for its
+# kind: unit (one process), mpi (a Check suite under mpiexec), shell (a script driving mpcves), so that
+# e.g. `ctest --test-dir build -L unit` runs one kind.
 set(MPI_TEST_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;CK_FORK=no")
 
 function(mpc_unit_test name)
   add_executable(${name} ${name}.c)
   target_link_libraries(${name} PRIVATE mpccore PkgConfig::CHECK)
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES TIMEOUT 600)
+  set_tests_properties(${name} PROPERTIES TIMEOUT 600 LABELS unit)
 endfunction()
 
 function(mpc_mpi_test name ranks)
@@ -18,7 +20,7 @@ function(mpc_mpi_test name ranks)
            COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} ${MPIEXEC_PREFLAGS}
                    $<TARGET_FILE:${name}> ${MPIEXEC_POSTFLAGS})
   set_tests_properties(${name}_np${ranks} PROPERTIES TIMEOUT 900 ENVIRONMENT "${MPI_TEST_ENV}"
-                       PROCESSORS ${ranks})
+                       PROCESSORS ${ranks} LABELS mpi)
 endfunction()
 
 mpc_unit_test(test_kernels)
@@ -29,9 +31,10 @@ mpc_mpi_test(test_migrate 2)
 mpc_mpi_test(test_migrate 3)
 mpc_mpi_test(test_flow 2)
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR})
-set_tests_properties(cli PROPERTIES TIMEOUT 600 PROCESSORS 2)
+set_tests_properties(cli PROPERTIES TIMEOUT 600 PROCESSORS 2 LABELS shell)
 mpc_mpi_test(test_vesicle 2)
 add_test(NAME restart COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE})
-set_tests_properties(restart PROPERTIES TIMEOUT 900 PROCESSORS 2)
+set_tests_properties(restart PROPERTIES TIMEOUT 900 PROCESSORS 2 LABELS shell)
 add_test(NAME tools COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE})
-set_tests_properties(tools PROPERTIES TIMEOUT 600 PROCESSORS 2)
+# tools.sh exits 77 when /usr/bin/python3 (or $MPCVES_PYTHON) lacks numpy, h5py or matplotlib.
+set_tests_properties(tools PROPERTIES TIMEOUT 600 PROCESSORS 2 LABELS shell SKIP_RETURN_CODE 77)

@@ -1,9 +1,15 @@
 #!/usr/bin/env bash
 # Command-line checks on 2 ranks: bad input stops every rank with one clear line and a non-zero exit
 # (never a hang: each run has a time limit), and a good run writes an H5MD file that h5dump and h5py
-# read. Usage: cli.sh MPCVES MPIEXEC SOURCE_DIR
+# read. The h5dump check needs h5dump (or $MPCVES_H5DUMP; empty hides it), the h5py checks numpy and
+# h5py in Debian's /usr/bin/python3 (or $MPCVES_PYTHON): without them those checks print
+# "skipped: ..." and the rest still runs. Usage: cli.sh MPCVES MPIEXEC SOURCE_DIR
 set -u
 mpcves=$1 mpiexec=$2 src=$3
+py=${MPCVES_PYTHON-/usr/bin/python3}
+h5dump=${MPCVES_H5DUMP-$(command -v h5dump)}
+have_h5py=0
+[ -n "$py" ] && "$py" -c 'import numpy, h5py' > /dev/null 2>&1 && have_h5py=1
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -58,12 +64,16 @@ if timeout 120 "$mpiexec" -n 2 "$mpcves" run good.ini > run.txt 2>&1 && grep -q 
 else
     echo "FAIL good run:"; cat run.txt; fails=$((fails + 1))
 fi
-if h5dump -H good.h5 > dump.txt 2>&1 && grep -q 'GROUP "observables"' dump.txt; then
+if [ -z "$h5dump" ] || [ ! -x "$h5dump" ]; then
+    echo "skipped: h5dump of good.h5 (h5dump not installed)"
+elif "$h5dump" -H good.h5 > dump.txt 2>&1 && grep -q 'GROUP "observables"' dump.txt; then
     passes=$((passes + 1))
 else
     echo "FAIL h5dump good.h5"; head -20 dump.txt; fails=$((fails + 1))
 fi
-if /usr/bin/python3 - <<'PY'
+if [ $have_h5py -eq 0 ]; then
+    echo "skipped: h5py read of good.h5 (numpy or h5py not available in ${py:-no python})"
+elif "$py" - <<'PY'
 import h5py, numpy as np
 f = h5py.File("good.h5", "r")
 assert list(f["h5md"].attrs["version"]) == [1, 1]
@@ -81,8 +91,14 @@ then passes=$((passes + 1)); else echo "FAIL h5py read of good.h5"; fails=$((fai
 
 # Flow fields: the right shape, density n on average, and a linear mean Couette profile in y.
 if timeout 120 "$mpiexec" -n 2 "$mpcves" run good.ini --set run.steps=2000 --set run.fields_every=500 -o fields.h5 > f.txt 2>&1 &&
-   [ -f fields.xdmf ] && grep -q 'fields.fields.h5:/fields/velocity_x' fields.xdmf &&
-   /usr/bin/python3 - <<'PY'
+   [ -f fields.xdmf ] && grep -q 'fields.fields.h5:/fields/velocity_x' fields.xdmf; then
+    passes=$((passes + 1))
+else
+    echo "FAIL fields run or XDMF sidecar"; cat f.txt | tail -5; fails=$((fails + 1))
+fi
+if [ $have_h5py -eq 0 ]; then
+    echo "skipped: h5py read of the fields file (numpy or h5py not available in ${py:-no python})"
+elif [ -f fields.fields.h5 ] && "$py" - <<'PY'
 import h5py, numpy as np
 f = h5py.File("fields.fields.h5", "r")
 for name in ["density", "velocity_x", "velocity_y"]:
@@ -100,7 +116,7 @@ import xml.dom.minidom
 doc = xml.dom.minidom.parse("fields.xdmf")   # well-formed, one time step per slice
 assert len(doc.getElementsByTagName("Time")) == 4
 PY
-then passes=$((passes + 1)); else echo "FAIL fields file"; cat f.txt | tail -5; fails=$((fails + 1)); fi
+then passes=$((passes + 1)); else echo "FAIL fields file"; fails=$((fails + 1)); fi
 
 echo "cli: $passes passed, $fails failed"
 [ $fails -eq 0 ]

@@ -2,13 +2,24 @@
 # Checks of the analysis tools in tools/ (Python, Debian's /usr/bin/python3 with numpy, h5py and
 # matplotlib): a tiny vesicle run and a tiny solvent run on 1 rank, each a few seconds (both also
 # writing flow fields, NAME.fields.h5), then every tool on them; each must exit 0 and write its
-# non-empty PNGs.  Usage: tools.sh MPCVES MPIEXEC
+# non-empty PNGs.  Without numpy, h5py or matplotlib in that interpreter it skips (exit 77, ctest's
+# SKIP_RETURN_CODE).  MPCVES_PYTHON=INTERPRETER runs the tools with another one (given as their
+# interpreter instead of their first line).  Usage: tools.sh MPCVES MPIEXEC
 set -u
 if [ $# -ne 2 ]; then
     echo "usage: $0 MPCVES MPIEXEC" >&2
     exit 2
 fi
 mpcves=$1 mpiexec=$2
+py=${MPCVES_PYTHON-/usr/bin/python3}
+# How the tools are started: as themselves (#!/usr/bin/python3), or through $MPCVES_PYTHON.
+launch=()
+[ "$py" = /usr/bin/python3 ] || launch=("$py")
+if [ -z "$py" ] || ! "$py" -c 'import numpy, h5py, matplotlib' > /dev/null 2>&1; then
+    echo "skipped: ${py:-no python} lacks numpy, h5py or matplotlib (on Debian: apt-get install" \
+        "python3-numpy python3-h5py python3-matplotlib)"
+    exit 77
+fi
 here=$(cd "$(dirname "$0")" && pwd)
 input=$here/../input
 tools=$here/../tools
@@ -23,11 +34,11 @@ passes=0 fails=0
 pass() { passes=$((passes + 1)); }
 fail() { echo "FAIL $1"; [ -n "${2:-}" ] && [ -f "$2" ] && sed 's/^/    /' "$2"; fails=$((fails + 1)); }
 
-# The interpreter the tools name in their first line.
-if /usr/bin/python3 -c 'import numpy, h5py, matplotlib' > py.txt 2>&1; then
+# The interpreter the tools name in their first line (checked above, counted here).
+if "$py" -c 'import numpy, h5py, matplotlib' > py.txt 2>&1; then
     pass
 else
-    fail "python: /usr/bin/python3 lacks numpy, h5py or matplotlib" py.txt
+    fail "python: $py lacks numpy, h5py or matplotlib" py.txt
 fi
 
 # run NAME ARGS...: a simulation that must exit 0 and leave NAME.h5.
@@ -58,7 +69,7 @@ tool() {
     shift 4
     local log="$work/$label.txt"
     mkdir -p "$outdir"
-    timeout 300 "$tools/$script" "$@" -o "$outdir" > "$log" 2>&1
+    timeout 300 "${launch[@]}" "$tools/$script" "$@" -o "$outdir" > "$log" 2>&1
     local rc=$? missing="" f
     for f in $files; do
         [ -s "$outdir/$f" ] || missing="$missing $f"
@@ -118,7 +129,7 @@ fi
 
 # fields.py on a run without a fields file: a one-line error and a non-zero exit, no traceback.
 cp sol.h5 nofields.h5
-if "$tools/fields.py" nofields.h5 -o "$work/nofields" > fields-none.txt 2>&1; then
+if "${launch[@]}" "$tools/fields.py" nofields.h5 -o "$work/nofields" > fields-none.txt 2>&1; then
     fail "fields.py accepted a run without a fields file" fields-none.txt
 elif grep -q Traceback fields-none.txt || ! grep -q 'no fields file' fields-none.txt; then
     fail "fields.py without a fields file: no clear message" fields-none.txt
@@ -127,7 +138,7 @@ else
 fi
 
 # shape.py on a run without a vesicle: a one-line error and a non-zero exit, no traceback.
-if "$tools/shape.py" sol.h5 -o "$work/sol" > shape-sol.txt 2>&1; then
+if "${launch[@]}" "$tools/shape.py" sol.h5 -o "$work/sol" > shape-sol.txt 2>&1; then
     fail "shape.py accepted a file without a vesicle" shape-sol.txt
 elif grep -q Traceback shape-sol.txt || ! grep -q 'has no vesicle' shape-sol.txt; then
     fail "shape.py on a file without a vesicle: no clear message" shape-sol.txt
@@ -137,7 +148,7 @@ fi
 
 # Every tool answers --help.
 for t in timeseries blocking shape profile sweep fields; do
-    if "$tools/$t.py" --help > help.txt 2>&1 && grep -q usage help.txt; then
+    if "${launch[@]}" "$tools/$t.py" --help > help.txt 2>&1 && grep -q usage help.txt; then
         pass
     else
         fail "$t.py --help" help.txt
