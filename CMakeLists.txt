@@ -4,16 +4,36 @@ project(mpcves VERSION 0.1.0 LANGUAGES C)
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_C_EXTENSIONS OFF)
-if(NOT CMAKE_BUILD_TYPE)
-  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+# Release by default, with CMake's own flags for it (-O3 -DNDEBUG with GCC); any other type or
+# CMAKE_C_FLAGS_<TYPE> can be chosen on the command line. RelWithDebInfo (-O2 -g -DNDEBUG) is the
+# closest to the -O2 -g this file used to force, for profiling or debugging an optimised build.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type (Debug, Release, RelWithDebInfo, MinSizeRel)" FORCE)
 endif()
-set(CMAKE_C_FLAGS_RELEASE "-O2 -g")
+
+# Load balance of the vesicle owner's slab: the C code reads this macro and has no default of its own.
+set(MPCVES_MEMBRANE_COST 0.36 CACHE STRING
+    "cost of one membrane bead substep in units of one solvent particle update, for the load balance of the vesicle owner's slab")
+if(NOT MPCVES_MEMBRANE_COST MATCHES "^([0-9]+[.]?[0-9]*|[.][0-9]+)([eE][-+]?[0-9]+)?$")
+  message(FATAL_ERROR "MPCVES_MEMBRANE_COST = '${MPCVES_MEMBRANE_COST}' is not a non-negative number")
+endif()
 
 find_package(MPI REQUIRED COMPONENTS C)
 set(HDF5_PREFER_PARALLEL TRUE)
 find_package(HDF5 REQUIRED COMPONENTS C)
 if(NOT HDF5_IS_PARALLEL)
   message(FATAL_ERROR "mpcves needs a parallel (MPI) build of HDF5; on Debian: apt-get install libhdf5-openmpi-dev")
+endif()
+# FindHDF5 (CMake >= 3.19) defines the imported target HDF5::HDF5 with the include directories,
+# definitions and libraries; an HDF5 found otherwise (e.g. through hdf5-config.cmake) may only
+# set the variables.
+add_library(mpcves_hdf5 INTERFACE)
+if(TARGET HDF5::HDF5)
+  target_link_libraries(mpcves_hdf5 INTERFACE HDF5::HDF5)
+else()
+  target_include_directories(mpcves_hdf5 INTERFACE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
+  target_compile_options(mpcves_hdf5 INTERFACE ${HDF5_DEFINITIONS} ${HDF5_C_DEFINITIONS})
+  target_link_libraries(mpcves_hdf5 INTERFACE ${HDF5_C_LIBRARIES})
 endif()
 find_package(GSL REQUIRED)
 find_package(PkgConfig REQUIRED)
@@ -23,18 +43,28 @@ pkg_check_modules(CHECK IMPORTED_TARGET check)
 
 add_compile_options(-Wall -Wextra -Wshadow -Wno-unused-parameter)
 
-# The physics and I/O live in one library so that the tests link the same code as the program.
-add_library(mpccore STATIC
-  src/error.c src/scene.c src/solvent.c src/stream.c src/cells.c src/collide.c
-  src/domain.c src/rng.c src/theory.c src/stats.c src/timers.c
-  src/h5md.c src/sim.c src/membrane.c src/couple.c src/modes.c src/vesicle.c src/checkpoint.c src/fields.c src/xdmf.c)
-target_include_directories(mpccore PUBLIC src ${HDF5_INCLUDE_DIRS})
-target_compile_definitions(mpccore PUBLIC _DEFAULT_SOURCE ${HDF5_DEFINITIONS} MPCVES_VERSION="${PROJECT_VERSION}")
-target_link_libraries(mpccore PUBLIC MPI::MPI_C ${HDF5_C_LIBRARIES} GSL::gsl
+# Every source but main.c: the tests link the same code as the program.
+file(GLOB MPCCORE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.c)
+list(REMOVE_ITEM MPCCORE_SOURCES ${PROJECT_SOURCE_DIR}/src/main.c)
+add_library(mpccore STATIC ${MPCCORE_SOURCES})
+target_include_directories(mpccore PUBLIC src)
+target_compile_definitions(mpccore PUBLIC _DEFAULT_SOURCE MPCVES_VERSION="${PROJECT_VERSION}"
+  MPCVES_MEMBRANE_COST=${MPCVES_MEMBRANE_COST})
+target_link_libraries(mpccore PUBLIC MPI::MPI_C mpcves_hdf5 GSL::gsl
   PkgConfig::FFTW3 PkgConfig::INIH m)
 
 add_executable(mpcves src/main.c)
 target_link_libraries(mpcves PRIVATE mpccore)
+
+# cmake --install build [--prefix DIR]: the program, the analysis tools and the scenes. The Python
+# tools import mpcves_h5.py from their own directory, so they stay together in share/mpcves/tools
+# (not bin); tools/setup and tools/bench work on the source tree and are not installed.
+include(GNUInstallDirs)
+install(TARGETS mpcves RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+file(GLOB MPCVES_TOOLS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/*.py)
+install(PROGRAMS ${MPCVES_TOOLS} DESTINATION ${CMAKE_INSTALL_DATADIR}/mpcves/tools)
+file(GLOB MPCVES_SCENES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/input/*.ini)
+install(FILES ${MPCVES_SCENES} DESTINATION ${CMAKE_INSTALL_DATADIR}/mpcves/input)
 
 enable_testing()
 if(CHECK_FOUND)
