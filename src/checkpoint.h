@@ -1,24 +1,68 @@
-/* checkpoint.h — everything a run needs to continue, in one HDF5 file written collectively with
- * the MPI-IO driver. Talks MPI.
+/* checkpoint.h — checkpoint files and their sections. Collective (parallel HDF5).
  *
- * Layout: attributes format, step, ranks, seed, fingerprint (the scene keys that must not change);
- * solvent/{counts [P], x, y, vx, vy, species [N]} in rank order; rng/local [P][bytes] (each rank's
- * GSL state), rng/shared [bytes]; local/acc [P][K] (each rank's window accumulators); root/ (rank 0's
- * series and scalars for the summary); membrane/{x, y, vx, vy, fx, fy}.
+ * A checkpoint is one HDF5 file written by every rank at once: written to PATH.tmp, closed, then
+ * renamed over PATH, so that the last complete checkpoint survives a run killed while writing. Its
+ * attributes name the format, the scene's fingerprint (the keys that must not change across a
+ * restart), the step, the number of ranks and the random generator. The state itself lives in
+ * sections (HDF5 groups), each written and read by the module that owns the state (state.c: the
+ * solvent, the membrane and the random streams; sample.c: the window accumulators and the kept
+ * series; fields: the flow-field window); this module knows files and sections, not their fields.
  *
- * A checkpoint is written to PATH.tmp and renamed over PATH only once it is closed, so PATH always
- * holds the last complete one. Restarting on the same number of ranks continues bitwise; on another
- * number the particles are redistributed by column and the random streams reseeded.
+ * A dataset is one of three layouts: CONCAT (each rank's items, concatenated in rank order: the
+ * solvent particles), ROWS (one row of fixed length per rank: accumulators, random states) and
+ * ROOT (rank 0's items). Reading refuses, with one line on every rank, a dataset that is missing or
+ * has another shape than the scene needs.
  */
 #ifndef MPC_CHECKPOINT_H
 #define MPC_CHECKPOINT_H
 
-#include "sim_internal.h"
+#include <stddef.h>
 
-/* Collective. Writes the state of s to path (atomically). */
-void checkpoint_write(mpc_sim *s, const char *path);
-/* Collective. Replaces the state of a freshly created s by the checkpoint's; stops every rank with
- * a clear message if the file is not a checkpoint, is truncated, or comes from another scene. */
-void checkpoint_read(mpc_sim *s, const char *path);
+#include "comm.h"
+#include "scene.h"
+
+typedef enum { CKPT_DOUBLE, CKPT_LLONG, CKPT_UCHAR } mpc_ckpt_type;
+
+typedef struct mpc_ckpt mpc_ckpt;
+
+/* Creates PATH.tmp for writing at step. Stops every rank with a message if it cannot. */
+mpc_ckpt *ckpt_create(const mpc_comm *c, const char *path, const mpc_scene *sc, long step,
+                      const char *generator);
+/* Closes the file and renames PATH.tmp over PATH. */
+void ckpt_commit(mpc_ckpt **ck);
+/* Opens PATH for a restart and checks format, fingerprint and step against sc and generator. */
+mpc_ckpt *ckpt_open(const mpc_comm *c, const char *path, const mpc_scene *sc, const char *generator);
+void ckpt_close(mpc_ckpt **ck);
+
+/* The attributes of an opened checkpoint. */
+long ckpt_step(const mpc_ckpt *ck);
+int ckpt_ranks(const mpc_ckpt *ck);
+/* Whether it was written on this many ranks (then the run continues bitwise). */
+int ckpt_same_ranks(const mpc_ckpt *ck);
+const char *ckpt_path(const mpc_ckpt *ck);
+
+/* Sections: subsequent datasets go into group `name` (created or opened). */
+void ckpt_section(mpc_ckpt *ck, const char *name);
+
+/* Writing. n: this rank's items (CONCAT), the row length (ROWS, same on every rank), rank 0's
+ * items (ROOT; only rank 0's n and data are used). */
+void ckpt_put_concat(mpc_ckpt *ck, const char *name, mpc_ckpt_type t, size_t n, const void *data);
+void ckpt_put_rows(mpc_ckpt *ck, const char *name, mpc_ckpt_type t, size_t n, const void *data);
+void ckpt_put_root(mpc_ckpt *ck, const char *name, mpc_ckpt_type t, size_t n, const void *data);
+
+/* Reading, on the ranks it was written on or on others. */
+/* The items every writer rank held of a CONCAT dataset (array of ckpt_ranks() counts). */
+void ckpt_concat_counts(mpc_ckpt *ck, const char *name, long long *counts);
+/* Items [start, start + n) of a CONCAT or ROOT dataset into data (n may be 0). */
+void ckpt_get_range(mpc_ckpt *ck, const char *name, mpc_ckpt_type t, size_t start, size_t n,
+                    void *data);
+/* Row `row` (of length n) of a ROWS dataset into data; data NULL: this rank reads nothing. */
+void ckpt_get_row(mpc_ckpt *ck, const char *name, mpc_ckpt_type t, int row, size_t n, void *data);
+/* Length of a ROOT dataset (the same on every rank). */
+size_t ckpt_root_length(mpc_ckpt *ck, const char *name);
+/* Every rank reads a ROOT dataset of n items. */
+void ckpt_get_root(mpc_ckpt *ck, const char *name, mpc_ckpt_type t, size_t n, void *data);
+/* Stops every rank: this checkpoint cannot be used (what says why). */
+void ckpt_refuse(const mpc_ckpt *ck, const char *what) __attribute__((noreturn));
 
 #endif

@@ -9,13 +9,13 @@
 
 #define FIELDS 5 /* x, y, vx, vy, species */
 
-int domain_init(mpc_domain *d, MPI_Comm comm, int cells_x, int min_cols, double owner_load, char *err,
+int domain_init(mpc_domain *d, const mpc_comm *comm, int cells_x, int min_cols, double owner_load, char *err,
                 size_t errlen)
 {
     memset(d, 0, sizeof *d);
     d->comm = comm;
-    MPI_Comm_rank(comm, &d->rank);
-    MPI_Comm_size(comm, &d->size);
+    d->rank = comm->rank;
+    d->size = comm->size;
     d->cells_x = cells_x;
     d->left = (d->rank - 1 + d->size) % d->size;
     d->right = (d->rank + 1) % d->size;
@@ -122,22 +122,17 @@ void domain_migrate(mpc_domain *d, mpc_solvent *s, double sx, double lx)
         nsend[dir]++;
         solvent_remove(s, i);
     }
-    mpc_check_all(d->comm, far > 0, msg);
+    comm_check_all(d->comm, far > 0, msg);
 
     /* Counts, then data: direction 0 goes to the left neighbour and arrives from the right one. */
     long long out[2] = {(long long)nsend[0], (long long)nsend[1]}, in[2];
-    MPI_Sendrecv(&out[0], 1, MPI_LONG_LONG, d->left, 0, &in[0], 1, MPI_LONG_LONG, d->right, 0,
-                 d->comm, MPI_STATUS_IGNORE);
-    MPI_Sendrecv(&out[1], 1, MPI_LONG_LONG, d->right, 1, &in[1], 1, MPI_LONG_LONG, d->left, 1,
-                 d->comm, MPI_STATUS_IGNORE);
+    comm_neighbour_counts(d->comm, COMM_MIGRATE, d->left, d->right, out, in);
     for (int k = 0; k < 2; k++)
         grow(&d->recv[k], &d->recv_cap[k], (size_t)in[k] * FIELDS);
-    MPI_Request req[4];
-    MPI_Irecv(d->recv[0], (int)(in[0] * FIELDS), MPI_DOUBLE, d->right, 2, d->comm, &req[0]);
-    MPI_Irecv(d->recv[1], (int)(in[1] * FIELDS), MPI_DOUBLE, d->left, 3, d->comm, &req[1]);
-    MPI_Isend(d->send[0], (int)(nsend[0] * FIELDS), MPI_DOUBLE, d->left, 2, d->comm, &req[2]);
-    MPI_Isend(d->send[1], (int)(nsend[1] * FIELDS), MPI_DOUBLE, d->right, 3, d->comm, &req[3]);
-    MPI_Waitall(4, req, MPI_STATUSES_IGNORE);
+    long long out_doubles[2] = {out[0] * FIELDS, out[1] * FIELDS};
+    long long in_doubles[2] = {in[0] * FIELDS, in[1] * FIELDS};
+    comm_neighbour_data(d->comm, COMM_MIGRATE, d->left, d->right, d->send, out_doubles, d->recv,
+                        in_doubles);
 
     solvent_reserve(s, s->n + (size_t)(in[0] + in[1]));
     for (int k = 0; k < 2; k++)

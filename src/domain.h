@@ -1,4 +1,4 @@
-/* domain.h — slab decomposition along x and migration of solvent particles. Talks MPI.
+/* domain.h — slab decomposition along x and migration of solvent particles (messages through comm.h).
  *
  * Rank r owns the shifted-grid columns [col_start[r], col_start[r+1]): an even split of cells_x, or,
  * with a vesicle, one that leaves rank 0 fewer columns for the membrane it integrates alone.
@@ -11,13 +11,14 @@
 #ifndef MPC_DOMAIN_H
 #define MPC_DOMAIN_H
 
-#include <mpi.h>
 #include <stddef.h>
+
+#include "comm.h"
 
 #include "solvent.h"
 
 typedef struct {
-    MPI_Comm comm;
+    const mpc_comm *comm;
     int rank, size, left, right;
     int cells_x;
     int *col_start; /* size + 1 */
@@ -31,7 +32,7 @@ typedef struct {
  * carrying owner_load columns' worth besides its own (the vesicle's serial membrane); 0 gives an
  * even split. Returns 0, or -1 with a message in err when a slab would be narrower than min_cols
  * columns. */
-int domain_init(mpc_domain *d, MPI_Comm comm, int cells_x, int min_cols, double owner_load, char *err,
+int domain_init(mpc_domain *d, const mpc_comm *comm, int cells_x, int min_cols, double owner_load, char *err,
                 size_t errlen);
 void domain_destroy(mpc_domain *d);
 

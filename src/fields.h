@@ -1,5 +1,5 @@
 /* fields.h — time-averaged flow fields on the cell grid, written collectively with parallel HDF5
- * (MPI-IO) to OUTPUT.fields.h5. Talks MPI.
+ * (MPI-IO) to OUTPUT.fields.h5. Talks MPI: the halo sums through comm.h, the file through MPI-IO.
  *
  * Every profile_every steps each rank adds, per lab-frame cell (floor x, floor y), the mass and the
  * momentum of its particles (all species, and the inner fluid apart when there is one). A rank holds
@@ -15,8 +15,8 @@
 #define MPC_FIELDS_H
 
 #include <hdf5.h>
-#include <mpi.h>
 
+#include "comm.h"
 #include "domain.h"
 #include "scene.h"
 #include "solvent.h"
@@ -24,11 +24,11 @@
 #define FIELDS_MAX 6
 
 typedef struct {
-    MPI_Comm comm;
-    int rank, left, right, size;
+    const mpc_comm *comm;
+    int left, right;
     int lx, ly, col0, ncols, groups; /* groups: 1 (all) or 2 (all, inner) */
     double *acc;                      /* [(ncols + 2) * ly][3 * groups]: count, mass, px, py... */
-    double *halo_out[2], *halo_in[2];
+    double *halo_in[2];               /* the neighbours' halos: [0] from the right, [1] from the left */
     long windows;                     /* accumulations in the current window */
     hid_t file, value[FIELDS_MAX], step, time;
     hsize_t rows;
@@ -37,9 +37,11 @@ typedef struct {
 
 /* Accumulator length per rank (for checkpoints). */
 int fields_acc_len(const mpc_fields *f);
-/* Collective. Creates (or, for a restart, reopens and cuts back to `rows` slices) path. */
-void fields_open(mpc_fields *f, const mpc_scene *sc, const mpc_domain *dom, const char *path,
-                 long append_rows);
+/* Collective over comm (kept by pointer: it must outlive f). Creates path, or for a restart
+ * (append_rows >= 0) reopens it and cuts it back to append_rows slices. dom gives the slab and the
+ * neighbours. */
+void fields_open(mpc_fields *f, const mpc_comm *comm, const mpc_scene *sc, const mpc_domain *dom,
+                 const char *path, long append_rows);
 void fields_accumulate(mpc_fields *f, const mpc_solvent *s);
 /* Collective: writes the window means as a new time slice and clears the window. */
 void fields_write(mpc_fields *f, long step, double time);

@@ -22,8 +22,6 @@
 
 typedef struct {
     hid_t step, time, value;
-    int ninner;        /* dimensions of one sample: 0 (scalar), 1 or 2 */
-    hsize_t inner[2];
     hsize_t rows;
 } h5md_series;
 

@@ -2,6 +2,7 @@
  *
  *   mpcves run SCENE.ini [--set section.key=value]... [-o OUT.h5]
  *   mpcves keys        print every scene key with default, range, unit and meaning
+ *   mpcves observables print every observable of the registry (name, path, shape, unit, ...)
  *
  * Rank 0 reads the scene file and broadcasts its text; every rank parses the same text, so a bad
  * scene stops every rank with the same verdict (printed once).
@@ -13,20 +14,22 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "comm.h"
 #include "error.h"
+#include "observables.h"
 #include "scene.h"
 #include "sim.h"
 
 static const char USAGE[] =
     "usage: mpcves run SCENE.ini [--set section.key=value]... [-o OUT.h5] [--restart CKPT.h5] [--quiet]\n"
-    "       mpcves keys     (list every scene key)\n"
+    "       mpcves keys          (list every scene key)\n"
+    "       mpcves observables   (list every observable the output can hold)\n"
     "       mpcves --version\n";
 
 /* Collective: rank 0 reads path; every rank gets the text (NUL-terminated) or every rank stops. */
-static char *read_scene(MPI_Comm comm, const char *path)
+static char *read_scene(const mpc_comm *comm, const char *path)
 {
-    int rank;
-    MPI_Comm_rank(comm, &rank);
+    int rank = comm->rank;
     long len = -1;
     char *text = NULL;
     char why[256] = "";
@@ -48,19 +51,20 @@ static char *read_scene(MPI_Comm comm, const char *path)
             fclose(f);
         }
     }
-    MPI_Bcast(&len, 1, MPI_LONG, 0, comm);
+    comm_bcast(comm, &len, sizeof len, 0);
     if (len < 0)
-        mpc_fail_all(comm, "cannot read scene file %s: %s; give the path of an .ini scene (see input/)",
+        comm_fail_all(comm, "cannot read scene file %s: %s; give the path of an .ini scene (see input/)",
                      path, why);
     if (rank)
         text = mpc_malloc((size_t)len + 1);
-    MPI_Bcast(text, (int)len + 1, MPI_CHAR, 0, comm);
+    comm_bcast(comm, text, (size_t)len + 1, 0);
     return text;
 }
 
 static int cmd_run(int argc, char **argv)
 {
-    MPI_Comm comm = MPI_COMM_WORLD;
+    mpc_comm world = comm_world();
+    const mpc_comm *comm = &world;
     const char *path = NULL;
     int verbose = 2, nover = 0;
     char **over = mpc_calloc((size_t)argc + 1, sizeof *over);
@@ -69,28 +73,28 @@ static int cmd_run(int argc, char **argv)
     for (int i = 2; i < argc; i++) {
         if (!strcmp(argv[i], "--set") || !strcmp(argv[i], "-s")) {
             if (i + 1 >= argc)
-                mpc_fail_all(comm, "--set needs an argument section.key=value, e.g. --set solvent.dt=0.1");
+                comm_fail_all(comm, "--set needs an argument section.key=value, e.g. --set solvent.dt=0.1");
             over[nover++] = argv[++i];
         } else if (!strcmp(argv[i], "-o")) {
             if (i + 1 >= argc)
-                mpc_fail_all(comm, "-o needs an output path, e.g. -o run.h5");
+                comm_fail_all(comm, "-o needs an output path, e.g. -o run.h5");
             size_t n = strlen(argv[i + 1]) + 16;
             output_override = mpc_malloc(n);
             snprintf(output_override, n, "run.output=%s", argv[++i]);
         } else if (!strcmp(argv[i], "--restart")) {
             if (i + 1 >= argc)
-                mpc_fail_all(comm, "--restart needs a checkpoint file, e.g. --restart run.ckpt.h5");
+                comm_fail_all(comm, "--restart needs a checkpoint file, e.g. --restart run.ckpt.h5");
             restart = argv[++i];
         } else if (!strcmp(argv[i], "--quiet")) {
             verbose = 1;
         } else if (argv[i][0] == '-' || path) {
-            mpc_fail_all(comm, "unexpected argument '%s'\n%s", argv[i], USAGE);
+            comm_fail_all(comm, "unexpected argument '%s'\n%s", argv[i], USAGE);
         } else {
             path = argv[i];
         }
     }
     if (!path)
-        mpc_fail_all(comm, "no scene file given\n%s", USAGE);
+        comm_fail_all(comm, "no scene file given\n%s", USAGE);
     if (output_override)
         over[nover++] = output_override;
 
@@ -98,7 +102,7 @@ static int cmd_run(int argc, char **argv)
     mpc_scene sc;
     char err[MPC_SCENE_ERRLEN];
     if (scene_parse(path, text, nover, over, &sc, err, sizeof err))
-        mpc_fail_all(comm, "%s", err);
+        comm_fail_all(comm, "%s", err);
 
     /* SIGUSR1 / SIGTERM (SLURM: --signal=USR1@120, or scancel): finish the step, checkpoint, exit 0 */
     signal(SIGUSR1, sim_request_stop);
@@ -116,14 +120,16 @@ static int cmd_run(int argc, char **argv)
 int main(int argc, char **argv)
 {
     MPI_Init(&argc, &argv);
-    int rank;
-    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-    int rc = 0;
+    mpc_comm world = comm_world();
+    int rank = world.rank, rc = 0;
     if (argc >= 2 && !strcmp(argv[1], "run")) {
         rc = cmd_run(argc, argv);
     } else if (argc >= 2 && !strcmp(argv[1], "keys")) {
         if (rank == 0)
             scene_print_keys(stdout);
+    } else if (argc >= 2 && !strcmp(argv[1], "observables")) {
+        if (rank == 0)
+            obs_print_table(stdout);
     } else if (argc >= 2 && !strcmp(argv[1], "--version")) {
         if (rank == 0)
             printf("mpcves %s\n", MPCVES_VERSION);
@@ -131,7 +137,7 @@ int main(int argc, char **argv)
         if (rank == 0)
             fputs(USAGE, stdout);
     } else {
-        mpc_fail_all(MPI_COMM_WORLD, "%s%s", argc >= 2 ? "unknown command\n" : "no command given\n",
+        comm_fail_all(&world, "%s%s", argc >= 2 ? "unknown command\n" : "no command given\n",
                      USAGE);
     }
     MPI_Finalize();

@@ -18,6 +18,8 @@ unsigned long rng_stream_seed(unsigned long seed, int rank)
     return (unsigned long)(h & 0xffffffffUL) | 1UL; /* mt19937 takes 32 bits; avoid 0 (GSL's default) */
 }
 
+const char *rng_generator_name(void) { return gsl_rng_mt19937->name; }
+
 void rng_init(mpc_rng *r, unsigned long seed, int rank)
 {
     r->local = gsl_rng_alloc(gsl_rng_mt19937);

@@ -16,5 +16,7 @@ void rng_init(mpc_rng *r, unsigned long seed, int rank);
 void rng_destroy(mpc_rng *r);
 /* The seed of rank `rank`'s stream (exposed for tests and the run log). */
 unsigned long rng_stream_seed(unsigned long seed, int rank);
+/* The GSL generator's name, recorded in checkpoints (a state is only meaningful to its generator). */
+const char *rng_generator_name(void);
 
 #endif

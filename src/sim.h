@@ -1,19 +1,25 @@
-/* sim.h — one simulation: the state of every stage and the collision-step loop. Collective.
+/* sim.h — one simulation: its state and the collision-step loop. Collective.
  *
- * A step, in order (only the stages the scene calls for run):
- *   1. stream the solvent, bounce back at the walls, count the wall momentum (sigma^s)
- *   2. draw the grid shift (shared stream: the same on every rank)
- *   3. migrate particles to the rank owning their shifted column
- *   4. bin into cells; collide, with virtual wall particles in the cut cells (sigma^c)
- *   5. accumulate the velocity profile; every sample_every steps reduce and write the observables
+ * A step is a list of stages built at start from what the scene asks for (sim.c), in order:
+ *   membrane  the vesicle owner's Verlet substeps          (vesicle scenes)
+ *   handoff   bead positions and velocities to every rank  (vesicle scenes)
+ *   stream    ballistic flight, wall bounce-back, the wall momentum sigma^s
+ *   migrate   random grid shift (the same on every rank) and migration to the owner of the
+ *             shifted column
+ *   couple    solvent-bead scattering                      (vesicle scenes)
+ *   bin       counting sort into the cells of the shifted grid
+ *   collide   MPC collision, virtual wall particles in the cut cells (sigma^c)
+ *   observe   profile and shape sums; every sample_every steps reduce and write the observables
+ *   fields    flow-field sums and slices                   (run.fields_every > 0)
+ *   output    flushing the output file and progress lines
+ * The banner lists the stages that will run and the timer table times exactly those.
  */
 #ifndef MPC_SIM_H
 #define MPC_SIM_H
 
-#include <mpi.h>
-
 #include "cells.h"
 #include "collide.h"
+#include "comm.h"
 #include "domain.h"
 #include "h5md.h"
 #include "rng.h"
@@ -54,10 +60,10 @@ typedef struct {
 typedef struct mpc_sim mpc_sim;
 
 /* Collective. Builds the initial state of scene sc, or, with restart not NULL, the state of that
- * checkpoint (the output file is then appended to). Stops every rank with a message if the scene
+ * checkpoint (the output file is then appended to). comm is copied. Stops every rank with a message if the scene
  * cannot run on this many ranks or the output cannot be created. verbose (rank 0 prints): 0 nothing,
  * 1 the end-of-run summary and timers, 2 also the start banner and progress lines. */
-mpc_sim *sim_create(MPI_Comm comm, const mpc_scene *sc, const char *scene_text, int noverrides,
+mpc_sim *sim_create(const mpc_comm *comm, const mpc_scene *sc, const char *scene_text, int noverrides,
                     char *const *overrides, int verbose, const char *restart);
 /* Asks the run to stop at the next check (every 10 steps): safe to call from a signal handler. */
 void sim_request_stop(int signal_number);

@@ -1,19 +1,41 @@
-/* sim_internal.h — the state of a run, shared by the driver (sim.c) and the checkpoints
- * (checkpoint.c). Not part of the public interface (sim.h). */
+/* sim_internal.h — the state of a run, shared by the files of the driver: sim.c (the step loop),
+ * setup.c (initial state, load balance), sample.c (observable physics and statistics), report.c
+ * (banner, progress, summary), state.c (the checkpoint sections of the physical state) and
+ * control.c (signals, time limit, checkpoint cadence). Not part of the public interface (sim.h).
+ */
 #ifndef MPC_SIM_INTERNAL_H
 #define MPC_SIM_INTERNAL_H
 
+#include "checkpoint.h"
+#include "fields.h"
+#include "observables.h"
 #include "sim.h"
 #include "vesicle.h"
-#include "fields.h"
 
-enum { S_VISCOSITY, S_STRESS, S_TEMPERATURE, S_PARTICLES, S_MOMENTUM, S_PROFILE, S_POISEUILLE,
-       S_ETA_I, S_INCLINATION, S_GYRATION, S_ASPHERICITY, S_COM, S_AREA, S_LENGTH, S_LEAKS,
-       S_MEMBRANE_T, S_BOND_VAR, S_MODES, S_POSITION, S_COUNT };
+/* Per-rank sums of a sample window, reduced to rank 0 at each sample (sample.c). */
+typedef struct {
+    mpc_wall_momentum dp;       /* wall momentum of this window */
+    mpc_wall_momentum dp_total; /* ... of the windows already sampled, for the momentum balance */
+    mpc_temperature_sums tsum;
+    double *prof_mass, *prof_mom; /* per cell row */
+    double *reduce;               /* send and receive buffers of the reduction */
+    int reduce_len;
+} mpc_window;
+
+/* The owner's window of the shape spectrum (vesicle scenes). */
+typedef struct {
+    mpc_modes *modes;
+    int nmodes;
+    double *a, *b;   /* this step's a_n, b_n (n = 0..nmax) */
+    double *sum;     /* window sums of a_n^2, then b_n^2 */
+    long count;      /* shapes in the window */
+    double radius;   /* window sum of the mean radius */
+    double *pos;     /* bead positions [N_p][2] for the output */
+} mpc_mode_window;
 
 struct mpc_sim {
     mpc_scene sc;
-    MPI_Comm comm;
+    mpc_comm comm;
     int rank, size, verbose;
     mpc_geometry geo;
     mpc_domain dom;
@@ -24,50 +46,70 @@ struct mpc_sim {
     mpc_cell_scratch scratch;
     mpc_timers timers;
     long step, start_step; /* start_step: where this leg (run or restart) began */
-    double wall_start; /* MPI_Wtime at sim_create: run.max_hours counts from here */
-    double total_mass;
+    double wall_start;     /* when sim_create ran: run.max_hours counts from here */
+    double t0, next_progress;
+    int stages[TIMER_COUNT], nstages; /* the stages this scene runs, in order (sim.c) */
+    double shift[2];                  /* this step's grid shift */
+    unsigned char *skip_now;          /* this step's collision-skip flags, or NULL */
 
-    /* Window accumulators (local), and totals since the start for the momentum balance. */
-    mpc_wall_momentum dp_window, dp_total;
-    mpc_temperature_sums tsum;
-    double *prof_mass, *prof_mom; /* per row */
-    double *reduce_buf;
-    int reduce_len;
-
-    /* Start values (every rank). */
+    /* Start values (every rank): the self-check compares the end with them. */
     long long n_start;
-    double p_start[2];
+    double p_start[2], total_mass;
 
-    /* Rank 0: output and the series kept for the summary. */
+    mpc_window win;
+    mpc_observables obs;
+    long long leaks_max;
+    /* End-of-run means every rank can read (sim_profile, sim_mode_spectrum). */
+    double *profile_mean, *mode_mean, *mode_err, radius_mean;
+
+    /* Rank 0: the output file. */
     int have_output;
     mpc_h5md out;
-    int sid[S_COUNT];
-    /* One value per sample (profiles: L_y values per sample); the summary skips the leading
-     * run.discard fraction, so that it does not depend on where a run was restarted. */
-    mpc_series eta, stress[2], temperature, curvature, slope, profiles;
-    double *profile_mean; /* at the end, every rank */
-    double next_progress, t0;
 
     /* Flow fields (run.fields_every > 0 and an output file). */
     int have_fields;
     mpc_fields fields;
     char fields_file[600];
 
-    /* Vesicle (has_vesicle only). Shape observables and the spectrum live on rank 0, the owner. */
+    /* Vesicle scenes only. */
     mpc_vesicle ves;
+    mpc_mode_window mw;
     unsigned char *skip;
     size_t skip_capacity;
-    mpc_modes *modes;
-    int nmodes;
-    double *mode_a, *mode_b, *mode_window; /* window sums of a_n^2 (n = 0..nmax), then b_n^2 */
-    long mode_window_count;
-    mpc_series *mode_series; /* per n: window means of (a_n^2 + b_n^2) / 2 */
-    double *mode_mean, *mode_err; /* at the end, every rank */
-    double radius_window, radius_mean;
-    mpc_series radius;
-    double *pos_buf;
-    mpc_series eta_i, theta, asph, ycm, mem_t, bond_var, area, length;
-    long long leaks_max;
 };
+
+/* setup.c */
+double setup_steady_flow(const mpc_scene *sc, double y);
+int setup_max_columns_per_step(const mpc_scene *sc);
+double setup_owner_load(const mpc_scene *sc);
+void setup_fill_solvent(mpc_sim *s);
+void setup_total_momentum(const mpc_sim *s, double p[2]);
+
+/* sample.c */
+void sample_init(mpc_sim *s);
+void sample_destroy(mpc_sim *s);
+void sample_accumulate(mpc_sim *s); /* every profile_every steps */
+void sample_take(mpc_sim *s);       /* collective, every sample_every steps */
+int sample_window_len(const mpc_sim *s);
+void sample_window_pack(const mpc_sim *s, double *a);
+void sample_window_add(mpc_sim *s, const double *a);
+void sample_save(mpc_sim *s, mpc_ckpt *ck);
+void sample_load(mpc_sim *s, mpc_ckpt *ck);
+void sample_summarize(mpc_sim *s, mpc_results *res, double seconds); /* collective */
+
+/* state.c */
+void state_save(mpc_sim *s, mpc_ckpt *ck);
+void state_load(mpc_sim *s, mpc_ckpt *ck);
+
+/* report.c (rank 0) */
+void report_banner(const mpc_sim *s);
+void report_progress(mpc_sim *s, double now);
+void report_summary(const mpc_sim *s, const mpc_results *r);
+
+/* control.c */
+int control_must_stop(mpc_sim *s, int *why); /* collective */
+void control_checkpoint(mpc_sim *s);       /* collective */
+void control_restart(mpc_sim *s, const char *path);
+void control_report_stop(const mpc_sim *s, int why); /* rank 0 */
 
 #endif

@@ -1,19 +1,24 @@
-/* timers.h — per-stage wall-clock timers (MPI_Wtime), reported min/avg/max over ranks. */
+/* timers.h — per-stage wall-clock timers, reported min/avg/max over ranks. One timer per stage of
+ * the step (sim.c builds the list of stages a scene runs), plus the checkpoints. */
 #ifndef MPC_TIMERS_H
 #define MPC_TIMERS_H
 
-#include <mpi.h>
 #include <stdio.h>
 
+#include "comm.h"
+
 typedef enum {
-    TIMER_MEMBRANE,
-    TIMER_COUPLE,
+    TIMER_MEMBRANE,   /* the owner's Verlet substeps */
+    TIMER_HANDOFF,    /* bead positions and velocities from the owner to every rank */
     TIMER_STREAM,
-    TIMER_MIGRATE,
+    TIMER_MIGRATE,    /* grid shift and migration to the owner of the shifted column */
+    TIMER_COUPLE,     /* solvent-bead scattering */
     TIMER_BIN,
     TIMER_COLLIDE,
-    TIMER_OBSERVE,
-    TIMER_OUTPUT,
+    TIMER_OBSERVE,    /* accumulating and sampling the observables */
+    TIMER_FIELDS,
+    TIMER_OUTPUT,     /* flushing the output, progress lines */
+    TIMER_CHECKPOINT,
     TIMER_COUNT
 } mpc_timer_id;
 
@@ -24,14 +29,16 @@ typedef struct {
 
 extern const char *const TIMER_NAMES[TIMER_COUNT];
 
-static inline void timer_start(mpc_timers *t, mpc_timer_id id) { t->started[id] = MPI_Wtime(); }
+static inline void timer_start(mpc_timers *t, mpc_timer_id id) { t->started[id] = comm_time(); }
 static inline void timer_stop(mpc_timers *t, mpc_timer_id id)
 {
-    t->total[id] += MPI_Wtime() - t->started[id];
+    t->total[id] += comm_time() - t->started[id];
 }
 
-/* Collective. Rank 0 prints a table: per stage min/avg/max seconds over ranks, share of the loop,
- * and particle updates per second per core (updates = particles x steps over all ranks). */
-void timers_report(const mpc_timers *t, MPI_Comm comm, double updates, FILE *out);
+/* Collective. Rank 0 prints a table of the n timers in ids: per stage min/avg/max seconds over
+ * ranks, share of the loop, and particle updates per second per core (updates = particles x steps
+ * over all ranks). */
+void timers_report(const mpc_timers *t, const mpc_comm *c, const int *ids, int n, double updates,
+                   FILE *out);
 
 #endif

@@ -7,12 +7,12 @@
 
 #include "error.h"
 
-void vesicle_init(mpc_vesicle *v, const mpc_scene *sc, MPI_Comm comm, gsl_rng *owner_rng,
+void vesicle_init(mpc_vesicle *v, const mpc_scene *sc, const mpc_comm *comm, gsl_rng *owner_rng,
                   double (*flow)(const mpc_scene *, double))
 {
     memset(v, 0, sizeof *v);
     v->comm = comm;
-    MPI_Comm_rank(comm, &v->rank);
+    v->rank = comm->rank;
     v->owner = 0;
     int n = sc->beads;
     mpc_membrane *m = &v->mem;
@@ -74,7 +74,7 @@ void vesicle_share(mpc_vesicle *v)
         memcpy(v->share + 2 * n, m->vx, n * sizeof(double));
         memcpy(v->share + 3 * n, m->vy, n * sizeof(double));
     }
-    MPI_Bcast(v->share, 4 * m->n, MPI_DOUBLE, v->owner, v->comm);
+    comm_bcast(v->comm, v->share, 4 * n * sizeof(double), v->owner);
     if (v->rank != v->owner) {
         memcpy(m->x, v->share, n * sizeof(double));
         memcpy(m->y, v->share + n, n * sizeof(double));
@@ -102,14 +102,13 @@ static int slab_meets_box(const mpc_vesicle *v, int col0, int ncols)
 size_t vesicle_scatter(mpc_vesicle *v, mpc_solvent *s, unsigned char *skip, int col0, int ncols)
 {
     mpc_membrane *m = &v->mem;
-    int size, n = m->n;
-    MPI_Comm_size(v->comm, &size);
+    int size = v->comm->size, n = m->n;
     int mine = slab_meets_box(v, col0, ncols);
     if (v->meets_capacity < size) {
         v->meets = mpc_realloc(v->meets, (size_t)size * sizeof *v->meets);
         v->meets_capacity = size;
     }
-    MPI_Allgather(&mine, 1, MPI_INT, v->meets, 1, MPI_INT, v->comm);
+    comm_allgather_int(v->comm, mine, v->meets);
     int prev = -1, next = -1, last = -1;
     for (int r = 0; r < size; r++)
         if (v->meets[r]) {
@@ -122,20 +121,20 @@ size_t vesicle_scatter(mpc_vesicle *v, mpc_solvent *s, unsigned char *skip, int 
     size_t events = 0;
     if (mine) {
         if (prev >= 0) {
-            MPI_Recv(m->vx, n, MPI_DOUBLE, prev, 10, v->comm, MPI_STATUS_IGNORE);
-            MPI_Recv(m->vy, n, MPI_DOUBLE, prev, 11, v->comm, MPI_STATUS_IGNORE);
+            comm_recv_doubles(v->comm, m->vx, n, prev);
+            comm_recv_doubles(v->comm, m->vy, n, prev);
         }
         memset(v->dp, 0, 2 * (size_t)n * sizeof(double));
         events = couple_scatter(s, m, &v->grid, v->dp, v->dp + n, skip);
         int to = next >= 0 ? next : v->owner;
         if (to != v->rank) {
-            MPI_Send(m->vx, n, MPI_DOUBLE, to, 10, v->comm);
-            MPI_Send(m->vy, n, MPI_DOUBLE, to, 11, v->comm);
+            comm_send_doubles(v->comm, m->vx, n, to);
+            comm_send_doubles(v->comm, m->vy, n, to);
         }
     }
     if (v->rank == v->owner && last >= 0 && last != v->owner) {
-        MPI_Recv(m->vx, n, MPI_DOUBLE, last, 10, v->comm, MPI_STATUS_IGNORE);
-        MPI_Recv(m->vy, n, MPI_DOUBLE, last, 11, v->comm, MPI_STATUS_IGNORE);
+        comm_recv_doubles(v->comm, m->vx, n, last);
+        comm_recv_doubles(v->comm, m->vy, n, last);
     }
     v->events += (long long)events;
     return events;

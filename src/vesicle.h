@@ -1,5 +1,5 @@
 /* vesicle.h — the vesicle in a parallel run: one rank (the owner, rank 0) integrates the membrane;
- * every rank scatters its own solvent particles off the beads. Talks MPI.
+ * every rank scatters its own solvent particles off the beads. Messages go through comm.h.
  *
  * Per collision step: the owner runs n_sub Verlet substeps (vesicle_md); the bead positions and
  * velocities are broadcast (vesicle_share, one buffer of 4 N_p doubles); then the ranks whose slab
@@ -13,8 +13,8 @@
 #define MPC_VESICLE_H
 
 #include <gsl/gsl_rng.h>
-#include <mpi.h>
 
+#include "comm.h"
 #include "couple.h"
 #include "membrane.h"
 #include "modes.h"
@@ -23,7 +23,7 @@
 #include "stream.h"
 
 typedef struct {
-    MPI_Comm comm;
+    const mpc_comm *comm;
     int rank, owner;
     mpc_membrane mem;
     double *share;    /* 4 N_p: x, y, vx, vy */
@@ -37,7 +37,7 @@ typedef struct {
 
 /* Collective. Lays the ellipse (identically on every rank) and draws the bead velocities on the
  * owner: Maxwell-Boltzmann plus the flow u(y), no net drift of the noise. */
-void vesicle_init(mpc_vesicle *v, const mpc_scene *sc, MPI_Comm comm, gsl_rng *owner_rng,
+void vesicle_init(mpc_vesicle *v, const mpc_scene *sc, const mpc_comm *comm, gsl_rng *owner_rng,
                   double (*flow)(const mpc_scene *, double));
 void vesicle_destroy(mpc_vesicle *v);
 

@@ -3,7 +3,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "error.h"
+#include "h5io.h"
 
 static const char *base(const char *path)
 {
@@ -28,9 +28,7 @@ void xdmf_write(const mpc_scene *sc, const char *fields_file, long slices, int n
     static const char *const NAMES[] = {"density",       "velocity_x",       "velocity_y",
                                         "density_inner", "velocity_x_inner", "velocity_y_inner"};
     char path[600], tmp[620];
-    size_t n = strlen(sc->output);
-    snprintf(path, sizeof path, "%.*s.xdmf", (int)(n > 3 && !strcmp(sc->output + n - 3, ".h5") ? n - 3 : n),
-             sc->output);
+    h5io_sibling(sc->output, ".xdmf", path, sizeof path);
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
     FILE *f = fopen(tmp, "w");
     if (!f)

@@ -25,7 +25,7 @@ static int rank0(void)
 static mpc_results run(MPI_Comm comm, const char *text, char *const *over)
 {
     mpc_scene sc = test_scene(text, over);
-    mpc_sim *sim = sim_create(comm, &sc, text, 0, NULL, 0, NULL);
+    mpc_sim *sim = sim_create((mpc_comm[]){comm_of(comm)}, &sc, text, 0, NULL, 0, NULL);
     mpc_results r;
     sim_run(sim, &r);
     sim_destroy(&sim);

@@ -16,8 +16,9 @@ START_TEST(particles_reach_their_owner_exactly_once)
 {
     const int lx = 30;
     mpc_domain d;
+    mpc_comm world = comm_world();
     char err[256];
-    ck_assert_int_eq(domain_init(&d, MPI_COMM_WORLD, lx, 3, 0, err, sizeof err), 0);
+    ck_assert_int_eq(domain_init(&d, &world, lx, 3, 0, err, sizeof err), 0);
     mpc_rng rng;
     rng_init(&rng, 5, d.rank);
     mpc_solvent s;
@@ -61,7 +62,7 @@ START_TEST(periodic_run_conserves_particles_and_momentum)
 {
     char *over[] = {"walls.enabled=false", NULL};
     mpc_scene sc = test_scene(BULK, over);
-    mpc_sim *sim = sim_create(MPI_COMM_WORLD, &sc, BULK, 0, NULL, 0, NULL);
+    mpc_sim *sim = sim_create((mpc_comm[]){comm_of(MPI_COMM_WORLD)}, &sc, BULK, 0, NULL, 0, NULL);
     mpc_results r;
     sim_run(sim, &r);
     ck_assert(r.particles_end == r.particles_start);
@@ -74,7 +75,7 @@ START_TEST(channel_run_balances_momentum_with_the_walls)
 {
     char *over[] = {"walls.velocity=0.2", "solvent.body_force=0.001", "solvent.dt=0.5", NULL};
     mpc_scene sc = test_scene(BULK, over);
-    mpc_sim *sim = sim_create(MPI_COMM_WORLD, &sc, BULK, 0, NULL, 0, NULL);
+    mpc_sim *sim = sim_create((mpc_comm[]){comm_of(MPI_COMM_WORLD)}, &sc, BULK, 0, NULL, 0, NULL);
     mpc_results r;
     sim_run(sim, &r);
     ck_assert(r.particles_end == r.particles_start);

@@ -30,7 +30,7 @@ static const char EQUILIBRIUM[] =
 START_TEST(equilibrium_spectrum_in_solvent)
 {
     mpc_scene sc = test_scene(EQUILIBRIUM, NULL);
-    mpc_sim *sim = sim_create(MPI_COMM_WORLD, &sc, EQUILIBRIUM, 0, NULL, 0, NULL);
+    mpc_sim *sim = sim_create((mpc_comm[]){comm_of(MPI_COMM_WORLD)}, &sc, EQUILIBRIUM, 0, NULL, 0, NULL);
     mpc_results r;
     sim_run(sim, &r);
     double R;
@@ -90,7 +90,7 @@ START_TEST(paper_case_holds_area_length_and_membrane)
         "[vesicle]\nreduced_area = 0.80\nbending = 6.58\ndisk_radius = 1.5\n"
         "[run]\nsteps = 6000\nsample_every = 200\ndiscard = 0\noutput = none\n";
     mpc_scene sc = test_scene(PAPER, NULL);
-    mpc_sim *sim = sim_create(MPI_COMM_WORLD, &sc, PAPER, 0, NULL, 0, NULL);
+    mpc_sim *sim = sim_create((mpc_comm[]){comm_of(MPI_COMM_WORLD)}, &sc, PAPER, 0, NULL, 0, NULL);
     mpc_results r;
     sim_run(sim, &r);
     if (rank0())
@@ -123,7 +123,7 @@ START_TEST(one_and_two_ranks_agree_with_a_vesicle)
     mpc_scene sc = test_scene(DEMO, NULL);
     mpc_results one = {0}, two;
     if (rank == 0) {
-        mpc_sim *sim = sim_create(self, &sc, DEMO, 0, NULL, 0, NULL);
+        mpc_sim *sim = sim_create((mpc_comm[]){comm_of(self)}, &sc, DEMO, 0, NULL, 0, NULL);
         sim_run(sim, &one);
         sim_destroy(&sim);
         MPI_Comm_free(&self);
@@ -131,7 +131,7 @@ START_TEST(one_and_two_ranks_agree_with_a_vesicle)
     MPI_Bcast(&one, (int)sizeof one, MPI_BYTE, 0, MPI_COMM_WORLD);
     char *over[] = {"run.seed=2", NULL};
     mpc_scene sc2 = test_scene(DEMO, over);
-    mpc_sim *sim = sim_create(MPI_COMM_WORLD, &sc2, DEMO, 0, NULL, 0, NULL);
+    mpc_sim *sim = sim_create((mpc_comm[]){comm_of(MPI_COMM_WORLD)}, &sc2, DEMO, 0, NULL, 0, NULL);
     sim_run(sim, &two);
     sim_destroy(&sim);
     double dA = fabs(one.asphericity - two.asphericity), eA = hypot(one.asphericity_err, two.asphericity_err);
@@ -161,7 +161,7 @@ static void check_hard_case(const char *label, char *const *over)
         "[vesicle]\nradius = 3\nbeads = 96\nsubsteps = 16\narea_stiffness = 0.2\ndisk_radius = 1.5\n"
         "[run]\nsteps = 6000\nsample_every = 100\ndiscard = 0\noutput = none\n";
     mpc_scene sc = test_scene(SMALL, over);
-    mpc_sim *sim = sim_create(MPI_COMM_WORLD, &sc, SMALL, 0, NULL, 0, NULL);
+    mpc_sim *sim = sim_create((mpc_comm[]){comm_of(MPI_COMM_WORLD)}, &sc, SMALL, 0, NULL, 0, NULL);
     mpc_results r;
     sim_run(sim, &r);
     sim_destroy(&sim);

@@ -1,0 +1,179 @@
+/* comm.c — see comm.h. The only physics-side file that calls MPI. */
+#include "comm.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "error.h"
+
+/* Tags: one pair per kind of neighbour exchange (leftward, rightward), and one for the bead
+ * hand-off. Counts and data of a kind use different pairs, so a data message can never be taken
+ * for a count. */
+enum {
+    TAG_COUNTS = 0,                        /* + 2 kind + direction */
+    TAG_DATA = TAG_COUNTS + 2 * COMM_KIND_COUNT,
+    TAG_BEADS = TAG_DATA + 2 * COMM_KIND_COUNT,
+};
+
+mpc_comm comm_world(void) { return comm_of(MPI_COMM_WORLD); }
+
+mpc_comm comm_of(MPI_Comm comm)
+{
+    mpc_comm c = {.comm = comm};
+    MPI_Comm_rank(c.comm, &c.rank);
+    MPI_Comm_size(c.comm, &c.size);
+    return c;
+}
+
+double comm_time(void) { return MPI_Wtime(); }
+
+void comm_sum_double(const mpc_comm *c, double *values, int n)
+{
+    MPI_Allreduce(MPI_IN_PLACE, values, n, MPI_DOUBLE, MPI_SUM, c->comm);
+}
+
+void comm_sum_double_root(const mpc_comm *c, const double *in, double *out, int n)
+{
+    MPI_Reduce(in, out, n, MPI_DOUBLE, MPI_SUM, 0, c->comm);
+}
+
+long long comm_sum_ll(const mpc_comm *c, long long v)
+{
+    long long all = 0;
+    MPI_Allreduce(&v, &all, 1, MPI_LONG_LONG, MPI_SUM, c->comm);
+    return all;
+}
+
+long long comm_sum_ll_root(const mpc_comm *c, long long v)
+{
+    long long all = 0;
+    MPI_Reduce(&v, &all, 1, MPI_LONG_LONG, MPI_SUM, 0, c->comm);
+    return all;
+}
+
+void comm_max_int(const mpc_comm *c, int *values, int n)
+{
+    MPI_Allreduce(MPI_IN_PLACE, values, n, MPI_INT, MPI_MAX, c->comm);
+}
+
+int comm_any(const mpc_comm *c, int flag)
+{
+    int mine = flag != 0, any = 0;
+    MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_LOR, c->comm);
+    return any;
+}
+
+void comm_min_max_sum_root(const mpc_comm *c, const double *values, int n, double *mn, double *mx,
+                           double *sum)
+{
+    MPI_Reduce(values, mn, n, MPI_DOUBLE, MPI_MIN, 0, c->comm);
+    MPI_Reduce(values, mx, n, MPI_DOUBLE, MPI_MAX, 0, c->comm);
+    MPI_Reduce(values, sum, n, MPI_DOUBLE, MPI_SUM, 0, c->comm);
+}
+
+void comm_bcast(const mpc_comm *c, void *buf, size_t bytes, int root)
+{
+    /* in pieces below 2^31 bytes, MPI's count limit */
+    const size_t piece = (size_t)1 << 30;
+    for (size_t at = 0; at < bytes; at += piece) {
+        size_t n = bytes - at < piece ? bytes - at : piece;
+        MPI_Bcast((char *)buf + at, (int)n, MPI_BYTE, root, c->comm);
+    }
+}
+
+void comm_allgather_int(const mpc_comm *c, int mine, int *all)
+{
+    MPI_Allgather(&mine, 1, MPI_INT, all, 1, MPI_INT, c->comm);
+}
+
+void comm_allgather_ll(const mpc_comm *c, long long mine, long long *all)
+{
+    MPI_Allgather(&mine, 1, MPI_LONG_LONG, all, 1, MPI_LONG_LONG, c->comm);
+}
+
+void comm_barrier(const mpc_comm *c) { MPI_Barrier(c->comm); }
+
+void comm_send_doubles(const mpc_comm *c, const double *buf, int n, int to)
+{
+    MPI_Send(buf, n, MPI_DOUBLE, to, TAG_BEADS, c->comm);
+}
+
+void comm_recv_doubles(const mpc_comm *c, double *buf, int n, int from)
+{
+    MPI_Recv(buf, n, MPI_DOUBLE, from, TAG_BEADS, c->comm, MPI_STATUS_IGNORE);
+}
+
+void comm_neighbour_counts(const mpc_comm *c, mpc_exchange_kind kind, int left, int right,
+                           const long long out[2], long long in[2])
+{
+    const int tag = TAG_COUNTS + 2 * kind;
+    MPI_Sendrecv(&out[0], 1, MPI_LONG_LONG, left, tag, &in[0], 1, MPI_LONG_LONG, right, tag,
+                 c->comm, MPI_STATUS_IGNORE);
+    MPI_Sendrecv(&out[1], 1, MPI_LONG_LONG, right, tag + 1, &in[1], 1, MPI_LONG_LONG, left, tag + 1,
+                 c->comm, MPI_STATUS_IGNORE);
+}
+
+void comm_neighbour_data(const mpc_comm *c, mpc_exchange_kind kind, int left, int right,
+                         double *const send[2], const long long out[2], double *const recv[2],
+                         const long long in[2])
+{
+    const int tag = TAG_DATA + 2 * kind;
+    if (out[0] > 0x7fffffff || out[1] > 0x7fffffff || in[0] > 0x7fffffff || in[1] > 0x7fffffff)
+        MPC_DIE("a neighbour message of more than 2^31 doubles; use more ranks");
+    MPI_Request req[4];
+    MPI_Irecv(recv[0], (int)in[0], MPI_DOUBLE, right, tag, c->comm, &req[0]);
+    MPI_Irecv(recv[1], (int)in[1], MPI_DOUBLE, left, tag + 1, c->comm, &req[1]);
+    MPI_Isend(send[0], (int)out[0], MPI_DOUBLE, left, tag, c->comm, &req[2]);
+    MPI_Isend(send[1], (int)out[1], MPI_DOUBLE, right, tag + 1, c->comm, &req[3]);
+    MPI_Waitall(4, req, MPI_STATUSES_IGNORE);
+}
+
+void comm_fail_all(const mpc_comm *c, const char *fmt, ...)
+{
+    if (c->rank == 0) {
+        va_list ap;
+        va_start(ap, fmt);
+        fputs("mpcves: error: ", stderr);
+        vfprintf(stderr, fmt, ap);
+        fputc('\n', stderr);
+        va_end(ap);
+        fflush(stderr);
+    }
+    MPI_Barrier(c->comm);
+    MPI_Finalize();
+    exit(EXIT_FAILURE);
+}
+
+void comm_check_all(const mpc_comm *c, int local_failed, const char *msg)
+{
+    if (!comm_any(c, local_failed))
+        return;
+    if (local_failed) {
+        fprintf(stderr, "mpcves: error (rank %d): %s\n", c->rank, msg);
+        fflush(stderr);
+    }
+    MPI_Barrier(c->comm);
+    MPI_Finalize();
+    exit(EXIT_FAILURE);
+}
+
+/* error.h's MPC_DIE ends here: a local failure must still bring down every rank of the job. */
+void mpc_abort_job(void)
+{
+    int up = 0, down = 0;
+    MPI_Initialized(&up);
+    MPI_Finalized(&down);
+    if (up && !down)
+        MPI_Abort(MPI_COMM_WORLD, EXIT_FAILURE);
+    exit(EXIT_FAILURE);
+}
+
+int mpc_job_rank(void)
+{
+    int up = 0, rank = -1;
+    MPI_Initialized(&up);
+    if (up)
+        MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    return rank;
+}

@@ -1,0 +1,72 @@
+/* comm.h — the one door to MPI for the physics and the driver.
+ *
+ * Everything a run communicates goes through here: reductions of observables and counts, the
+ * exchange with the left and right slab neighbours (particle migration, halo sums of the flow
+ * fields), the bead hand-off from the vesicle's owner, and the errors that bring every rank down
+ * together. Kernels never include this header; the parallel HDF5 modules (checkpoint.c, fields.c)
+ * use `mpc_comm.comm` for their collective file calls.
+ *
+ * Every function is collective over the communicator unless its comment says otherwise. Message
+ * tags are named in comm.c, one pair per kind of neighbour exchange, so that two kinds can never
+ * be confused; with two ranks the left and right neighbour are the same rank and the two
+ * directions are told apart by the tags of the pair.
+ */
+#ifndef MPC_COMM_H
+#define MPC_COMM_H
+
+#include <mpi.h>
+#include <stddef.h>
+
+typedef struct {
+    MPI_Comm comm;
+    int rank, size;
+} mpc_comm;
+
+/* Kinds of neighbour exchange (each gets its own tags). */
+typedef enum { COMM_MIGRATE, COMM_HALO, COMM_KIND_COUNT } mpc_exchange_kind;
+
+/* Local. The world communicator of this process, or any other (tests run on MPI_COMM_SELF). */
+mpc_comm comm_world(void);
+mpc_comm comm_of(MPI_Comm comm);
+/* Local. Wall-clock seconds. */
+double comm_time(void);
+
+/* Reductions (every rank gets the result unless "root" says rank 0 only). */
+void comm_sum_double(const mpc_comm *c, double *values, int n);          /* in place */
+void comm_sum_double_root(const mpc_comm *c, const double *in, double *out, int n);
+long long comm_sum_ll(const mpc_comm *c, long long v);
+long long comm_sum_ll_root(const mpc_comm *c, long long v); /* meaningful on rank 0 */
+void comm_max_int(const mpc_comm *c, int *values, int n);               /* in place */
+int comm_any(const mpc_comm *c, int flag);                               /* logical or */
+/* min, max and sum of values[0..n) over ranks, on rank 0. */
+void comm_min_max_sum_root(const mpc_comm *c, const double *values, int n, double *mn, double *mx,
+                           double *sum);
+void comm_bcast(const mpc_comm *c, void *buf, size_t bytes, int root);
+void comm_allgather_int(const mpc_comm *c, int mine, int *all);
+void comm_allgather_ll(const mpc_comm *c, long long mine, long long *all);
+void comm_barrier(const mpc_comm *c);
+
+/* Point to point (not collective): blocking send / receive of n doubles, for the bead hand-off
+ * between the ranks a vesicle spans. */
+void comm_send_doubles(const mpc_comm *c, const double *buf, int n, int to);
+void comm_recv_doubles(const mpc_comm *c, double *buf, int n, int from);
+
+/* Neighbour exchange. Direction 0 goes to the left neighbour (and arrives from the right one),
+ * direction 1 to the right. First two counts of the caller's choosing (particles, say) ... */
+void comm_neighbour_counts(const mpc_comm *c, mpc_exchange_kind kind, int left, int right,
+                           const long long out[2], long long in[2]);
+/* ... then the data: send[k] holds out[k] doubles, recv[k] has room for in[k] doubles. */
+void comm_neighbour_data(const mpc_comm *c, mpc_exchange_kind kind, int left, int right,
+                         double *const send[2], const long long out[2], double *const recv[2],
+                         const long long in[2]);
+
+/* Errors.
+ * comm_fail_all: a condition every rank sees identically (a bad scene key: every rank parses the
+ *   same broadcast text). Rank 0 prints the one-line message, all ranks exit(1). Never returns.
+ * comm_check_all: a condition that may hold on some ranks only. The flags are OR-reduced, every
+ *   failing rank prints its line, all exit(1). Returns when no rank failed. */
+void comm_fail_all(const mpc_comm *c, const char *fmt, ...)
+    __attribute__((noreturn, format(printf, 2, 3)));
+void comm_check_all(const mpc_comm *c, int local_failed, const char *msg);
+
+#endif

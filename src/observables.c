@@ -1,0 +1,316 @@
+/* observables.c — the observable table and what is driven by it (see observables.h). */
+#include "observables.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "error.h"
+
+typedef enum { W_SCALAR, W_PAIR, W_ROWS, W_MODES_AB, W_MODES, W_BEADS } width_kind;
+/* When a scene needs an observable. */
+typedef enum { WHEN_ALWAYS, WHEN_SHEAR, WHEN_WALLS, WHEN_BODY_FORCE, WHEN_VESICLE } when_kind;
+/* How the summary reads it: not at all, mean +- error, also the spread, the largest |value|. */
+typedef enum { SUM_NONE, SUM_MEAN, SUM_MEAN_SD, SUM_MAX } summary_kind;
+
+typedef struct {
+    const char *name;
+    width_kind width;
+    when_kind when;
+    int written, kept;  /* to the output file; kept for the summary (and checkpointed) */
+    summary_kind summary;
+    int component;      /* the component the summary prints (-1: every one) */
+    const char *label;  /* summary label */
+    const char *unit, *stage, *reduce, *meaning;
+} obs_spec;
+
+static const char SUM_WINDOW[] = "sum over ranks of the window";
+static const char OWNER[] = "vesicle owner";
+static const char DERIVED[] = "from the reduced window";
+
+static const obs_spec OBS[OBS_COUNT] = {
+    [OBS_VISCOSITY] = {"viscosity", W_SCALAR, WHEN_SHEAR, 1, 1, SUM_NONE, -1, NULL, "m_out/time",
+                       "stream, collide", SUM_WINDOW,
+                       "eta = mean wall stress sigma_xy of the window / (2 v_wall / L_y)"},
+    [OBS_WALL_STRESS] = {"wall_stress", W_PAIR, WHEN_WALLS, 1, 1, SUM_MEAN, -1,
+                         "wall stress sigma_xy (bottom, top)", "m_out/time^2 (bottom, top)",
+                         "stream, collide", SUM_WINDOW,
+                         "x-momentum the fluid hands to each wall per unit length and time"},
+    [OBS_TEMPERATURE] = {"temperature", W_SCALAR, WHEN_ALWAYS, 1, 1, SUM_MEAN, -1, "temperature",
+                         "energy", "collide", SUM_WINDOW,
+                         "kinetic temperature relative to the cell velocities, uncut cells"},
+    [OBS_PARTICLES] = {"particles", W_SCALAR, WHEN_ALWAYS, 1, 0, SUM_NONE, -1, NULL, "count",
+                       "observe", SUM_WINDOW, "solvent particles in the box"},
+    [OBS_MOMENTUM] = {"momentum", W_PAIR, WHEN_ALWAYS, 1, 0, SUM_NONE, -1, NULL, "m_out a/time",
+                      "observe", SUM_WINDOW, "total momentum of solvent and beads"},
+    [OBS_VELOCITY_PROFILE] = {"velocity_profile", W_ROWS, WHEN_ALWAYS, 1, 1, SUM_NONE, -1, NULL,
+                              "a/time", "observe", SUM_WINDOW,
+                              "mass-weighted u_x per cell row, window mean"},
+    [OBS_POISEUILLE_VISCOSITY] = {"poiseuille_viscosity", W_SCALAR, WHEN_BODY_FORCE, 1, 0, SUM_NONE,
+                                  -1, NULL, "m_out/time", "observe", DERIVED,
+                                  "rho g / (2 A) from the parabola u = A y (L_y - y) + ... fitted "
+                                  "to the window's profile"},
+    [OBS_PROFILE_SLOPE] = {"profile_slope_ratio", W_SCALAR, WHEN_SHEAR, 0, 1, SUM_MEAN, -1,
+                           "profile slope / (2 v_wall/L_y)", "-", "observe", DERIVED,
+                           "bulk slope of the fitted profile over the nominal shear rate"},
+    [OBS_PROFILE_CURVATURE] = {"profile_curvature", W_SCALAR, WHEN_BODY_FORCE, 0, 1, SUM_NONE, -1,
+                               NULL, "1/(a time)", "observe", DERIVED,
+                               "A of the fitted parabola (the Poiseuille viscosity is rho g / 2<A>)"},
+    [OBS_ETA_INTRINSIC] = {"eta_intrinsic", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_NONE, -1, NULL, "-",
+                           "stream, collide", DERIVED,
+                           "(eta - eta_out) / (eta_out phi) from the window's wall-stress eta"},
+    [OBS_INCLINATION] = {"inclination", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_MEAN_SD, -1,
+                         "<Theta> [rad]", "rad", "observe", OWNER,
+                         "angle of the gyration tensor's main axis to the flow"},
+    [OBS_GYRATION] = {"gyration_eigenvalues", W_PAIR, WHEN_VESICLE, 1, 0, SUM_NONE, -1, NULL,
+                      "a^2 (major, minor)", "observe", OWNER,
+                      "eigenvalues Lambda_M >= Lambda_m of the gyration tensor"},
+    [OBS_ASPHERICITY] = {"asphericity", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_MEAN, -1, "<A>", "-",
+                         "observe", OWNER, "((Lambda_M - Lambda_m) / (Lambda_M + Lambda_m))^2"},
+    [OBS_CENTER_OF_MASS] = {"center_of_mass", W_PAIR, WHEN_VESICLE, 1, 1, SUM_MEAN_SD, 1, "<y_cm>",
+                            "a (x unwrapped, y)", "observe", OWNER,
+                            "centre of mass of the beads"},
+    [OBS_AREA] = {"area", W_SCALAR, WHEN_VESICLE, 1, 0, SUM_NONE, -1, NULL, "a^2", "observe",
+                  OWNER, "enclosed area S of the ring"},
+    [OBS_AREA_ERROR] = {"area_error", W_SCALAR, WHEN_VESICLE, 0, 1, SUM_MAX, -1, "area S/S0 - 1",
+                        "-", "observe", OWNER, "S/S0 - 1"},
+    [OBS_LENGTH] = {"contour_length", W_SCALAR, WHEN_VESICLE, 1, 0, SUM_NONE, -1, NULL, "a",
+                    "observe", OWNER, "contour length L of the ring"},
+    [OBS_LENGTH_ERROR] = {"length_error", W_SCALAR, WHEN_VESICLE, 0, 1, SUM_MAX, -1,
+                          "contour L/L0 - 1", "-", "observe", OWNER, "L/L0 - 1"},
+    [OBS_LEAKS] = {"leaks", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_NONE, -1, NULL, "count", "observe",
+                   "sum over ranks at the sample",
+                   "solvent particles on the wrong side of the membrane (outside the bead disks)"},
+    [OBS_MEMBRANE_TEMPERATURE] = {"membrane_temperature", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_MEAN, -1,
+                                  "membrane kT", "energy", "observe", OWNER,
+                                  "bead kinetic temperature relative to the ring's drift"},
+    [OBS_BOND_VARIANCE] = {"bond_variance", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_MEAN, -1,
+                           "bond variance <(b - r0)^2>", "a^2", "observe", OWNER,
+                           "mean (b - r0)^2 over the bonds"},
+    [OBS_MODE_SPECTRUM] = {"mode_spectrum", W_MODES_AB, WHEN_VESICLE, 1, 0, SUM_NONE, -1, NULL,
+                           "window mean a_n^2 (n = 0..nmax), then b_n^2", "observe", OWNER,
+                           "Fourier modes of the radius R(phi), window means"},
+    [OBS_MODE_POWER] = {"mode_power", W_MODES, WHEN_VESICLE, 0, 1, SUM_NONE, -1, NULL, "a^2",
+                        "observe", OWNER, "(a_n^2 + b_n^2) / 2, window means"},
+    [OBS_MODE_RADIUS] = {"mode_radius", W_SCALAR, WHEN_VESICLE, 0, 1, SUM_NONE, -1, NULL, "a",
+                         "observe", OWNER, "mean radius R of the mode analysis, window means"},
+    [OBS_MEMBRANE_POSITION] = {"position", W_BEADS, WHEN_VESICLE, 1, 0, SUM_NONE, -1, NULL,
+                               "a (x unwrapped)", "observe", OWNER,
+                               "bead positions [N_p][2] (H5MD particles/membrane)"},
+};
+
+static int needed(const obs_spec *s, const mpc_scene *sc)
+{
+    switch (s->when) {
+    case WHEN_ALWAYS: return 1;
+    case WHEN_SHEAR: return sc->gamma_dot != 0;
+    case WHEN_WALLS: return sc->walls_enabled;
+    case WHEN_BODY_FORCE: return sc->body_force != 0;
+    case WHEN_VESICLE: return sc->has_vesicle;
+    }
+    return 0;
+}
+
+static int width_of(width_kind w, const mpc_scene *sc, int nmodes)
+{
+    switch (w) {
+    case W_SCALAR: return 1;
+    case W_PAIR: return 2;
+    case W_ROWS: return sc->cells_y;
+    case W_MODES_AB: return 2 * (nmodes + 1);
+    case W_MODES: return nmodes + 1;
+    case W_BEADS: return 2 * sc->beads;
+    }
+    return 1;
+}
+
+void obs_init(mpc_observables *o, const mpc_scene *sc, int nmodes)
+{
+    memset(o, 0, sizeof *o);
+    o->sc = sc;
+    o->nmodes = nmodes;
+    for (int id = 0; id < OBS_COUNT; id++) {
+        o->out_id[id] = -1;
+        o->active[id] = needed(&OBS[id], sc);
+        if (!o->active[id])
+            continue;
+        int w = o->width[id] = width_of(OBS[id].width, sc, nmodes);
+        o->value[id] = mpc_calloc((size_t)w, sizeof(double));
+        o->stat[id] = mpc_calloc((size_t)w, sizeof(mpc_obs_stat));
+        for (int k = 0; k < w; k++)
+            o->stat[id][k] = (mpc_obs_stat){NAN, NAN, NAN, NAN};
+        if (OBS[id].kept)
+            o->series[id] = mpc_calloc((size_t)w, sizeof(mpc_series));
+    }
+}
+
+void obs_destroy(mpc_observables *o)
+{
+    for (int id = 0; id < OBS_COUNT; id++) {
+        if (o->series[id])
+            for (int k = 0; k < o->width[id]; k++)
+                series_destroy(&o->series[id][k]);
+        free(o->series[id]);
+        free(o->value[id]);
+        free(o->stat[id]);
+    }
+    memset(o, 0, sizeof *o);
+}
+
+void obs_open_output(mpc_observables *o, mpc_h5md *out)
+{
+    const mpc_scene *sc = o->sc;
+    for (int id = 0; id < OBS_COUNT; id++) {
+        const obs_spec *s = &OBS[id];
+        if (!o->active[id] || !s->written)
+            continue;
+        if (s->width == W_BEADS)
+            o->out_id[id] = h5md_ring_create(out, "membrane", sc->beads, sc->cells_x, sc->cells_y);
+        else
+            o->out_id[id] = h5md_series_create(out, s->name, s->width == W_SCALAR ? 0 : o->width[id],
+                                               s->unit);
+    }
+}
+
+void obs_set(mpc_observables *o, mpc_obs_id id, const double *values)
+{
+    if (!o->active[id])
+        MPC_DIE("observable %s set but not active in this scene (a bug)", OBS[id].name);
+    memcpy(o->value[id], values, (size_t)o->width[id] * sizeof(double));
+}
+
+void obs_set1(mpc_observables *o, mpc_obs_id id, double value) { obs_set(o, id, &value); }
+
+void obs_commit(mpc_observables *o, mpc_h5md *out, long step, double time)
+{
+    for (int id = 0; id < OBS_COUNT; id++) {
+        if (!o->active[id])
+            continue;
+        if (out && o->out_id[id] >= 0)
+            h5md_series_append(out, o->out_id[id], step, time, o->value[id]);
+        if (o->series[id])
+            for (int k = 0; k < o->width[id]; k++)
+                series_push(&o->series[id][k], o->value[id][k]);
+    }
+}
+
+size_t obs_discarded(const mpc_observables *o, size_t n)
+{
+    const mpc_scene *sc = o->sc;
+    size_t k = (size_t)(sc->discard * (double)sc->steps / (double)sc->sample_every);
+    return k < n ? k : n;
+}
+
+static mpc_obs_stat series_stat(const mpc_observables *o, const mpc_series *v)
+{
+    size_t k = obs_discarded(o, v->n), n = v->n - k;
+    mpc_obs_stat st = {NAN, NAN, NAN, 0};
+    if (!n)
+        return st;
+    const double *x = v->v + k;
+    st.mean = stats_mean(x, n);
+    st.err = stats_block_error(x, n);
+    double q = 0;
+    for (size_t i = 0; i < n; i++) {
+        q += (x[i] - st.mean) * (x[i] - st.mean);
+        st.max_abs = fmax(st.max_abs, fabs(x[i]));
+    }
+    st.sd = n > 1 ? sqrt(q / (double)(n - 1)) : NAN;
+    return st;
+}
+
+void obs_summarize(mpc_observables *o)
+{
+    for (int id = 0; id < OBS_COUNT; id++)
+        if (o->series[id])
+            for (int k = 0; k < o->width[id]; k++)
+                o->stat[id][k] = series_stat(o, &o->series[id][k]);
+}
+
+mpc_obs_stat obs_stat(const mpc_observables *o, mpc_obs_id id, int k)
+{
+    if (!o->active[id] || k >= o->width[id])
+        return (mpc_obs_stat){NAN, NAN, NAN, NAN};
+    return o->stat[id][k];
+}
+
+size_t obs_samples(const mpc_observables *o, mpc_obs_id id)
+{
+    if (!o->series[id])
+        return 0;
+    size_t n = o->series[id][0].n;
+    return n - obs_discarded(o, n);
+}
+
+void obs_print_summary(const mpc_observables *o, FILE *out)
+{
+    for (int id = 0; id < OBS_COUNT; id++) {
+        const obs_spec *s = &OBS[id];
+        if (!o->series[id] || s->summary == SUM_NONE)
+            continue;
+        fprintf(out, "  %s", s->label);
+        for (int k = 0; k < o->width[id]; k++) {
+            if (s->component >= 0 && k != s->component)
+                continue;
+            const mpc_obs_stat *st = &o->stat[id][k];
+            const char *sep = k > 0 && s->component < 0 ? "," : "";
+            if (s->summary == SUM_MAX)
+                fprintf(out, "%s %+.3e (max |.| %.3e)", sep, st->mean, st->max_abs);
+            else
+                fprintf(out, "%s %s%.6g +- %.2g", sep, k == 0 || s->component >= 0 ? "= " : "",
+                        st->mean, st->err);
+            if (s->summary == SUM_MEAN_SD)
+                fprintf(out, ", spread %.4g", st->sd);
+        }
+        fprintf(out, "\n");
+    }
+}
+
+int obs_kept_count(const mpc_observables *o)
+{
+    int n = 0;
+    for (int id = 0; id < OBS_COUNT; id++)
+        if (o->series[id])
+            n += o->width[id];
+    return n;
+}
+
+mpc_series *obs_kept_series(mpc_observables *o, int i, char *name, size_t len)
+{
+    for (int id = 0; id < OBS_COUNT; id++) {
+        if (!o->series[id])
+            continue;
+        if (i < o->width[id]) {
+            if (o->width[id] == 1)
+                snprintf(name, len, "%s", OBS[id].name);
+            else
+                snprintf(name, len, "%s.%d", OBS[id].name, i);
+            return &o->series[id][i];
+        }
+        i -= o->width[id];
+    }
+    return NULL;
+}
+
+void obs_print_table(FILE *out)
+{
+    static const char *const WIDTH[] = {"[T]", "[T][2]", "[T][L_y]", "[T][2 (nmax+1)]",
+                                        "[T][nmax+1]", "[T][N_p][2]"};
+    static const char *const WHEN[] = {"always", "walls in motion", "walls", "body force",
+                                       "vesicle"};
+    fprintf(out, "| observable | path in OUTPUT.h5 | shape | unit | written when | filled by | "
+                 "combined | summary | meaning |\n|---|---|---|---|---|---|---|---|---|\n");
+    for (int id = 0; id < OBS_COUNT; id++) {
+        const obs_spec *s = &OBS[id];
+        char path[96];
+        if (!s->written)
+            snprintf(path, sizeof path, "(summary and checkpoint only)");
+        else if (s->width == W_BEADS)
+            snprintf(path, sizeof path, "`particles/membrane/position/value`");
+        else
+            snprintf(path, sizeof path, "`observables/%s/value`", s->name);
+        fprintf(out, "| `%s` | %s | %s | %s | %s | %s | %s | %s | %s |\n", s->name, path,
+                WIDTH[s->width], s->unit, WHEN[s->when], s->stage, s->reduce,
+                s->summary == SUM_NONE ? (s->kept ? "kept" : "-") : s->label, s->meaning);
+    }
+}

@@ -1,0 +1,100 @@
+/* observables.h — the registry of everything a run measures.
+ *
+ * Each observable is one entry of the table in observables.c: its name (the H5MD path
+ * observables/<name>, or particles/membrane/position), shape, unit, meaning, the stage that fills
+ * it, when a scene needs it, how ranks combine it, and how its summary line reads. The output file,
+ * the series kept for the end-of-run statistics (and checkpointed), the summary, `mpcves
+ * observables` and docs/observables.md are all driven by that table, so adding an observable is one
+ * entry plus the code that computes its value (in sample.c).
+ *
+ * At a sample, rank 0 fills each active observable's value with obs_set() and obs_commit() then
+ * writes the active ones to the output and pushes the kept ones onto their series. The summary
+ * leaves out the samples at steps <= run.discard * run.steps, so it does not depend on where a run
+ * was restarted.
+ */
+#ifndef MPC_OBSERVABLES_H
+#define MPC_OBSERVABLES_H
+
+#include <stdio.h>
+
+#include "h5md.h"
+#include "scene.h"
+#include "stats.h"
+
+typedef enum {
+    OBS_VISCOSITY,
+    OBS_WALL_STRESS,
+    OBS_TEMPERATURE,
+    OBS_PARTICLES,
+    OBS_MOMENTUM,
+    OBS_VELOCITY_PROFILE,
+    OBS_POISEUILLE_VISCOSITY,
+    OBS_PROFILE_SLOPE,
+    OBS_PROFILE_CURVATURE,
+    OBS_ETA_INTRINSIC,
+    OBS_INCLINATION,
+    OBS_GYRATION,
+    OBS_ASPHERICITY,
+    OBS_CENTER_OF_MASS,
+    OBS_AREA,
+    OBS_AREA_ERROR,
+    OBS_LENGTH,
+    OBS_LENGTH_ERROR,
+    OBS_LEAKS,
+    OBS_MEMBRANE_TEMPERATURE,
+    OBS_BOND_VARIANCE,
+    OBS_MODE_SPECTRUM,
+    OBS_MODE_POWER,
+    OBS_MODE_RADIUS,
+    OBS_MEMBRANE_POSITION,
+    OBS_COUNT
+} mpc_obs_id;
+
+/* Per observable and component, over the kept samples. */
+typedef struct {
+    double mean, err, sd, max_abs;
+} mpc_obs_stat;
+
+typedef struct {
+    const mpc_scene *sc;
+    int active[OBS_COUNT];
+    int width[OBS_COUNT];       /* values per sample (1 for a scalar) */
+    double *value[OBS_COUNT];   /* this sample's values (rank 0) */
+    mpc_series *series[OBS_COUNT]; /* kept observables: one series per component (rank 0) */
+    mpc_obs_stat *stat[OBS_COUNT]; /* per component, after obs_summarize (every rank) */
+    int out_id[OBS_COUNT];      /* H5MD series handle, or -1 */
+    int nmodes;
+} mpc_observables;
+
+/* Decides which observables scene sc needs; nmodes is the highest mode of the spectrum. Local. */
+void obs_init(mpc_observables *o, const mpc_scene *sc, int nmodes);
+void obs_destroy(mpc_observables *o);
+/* Rank 0: declares the written observables in the output file. */
+void obs_open_output(mpc_observables *o, mpc_h5md *out);
+
+/* Rank 0, at a sample: sets the values of observable id (width values). */
+void obs_set(mpc_observables *o, mpc_obs_id id, const double *values);
+void obs_set1(mpc_observables *o, mpc_obs_id id, double value);
+/* Rank 0: writes this sample (out may be NULL) and pushes the kept values. */
+void obs_commit(mpc_observables *o, mpc_h5md *out, long step, double time);
+
+/* Samples the summary leaves out of a series of n samples. */
+size_t obs_discarded(const mpc_observables *o, size_t n);
+/* Rank 0: statistics of every kept observable (the caller broadcasts them with obs_stat_bytes). */
+void obs_summarize(mpc_observables *o);
+/* The statistics of component k of id (NaN when the observable is not active). */
+mpc_obs_stat obs_stat(const mpc_observables *o, mpc_obs_id id, int k);
+/* Number of kept samples of id after the discard. */
+size_t obs_samples(const mpc_observables *o, mpc_obs_id id);
+/* Rank 0: one line per kept observable that has a summary label. */
+void obs_print_summary(const mpc_observables *o, FILE *out);
+
+/* The kept series, for the checkpoints: returns the number of (observable, component) series and,
+ * for index i < that number, its name (NAME, or NAME.k for component k) and series. */
+int obs_kept_count(const mpc_observables *o);
+mpc_series *obs_kept_series(mpc_observables *o, int i, char *name, size_t len);
+
+/* The table as markdown, for `mpcves observables` and docs/observables.md. */
+void obs_print_table(FILE *out);
+
+#endif

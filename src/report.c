@@ -1,0 +1,101 @@
+/* report.c — what a run prints on rank 0: the banner (the scene's derived parameters, the real
+ * domain split and the stages that will run), progress lines, and the end-of-run summary (the
+ * registry's means, then the comparisons with theory and the self-check). */
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+
+#include "sim_internal.h"
+
+void report_banner(const mpc_sim *s)
+{
+    const mpc_scene *sc = &s->sc;
+    double tmom = sc->density * sc->cells_y * sc->cells_y / sc->eta_formula;
+    printf("mpcves %s: %s on %d rank%s, slabs of", MPCVES_VERSION, sc->path, s->size,
+           s->size > 1 ? "s" : "");
+    for (int r = 0; r < s->size; r++)
+        printf("%s%d", r ? "/" : " ", s->dom.col_start[r + 1] - s->dom.col_start[r]);
+    printf(" columns\n");
+    printf("  box %d x %d cells, n = %g, %lld particles, dt = %g, kT = %g, %s%s\n", sc->cells_x,
+           sc->cells_y, sc->density, s->n_start, sc->dt, sc->kT,
+           sc->collision == MPC_AT_PLUS_A ? "AT+a" : "AT-a", sc->grid_shift ? "" : ", no grid shift");
+    if (sc->walls_enabled)
+        printf("  walls: v_wall = %g, shear rate %.6g, Ma = %.4f; body force %g\n", sc->wall_velocity,
+               sc->gamma_dot, sc->mach, sc->body_force);
+    else
+        printf("  no walls: y is periodic\n");
+    printf("  eta (formula) = %.6g; momentum diffusion time L_y^2 rho/eta = %.4g = %.0f steps\n",
+           sc->eta_formula, tmom, tmom / sc->dt);
+    if (sc->has_vesicle) {
+        printf("  vesicle: R0 = %g, S* = %g, N_p = %d, r0 = %.4g, r_v = %.4g, lambda = %g (m_in), "
+               "kappa = %.5g (kappa/(kT R0) = %g)\n",
+               sc->radius, sc->reduced_area, sc->beads, sc->r0, sc->disk_radius,
+               sc->viscosity_contrast, sc->kappa, sc->bending);
+        printf("  eta_out = %.5g (%s), gamma_dot* = %g -> gamma_dot = %.5g, v_wall = %.5g\n",
+               sc->eta_out, sc->eta_out_from_formula ? "formula" : "scene", sc->reduced_shear_rate,
+               sc->gamma_dot, sc->wall_velocity);
+        printf("  Re = %.4f, Ma = %.4f, Pe = %.4g, tau_c = %.5g = %.0f steps, phi = %.4f\n",
+               sc->reynolds, sc->mach, sc->peclet, sc->tau_c, sc->tau_c / sc->dt, sc->phi);
+        printf("  membrane: dt_p = dt/%d, fastest mode %s omega = %.4g, omega dt_p = %.3f\n",
+               sc->substeps, sc->omega_mode, sc->omega_max, sc->omega_dtp);
+        printf("  run: %.4g tau_c\n", sc->steps * sc->dt / sc->tau_c);
+    }
+    printf("  stages:");
+    for (int k = 0; k < s->nstages; k++)
+        printf(" %s", TIMER_NAMES[s->stages[k]]);
+    printf("\n  %ld steps, sample every %ld, output %s\n", sc->steps, sc->sample_every, sc->output);
+    fflush(stdout);
+}
+
+void report_progress(mpc_sim *s, double now)
+{
+    const mpc_scene *sc = &s->sc;
+    long done = s->step - s->start_step; /* this leg's steps: t0 is this leg's start */
+    double elapsed = now - s->t0, rate = (double)s->n_start * done / elapsed;
+    double eta_time = done ? elapsed / done * (sc->steps - s->step) : 0;
+    printf("step %ld/%ld  t = %.6g", s->step, sc->steps, s->step * sc->dt);
+    const mpc_series *eta = s->obs.series[OBS_VISCOSITY], *temp = s->obs.series[OBS_TEMPERATURE];
+    if (eta && eta->n)
+        printf("  <eta> = %.5g (formula %.5g)", stats_mean(eta->v, eta->n), sc->eta_formula);
+    if (temp->n)
+        printf("  T = %.4f", temp->v[temp->n - 1]);
+    printf("  %.3g updates/s  ETA %.0f s\n", rate, eta_time);
+    fflush(stdout);
+}
+
+void report_summary(const mpc_sim *s, const mpc_results *r)
+{
+    const mpc_scene *sc = &s->sc;
+    printf("summary over %d samples (after discarding the first %.0f%% of the run):\n", r->samples,
+           100 * sc->discard);
+    obs_print_summary(&s->obs, stdout);
+    if (sc->gamma_dot != 0) {
+        printf("  viscosity (wall stress)  eta = %.5g +- %.2g   formula %.5g   deviation %+.2f%% "
+               "(+- %.2f%%)\n",
+               r->eta, r->eta_err, sc->eta_formula, 100 * (r->eta / sc->eta_formula - 1),
+               100 * r->eta_err / sc->eta_formula);
+        printf("  viscosity (wall stress / bulk slope) eta = %.5g +- %.2g   deviation %+.2f%%; "
+               "wall slip %.2f%%\n",
+               r->eta_bulk, r->eta_bulk_err, 100 * (r->eta_bulk / sc->eta_formula - 1),
+               100 * (1 - r->slope_ratio));
+    }
+    if (sc->body_force != 0)
+        printf("  viscosity (Poiseuille fit) eta = %.5g +- %.2g   formula %.5g   deviation %+.2f%%\n",
+               r->eta_poiseuille, r->eta_poiseuille_err, sc->eta_formula,
+               100 * (r->eta_poiseuille / sc->eta_formula - 1));
+    if (sc->has_vesicle)
+        printf("  vesicle over %.4g tau_c: <eta_I> = %.4g +- %.2g (eta_out %.5g from the %s); "
+               "bond variance kT/k_s = %.3g; %lld scattering events\n",
+               sc->steps * (1 - sc->discard) * sc->dt / sc->tau_c, r->eta_intrinsic,
+               r->eta_intrinsic_err, sc->eta_out, sc->eta_out_from_formula ? "formula" : "scene",
+               sc->kT * sc->r0 * sc->r0 / sc->bond_stiffness, r->scatter_events);
+    printf("self-check: particles %lld -> %lld (%s); momentum balance residual %.2e sqrt(N kT) (%s)",
+           r->particles_start, r->particles_end,
+           r->particles_start == r->particles_end ? "ok" : "LOST", r->momentum_residual,
+           r->momentum_residual < 1e-8 ? "ok" : "FAILED");
+    if (sc->has_vesicle)
+        printf("; leaks %lld (%s)", r->leaks_max, r->leaks_max ? "LEAKING" : "ok");
+    printf("\n");
+    printf("%.3g particle updates in %.3g s: %.3g updates/s, %.3g per core\n", r->updates,
+           r->seconds, r->updates / r->seconds, r->updates / r->seconds / s->size);
+}

@@ -1,0 +1,401 @@
+/* sample.c — what the observables are, physically, and their statistics.
+ *
+ * The wall momentum is summed every step (by stream and collide), the velocity profile and the
+ * temperature every profile_every steps, all locally; once per sample window the sums are reduced
+ * to rank 0, which turns them into the registry's values (observables.h), so that nothing measured
+ * is thrown away and observing costs a few additions per step. The vesicle's shape is measured on
+ * rank 0, its owner.
+ */
+#include <math.h>
+#include <string.h>
+
+#include "error.h"
+#include "sim_internal.h"
+
+/* Rows next to each wall left out of the profile fits: the no-slip layer is a cell or two thick. */
+#define FIT_SKIP_ROWS 2
+
+/* The reduced window: wall momentum (4), thermal energy and degrees of freedom, particles,
+ * momentum (2), leaks, then the profile's mass and momentum per row. */
+enum { R_DP = 0, R_THERMAL = 4, R_DOF, R_PARTICLES, R_MOMENTUM, R_LEAKS = 9, R_PROFILE };
+
+void sample_init(mpc_sim *s)
+{
+    const mpc_scene *sc = &s->sc;
+    int ly = sc->cells_y;
+    mpc_window *w = &s->win;
+    w->prof_mass = mpc_calloc((size_t)ly, sizeof(double));
+    w->prof_mom = mpc_calloc((size_t)ly, sizeof(double));
+    w->reduce_len = R_PROFILE + 2 * ly;
+    w->reduce = mpc_calloc(2 * (size_t)w->reduce_len, sizeof(double));
+    int nmodes = 0;
+    if (sc->has_vesicle) {
+        mpc_mode_window *mw = &s->mw;
+        nmodes = mw->nmodes = sc->modes < sc->beads / 2 ? sc->modes : sc->beads / 2;
+        size_t nm = (size_t)nmodes + 1;
+        mw->a = mpc_calloc(nm, sizeof(double));
+        mw->b = mpc_calloc(nm, sizeof(double));
+        mw->sum = mpc_calloc(2 * nm, sizeof(double));
+        mw->pos = mpc_malloc(2 * (size_t)sc->beads * sizeof(double));
+        if (s->rank == s->ves.owner)
+            mw->modes = modes_create(sc->beads, nmodes);
+        s->mode_mean = mpc_calloc(nm, sizeof(double));
+        s->mode_err = mpc_calloc(nm, sizeof(double));
+    }
+    s->profile_mean = mpc_calloc((size_t)ly, sizeof(double));
+    obs_init(&s->obs, sc, nmodes);
+}
+
+void sample_destroy(mpc_sim *s)
+{
+    mpc_window *w = &s->win;
+    free(w->prof_mass);
+    free(w->prof_mom);
+    free(w->reduce);
+    mpc_mode_window *mw = &s->mw;
+    modes_destroy(&mw->modes);
+    free(mw->a);
+    free(mw->b);
+    free(mw->sum);
+    free(mw->pos);
+    free(s->mode_mean);
+    free(s->mode_err);
+    free(s->profile_mean);
+    obs_destroy(&s->obs);
+}
+
+/* Owner: adds the current shape's a_n^2, b_n^2 to the window sums. */
+static void accumulate_modes(mpc_sim *s)
+{
+    mpc_mode_window *mw = &s->mw;
+    double R = modes_compute(mw->modes, &s->ves.mem, mw->a, mw->b);
+    int nm = mw->nmodes + 1;
+    for (int q = 0; q < nm; q++) {
+        mw->sum[q] += mw->a[q] * mw->a[q];
+        mw->sum[nm + q] += mw->b[q] * mw->b[q];
+    }
+    mw->count++;
+    mw->radius += R;
+}
+
+void sample_accumulate(mpc_sim *s)
+{
+    const mpc_solvent *sol = &s->sol;
+    int ly = s->sc.cells_y;
+    for (size_t i = 0; i < sol->n; i++) {
+        int row = (int)sol->y[i];
+        row = row < 0 ? 0 : row >= ly ? ly - 1 : row;
+        double m = sol->mass[sol->species[i]];
+        s->win.prof_mass[row] += m;
+        s->win.prof_mom[row] += m * sol->vx[i];
+    }
+    if (s->sc.has_vesicle && s->rank == s->ves.owner)
+        accumulate_modes(s);
+}
+
+/* Rank 0 (the owner): the vesicle's observables at this step and the window's spectrum. */
+static void sample_vesicle(mpc_sim *s, double eta, double leaks)
+{
+    const mpc_scene *sc = &s->sc;
+    const mpc_membrane *m = &s->ves.mem;
+    mpc_observables *o = &s->obs;
+    mpc_mode_window *mw = &s->mw;
+    mpc_shape sh;
+    membrane_shape(m, &sh);
+    double vcx = 0, vcy = 0, kin = 0, bvar = 0;
+    for (int i = 0; i < m->n; i++) {
+        vcx += m->vx[i] / m->n;
+        vcy += m->vy[i] / m->n;
+    }
+    for (int i = 0; i < m->n; i++) {
+        double dx = m->vx[i] - vcx, dy = m->vy[i] - vcy;
+        kin += m->mass * (dx * dx + dy * dy);
+        int im = i ? i - 1 : m->n - 1;
+        double b = hypot(m->x[i] - m->x[im], m->y[i] - m->y[im]) - m->r0;
+        bvar += b * b / m->n;
+    }
+    int nm = mw->nmodes + 1;
+    for (int k = 0; k < 2 * nm; k++)
+        mw->sum[k] /= mw->count ? (double)mw->count : 1.0;
+    double gyr[2] = {sh.big, sh.small}, com[2] = {sh.cx, sh.cy};
+    obs_set1(o, OBS_ETA_INTRINSIC, (eta - sc->eta_out) / (sc->eta_out * sc->phi));
+    obs_set1(o, OBS_INCLINATION, sh.theta);
+    obs_set(o, OBS_GYRATION, gyr);
+    obs_set1(o, OBS_ASPHERICITY, sh.asphericity);
+    obs_set(o, OBS_CENTER_OF_MASS, com);
+    obs_set1(o, OBS_AREA, sh.area);
+    obs_set1(o, OBS_AREA_ERROR, sh.area / sc->s0 - 1);
+    obs_set1(o, OBS_LENGTH, sh.length);
+    obs_set1(o, OBS_LENGTH_ERROR, sh.length / sc->l0 - 1);
+    obs_set1(o, OBS_LEAKS, leaks);
+    obs_set1(o, OBS_MEMBRANE_TEMPERATURE, kin / (2.0 * (m->n - 1)));
+    obs_set1(o, OBS_BOND_VARIANCE, bvar);
+    obs_set(o, OBS_MODE_SPECTRUM, mw->sum);
+    double *power = o->value[OBS_MODE_POWER];
+    for (int q = 0; q < nm; q++)
+        power[q] = 0.5 * (mw->sum[q] + mw->sum[nm + q]);
+    obs_set1(o, OBS_MODE_RADIUS, mw->count ? mw->radius / mw->count : NAN);
+    for (int i = 0; i < m->n; i++) {
+        mw->pos[2 * i] = m->x[i];
+        mw->pos[2 * i + 1] = m->y[i];
+    }
+    obs_set(o, OBS_MEMBRANE_POSITION, mw->pos);
+    if ((long long)leaks > s->leaks_max)
+        s->leaks_max = (long long)leaks;
+    memset(mw->sum, 0, 2 * (size_t)nm * sizeof(double));
+    mw->count = 0;
+    mw->radius = 0;
+}
+
+void sample_take(mpc_sim *s)
+{
+    const mpc_scene *sc = &s->sc;
+    mpc_window *w = &s->win;
+    int ly = sc->cells_y;
+    double *loc = w->reduce, *glob = w->reduce + w->reduce_len, p[2];
+    setup_total_momentum(s, p);
+    double leaks = sc->has_vesicle ? (double)vesicle_leaks(&s->ves, &s->sol) : 0.0;
+    const double head[R_PROFILE] = {w->dp.bottom[0], w->dp.bottom[1], w->dp.top[0], w->dp.top[1],
+                                    w->tsum.thermal_energy, w->tsum.dof, (double)s->sol.n, p[0],
+                                    p[1], leaks};
+    memcpy(loc, head, sizeof head);
+    memcpy(loc + R_PROFILE, w->prof_mass, (size_t)ly * sizeof(double));
+    memcpy(loc + R_PROFILE + ly, w->prof_mom, (size_t)ly * sizeof(double));
+    comm_sum_double_root(&s->comm, loc, glob, w->reduce_len);
+
+    for (int k = 0; k < 2; k++) {
+        w->dp_total.bottom[k] += w->dp.bottom[k];
+        w->dp_total.top[k] += w->dp.top[k];
+    }
+    memset(&w->dp, 0, sizeof w->dp);
+    memset(&w->tsum, 0, sizeof w->tsum);
+    memset(w->prof_mass, 0, (size_t)ly * sizeof(double));
+    memset(w->prof_mom, 0, (size_t)ly * sizeof(double));
+    if (s->rank)
+        return;
+
+    mpc_observables *o = &s->obs;
+    double time = s->step * sc->dt, norm = sc->cells_x * sc->dt * (double)sc->sample_every;
+    double stress[2] = {-glob[R_DP] / norm, glob[R_DP + 2] / norm};
+    double eta = sc->gamma_dot != 0 ? 0.5 * (stress[0] + stress[1]) / sc->gamma_dot : NAN;
+    double *u = o->value[OBS_VELOCITY_PROFILE];
+    for (int j = 0; j < ly; j++)
+        u[j] = glob[R_PROFILE + j] > 0 ? glob[R_PROFILE + ly + j] / glob[R_PROFILE + j] : 0.0;
+    double A = NAN, C = NAN, B = NAN, eta_p = NAN;
+    int curved = sc->body_force != 0;
+    if (sc->walls_enabled && stats_fit_profile(u, ly, FIT_SKIP_ROWS, curved, &A, &C, &B) == 0 &&
+        curved)
+        eta_p = sc->density * sc->body_force / (2.0 * A);
+
+    obs_set1(o, OBS_TEMPERATURE, glob[R_DOF] > 0 ? glob[R_THERMAL] / glob[R_DOF] : NAN);
+    obs_set1(o, OBS_PARTICLES, glob[R_PARTICLES]);
+    obs_set(o, OBS_MOMENTUM, glob + R_MOMENTUM);
+    if (sc->gamma_dot != 0) {
+        obs_set1(o, OBS_VISCOSITY, eta);
+        obs_set1(o, OBS_PROFILE_SLOPE, C / sc->gamma_dot);
+    }
+    if (sc->walls_enabled)
+        obs_set(o, OBS_WALL_STRESS, stress);
+    if (curved) {
+        obs_set1(o, OBS_POISEUILLE_VISCOSITY, eta_p);
+        obs_set1(o, OBS_PROFILE_CURVATURE, A);
+    }
+    if (sc->has_vesicle)
+        sample_vesicle(s, eta, glob[R_LEAKS]);
+    obs_commit(o, s->have_output ? &s->out : NULL, s->step, time);
+}
+
+/* ---- the window in checkpoints: per rank, packed ---- */
+
+enum { W_DP = 0, W_DP_TOTAL = 4, W_THERMAL = 8, W_DOF, W_EVENTS, W_PROFILE };
+
+int sample_window_len(const mpc_sim *s) { return W_PROFILE + 2 * s->sc.cells_y; }
+
+void sample_window_pack(const mpc_sim *s, double *a)
+{
+    const mpc_window *w = &s->win;
+    const double head[W_PROFILE] = {w->dp.bottom[0],       w->dp.bottom[1],       w->dp.top[0],
+                                    w->dp.top[1],          w->dp_total.bottom[0], w->dp_total.bottom[1],
+                                    w->dp_total.top[0],    w->dp_total.top[1],    w->tsum.thermal_energy,
+                                    w->tsum.dof,           s->sc.has_vesicle ? (double)s->ves.events : 0};
+    memcpy(a, head, sizeof head);
+    memcpy(a + W_PROFILE, w->prof_mass, (size_t)s->sc.cells_y * sizeof(double));
+    memcpy(a + W_PROFILE + s->sc.cells_y, w->prof_mom, (size_t)s->sc.cells_y * sizeof(double));
+}
+
+void sample_window_add(mpc_sim *s, const double *a)
+{
+    mpc_window *w = &s->win;
+    for (int k = 0; k < 2; k++) {
+        w->dp.bottom[k] += a[W_DP + k];
+        w->dp.top[k] += a[W_DP + 2 + k];
+        w->dp_total.bottom[k] += a[W_DP_TOTAL + k];
+        w->dp_total.top[k] += a[W_DP_TOTAL + 2 + k];
+    }
+    w->tsum.thermal_energy += a[W_THERMAL];
+    w->tsum.dof += a[W_DOF];
+    if (s->sc.has_vesicle)
+        s->ves.events += (long long)a[W_EVENTS];
+    for (int j = 0; j < s->sc.cells_y; j++) {
+        w->prof_mass[j] += a[W_PROFILE + j];
+        w->prof_mom[j] += a[W_PROFILE + s->sc.cells_y + j];
+    }
+}
+
+/* Section "window": each rank's window sums; section "series": rank 0's kept series and the
+ * owner's spectrum window. */
+void sample_save(mpc_sim *s, mpc_ckpt *ck)
+{
+    int K = sample_window_len(s);
+    double *acc = mpc_malloc((size_t)K * sizeof *acc);
+    sample_window_pack(s, acc);
+    ckpt_section(ck, "window");
+    ckpt_put_rows(ck, "sums", CKPT_DOUBLE, (size_t)K, acc);
+    free(acc);
+    double leaks = (double)s->leaks_max;
+    ckpt_put_root(ck, "leaks_max", CKPT_DOUBLE, 1, &leaks);
+    if (s->sc.has_vesicle) {
+        const mpc_mode_window *mw = &s->mw;
+        double extra[2] = {mw->radius, (double)mw->count};
+        ckpt_put_root(ck, "mode_sums", CKPT_DOUBLE, 2 * (size_t)(mw->nmodes + 1), mw->sum);
+        ckpt_put_root(ck, "mode_radius_count", CKPT_DOUBLE, 2, extra);
+    }
+    ckpt_section(ck, "series");
+    int n = obs_kept_count(&s->obs);
+    for (int i = 0; i < n; i++) {
+        char name[64];
+        mpc_series *v = obs_kept_series(&s->obs, i, name, sizeof name);
+        ckpt_put_root(ck, name, CKPT_DOUBLE, v->n, v->v);
+    }
+}
+
+void sample_load(mpc_sim *s, mpc_ckpt *ck)
+{
+    /* Each rank its own window; from another number of ranks all go to rank 0 (they are sums). */
+    int K = sample_window_len(s), same = ckpt_same_ranks(ck);
+    double *acc = mpc_malloc((size_t)K * sizeof *acc);
+    ckpt_section(ck, "window");
+    for (int k = 0; k < ckpt_ranks(ck); k++) {
+        int mine = same ? k == s->rank : s->rank == 0;
+        ckpt_get_row(ck, "sums", CKPT_DOUBLE, k, (size_t)K, mine ? acc : NULL);
+        if (mine)
+            sample_window_add(s, acc);
+    }
+    free(acc);
+    double leaks;
+    ckpt_get_root(ck, "leaks_max", CKPT_DOUBLE, 1, &leaks);
+    s->leaks_max = (long long)leaks;
+    if (s->sc.has_vesicle) {
+        mpc_mode_window *mw = &s->mw;
+        double extra[2];
+        ckpt_get_root(ck, "mode_sums", CKPT_DOUBLE, 2 * (size_t)(mw->nmodes + 1), mw->sum);
+        ckpt_get_root(ck, "mode_radius_count", CKPT_DOUBLE, 2, extra);
+        mw->radius = extra[0];
+        mw->count = (long)extra[1];
+    }
+    ckpt_section(ck, "series");
+    int n = obs_kept_count(&s->obs);
+    for (int i = 0; i < n; i++) {
+        char name[64];
+        mpc_series *v = obs_kept_series(&s->obs, i, name, sizeof name);
+        size_t len = ckpt_root_length(ck, name);
+        double *buf = mpc_malloc((len ? len : 1) * sizeof *buf);
+        ckpt_get_range(ck, name, CKPT_DOUBLE, 0, s->rank == 0 ? len : 0, buf);
+        v->n = 0;
+        for (size_t j = 0; s->rank == 0 && j < len; j++)
+            series_push(v, buf[j]);
+        free(buf);
+    }
+}
+
+/* ---- end of run ---- */
+
+static void fill_results(const mpc_sim *s, mpc_results *res)
+{
+    const mpc_scene *sc = &s->sc;
+    const mpc_observables *o = &s->obs;
+    mpc_obs_stat st;
+#define MEAN_ERR(id, k, m, e) (st = obs_stat(o, id, k), res->m = st.mean, res->e = st.err)
+    MEAN_ERR(OBS_VISCOSITY, 0, eta, eta_err);
+    MEAN_ERR(OBS_WALL_STRESS, 0, stress[0], stress_err[0]);
+    MEAN_ERR(OBS_WALL_STRESS, 1, stress[1], stress_err[1]);
+    MEAN_ERR(OBS_PROFILE_SLOPE, 0, slope_ratio, slope_ratio_err);
+    MEAN_ERR(OBS_TEMPERATURE, 0, temperature, temperature_err);
+    /* Poiseuille eta = rho g / (2 <A>): from the mean curvature, not a mean of noisy ratios */
+    st = obs_stat(o, OBS_PROFILE_CURVATURE, 0);
+    res->eta_poiseuille = sc->density * sc->body_force / (2.0 * st.mean);
+    res->eta_poiseuille_err = fabs(res->eta_poiseuille) * st.err / fabs(st.mean);
+    if (o->series[OBS_PROFILE_SLOPE] && o->series[OBS_PROFILE_SLOPE][0].n) {
+        /* eta_bulk = <sigma> / <slope>: a ratio of means, not a mean of noisy ratios */
+        double q = res->eta / res->slope_ratio;
+        res->eta_bulk = q;
+        res->eta_bulk_err = fabs(q) * hypot(res->eta_err / res->eta,
+                                            res->slope_ratio_err / res->slope_ratio);
+    } else {
+        res->eta_bulk = res->eta_bulk_err = NAN;
+    }
+    res->samples = (int)obs_samples(o, OBS_TEMPERATURE);
+    if (!sc->has_vesicle)
+        return;
+    MEAN_ERR(OBS_ETA_INTRINSIC, 0, eta_intrinsic, eta_intrinsic_err);
+    /* the reference viscosity's own error: d eta_I / d eta_out = -eta / (eta_out^2 phi) */
+    double deriv = res->eta / (sc->eta_out * sc->eta_out * sc->phi);
+    res->eta_intrinsic_err = hypot(res->eta_intrinsic_err, deriv * sc->eta_out_error);
+    MEAN_ERR(OBS_INCLINATION, 0, theta, theta_err);
+    res->theta_sd = obs_stat(o, OBS_INCLINATION, 0).sd;
+    MEAN_ERR(OBS_ASPHERICITY, 0, asphericity, asphericity_err);
+    MEAN_ERR(OBS_CENTER_OF_MASS, 1, ycm, ycm_err);
+    res->ycm_sd = obs_stat(o, OBS_CENTER_OF_MASS, 1).sd;
+    res->membrane_kT = obs_stat(o, OBS_MEMBRANE_TEMPERATURE, 0).mean;
+    res->bond_variance = obs_stat(o, OBS_BOND_VARIANCE, 0).mean;
+    st = obs_stat(o, OBS_AREA_ERROR, 0);
+    res->area_error = st.mean;
+    res->area_error_max = st.max_abs;
+    st = obs_stat(o, OBS_LENGTH_ERROR, 0);
+    res->length_error = st.mean;
+    res->length_error_max = st.max_abs;
+    res->leaks_max = s->leaks_max;
+#undef MEAN_ERR
+}
+
+void sample_summarize(mpc_sim *s, mpc_results *res, double seconds)
+{
+    const mpc_scene *sc = &s->sc;
+    memset(res, 0, sizeof *res);
+    res->seconds = seconds;
+    res->particles_end = comm_sum_ll(&s->comm, (long long)s->sol.n);
+    res->particles_start = s->n_start;
+    const mpc_window *w = &s->win;
+    double p[2], bal[4];
+    setup_total_momentum(s, p);
+    /* wall impulse: the sampled windows plus the unsampled tail */
+    bal[0] = p[0] - w->dp_total.bottom[0] - w->dp_total.top[0] - w->dp.bottom[0] - w->dp.top[0];
+    bal[1] = p[1] - w->dp_total.bottom[1] - w->dp_total.top[1] - w->dp.bottom[1] - w->dp.top[1];
+    bal[2] = bal[3] = 0;
+    comm_sum_double(&s->comm, bal, 4);
+    double impulse = s->total_mass * sc->body_force * sc->dt * (double)s->step;
+    res->momentum_residual = hypot(bal[0] - s->p_start[0] - impulse, bal[1] - s->p_start[1]) /
+                             sqrt((double)s->n_start * sc->kT);
+    res->updates = (double)s->n_start * (double)s->step;
+
+    mpc_observables *o = &s->obs;
+    if (s->rank == 0) {
+        obs_summarize(o);
+        fill_results(s, res);
+    }
+    res->scatter_events = comm_sum_ll_root(&s->comm, sc->has_vesicle ? s->ves.events : 0);
+    comm_bcast(&s->comm, res, sizeof *res, 0);
+    for (int id = 0; id < OBS_COUNT; id++)
+        if (o->series[id])
+            comm_bcast(&s->comm, o->stat[id], (size_t)o->width[id] * sizeof(mpc_obs_stat), 0);
+    for (int j = 0; j < sc->cells_y; j++)
+        s->profile_mean[j] = obs_stat(o, OBS_VELOCITY_PROFILE, j).mean;
+    if (sc->has_vesicle) {
+        for (int q = 0; q <= s->mw.nmodes; q++) {
+            mpc_obs_stat m = obs_stat(o, OBS_MODE_POWER, q);
+            s->mode_mean[q] = m.mean;
+            s->mode_err[q] = m.err;
+        }
+        s->radius_mean = obs_stat(o, OBS_MODE_RADIUS, 0).mean;
+    }
+}
