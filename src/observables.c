@@ -59,6 +59,13 @@ static const obs_spec OBS[OBS_COUNT] = {
     [OBS_ETA_INTRINSIC] = {"eta_intrinsic", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_NONE, -1, NULL, "-",
                            "stream, collide", DERIVED,
                            "(eta - eta_out) / (eta_out phi) from the window's wall-stress eta"},
+    [OBS_STRESSLET] = {"stresslet", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_MEAN, -1,
+                       "stresslet <S_xy>", "energy", "observe (every step)", OWNER,
+                       "the membrane's extra shear stress S_xy (docs/stresslet.md), window mean of "
+                       "every step"},
+    [OBS_ETA_INTRINSIC_STRESSLET] = {"eta_intrinsic_stresslet", W_SCALAR, WHEN_VESICLE, 1, 1,
+                                     SUM_NONE, -1, NULL, "-", "observe (every step)", OWNER,
+                                     "S_xy / (eta_out gamma_dot S0), window mean"},
     [OBS_INCLINATION] = {"inclination", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_MEAN_SD, -1,
                          "<Theta> [rad]", "rad", "observe", OWNER,
                          "angle of the gyration tensor's main axis to the flow"},

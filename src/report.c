@@ -84,10 +84,12 @@ void report_summary(const mpc_sim *s, const mpc_results *r)
                r->eta_poiseuille, r->eta_poiseuille_err, sc->eta_formula,
                100 * (r->eta_poiseuille / sc->eta_formula - 1));
     if (sc->has_vesicle)
-        printf("  vesicle over %.4g tau_c: <eta_I> = %.4g +- %.2g (eta_out %.5g from the %s); "
-               "bond variance kT/k_s = %.3g; %lld scattering events\n",
+        printf("  vesicle over %.4g tau_c: <eta_I> = %.4g +- %.2g (wall stress), %.4g +- %.2g "
+               "(stresslet); eta_out %.5g from the %s; bond variance kT/k_s = %.3g; %lld "
+               "scattering events\n",
                sc->steps * (1 - sc->discard) * sc->dt / sc->tau_c, r->eta_intrinsic,
-               r->eta_intrinsic_err, sc->eta_out, sc->eta_out_from_formula ? "formula" : "scene",
+               r->eta_intrinsic_err, r->eta_intrinsic_s, r->eta_intrinsic_s_err, sc->eta_out,
+               sc->eta_out_from_formula ? "formula" : "scene",
                sc->kT * sc->r0 * sc->r0 / sc->bond_stiffness, r->scatter_events);
     printf("self-check: particles %lld -> %lld (%s); momentum balance residual %.2e sqrt(N kT) (%s)",
            r->particles_start, r->particles_end,

@@ -11,6 +11,8 @@
 
 #include "error.h"
 #include "sim_internal.h"
+#include "stresslet.h"
+#include "theory.h"
 
 /* Rows next to each wall left out of the profile fits: the no-slip layer is a cell or two thick. */
 #define FIT_SKIP_ROWS 2
@@ -39,6 +41,10 @@ void sample_init(mpc_sim *s)
         mw->pos = mpc_malloc(2 * (size_t)sc->beads * sizeof(double));
         if (s->rank == s->ves.owner)
             mw->modes = modes_create(sc->beads, nmodes);
+        /* eta_in at this dt: the outer viscosity scaled as the formula scales with the mass */
+        mw->eta_difference = sc->eta_out * (theory_viscosity(sc->density, sc->dt, sc->kT,
+                                                             sc->viscosity_contrast) /
+                                                sc->eta_formula - 1.0);
         s->mode_mean = mpc_calloc(nm, sizeof(double));
         s->mode_err = mpc_calloc(nm, sizeof(double));
     }
@@ -76,6 +82,15 @@ static void accumulate_modes(mpc_sim *s)
     }
     mw->count++;
     mw->radius += R;
+}
+
+void sample_every_step(mpc_sim *s)
+{
+    if (!s->sc.has_vesicle || s->rank != s->ves.owner)
+        return;
+    mpc_stresslet p = stresslet_parts(&s->ves.mem);
+    s->mw.stress += stresslet_xy(&p, s->mw.eta_difference);
+    s->mw.stress_count++;
 }
 
 void sample_accumulate(mpc_sim *s)
@@ -119,6 +134,10 @@ static void sample_vesicle(mpc_sim *s, double eta, double leaks)
         mw->sum[k] /= mw->count ? (double)mw->count : 1.0;
     double gyr[2] = {sh.big, sh.small}, com[2] = {sh.cx, sh.cy};
     obs_set1(o, OBS_ETA_INTRINSIC, (eta - sc->eta_out) / (sc->eta_out * sc->phi));
+    double sxy = mw->stress_count ? mw->stress / (double)mw->stress_count : NAN;
+    obs_set1(o, OBS_STRESSLET, sxy);
+    obs_set1(o, OBS_ETA_INTRINSIC_STRESSLET,
+             sc->gamma_dot != 0 ? sxy / (sc->eta_out * sc->gamma_dot * sc->s0) : NAN);
     obs_set1(o, OBS_INCLINATION, sh.theta);
     obs_set(o, OBS_GYRATION, gyr);
     obs_set1(o, OBS_ASPHERICITY, sh.asphericity);
@@ -145,6 +164,8 @@ static void sample_vesicle(mpc_sim *s, double eta, double leaks)
     memset(mw->sum, 0, 2 * (size_t)nm * sizeof(double));
     mw->count = 0;
     mw->radius = 0;
+    mw->stress = 0;
+    mw->stress_count = 0;
 }
 
 void sample_take(mpc_sim *s)
@@ -256,9 +277,9 @@ void sample_save(mpc_sim *s, mpc_ckpt *ck)
     ckpt_put_root(ck, "leaks_max", CKPT_DOUBLE, 1, &leaks);
     if (s->sc.has_vesicle) {
         const mpc_mode_window *mw = &s->mw;
-        double extra[2] = {mw->radius, (double)mw->count};
+        double extra[4] = {mw->radius, (double)mw->count, mw->stress, (double)mw->stress_count};
         ckpt_put_root(ck, "mode_sums", CKPT_DOUBLE, 2 * (size_t)(mw->nmodes + 1), mw->sum);
-        ckpt_put_root(ck, "mode_radius_count", CKPT_DOUBLE, 2, extra);
+        ckpt_put_root(ck, "owner_sums", CKPT_DOUBLE, 4, extra);
     }
     ckpt_section(ck, "series");
     int n = obs_kept_count(&s->obs);
@@ -287,11 +308,13 @@ void sample_load(mpc_sim *s, mpc_ckpt *ck)
     s->leaks_max = (long long)leaks;
     if (s->sc.has_vesicle) {
         mpc_mode_window *mw = &s->mw;
-        double extra[2];
+        double extra[4];
         ckpt_get_root(ck, "mode_sums", CKPT_DOUBLE, 2 * (size_t)(mw->nmodes + 1), mw->sum);
-        ckpt_get_root(ck, "mode_radius_count", CKPT_DOUBLE, 2, extra);
+        ckpt_get_root(ck, "owner_sums", CKPT_DOUBLE, 4, extra);
         mw->radius = extra[0];
         mw->count = (long)extra[1];
+        mw->stress = extra[2];
+        mw->stress_count = (long)extra[3];
     }
     ckpt_section(ck, "series");
     int n = obs_kept_count(&s->obs);
@@ -341,6 +364,11 @@ static void fill_results(const mpc_sim *s, mpc_results *res)
     /* the reference viscosity's own error: d eta_I / d eta_out = -eta / (eta_out^2 phi) */
     double deriv = res->eta / (sc->eta_out * sc->eta_out * sc->phi);
     res->eta_intrinsic_err = hypot(res->eta_intrinsic_err, deriv * sc->eta_out_error);
+    MEAN_ERR(OBS_STRESSLET, 0, stresslet, stresslet_err);
+    /* eta_out enters the stresslet's eta_I only as a factor: its relative error carries over */
+    MEAN_ERR(OBS_ETA_INTRINSIC_STRESSLET, 0, eta_intrinsic_s, eta_intrinsic_s_err);
+    res->eta_intrinsic_s_err = hypot(res->eta_intrinsic_s_err,
+                                     res->eta_intrinsic_s * sc->eta_out_error / sc->eta_out);
     MEAN_ERR(OBS_INCLINATION, 0, theta, theta_err);
     res->theta_sd = obs_stat(o, OBS_INCLINATION, 0).sd;
     MEAN_ERR(OBS_ASPHERICITY, 0, asphericity, asphericity_err);

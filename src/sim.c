@@ -207,6 +207,7 @@ static void run_stage(mpc_sim *s, mpc_timer_id id)
                         &s->win.dp, s->step % sc->profile_every == 0 ? &s->win.tsum : NULL);
         break;
     case TIMER_OBSERVE:
+        sample_every_step(s);
         if (s->step % sc->profile_every == 0)
             sample_accumulate(s);
         if (s->step % sc->sample_every == 0)

@@ -42,7 +42,9 @@ typedef struct {
     double temperature, temperature_err;
     int samples;      /* samples entering the means */
     /* With a vesicle (NaN otherwise): */
-    double eta_intrinsic, eta_intrinsic_err;
+    double eta_intrinsic, eta_intrinsic_err;       /* from the wall stress and eta_out */
+    double eta_intrinsic_s, eta_intrinsic_s_err;   /* from the membrane's stresslet */
+    double stresslet, stresslet_err;               /* <S_xy> */
     double theta, theta_err, theta_sd;   /* inclination: mean, its error, spread */
     double asphericity, asphericity_err;
     double ycm, ycm_err, ycm_sd;

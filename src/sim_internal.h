@@ -30,6 +30,9 @@ typedef struct {
     double *sum;     /* window sums of a_n^2, then b_n^2 */
     long count;      /* shapes in the window */
     double radius;   /* window sum of the mean radius */
+    double stress;   /* window sum of the stresslet S_xy, every step */
+    long stress_count;
+    double eta_difference; /* eta_in - eta_out for the stresslet's contour term */
     double *pos;     /* bead positions [N_p][2] for the output */
 } mpc_mode_window;
 
@@ -88,6 +91,7 @@ void setup_total_momentum(const mpc_sim *s, double p[2]);
 /* sample.c */
 void sample_init(mpc_sim *s);
 void sample_destroy(mpc_sim *s);
+void sample_every_step(mpc_sim *s); /* the stresslet, on the owner */
 void sample_accumulate(mpc_sim *s); /* every profile_every steps */
 void sample_take(mpc_sim *s);       /* collective, every sample_every steps */
 int sample_window_len(const mpc_sim *s);
