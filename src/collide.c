@@ -6,49 +6,105 @@
 #include <string.h>
 
 #include "error.h"
+#include "rng.h"
 
-void collide_cell(int n, const double *rx, const double *ry, double *vx, double *vy, const double *m,
-                  const mpc_collision *rule, gsl_rng *r, double *wx, double *wy)
+mpc_collision collide_rule(const mpc_scene *sc)
 {
-    if (n < 2)
-        return;
-    double M = 0, px = 0, py = 0, sx = 0, sy = 0, prx = 0, pry = 0;
-    double lv = 0, lr = 0, irr = 0;
+    double a = sc->srd_angle * M_PI / 180.0;
+    return (mpc_collision){.angular = sc->collision == MPC_AT_PLUS_A, .srd = sc->collision == MPC_SRD,
+                           .srd_thermostat = sc->srd_thermostat, .srd_cos = cos(a),
+                           .srd_sin = sin(a), .kT = sc->kT, .density = sc->density};
+}
+
+void collide_species_init(collide_species *t, const double *mass, double kT)
+{
+    for (int k = 0; k <= MPC_MAX_SPECIES; k++) {
+        t->mass[k] = k == COLLIDE_VIRTUAL ? 1.0 : mass[k];
+        t->sd[k] = sqrt(kT / t->mass[k]);
+    }
+}
+
+/* SRD: rotate the velocities relative to u by +-alpha, then optionally rescale them. */
+static void collide_srd(int n, double *vx, double *vy, const unsigned char *sp,
+                        const collide_species *t, const mpc_collision *rule, gsl_rng *r)
+{
+    double M = 0, px = 0, py = 0;
     for (int i = 0; i < n; i++) {
-        double mi = m[i], sd = sqrt(rule->kT / mi);
-        wx[i] = gsl_ran_gaussian_ziggurat(r, sd);
-        wy[i] = gsl_ran_gaussian_ziggurat(r, sd);
+        double mi = t->mass[sp[i]];
         M += mi;
         px += mi * vx[i];
         py += mi * vy[i];
-        prx += mi * wx[i];
-        pry += mi * wy[i];
+    }
+    double ux = px / M, uy = py / M;
+    double c = rule->srd_cos, s = gsl_rng_uniform(r) < 0.5 ? -rule->srd_sin : rule->srd_sin;
+    if (rule->srd_thermostat) {
+        /* The rotation keeps E, so the scale factor can be computed first and folded into it. */
+        double e = 0;
+        for (int i = 0; i < n; i++) {
+            double dx = vx[i] - ux, dy = vy[i] - uy;
+            e += t->mass[sp[i]] * (dx * dx + dy * dy);
+        }
+        double want = 2.0 * gsl_ran_gamma(r, (double)(n - 1), rule->kT); /* sum m v^2 = 2 E */
+        double f = e > 0 ? sqrt(want / e) : 1.0;
+        c *= f;
+        s *= f;
+    }
+    for (int i = 0; i < n; i++) {
+        double dx = vx[i] - ux, dy = vy[i] - uy;
+        vx[i] = ux + c * dx - s * dy;
+        vy[i] = uy + s * dx + c * dy;
+    }
+}
+
+void collide_cell(int n, const double *rx, const double *ry, double *vx, double *vy,
+                  const unsigned char *sp, const collide_species *t, const mpc_collision *rule,
+                  gsl_rng *r, double *g)
+{
+    if (n < 2)
+        return;
+    if (rule->srd) {
+        collide_srd(n, vx, vy, sp, t, rule, r);
+        return;
+    }
+    rng_gaussians(r, g, 2 * (size_t)n);
+    double M = 0, px = 0, py = 0, sx = 0, sy = 0, prx = 0, pry = 0;
+    double lv = 0, lr = 0, irr = 0;
+    for (int i = 0; i < n; i++) {
+        double mi = t->mass[sp[i]], sd = t->sd[sp[i]];
+        double wx = sd * g[2 * i], wy = sd * g[2 * i + 1];
+        g[2 * i] = wx;
+        g[2 * i + 1] = wy;
+        M += mi;
+        px += mi * vx[i];
+        py += mi * vy[i];
+        prx += mi * wx;
+        pry += mi * wy;
         if (rule->angular) {
             sx += mi * rx[i];
             sy += mi * ry[i];
             lv += mi * (rx[i] * vy[i] - ry[i] * vx[i]);
-            lr += mi * (rx[i] * wy[i] - ry[i] * wx[i]);
+            lr += mi * (rx[i] * wy - ry[i] * wx);
             irr += mi * (rx[i] * rx[i] + ry[i] * ry[i]);
         }
     }
     /* Velocity each particle keeps besides its own random draw. */
-    double cx = (px - prx) / M, cy = (py - pry) / M;
+    double im = 1.0 / M, cx = (px - prx) * im, cy = (py - pry) * im;
     if (!rule->angular) {
         for (int i = 0; i < n; i++) {
-            vx[i] = cx + wx[i];
-            vy[i] = cy + wy[i];
+            vx[i] = cx + g[2 * i];
+            vy[i] = cy + g[2 * i + 1];
         }
         return;
     }
-    double X = sx / M, Y = sy / M;
+    double X = sx * im, Y = sy * im;
     double inertia = irr - M * (X * X + Y * Y);
     /* Angular momentum about the centre of mass of (v - v^R). */
     double dl = (lv - lr) - (X * (py - pry) - Y * (px - prx));
     double omega = inertia > 0 ? dl / inertia : 0.0;
     for (int i = 0; i < n; i++) {
         double xc = rx[i] - X, yc = ry[i] - Y;
-        vx[i] = cx + wx[i] - omega * yc;
-        vy[i] = cy + wy[i] + omega * xc;
+        vx[i] = cx + g[2 * i] - omega * yc;
+        vy[i] = cy + g[2 * i + 1] + omega * xc;
     }
 }
 
@@ -57,9 +113,11 @@ static void scratch_reserve(mpc_cell_scratch *w, size_t n)
     if (n <= w->capacity)
         return;
     size_t cap = n + 32;
-    double **arrays[] = {&w->rx, &w->ry, &w->vx, &w->vy, &w->m, &w->wx, &w->wy};
+    double **arrays[] = {&w->rx, &w->ry, &w->vx, &w->vy};
     for (size_t k = 0; k < sizeof arrays / sizeof arrays[0]; k++)
         *arrays[k] = mpc_realloc(*arrays[k], cap * sizeof(double));
+    w->g = mpc_realloc(w->g, 2 * cap * sizeof(double));
+    w->sp = mpc_realloc(w->sp, cap);
     w->capacity = cap;
 }
 
@@ -69,25 +127,24 @@ void cell_scratch_destroy(mpc_cell_scratch *w)
     free(w->ry);
     free(w->vx);
     free(w->vy);
-    free(w->m);
-    free(w->wx);
-    free(w->wy);
+    free(w->g);
+    free(w->sp);
     memset(w, 0, sizeof *w);
 }
 
 /* Appends the virtual particles of a cut cell: wall side ry in [lo, hi), mean velocity (u, 0). */
 static int add_virtual(mpc_cell_scratch *w, int n, double lo, double hi, double u,
-                       const mpc_collision *rule, gsl_rng *r)
+                       const collide_species *t, const mpc_collision *rule, gsl_rng *r)
 {
     unsigned int k = gsl_ran_poisson(r, rule->density * (hi - lo));
     scratch_reserve(w, (size_t)n + k);
-    double sd = sqrt(rule->kT); /* virtual particles have the solvent mass m_out = 1 */
+    double sd = t->sd[COLLIDE_VIRTUAL];
     for (unsigned int j = 0; j < k; j++, n++) {
         w->rx[n] = gsl_rng_uniform(r);
         w->ry[n] = lo + (hi - lo) * gsl_rng_uniform(r);
         w->vx[n] = u + gsl_ran_gaussian_ziggurat(r, sd);
         w->vy[n] = gsl_ran_gaussian_ziggurat(r, sd);
-        w->m[n] = 1.0;
+        w->sp[n] = COLLIDE_VIRTUAL;
     }
     return n;
 }
@@ -100,6 +157,8 @@ void collide_solvent(mpc_solvent *s, const mpc_cells *c, const mpc_geometry *geo
     double f = 0;
     if (c->walls)
         cells_wall_rows(c, &bottom, &top, &f);
+    collide_species sp;
+    collide_species_init(&sp, s->mass, rule->kT);
     double bx = 0, by = 0, tx = 0, ty = 0, ke = 0, dof = 0;
 
     for (size_t cell = 0; cell < c->ncells; cell++) {
@@ -107,53 +166,54 @@ void collide_solvent(mpc_solvent *s, const mpc_cells *c, const mpc_geometry *geo
         int nreal = (int)(e - b);
         if (nreal == 0)
             continue;
-        scratch_reserve(w, (size_t)nreal);
-        for (int j = 0; j < nreal; j++) {
-            size_t i = c->order[b + j];
-            w->rx[j] = c->rx[i];
-            w->ry[j] = c->ry[i];
-            w->vx[j] = s->vx[i];
-            w->vy[j] = s->vy[i];
-            w->m[j] = s->mass[s->species[i]];
-        }
         int row = (int)(cell % (size_t)c->nrows);
-        int n = nreal;
-        if (row == bottom)
-            n = add_virtual(w, n, 0.0, f, -geo->wall_speed, rule, r);
-        else if (row == top)
-            n = add_virtual(w, n, f, 1.0, geo->wall_speed, rule, r);
-        scratch_reserve(w, (size_t)n);
-
-        double p0x = 0, p0y = 0;
-        if (row == bottom || row == top)
-            for (int j = 0; j < nreal; j++) {
-                p0x += w->m[j] * w->vx[j];
-                p0y += w->m[j] * w->vy[j];
+        double *vx = s->vx + b, *vy = s->vy + b;
+        const unsigned char *spc = s->species + b;
+        if (row != bottom && row != top) {
+            scratch_reserve(w, (size_t)nreal);
+            collide_cell(nreal, c->rx + b, c->ry + b, vx, vy, spc, &sp, rule, r, w->g);
+            if (t && nreal >= 2) {
+                double M = 0, px = 0, py = 0, q = 0;
+                for (int j = 0; j < nreal; j++) {
+                    double m = sp.mass[spc[j]];
+                    M += m;
+                    px += m * vx[j];
+                    py += m * vy[j];
+                    q += m * (vx[j] * vx[j] + vy[j] * vy[j]);
+                }
+                ke += q - (px * px + py * py) / M; /* sum m |v - u|^2 */
+                dof += 2.0 * (nreal - 1);
             }
-        collide_cell(n, w->rx, w->ry, w->vx, w->vy, w->m, rule, r, w->wx, w->wy);
-
-        double p1x = 0, p1y = 0, mr = 0;
+            continue;
+        }
+        /* Cut cell: the real particles and the virtual ones in scratch. */
+        scratch_reserve(w, (size_t)nreal);
+        double p0x = 0, p0y = 0;
         for (int j = 0; j < nreal; j++) {
-            size_t i = c->order[b + j];
-            s->vx[i] = w->vx[j];
-            s->vy[i] = w->vy[j];
-            p1x += w->m[j] * w->vx[j];
-            p1y += w->m[j] * w->vy[j];
-            mr += w->m[j];
+            w->rx[j] = c->rx[b + j];
+            w->ry[j] = c->ry[b + j];
+            w->vx[j] = vx[j];
+            w->vy[j] = vy[j];
+            w->sp[j] = spc[j];
+            p0x += sp.mass[spc[j]] * vx[j];
+            p0y += sp.mass[spc[j]] * vy[j];
+        }
+        int n = row == bottom ? add_virtual(w, nreal, 0.0, f, -geo->wall_speed, &sp, rule, r)
+                              : add_virtual(w, nreal, f, 1.0, geo->wall_speed, &sp, rule, r);
+        collide_cell(n, w->rx, w->ry, w->vx, w->vy, w->sp, &sp, rule, r, w->g);
+        double p1x = 0, p1y = 0;
+        for (int j = 0; j < nreal; j++) {
+            vx[j] = w->vx[j];
+            vy[j] = w->vy[j];
+            p1x += sp.mass[spc[j]] * vx[j];
+            p1y += sp.mass[spc[j]] * vy[j];
         }
         if (row == bottom) {
             bx += p1x - p0x; /* zero when the draw gave no virtual particle */
             by += p1y - p0y;
-        } else if (row == top) {
+        } else {
             tx += p1x - p0x;
             ty += p1y - p0y;
-        } else if (t && nreal >= 2) {
-            double ux = p1x / mr, uy = p1y / mr;
-            for (int j = 0; j < nreal; j++) {
-                double dx = w->vx[j] - ux, dy = w->vy[j] - uy;
-                ke += w->m[j] * (dx * dx + dy * dy);
-            }
-            dof += 2.0 * (nreal - 1);
         }
     }
     dp->bottom[0] += bx;

@@ -1,17 +1,25 @@
-/* collide.h — the MPC-AT collision, per cell and over a rank's cells.
+/* collide.h — the collision rules, per cell and over a rank's cells.
  *
- * collide_cell applies, to the n particles of one cell given as contiguous arrays,
- *   v_i' = u + v_i^R - (sum_j m_j v_j^R)/M + (dL/I) z x r_ic          (AT+a)
+ * collide_cell applies, to the n particles of one cell given as contiguous arrays, one of
+ *   AT+a  v_i' = u + v_i^R - (sum_j m_j v_j^R)/M + (dL/I) z x r_ic
+ *   AT-a  the same without the last term
+ *   SRD   v_i' = u + R(+-alpha) (v_i - u)
  * with u the centre-of-mass velocity, v^R ~ N(0, kT/m_i) per component, r_ic the position from the
- * cell's centre of mass, I = sum m |r_jc|^2 and dL = sum m r_jc x (v_j - v_j^R). AT-a drops the last
- * term. Cells with fewer than two particles are left unchanged (for one particle AT+a has I = 0, and
- * AT-a would give v' = v anyway).
+ * cell's centre of mass, I = sum m |r_jc|^2, dL = sum m r_jc x (v_j - v_j^R), and R(+-alpha) the
+ * rotation by alpha with a random sign per cell. All conserve the cell's momentum; AT+a also its
+ * angular momentum; SRD conserves its kinetic energy exactly but not its angular momentum, and has no
+ * thermostat of its own: viscous heating then raises the temperature of a sheared fluid (the wall
+ * particles cool only the wall cells). The optional SRD thermostat is the cell-level Maxwell-Boltzmann
+ * scaling of Huang, Varghese, Gompper and Winkler, PRE 81, 056711 (2010): after the rotation the
+ * relative velocities of a cell of N particles are scaled so that their kinetic energy is a fresh draw
+ * of Gamma(shape (N - 1) d/2, scale kT), d = 2. Cells with fewer than two particles are left
+ * unchanged (for one particle AT+a has I = 0, AT-a and SRD give v' = v anyway).
  *
- * collide_solvent runs it over every cell of a rank: it gathers a cell's particles into scratch
- * arrays, adds the virtual wall particles of the cells cut by a wall (Poisson number at density n on
- * the wall side, Maxwell-Boltzmann around the wall velocity, drawn afresh and then discarded), and
- * counts the momentum the real particles of those cells gained: the collision part of the wall
- * stress.
+ * collide_solvent runs it over every cell of a rank, on the solvent as binned (in cell order, see
+ * cells.h). The cells cut by a wall are copied to scratch arrays with the virtual wall particles
+ * added (Poisson number at density n on the wall side, Maxwell-Boltzmann around the wall velocity,
+ * drawn afresh and then discarded); the momentum the real particles of those cells gained is the
+ * collision part of the wall stress.
  */
 #ifndef MPC_COLLIDE_H
 #define MPC_COLLIDE_H
@@ -19,14 +27,31 @@
 #include <gsl/gsl_rng.h>
 
 #include "cells.h"
+#include "scene.h"
 #include "solvent.h"
 #include "stream.h"
 
 typedef struct {
-    int angular;      /* 1: AT+a, 0: AT-a */
+    int angular;        /* 1: AT+a, 0: AT-a (ignored for SRD) */
+    int srd;            /* 1: SRD instead of an AT rule */
+    int srd_thermostat; /* SRD: cell-level Maxwell-Boltzmann scaling */
+    double srd_cos, srd_sin; /* SRD: cos and sin of the rotation angle */
     double kT;
-    double density;   /* n, for the virtual wall particles */
+    double density;     /* n, for the virtual wall particles */
 } mpc_collision;
+
+/* The rule of a scene. */
+mpc_collision collide_rule(const mpc_scene *sc);
+
+/* Per-species constants of a collision: mass and thermal speed sqrt(kT/m), so that the per-particle
+ * loops need no square root or division. Index COLLIDE_VIRTUAL is the virtual wall particles (m_out). */
+#define COLLIDE_VIRTUAL MPC_MAX_SPECIES
+typedef struct {
+    double mass[MPC_MAX_SPECIES + 1], sd[MPC_MAX_SPECIES + 1];
+} collide_species;
+
+/* Species table from the MPC_MAX_SPECIES masses of the solvent (e.g. mpc_solvent.mass). */
+void collide_species_init(collide_species *t, const double *mass, double kT);
 
 /* Thermal kinetic energy sum m |v - u_cell|^2 over bulk (uncut) cells and its degrees of freedom
  * 2 (N_c - 1), for the temperature estimate. */
@@ -34,17 +59,19 @@ typedef struct {
     double thermal_energy, dof;
 } mpc_temperature_sums;
 
-/* Scratch buffers for one cell, kept between calls. */
+/* Scratch buffers for the cut cells and the random draws, kept between calls. */
 typedef struct {
     size_t capacity;
-    double *rx, *ry, *vx, *vy, *m, *wx, *wy;
+    double *rx, *ry, *vx, *vy, *g;
+    unsigned char *sp;
 } mpc_cell_scratch;
 
 void cell_scratch_destroy(mpc_cell_scratch *w);
 
-/* Collides one cell in place. wx, wy: scratch of length n. */
-void collide_cell(int n, const double *rx, const double *ry, double *vx, double *vy, const double *m,
-                  const mpc_collision *rule, gsl_rng *r, double *wx, double *wy);
+/* Collides one cell in place. sp: species of each particle, indexing t. g: scratch of length 2n. */
+void collide_cell(int n, const double *rx, const double *ry, double *vx, double *vy,
+                  const unsigned char *sp, const collide_species *t, const mpc_collision *rule,
+                  gsl_rng *r, double *g);
 
 /* Collides every cell of c (binned from s). Adds the momentum given by the walls to *dp and, when
  * t is not NULL, the temperature sums to *t. */

@@ -1,9 +1,16 @@
 /* rng.h — random streams: one GSL generator per rank for the physics, plus one "shared" generator
  * that every rank seeds identically and draws from in lockstep, so that the grid shift is the same
  * everywhere without a broadcast. Seeds are hashed from the scene seed and the rank (splitmix64),
- * so neighbouring seeds and ranks give unrelated streams. */
+ * so neighbouring seeds and ranks give unrelated streams.
+ *
+ * The generator is GSL's taus2 (L'Ecuyer's maximally equidistributed combined Tausworthe, period
+ * 2^88): a ziggurat Gaussian on it costs about 6 ns against 10.6 on mt19937, and the collision draws
+ * two per particle per step. A checkpoint holds the generator's raw state, so it is only valid for
+ * the generator named by rng_generator_name(). */
 #ifndef MPC_RNG_H
 #define MPC_RNG_H
+
+#include <stddef.h>
 
 #include <gsl/gsl_rng.h>
 
@@ -16,5 +23,9 @@ void rng_init(mpc_rng *r, unsigned long seed, int rank);
 void rng_destroy(mpc_rng *r);
 /* The seed of rank `rank`'s stream (exposed for tests and the run log). */
 unsigned long rng_stream_seed(unsigned long seed, int rank);
+/* GSL's name of the generator both streams use ("taus2"), for the checkpoint and the run log. */
+const char *rng_generator_name(void);
+/* Fills g[0..n) with standard normal draws (GSL ziggurat). */
+void rng_gaussians(gsl_rng *r, double *g, size_t n);
 
 #endif

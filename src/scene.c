@@ -46,9 +46,16 @@ static const key_spec KEYS[] = {
     {"solvent", "dt", K_REAL, "0.1", 0, 10, 1, 0, NULL, "time",
      "collision time step dt_s", OFF(dt)},
     {"solvent", "kT", K_REAL, "1", 0, 1e6, 1, 0, NULL, "energy", "thermal energy", OFF(kT)},
-    {"solvent", "collision", K_ENUM, "at+a", 0, 0, 0, 0, "at+a|at-a", "-",
-     "collision rule: Andersen thermostat with (at+a) or without (at-a) angular-momentum conservation",
+    {"solvent", "collision", K_ENUM, "at+a", 0, 0, 0, 0, "at+a|at-a|srd", "-",
+     "collision rule: Andersen thermostat with (at+a) or without (at-a) angular-momentum "
+     "conservation, or stochastic rotation (srd: conserves energy, not angular momentum)",
      OFF(collision)},
+    {"solvent", "srd_angle", K_REAL, "130", 0, 180, 1, 0, NULL, "degrees",
+     "srd: rotation angle alpha, by +alpha or -alpha at random per cell (130: the usual choice, "
+     "collisional viscosity dominant and Schmidt number large at small dt)", OFF(srd_angle)},
+    {"solvent", "srd_thermostat", K_BOOL, "true", 0, 0, 0, 0, NULL, "-",
+     "srd: cell-level Maxwell-Boltzmann velocity scaling (SRD alone heats up under shear)",
+     OFF(srd_thermostat)},
     {"solvent", "grid_shift", K_BOOL, "true", 0, 0, 0, 0, NULL, "-",
      "random shift of the collision grid each step (Galilean invariance)", OFF(grid_shift)},
     {"solvent", "body_force", K_REAL, "0", -BIG, BIG, 0, 0, NULL, "a/time^2",
@@ -352,12 +359,8 @@ static void convert(parse_state *ps, int k, mpc_scene *sc)
             c += n + (c[n] == '|');
             idx++;
         }
-        if (!strcmp(ks->name, "collision") && !strcmp(s, "srd"))
-            fail(ps, "%s: [solvent] collision = srd is not implemented yet; expected %s",
-                 ps->origin[k], range);
-        else
-            fail(ps, "%s: [%s] %s = '%s' is not allowed; expected %s", ps->origin[k], ks->section,
-                 ks->name, s, range);
+        fail(ps, "%s: [%s] %s = '%s' is not allowed; expected %s", ps->origin[k], ks->section,
+             ks->name, s, range);
         return;
     }
     double v;
@@ -396,6 +399,20 @@ static int given(const parse_state *ps, const char *section, const char *name)
 
 /* Derived parameters of a vesicle scene (paper section 2): the shear follows from gamma_dot*, dt from a
  * target Mach number if one is given; the paper's limits and the integrator's stability are checked. */
+/* The formula viscosity of the scene's collision rule at time step dt (solvent mass m_out = 1). */
+static double formula_viscosity(const mpc_scene *sc, double dt)
+{
+    const double n = sc->density, kT = sc->kT;
+    switch (sc->collision) {
+    case MPC_AT_MINUS_A:
+        return theory_viscosity_at_minus_a(n, dt, kT, 1.0);
+    case MPC_SRD:
+        return theory_viscosity_srd(n, dt, kT, 1.0, sc->srd_angle * M_PI / 180.0);
+    default:
+        return theory_viscosity_at_plus_a(n, dt, kT, 1.0);
+    }
+}
+
 static void derive_vesicle(parse_state *ps, mpc_scene *sc)
 {
     const char *p = ps->path;
@@ -417,8 +434,10 @@ static void derive_vesicle(parse_state *ps, mpc_scene *sc)
         if (!isnan(sc->eta_out_given))
             FAIL_RETURN(ps, "%s: [solvent] mach derives dt through the formula viscosity; it cannot be "
                             "combined with [vesicle] eta_out: give solvent.dt instead", p);
-        /* eta(dt) = A dt + B/dt must equal the eta that gives v_wall = Ma sqrt(2 kT). */
-        double A = kT * (n * n / (n - 1) - 0.5 * n), B = (n - 1.4) / 24.0;
+        /* eta(dt) = A dt + B/dt (every rule's formula has that form: A and B from eta(1), eta(2))
+         * must equal the eta that gives v_wall = Ma sqrt(2 kT). */
+        double e1 = formula_viscosity(sc, 1.0), e2 = formula_viscosity(sc, 2.0);
+        double A = (2 * e2 - e1) / 3, B = e1 - A;
         double target = sc->reduced_shear_rate * sc->kappa * ly / (2 * R3 * sc->mach_target * sqrt(2 * kT));
         double disc = target * target - 4 * A * B;
         if (disc < 0)
@@ -426,7 +445,7 @@ static void derive_vesicle(parse_state *ps, mpc_scene *sc)
                             "formula viscosity at n = %g is at least %.4g; lower the Mach number",
                         p, sc->mach_target, target, n, 2 * sqrt(A * B));
         sc->dt = (target - sqrt(disc)) / (2 * A); /* the small-dt (collisional) branch */
-        sc->eta_formula = theory_viscosity(n, sc->dt, kT, 1.0);
+        sc->eta_formula = formula_viscosity(sc, sc->dt);
     }
     sc->eta_out_from_formula = isnan(sc->eta_out_given);
     sc->eta_out = sc->eta_out_from_formula ? sc->eta_formula : sc->eta_out_given;
@@ -509,7 +528,7 @@ static void derive(parse_state *ps, mpc_scene *sc)
                  "field slice has a membrane sample beside it)", p, sc->fields_every, sc->sample_every);
     if (!sc->has_vesicle && !isnan(sc->mach_target))
         fail(ps, "%s: [solvent] mach derives dt only in a scene with a [vesicle]; give solvent.dt", p);
-    sc->eta_formula = theory_viscosity(sc->density, sc->dt, sc->kT, 1.0);
+    sc->eta_formula = formula_viscosity(sc, sc->dt);
     if (sc->has_vesicle && !ps->failed)
         derive_vesicle(ps, sc);
     sc->gamma_dot = sc->walls_enabled ? 2.0 * sc->wall_velocity / sc->cells_y : 0.0;

@@ -15,7 +15,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
-typedef enum { MPC_AT_PLUS_A = 0, MPC_AT_MINUS_A = 1 } mpc_collision_rule;
+typedef enum { MPC_AT_PLUS_A = 0, MPC_AT_MINUS_A = 1, MPC_SRD = 2 } mpc_collision_rule;
 typedef enum { MPC_FLOW_STEADY = 0, MPC_FLOW_REST = 1 } mpc_initial_flow;
 
 typedef struct {
@@ -24,6 +24,8 @@ typedef struct {
     /* [solvent] */
     double density, dt, kT, body_force;
     int collision;    /* mpc_collision_rule */
+    double srd_angle; /* SRD rotation angle, degrees */
+    int srd_thermostat; /* SRD: cell-level Maxwell-Boltzmann scaling (bool) */
     int grid_shift;   /* bool */
     int initial_flow; /* mpc_initial_flow */
     double mach_target; /* target Mach number: derives dt (vesicle scenes); NaN = use dt */

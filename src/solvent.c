@@ -20,6 +20,11 @@ void solvent_destroy(mpc_solvent *s)
     free(s->vx);
     free(s->vy);
     free(s->species);
+    free(s->x2);
+    free(s->y2);
+    free(s->vx2);
+    free(s->vy2);
+    free(s->species2);
     memset(s, 0, sizeof *s);
 }
 
@@ -35,6 +40,14 @@ void solvent_reserve(mpc_solvent *s, size_t n)
     s->vx = mpc_realloc(s->vx, cap * sizeof *s->vx);
     s->vy = mpc_realloc(s->vy, cap * sizeof *s->vy);
     s->species = mpc_realloc(s->species, cap * sizeof *s->species);
+    /* the spare set needs no contents: free and allocate instead of copying */
+    double **spare[] = {&s->x2, &s->y2, &s->vx2, &s->vy2};
+    for (size_t k = 0; k < sizeof spare / sizeof spare[0]; k++) {
+        free(*spare[k]);
+        *spare[k] = mpc_malloc(cap * sizeof(double));
+    }
+    free(s->species2);
+    s->species2 = mpc_malloc(cap * sizeof *s->species2);
     s->capacity = cap;
 }
 
@@ -47,6 +60,18 @@ void solvent_append(mpc_solvent *s, double x, double y, double vx, double vy, in
     s->vx[i] = vx;
     s->vy[i] = vy;
     s->species[i] = (unsigned char)species;
+}
+
+void solvent_swap_spare(mpc_solvent *s)
+{
+    double *t;
+    t = s->x, s->x = s->x2, s->x2 = t;
+    t = s->y, s->y = s->y2, s->y2 = t;
+    t = s->vx, s->vx = s->vx2, s->vx2 = t;
+    t = s->vy, s->vy = s->vy2, s->vy2 = t;
+    unsigned char *u = s->species;
+    s->species = s->species2;
+    s->species2 = u;
 }
 
 void solvent_remove(mpc_solvent *s, size_t i)

@@ -3,6 +3,9 @@
  * Positions are unshifted lab coordinates, x in [0, L_x), y in [0, L_y]. Each particle carries a
  * species index; masses live in a per-species table so that the inner fluid of a vesicle (another
  * mass) needs no extra per-particle array. Arrays grow geometrically and are never shrunk.
+ *
+ * A second set of arrays of the same capacity (the "spare" one) lets the binning reorder the particles
+ * into cell order out of place: it writes the spare arrays and then swaps the two sets.
  */
 #ifndef MPC_SOLVENT_H
 #define MPC_SOLVENT_H
@@ -15,6 +18,8 @@ typedef struct {
     size_t n, capacity;
     double *x, *y, *vx, *vy;
     unsigned char *species;
+    double *x2, *y2, *vx2, *vy2; /* spare arrays, contents meaningless between calls */
+    unsigned char *species2;
     double mass[MPC_MAX_SPECIES]; /* mass of each species, in m_out */
 } mpc_solvent;
 
@@ -23,6 +28,8 @@ void solvent_destroy(mpc_solvent *s);
 /* Makes room for at least n particles (contents kept). */
 void solvent_reserve(mpc_solvent *s, size_t n);
 void solvent_append(mpc_solvent *s, double x, double y, double vx, double vy, int species);
+/* Makes the spare arrays the particle arrays and the other way round. */
+void solvent_swap_spare(mpc_solvent *s);
 /* Removes particle i by moving the last particle into its slot (order is not kept). */
 void solvent_remove(mpc_solvent *s, size_t i);
 

@@ -16,20 +16,34 @@
 
 typedef struct {
     int n;
-    double rx[MAXN], ry[MAXN], vx[MAXN], vy[MAXN], m[MAXN];
+    double rx[MAXN], ry[MAXN], vx[MAXN], vy[MAXN], m[MAXN], g[2 * MAXN];
+    unsigned char sp[MAXN];
 } cell;
 
-static void random_cell(cell *c, gsl_rng *r, int n)
+/* Species table of the random cells: masses 2.5, 0.3 and (virtual) 1. */
+static collide_species mixed_species(double kT)
 {
-    static const double masses[] = {1.0, 1.0, 2.5, 0.3, 7.0};
+    collide_species t;
+    collide_species_init(&t, (const double[MPC_MAX_SPECIES]){2.5, 0.3}, kT);
+    return t;
+}
+
+static void random_cell(cell *c, gsl_rng *r, int n, const collide_species *t)
+{
     c->n = n;
     for (int i = 0; i < n; i++) {
         c->rx[i] = gsl_rng_uniform(r);
         c->ry[i] = gsl_rng_uniform(r);
         c->vx[i] = 0.7 + gsl_ran_gaussian(r, 1.3);
         c->vy[i] = -0.4 + gsl_ran_gaussian(r, 0.8);
-        c->m[i] = masses[gsl_rng_uniform_int(r, 5)];
+        c->sp[i] = (unsigned char)gsl_rng_uniform_int(r, MPC_MAX_SPECIES + 1);
+        c->m[i] = t->mass[c->sp[i]];
     }
+}
+
+static void collide(cell *c, const collide_species *t, const mpc_collision *rule, gsl_rng *r)
+{
+    collide_cell(c->n, c->rx, c->ry, c->vx, c->vy, c->sp, t, rule, r, c->g);
 }
 
 static void moments(const cell *c, double p[2], double *l)
@@ -46,13 +60,13 @@ START_TEST(collision_conserves_momentum_and_angular_momentum)
 {
     gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
     mpc_collision rule = {.angular = 1, .kT = 1.7, .density = 10};
-    double wx[MAXN], wy[MAXN];
+    collide_species t = mixed_species(rule.kT);
     for (int trial = 0; trial < 2000; trial++) {
         cell c;
-        random_cell(&c, r, 2 + trial % 12);
+        random_cell(&c, r, 2 + trial % 12, &t);
         double p0[2], l0, p1[2], l1;
         moments(&c, p0, &l0);
-        collide_cell(c.n, c.rx, c.ry, c.vx, c.vy, c.m, &rule, r, wx, wy);
+        collide(&c, &t, &rule, r);
         moments(&c, p1, &l1);
         ck_assert_double_eq_tol(p1[0], p0[0], 1e-12 * (1 + fabs(p0[0])) * c.n);
         ck_assert_double_eq_tol(p1[1], p0[1], 1e-12 * (1 + fabs(p0[1])) * c.n);
@@ -66,14 +80,14 @@ START_TEST(at_minus_a_conserves_momentum_only)
 {
     gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
     mpc_collision rule = {.angular = 0, .kT = 1.0, .density = 10};
-    double wx[MAXN], wy[MAXN];
+    collide_species t = mixed_species(rule.kT);
     int changed = 0;
     for (int trial = 0; trial < 500; trial++) {
         cell c;
-        random_cell(&c, r, 3 + trial % 8);
+        random_cell(&c, r, 3 + trial % 8, &t);
         double p0[2], l0, p1[2], l1;
         moments(&c, p0, &l0);
-        collide_cell(c.n, c.rx, c.ry, c.vx, c.vy, c.m, &rule, r, wx, wy);
+        collide(&c, &t, &rule, r);
         moments(&c, p1, &l1);
         ck_assert_double_eq_tol(p1[0], p0[0], 1e-12 * (1 + fabs(p0[0])) * c.n);
         ck_assert_double_eq_tol(p1[1], p0[1], 1e-12 * (1 + fabs(p0[1])) * c.n);
@@ -88,8 +102,10 @@ START_TEST(single_particle_cell_is_unchanged)
 {
     gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
     mpc_collision rule = {.angular = 1, .kT = 1.0, .density = 10};
-    double rx = 0.3, ry = 0.6, vx = 1.25, vy = -0.5, m = 2, wx, wy;
-    collide_cell(1, &rx, &ry, &vx, &vy, &m, &rule, r, &wx, &wy);
+    collide_species t = mixed_species(rule.kT);
+    double rx = 0.3, ry = 0.6, vx = 1.25, vy = -0.5, g[2];
+    unsigned char sp = 1;
+    collide_cell(1, &rx, &ry, &vx, &vy, &sp, &t, &rule, r, g);
     ck_assert(vx == 1.25 && vy == -0.5);
     gsl_rng_free(r);
 }
@@ -106,8 +122,9 @@ START_TEST(maxwell_boltzmann_draw_has_right_moments)
     const int trials = 200000;
     for (int angular = 0; angular <= 1; angular++) {
         mpc_collision rule = {.angular = angular, .kT = kT, .density = 10};
+        collide_species sp;
+        collide_species_init(&sp, (const double[MPC_MAX_SPECIES]){1.0, 4.0}, kT);
         double e[2] = {0, 0}, e2[2] = {0, 0}, mean[2] = {0, 0}, tot = 0, tot2 = 0;
-        double wx[6], wy[6];
         for (int t = 0; t < trials; t++) {
             cell c;
             c.n = 6;
@@ -115,9 +132,10 @@ START_TEST(maxwell_boltzmann_draw_has_right_moments)
                 c.rx[i] = gsl_rng_uniform(r);
                 c.ry[i] = gsl_rng_uniform(r);
                 c.vx[i] = c.vy[i] = 0;
-                c.m[i] = i < 3 ? 1.0 : 4.0;
+                c.sp[i] = i < 3 ? 0 : 1;
+                c.m[i] = sp.mass[c.sp[i]];
             }
-            collide_cell(6, c.rx, c.ry, c.vx, c.vy, c.m, &rule, r, wx, wy);
+            collide(&c, &sp, &rule, r);
             double sum = 0;
             for (int i = 0; i < 6; i++) {
                 int s = i < 3 ? 0 : 1;
@@ -216,13 +234,23 @@ START_TEST(binning_sorts_by_shifted_cell)
     size_t outside = cells_bin(&c, &s, &geo, 0.3, -0.3, NULL);
     ck_assert_int_eq((int)outside, 1);
     ck_assert_int_eq(c.nrows, 6);
+    /* Cells before the sort: 6, 4, 14, and the last one left out; after it, in cell order. */
     ck_assert_int_eq(c.cell[0], 1 * 6 + 0);
     ck_assert_int_eq(c.cell[1], 0 * 6 + 4);
     ck_assert_int_eq(c.cell[2], 2 * 6 + 2);
-    ck_assert_double_eq_tol(c.rx[1], 0.2, 1e-14);
-    ck_assert_double_eq_tol(c.ry[0], 0.8, 1e-14);
+    const size_t want[] = {1, 0, 2, 3};
+    for (int j = 0; j < 4; j++)
+        ck_assert_int_eq((int)c.order[j], (int)want[j]);
+    ck_assert(s.x[0] == 1.9 && s.x[1] == 2.7);
+    ck_assert(s.y[3] == 1.0);
+    ck_assert_double_eq_tol(c.rx[0], 0.2, 1e-14);
+    ck_assert_double_eq_tol(c.ry[1], 0.8, 1e-14);
+    ck_assert_int_eq((int)c.start[4], 0);
+    ck_assert_int_eq((int)(c.start[5] - c.start[4]), 1);
     ck_assert_int_eq((int)(c.start[7] - c.start[6]), 1);
     ck_assert_int_eq((int)c.order[c.start[6]], 0);
+    ck_assert_int_eq((int)c.start[c.ncells], 3);     /* binned */
+    ck_assert_int_eq((int)c.start[c.ncells + 1], 4); /* then the left-out one */
     int bottom, top;
     double f;
     cells_wall_rows(&c, &bottom, &top, &f);
@@ -314,7 +342,14 @@ END_TEST
 START_TEST(theory_values)
 {
     /* paper eq. (3) at n = 10, dt = 0.1: 0.01 (100/9 - 5)/0.1 + 8.6/2.4 */
-    ck_assert_double_eq_tol(theory_viscosity(10, 0.1, 1, 1), 0.1 * (100.0 / 9 - 5) + 8.6 / 2.4, 1e-12);
+    ck_assert_double_eq_tol(theory_viscosity_at_plus_a(10, 0.1, 1, 1), 0.1 * (100.0 / 9 - 5) + 8.6 / 2.4,
+                            1e-12);
+    /* AT-a at n = 10, dt = 0.1 (w = 9 + e^-10): (10/w - 1/2) + w/1.2 = 8.1111 */
+    double w = 9 + exp(-10);
+    ck_assert_double_eq_tol(theory_viscosity_at_minus_a(10, 0.1, 1, 1), 10 / w - 0.5 + w / 1.2, 1e-12);
+    /* SRD at 90 degrees: (1/2)(10/w - 1) + w/1.2 */
+    ck_assert_double_eq_tol(theory_viscosity_srd(10, 0.1, 1, 1, M_PI / 2), 0.5 * (10 / w - 1) + w / 1.2,
+                            1e-12);
     ck_assert_double_eq_tol(theory_retention(10, 1), 0.15 * (1 - exp(-10)) - 0.5 * exp(-10), 1e-15);
     ck_assert_double_eq_tol(theory_diffusion(10, 1, 1, 1), 20 / (17 + 13 * exp(-10)) - 0.5, 1e-12);
 }

@@ -68,9 +68,8 @@ START_TEST(bad_inputs_are_named)
     expect_error("", 1, frac, (const char *[]){"--set box.cells_x", "cells_x = '3.5'", "not an integer", NULL});
     expect_error("[solvent]\ngrid_shift = maybe\n", 0, NULL,
                  (const char *[]){"grid_shift", "true or false", NULL});
-    expect_error("[solvent]\ncollision = srd\n", 0, NULL,
-                 (const char *[]){"collision = srd", "not implemented", "at+a, at-a", NULL});
-    expect_error("[solvent]\ncollision = foo\n", 0, NULL, (const char *[]){"one of: at+a, at-a", NULL});
+    expect_error("[solvent]\ncollision = foo\n", 0, NULL,
+                 (const char *[]){"collision = 'foo'", "one of: at+a, at-a, srd", NULL});
     expect_error("[run]\nsteps = 5\n", 0, NULL, (const char *[]){"appears twice", "steps", NULL});
     expect_error("this is not ini\n", 0, NULL, (const char *[]){"t.ini:", "not a 'key = value' line", NULL});
     char *bad_set[] = {"solvent.dt"};

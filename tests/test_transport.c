@@ -8,6 +8,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "cells.h"
 #include "collide.h"
@@ -23,6 +24,14 @@ static void fill(mpc_solvent *s, gsl_rng *r, double n, int lx, int ly)
     for (size_t i = 0; i < count; i++)
         solvent_append(s, lx * gsl_rng_uniform(r), ly * gsl_rng_uniform(r), gsl_ran_gaussian(r, 1),
                        gsl_ran_gaussian(r, 1), 0);
+}
+
+/* Reorders a per-particle array the way the last cells_bin reordered the particles. */
+static void follow_sort(const mpc_cells *c, size_t n, double *a, double *tmp)
+{
+    for (size_t j = 0; j < n; j++)
+        tmp[j] = a[c->order[j]];
+    memcpy(a, tmp, n * sizeof *a);
 }
 
 static void check_retention(double n, int angular)
@@ -41,11 +50,14 @@ static void check_retention(double n, int angular)
     for (int k = 0; k < REPS; k++) {
         fill(&s, r, n, L, L);
         double *vx0 = malloc(s.n * sizeof *vx0), *vy0 = malloc(s.n * sizeof *vy0);
+        double *tmp = malloc(s.n * sizeof *tmp);
         for (size_t i = 0; i < s.n; i++) {
             vx0[i] = s.vx[i];
             vy0[i] = s.vy[i];
         }
         cells_bin(&c, &s, &geo, gsl_rng_uniform(r) - 0.5, gsl_rng_uniform(r) - 0.5, NULL);
+        follow_sort(&c, s.n, vx0, tmp);
+        follow_sort(&c, s.n, vy0, tmp);
         collide_solvent(&s, &c, &geo, &rule, r, &w, &(mpc_wall_momentum){{0, 0}, {0, 0}}, NULL);
         double num = 0, den = 0;
         for (size_t i = 0; i < s.n; i++) {
@@ -53,6 +65,7 @@ static void check_retention(double n, int angular)
             den += vx0[i] * vx0[i] + vy0[i] * vy0[i];
         }
         R[k] = num / den;
+        free(tmp);
         free(vx0);
         free(vy0);
     }
@@ -90,6 +103,7 @@ START_TEST(self_diffusion_matches_molecular_chaos)
     for (int k = 0; k < REPS; k++) {
         fill(&s, r, n, L, L);
         double *dx = calloc(s.n, sizeof *dx), *dy = calloc(s.n, sizeof *dy), msd1 = 0;
+        double *tmp = malloc(s.n * sizeof *tmp);
         for (int step = 1; step <= K2; step++) {
             for (size_t i = 0; i < s.n; i++) {
                 dx[i] += s.vx[i] * dt;
@@ -97,6 +111,8 @@ START_TEST(self_diffusion_matches_molecular_chaos)
             }
             stream_solvent(&s, &geo, dt, &(mpc_wall_momentum){{0, 0}, {0, 0}});
             cells_bin(&c, &s, &geo, gsl_rng_uniform(r) - 0.5, gsl_rng_uniform(r) - 0.5, NULL);
+            follow_sort(&c, s.n, dx, tmp);
+            follow_sort(&c, s.n, dy, tmp);
             collide_solvent(&s, &c, &geo, &rule, r, &w, &(mpc_wall_momentum){{0, 0}, {0, 0}}, NULL);
             if (step == K1) {
                 for (size_t i = 0; i < s.n; i++)
@@ -109,6 +125,7 @@ START_TEST(self_diffusion_matches_molecular_chaos)
             msd2 += dx[i] * dx[i] + dy[i] * dy[i];
         msd2 /= (double)s.n;
         D[k] = (msd2 - msd1) / (4.0 * (K2 - K1) * dt);
+        free(tmp);
         free(dx);
         free(dy);
     }
