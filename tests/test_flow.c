@@ -1,5 +1,5 @@
 /* Flow tests on 2 ranks: Couette profile and wall stresses, the wall-stress viscosity at three time
- * steps against the paper's formula, the Poiseuille viscosity against the wall-stress one, and 1 rank
+ * steps against the paper's formula and AT-a's at one against its own, the Poiseuille viscosity against the wall-stress one, and 1 rank
  * against 2 ranks. Run lengths are chosen so that each statistical error bar is at most a third of
  * its tolerance; each check asserts that too, so that a noisy check cannot pass by luck. */
 #include <check.h>
@@ -62,21 +62,22 @@ START_TEST(couette_profile_and_wall_stresses)
 END_TEST
 
 static void check_viscosity(const char *dt, const char *cells_x, const char *cells_y,
-                            const char *steps, const mpc_results *given)
+                            const char *steps, const mpc_results *given, const char *rule)
 {
-    char a[64], b[64], c[64], d[64];
+    char a[64], b[64], c[64], d[64], e[64];
     snprintf(a, sizeof a, "solvent.dt=%s", dt);
     snprintf(b, sizeof b, "box.cells_x=%s", cells_x);
     snprintf(c, sizeof c, "box.cells_y=%s", cells_y);
     snprintf(d, sizeof d, "run.steps=%s", steps);
-    char *over[] = {a, b, c, d, NULL};
+    snprintf(e, sizeof e, "solvent.collision=%s", rule);
+    char *over[] = {a, b, c, d, e, NULL};
     mpc_scene sc = test_scene(CHANNEL, over);
     mpc_results r = given ? *given : run(MPI_COMM_WORLD, CHANNEL, over);
     double dev = r.eta_bulk / sc.eta_formula - 1, rel = r.eta_bulk_err / sc.eta_formula;
     if (rank0())
-        printf("viscosity dt=%s: eta %.4f +- %.4f (nominal shear rate %.4f, slip %.2f%%), formula "
+        printf("viscosity %s dt=%s: eta %.4f +- %.4f (nominal shear rate %.4f, slip %.2f%%), formula "
                "%.4f, deviation %+.2f%% +- %.2f%%\n",
-               dt, r.eta_bulk, r.eta_bulk_err, r.eta, 100 * (1 - r.slope_ratio), sc.eta_formula,
+               rule, dt, r.eta_bulk, r.eta_bulk_err, r.eta, 100 * (1 - r.slope_ratio), sc.eta_formula,
                100 * dev, 100 * rel);
     ck_assert_msg(rel < 0.08 / 3, "error bar %.2f%% too large for the 8%% check", 100 * rel);
     ck_assert_msg(fabs(dev) < 0.08, "eta %.4f deviates %.2f%% from the formula %.4f", r.eta_bulk,
@@ -86,12 +87,15 @@ static void check_viscosity(const char *dt, const char *cells_x, const char *cel
 START_TEST(viscosity_dt_1)
 {
     mpc_results r = couette_dt1();
-    check_viscosity("1", "80", "20", "40000", &r);
+    check_viscosity("1", "80", "20", "40000", &r, "at+a");
 }
 END_TEST
-START_TEST(viscosity_dt_0_1) { check_viscosity("0.1", "80", "10", "40000", NULL); }
+START_TEST(viscosity_dt_0_1) { check_viscosity("0.1", "80", "10", "40000", NULL, "at+a"); }
 END_TEST
-START_TEST(viscosity_dt_0_02) { check_viscosity("0.02", "100", "10", "60000", NULL); }
+START_TEST(viscosity_dt_0_02) { check_viscosity("0.02", "100", "10", "60000", NULL, "at+a"); }
+END_TEST
+/* AT-a against its own formula (about twice AT+a's at this dt). */
+START_TEST(viscosity_at_minus_a_dt_0_1) { check_viscosity("0.1", "80", "10", "40000", NULL, "at-a"); }
 END_TEST
 
 /* Poiseuille flow between resting walls: eta from the parabola's curvature against the wall-stress
@@ -155,6 +159,7 @@ int main(int argc, char **argv)
     tcase_add_test(tc, viscosity_dt_1);
     tcase_add_test(tc, viscosity_dt_0_1);
     tcase_add_test(tc, viscosity_dt_0_02);
+    tcase_add_test(tc, viscosity_at_minus_a_dt_0_1);
     tcase_add_test(tc, poiseuille_matches_wall_stress_viscosity);
     tcase_add_test(tc, one_and_two_ranks_agree);
     suite_add_tcase(s, tc);
