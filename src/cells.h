@@ -7,9 +7,9 @@
  * start[c] .. start[c+1]-1 of the solvent are those of cell c, and the particles left out (skipped or
  * outside) follow from start[ncells] on. The collision then reads every array contiguously. order[j]
  * is the index particle j had before the sort (for per-particle data kept outside the solvent, e.g.
- * in tests). rx, ry hold each particle's offset inside its cell, in the new order, which the
- * collision uses for angular momentum (small numbers, no wrap). The particles move only a little
- * between steps, so the sort's writes are nearly sequential.
+ * in tests). The particles move only a little between steps, so the sort's writes are nearly
+ * sequential. The offsets of particles inside their cell (for angular momentum: small numbers, no
+ * wrap) are computed by cells_offsets for the cells that need them, not stored by the sort.
  */
 #ifndef MPC_CELLS_H
 #define MPC_CELLS_H
@@ -21,12 +21,12 @@
 
 typedef struct {
     int col0, ncols, nrows, walls;
+    double lx, ly;
     double sx, sy;
     size_t ncells;
     size_t *start;   /* ncells + 2: the left-out particles are a last bucket */
     size_t *order;   /* index before the sort of each particle */
     int *cell;       /* scratch: cell of each particle before the sort */
-    double *rx, *ry; /* offset of each particle in its cell, in [0, 1), in cell order */
     size_t capacity;
 } mpc_cells;
 
@@ -37,6 +37,23 @@ void cells_destroy(mpc_cells *c);
  * particles outside this rank's columns (0 unless migration failed); those are left out too. */
 size_t cells_bin(mpc_cells *c, mpc_solvent *s, const mpc_geometry *geo, double sx, double sy,
                  const unsigned char *skip);
+
+/* Offsets in [0, 1) (to round-off) inside cell `cell` of its n particles at lab positions x, y (the
+ * solvent's arrays from start[cell] on, after cells_bin), written to rx, ry. */
+static inline void cells_offsets(const mpc_cells *c, size_t cell, int n, const double *x,
+                                 const double *y, double *rx, double *ry)
+{
+    const int row = (int)(cell % (size_t)c->nrows);
+    const double x0 = c->col0 + (double)(cell / (size_t)c->nrows) - c->sx;
+    const double y0 = row - (c->walls ? 1 : 0) - c->sy;
+    for (int i = 0; i < n; i++) {
+        double dx = x[i] - x0, dy = y[i] - y0;
+        /* across the periodic seam the offset is off by a period; the margins keep round-off at a
+         * cell edge (-1e-16, 1 + 1e-16) from being taken for that (periods >= 2) */
+        rx[i] = dx < -0.5 ? dx + c->lx : dx > 1.5 ? dx - c->lx : dx;
+        ry[i] = c->walls ? dy : dy < -0.5 ? dy + c->ly : dy > 1.5 ? dy - c->ly : dy;
+    }
+}
 
 /* Shifted column of lab position x. */
 static inline int cells_column(double x, double sx, double lx)

@@ -171,7 +171,9 @@ void collide_solvent(mpc_solvent *s, const mpc_cells *c, const mpc_geometry *geo
         const unsigned char *spc = s->species + b;
         if (row != bottom && row != top) {
             scratch_reserve(w, (size_t)nreal);
-            collide_cell(nreal, c->rx + b, c->ry + b, vx, vy, spc, &sp, rule, r, w->g);
+            if (rule->angular && !rule->srd)
+                cells_offsets(c, cell, nreal, s->x + b, s->y + b, w->rx, w->ry);
+            collide_cell(nreal, w->rx, w->ry, vx, vy, spc, &sp, rule, r, w->g);
             if (t && nreal >= 2) {
                 double M = 0, px = 0, py = 0, q = 0;
                 for (int j = 0; j < nreal; j++) {
@@ -189,9 +191,8 @@ void collide_solvent(mpc_solvent *s, const mpc_cells *c, const mpc_geometry *geo
         /* Cut cell: the real particles and the virtual ones in scratch. */
         scratch_reserve(w, (size_t)nreal);
         double p0x = 0, p0y = 0;
+        cells_offsets(c, cell, nreal, s->x + b, s->y + b, w->rx, w->ry);
         for (int j = 0; j < nreal; j++) {
-            w->rx[j] = c->rx[b + j];
-            w->ry[j] = c->ry[b + j];
             w->vx[j] = vx[j];
             w->vy[j] = vy[j];
             w->sp[j] = spc[j];

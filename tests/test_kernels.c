@@ -243,8 +243,13 @@ START_TEST(binning_sorts_by_shifted_cell)
         ck_assert_int_eq((int)c.order[j], (int)want[j]);
     ck_assert(s.x[0] == 1.9 && s.x[1] == 2.7);
     ck_assert(s.y[3] == 1.0);
-    ck_assert_double_eq_tol(c.rx[0], 0.2, 1e-14);
-    ck_assert_double_eq_tol(c.ry[1], 0.8, 1e-14);
+    double rx[2], ry[2];
+    cells_offsets(&c, 4, 1, s.x, s.y, rx, ry);
+    cells_offsets(&c, 6, 1, s.x + 1, s.y + 1, rx + 1, ry + 1);
+    ck_assert_double_eq_tol(rx[0], 0.2, 1e-14);
+    ck_assert_double_eq_tol(ry[0], 0.65, 1e-14);
+    ck_assert_double_eq_tol(rx[1], 0.0, 1e-14);
+    ck_assert_double_eq_tol(ry[1], 0.8, 1e-14);
     ck_assert_int_eq((int)c.start[4], 0);
     ck_assert_int_eq((int)(c.start[5] - c.start[4]), 1);
     ck_assert_int_eq((int)(c.start[7] - c.start[6]), 1);
