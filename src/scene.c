@@ -50,7 +50,7 @@ static const key_spec KEYS[] = {
      "collision rule: Andersen thermostat with (at+a) or without (at-a) angular-momentum "
      "conservation, or stochastic rotation (srd: conserves energy, not angular momentum)",
      OFF(collision)},
-    {"solvent", "srd_angle", K_REAL, "130", 0, 180, 1, 0, NULL, "degrees",
+    {"solvent", "srd_angle", K_REAL, "130", 0, 180, 1, 1, NULL, "degrees",
      "srd: rotation angle alpha, by +alpha or -alpha at random per cell (130: the usual choice, "
      "collisional viscosity dominant and Schmidt number large at small dt)", OFF(srd_angle)},
     {"solvent", "srd_thermostat", K_BOOL, "true", 0, 0, 0, 0, NULL, "-",
