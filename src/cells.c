@@ -12,9 +12,11 @@ void cells_init(mpc_cells *c, const mpc_geometry *geo, int col0, int ncols)
     c->col0 = col0;
     c->ncols = ncols;
     c->walls = geo->walls;
+    c->lx = geo->lx;
+    c->ly = geo->ly;
     c->nrows = (int)geo->ly + (geo->walls ? 2 : 0);
     c->ncells = (size_t)ncols * (size_t)c->nrows;
-    c->start = mpc_calloc(c->ncells + 1, sizeof *c->start);
+    c->start = mpc_calloc(c->ncells + 2, sizeof *c->start);
 }
 
 void cells_destroy(mpc_cells *c)
@@ -22,8 +24,6 @@ void cells_destroy(mpc_cells *c)
     free(c->start);
     free(c->order);
     free(c->cell);
-    free(c->rx);
-    free(c->ry);
     memset(c, 0, sizeof *c);
 }
 
@@ -34,53 +34,60 @@ static void reserve(mpc_cells *c, size_t n)
     size_t cap = n + n / 4 + 64;
     c->order = mpc_realloc(c->order, cap * sizeof *c->order);
     c->cell = mpc_realloc(c->cell, cap * sizeof *c->cell);
-    c->rx = mpc_realloc(c->rx, cap * sizeof *c->rx);
-    c->ry = mpc_realloc(c->ry, cap * sizeof *c->ry);
     c->capacity = cap;
 }
 
-size_t cells_bin(mpc_cells *c, const mpc_solvent *s, const mpc_geometry *geo, double sx, double sy,
+size_t cells_bin(mpc_cells *c, mpc_solvent *s, const mpc_geometry *geo, double sx, double sy,
                  const unsigned char *skip)
 {
     reserve(c, s->n);
     c->sx = sx;
     c->sy = sy;
     const double lx = geo->lx, ly = geo->ly;
-    const int nrows = c->nrows, rowoff = c->walls ? 1 : 0;
+    const int nrows = c->nrows, rowoff = c->walls ? 1 : 0, out = (int)c->ncells, walls = c->walls;
+    const size_t n = s->n;
     size_t outside = 0;
     size_t *start = c->start;
-    memset(start, 0, (c->ncells + 1) * sizeof *start);
+    int *restrict cellof = c->cell;
+    memset(start, 0, (c->ncells + 2) * sizeof *start);
 
-    for (size_t i = 0; i < s->n; i++) {
-        if (skip && skip[i]) {
-            c->cell[i] = -1;
-            continue;
+    for (size_t i = 0; i < n; i++) {
+        int cell = out;
+        if (!skip || !skip[i]) {
+            /* truncation instead of floor (a library call without SSE4.1): X >= 0, and with walls
+             * Y > -1 */
+            double X = wrap_periodic(s->x[i] + sx, lx);
+            double Y = walls ? s->y[i] + sy : wrap_periodic(s->y[i] + sy, ly);
+            int col = (int)X - c->col0, row = (walls ? (int)(Y + 1.0) - 1 : (int)Y) + rowoff;
+            if (col < 0 || col >= c->ncols || row < 0 || row >= nrows)
+                outside++;
+            else
+                cell = col * nrows + row;
         }
-        double X = wrap_periodic(s->x[i] + sx, lx);
-        double Y = c->walls ? s->y[i] + sy : wrap_periodic(s->y[i] + sy, ly);
-        double fx = floor(X), fy = floor(Y);
-        int col = (int)fx - c->col0, row = (int)fy + rowoff;
-        if (col < 0 || col >= c->ncols || row < 0 || row >= nrows) {
-            c->cell[i] = -1;
-            outside++;
-            continue;
-        }
-        int cell = col * nrows + row;
-        c->cell[i] = cell;
-        c->rx[i] = X - fx;
-        c->ry[i] = Y - fy;
+        cellof[i] = cell;
         start[cell + 1]++;
     }
-    for (size_t k = 0; k < c->ncells; k++)
+    for (size_t k = 0; k <= c->ncells; k++)
         start[k + 1] += start[k];
-    /* Fill using a running cursor per cell: start[k] is advanced, then restored. */
-    for (size_t i = 0; i < s->n; i++) {
-        int cell = c->cell[i];
-        if (cell >= 0)
-            c->order[start[cell]++] = i;
+    /* Scatter into the spare arrays with a running cursor per cell (start[k] is advanced, then
+     * restored). */
+    const double *restrict x = s->x, *restrict y = s->y, *restrict vx = s->vx, *restrict vy = s->vy;
+    const unsigned char *restrict sp = s->species;
+    double *restrict x2 = s->x2, *restrict y2 = s->y2, *restrict vx2 = s->vx2, *restrict vy2 = s->vy2;
+    unsigned char *restrict sp2 = s->species2;
+    size_t *restrict order = c->order;
+    for (size_t i = 0; i < n; i++) {
+        size_t j = start[cellof[i]]++;
+        order[j] = i;
+        x2[j] = x[i];
+        y2[j] = y[i];
+        vx2[j] = vx[i];
+        vy2[j] = vy[i];
+        sp2[j] = sp[i];
     }
-    for (size_t k = c->ncells; k > 0; k--)
+    for (size_t k = c->ncells + 1; k > 0; k--)
         start[k] = start[k - 1];
     start[0] = 0;
+    solvent_swap_spare(s);
     return outside;
 }

@@ -18,7 +18,7 @@ void report_banner(const mpc_sim *s)
     printf(" columns\n");
     printf("  box %d x %d cells, n = %g, %lld particles, dt = %g, kT = %g, %s%s\n", sc->cells_x,
            sc->cells_y, sc->density, s->n_start, sc->dt, sc->kT,
-           sc->collision == MPC_AT_PLUS_A ? "AT+a" : "AT-a", sc->grid_shift ? "" : ", no grid shift");
+           sc->collision == MPC_AT_PLUS_A ? "AT+a" : sc->collision == MPC_SRD ? "SRD" : "AT-a", sc->grid_shift ? "" : ", no grid shift");
     if (sc->walls_enabled)
         printf("  walls: v_wall = %g, shear rate %.6g, Ma = %.4f; body force %g\n", sc->wall_velocity,
                sc->gamma_dot, sc->mach, sc->body_force);

@@ -12,7 +12,6 @@
 #include "error.h"
 #include "sim_internal.h"
 #include "stresslet.h"
-#include "theory.h"
 
 /* Rows next to each wall left out of the profile fits: the no-slip layer is a cell or two thick. */
 #define FIT_SKIP_ROWS 2
@@ -42,9 +41,9 @@ void sample_init(mpc_sim *s)
         if (s->rank == s->ves.owner)
             mw->modes = modes_create(sc->beads, nmodes);
         /* eta_in at this dt: the outer viscosity scaled as the formula scales with the mass */
-        mw->eta_difference = sc->eta_out * (theory_viscosity(sc->density, sc->dt, sc->kT,
-                                                             sc->viscosity_contrast) /
-                                                sc->eta_formula - 1.0);
+        mw->eta_difference =
+            sc->eta_out * (scene_formula_viscosity(sc, sc->dt, sc->viscosity_contrast) /
+                               scene_formula_viscosity(sc, sc->dt, 1.0) - 1.0);
         s->mode_mean = mpc_calloc(nm, sizeof(double));
         s->mode_err = mpc_calloc(nm, sizeof(double));
     }

@@ -106,8 +106,7 @@ mpc_sim *sim_create(const mpc_comm *comm, const mpc_scene *sc, const char *scene
         comm_fail_all(&s->comm, "%s: %s", sc->path, err);
     cells_init(&s->cells, &s->geo, s->dom.col0, s->dom.ncols);
     rng_init(&s->rng, (unsigned long)sc->seed, s->rank);
-    s->rule = (mpc_collision){.angular = sc->collision == MPC_AT_PLUS_A, .kT = sc->kT,
-                              .density = sc->density};
+    s->rule = collide_rule(sc);
     if (sc->has_vesicle)
         vesicle_init(&s->ves, sc, &s->comm, s->rng.local, setup_steady_flow);
     sample_init(s);
