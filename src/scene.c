@@ -3,19 +3,28 @@
  * Values are collected as text first (file, then --set overrides), then converted and checked key by
  * key, so that a message can name where a bad value came from. Numbers are parsed strictly: trailing
  * junk, NaN and infinities are errors. A text after '#' or ';' following whitespace is a comment.
+ *
+ * The file is read by the small line parser below (no line-length limit; inih's 200-character
+ * INI_MAX_LINE and its continuation lines are gone, so the inih dependency can be dropped from
+ * CMake): lines end in LF, CRLF or a lone CR; a UTF-8 byte-order mark is skipped at the start and
+ * refused anywhere else; NUL and other control bytes, a header without its ']', an unknown section
+ * (even an empty one) and a key before any section are refused with the line number. Leading
+ * whitespace is ignored (there are no continuation lines).
  */
 #include "scene.h"
 
 #include <ctype.h>
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
-
-#include <ini.h>
+#include <unistd.h>
 
 #include "error.h"
+#include "solvent.h"
 #include "theory.h"
 
 typedef enum { K_INT, K_LONG, K_REAL, K_REAL_AUTO, K_BOOL, K_STRING, K_ENUM } key_kind;
@@ -144,6 +153,8 @@ typedef struct {
     size_t errlen;
     int failed;
     int has_vesicle; /* the text has a [vesicle] header or a vesicle.* override */
+    int line[NKEYS]; /* line of the file that set each key (0: not from the file) */
+    int cur_line;    /* line being parsed (0: not in the file) */
 } parse_state;
 
 static int given(const parse_state *ps, const char *section, const char *name);
@@ -200,6 +211,58 @@ static void section_keys(const char *section, char *buf, size_t len)
     }
 }
 
+/* Edit distance of two short names (for "did you mean"). */
+static int distance(const char *a, const char *b)
+{
+    size_t la = strlen(a), lb = strlen(b);
+    if (la > 40 || lb > 40)
+        return 99;
+    int d[41][41];
+    for (size_t i = 0; i <= la; i++)
+        d[i][0] = (int)i;
+    for (size_t j = 0; j <= lb; j++)
+        d[0][j] = (int)j;
+    for (size_t i = 1; i <= la; i++)
+        for (size_t j = 1; j <= lb; j++) {
+            int sub = d[i - 1][j - 1] + (tolower((unsigned char)a[i - 1]) != tolower((unsigned char)b[j - 1]));
+            int del = d[i - 1][j] + 1, ins = d[i][j - 1] + 1;
+            d[i][j] = sub < del ? (sub < ins ? sub : ins) : (del < ins ? del : ins);
+        }
+    return d[la][lb];
+}
+
+/* " (did you mean 'x'?)" for the nearest section (key < 0) or key of section, or "". */
+static void suggest(const char *section, const char *name, int keys, char *buf, size_t len)
+{
+    int best = 3;
+    const char *pick = NULL;
+    for (int k = 0; k < NKEYS; k++) {
+        const char *cand = keys ? KEYS[k].name : KEYS[k].section;
+        if (keys && strcmp(KEYS[k].section, section))
+            continue;
+        int d = distance(name, cand);
+        if (d < best) {
+            best = d;
+            pick = cand;
+        }
+    }
+    if (pick && keys)
+        snprintf(buf, len, " (did you mean '%s'?)", pick);
+    else if (pick)
+        snprintf(buf, len, " (did you mean [%s]?)", pick);
+    else
+        buf[0] = '\0';
+}
+
+/* A value for a message: at most 60 characters, longer ones cut with "...". */
+static const char *shown(const char *v, char *buf, size_t len)
+{
+    if (strlen(v) <= 60)
+        return v;
+    snprintf(buf, len, "%.57s...", v);
+    return buf;
+}
+
 static void strip(char *s)
 {
     /* inline comment: '#' or ';' after whitespace (or at the start) */
@@ -219,35 +282,142 @@ static void set_value(parse_state *ps, const char *section, const char *name, co
                       const char *origin)
 {
     int k = find_key(section, name);
+    char sname[80], hint[80];
     if (k < 0) {
         char known[512];
         if (section_known(section)) {
             section_keys(section, known, sizeof known);
-            fail(ps, "%s: unknown key '%s' in [%s]; the keys of [%s] are: %s", origin, name,
-                 section, section, known);
+            suggest(section, name, 1, hint, sizeof hint);
+            fail(ps, "%s: unknown key '%s' in [%s]%s; the keys of [%s] are: %s", origin,
+                 shown(name, sname, sizeof sname), section, hint, section, known);
         } else {
-            fail(ps, "%s: unknown section [%s] (key '%s'); sections are [box], [solvent], [walls], [run], [vesicle]",
-                 origin, section, name);
+            suggest(section, section, 0, hint, sizeof hint);
+            fail(ps, "%s: unknown section [%s] (key '%s')%s; sections are [box], [solvent], [walls], "
+                     "[run], [vesicle]",
+                 origin, shown(section, sname, sizeof sname), name, hint);
         }
         return;
     }
-    if (ps->value[k] && !strncmp(origin, ps->path, strlen(ps->path)) &&
-        !strncmp(ps->origin[k], ps->path, strlen(ps->path))) {
-        fail(ps, "%s: key '%s' appears twice in [%s]; keep one", origin, name, section);
+    if (ps->value[k] && ps->cur_line && ps->line[k]) {
+        fail(ps, "%s: key '%s' appears twice in [%s] (first at line %d); keep one", origin, name,
+             section, ps->line[k]);
         return;
     }
     free(ps->value[k]);
     ps->value[k] = copy_text(value);
     strip(ps->value[k]);
+    ps->line[k] = ps->cur_line;
     snprintf(ps->origin[k], sizeof ps->origin[k], "%s", origin);
 }
 
-static int on_ini_entry(void *user, const char *section, const char *name, const char *value)
+/* One line of the file, [b, e), number n; the current section is in cur (empty before any). */
+static void parse_line(parse_state *ps, const char *b, const char *e, int n, char *cur, size_t curlen)
 {
-    parse_state *ps = user;
-    set_value(ps, section, name, value ? value : "", ps->path);
-    return !ps->failed;
+    const char *path = ps->path;
+    for (const char *q = b; q < e; q++) {
+        unsigned char c = (unsigned char)*q;
+        int col = (int)(q - b) + 1;
+        if (c == 0xEF && e - q >= 3 && q[1] == (char)0xBB && q[2] == (char)0xBF)
+            FAIL_RETURN(ps, "%s:%d: a UTF-8 byte-order mark (U+FEFF) at column %d (two files joined?); "
+                            "remove it, it is allowed only as the file's first bytes", path, n, col);
+        if (c == 0)
+            FAIL_RETURN(ps, "%s:%d: a NUL byte at column %d; the scene must be a text file (is it "
+                            "binary or corrupt?)", path, n, col);
+        if (c < 0x20 && c != '\t')
+            FAIL_RETURN(ps, "%s:%d: control character 0x%02X at column %d; remove it (the scene must "
+                            "be plain text)", path, n, c, col);
+        if (c == 0x7F)
+            FAIL_RETURN(ps, "%s:%d: control character 0x7F at column %d; remove it", path, n, col);
+    }
+    size_t len = (size_t)(e - b);
+    char *t = mpc_malloc(len + 1), shortv[80];
+    memcpy(t, b, len);
+    t[len] = '\0';
+    strip(t);
+    if (!*t) {
+        free(t);
+        return;
+    }
+    char origin[160];
+    snprintf(origin, sizeof origin, "%.140s:%d", path, n);
+    if (t[0] == '[') {
+        char *close = strchr(t, ']');
+        if (!close)
+        {
+            char fixv[80];
+            fail(ps, "%s: section header '%s' lacks its closing ']'; write it as [%s]", origin,
+                 shown(t, shortv, sizeof shortv), shown(t + 1 + strspn(t + 1, " \t"), fixv, sizeof fixv));
+        }
+        else if (close[1])
+            fail(ps, "%s: text '%s' after the section header; put keys on lines of their own", origin,
+                 shown(close + 1, shortv, sizeof shortv));
+        else {
+            *close = '\0';
+            char *name = t + 1;
+            strip(name);
+            char hint[80];
+            suggest("", name, 0, hint, sizeof hint);
+            if (!*name)
+                fail(ps, "%s: empty section header []; sections are [box], [solvent], [walls], [run], "
+                         "[vesicle]", origin);
+            else if (!section_known(name))
+                fail(ps, "%s: unknown section [%s]%s; sections are [box], [solvent], [walls], [run], "
+                         "[vesicle]", origin, shown(name, shortv, sizeof shortv), hint);
+            else {
+                snprintf(cur, curlen, "%s", name);
+                if (!strcmp(name, "vesicle"))
+                    ps->has_vesicle = 1;
+            }
+        }
+        free(t);
+        return;
+    }
+    char *eq = strchr(t, '=');
+    if (!eq) {
+        fail(ps, "%s: '%s' is not a 'key = value' line, a [section] header or a comment (# or ;)",
+             origin, shown(t, shortv, sizeof shortv));
+        free(t);
+        return;
+    }
+    *eq = '\0';
+    char *key = t, *value = eq + 1;
+    strip(key);
+    if (!*key)
+        fail(ps, "%s: '= %s' has no key; write 'key = value'", origin, shown(value, shortv, sizeof shortv));
+    else if (!*cur)
+        fail(ps, "%s: key '%s' comes before any [section] header; put it under its section "
+                 "(e.g. [solvent] for dt)", origin, shown(key, shortv, sizeof shortv));
+    else {
+        ps->cur_line = n;
+        set_value(ps, cur, key, value, origin);
+        ps->cur_line = 0;
+    }
+    free(t);
 }
+
+/* The whole file: lines end in LF, CRLF or a lone CR. */
+static void parse_text(parse_state *ps, const char *text, size_t len)
+{
+    const char *p = text, *end = text + len;
+    if (len >= 3 && !memcmp(p, "\xEF\xBB\xBF", 3))
+        p += 3; /* a UTF-8 byte-order mark: harmless at the start */
+    else if (len >= 2 && (!memcmp(p, "\xFF\xFE", 2) || !memcmp(p, "\xFE\xFF", 2))) {
+        fail(ps, "%s:1: the file is UTF-16 (it starts with a UTF-16 byte-order mark); save it as "
+                 "UTF-8 or ASCII text", ps->path);
+        return;
+    }
+    char cur[64] = "";
+    for (int n = 1; p < end && !ps->failed; n++) {
+        const char *e = p;
+        while (e < end && *e != '\n' && *e != '\r')
+            e++;
+        parse_line(ps, p, e, n, cur, sizeof cur);
+        if (e < end && *e == '\r' && e + 1 < end && e[1] == '\n')
+            e++;
+        p = e + 1;
+    }
+}
+
 
 static void describe_range(const key_spec *ks, char *buf, size_t len)
 {
@@ -278,12 +448,15 @@ static void describe_range(const key_spec *ks, char *buf, size_t len)
     default: break;
     }
     const char *what = ks->kind == K_REAL ? "a real" : "an integer";
+    /* integers are printed as integers: "[1, 1000000000000000]", not "[1, 1e+15]" */
+    const char *fmt = ks->kind == K_REAL ? "%s in %c%.10g, %.10g%c" : "%s in %c%.0f, %.0f%c";
     if (ks->min <= -BIG && ks->max >= BIG)
         snprintf(buf, len, "%s", what);
     else if (ks->max >= BIG)
-        snprintf(buf, len, "%s %s %.10g", what, ks->min_open ? ">" : ">=", ks->min);
+        snprintf(buf, len, ks->kind == K_REAL ? "%s %s %.10g" : "%s %s %.0f", what,
+                 ks->min_open ? ">" : ">=", ks->min);
     else
-        snprintf(buf, len, "%s in %c%.10g, %.10g%c", what, ks->min_open ? '(' : '[', ks->min, ks->max,
+        snprintf(buf, len, fmt, what, ks->min_open ? '(' : '[', ks->min, ks->max,
                  ks->max_open ? ')' : ']');
 }
 
@@ -300,6 +473,8 @@ static int parse_real(const char *s, double *out)
     return 0;
 }
 
+/* An integer, also in exponent form (1e6, 2.5e3) as long as the value is integral and exact in a
+ * double (|v| <= 2^53); the range check that follows keeps it within its type. */
 static int parse_integer(const char *s, double *out)
 {
     if (!*s)
@@ -307,9 +482,14 @@ static int parse_integer(const char *s, double *out)
     char *end;
     errno = 0;
     long long v = strtoll(s, &end, 10);
-    if (*end || errno == ERANGE)
+    if (!*end && errno != ERANGE) {
+        *out = (double)v;
+        return 0;
+    }
+    double d;
+    if (parse_real(s, &d) || d != floor(d) || fabs(d) > 9007199254740992.0)
         return -1;
-    *out = (double)v;
+    *out = d == 0 ? 0.0 : d; /* -0 is 0 */
     return 0;
 }
 
@@ -318,22 +498,26 @@ static void convert(parse_state *ps, int k, mpc_scene *sc)
     const key_spec *ks = &KEYS[k];
     const char *s = ps->value[k];
     char *field = (char *)sc + ks->offset;
-    char range[256];
+    char range[256], sv[80];
+    const char *s_full = s;
+    s = shown(s_full, sv, sizeof sv); /* for messages; s_full is converted */
     describe_range(ks, range, sizeof range);
     const char *def = ks->def ? ks->def : "";
 
     if (ks->kind == K_STRING) {
-        if (!*s || strlen(s) >= sizeof sc->output)
-            fail(ps, "%s: [%s] %s = '%s' is not allowed; expected %s", ps->origin[k], ks->section,
-                 ks->name, s, range);
+        if (!*s_full)
+            fail(ps, "%s: [%s] %s is empty; expected %s", ps->origin[k], ks->section, ks->name, range);
+        else if (strlen(s_full) >= sizeof sc->output)
+            fail(ps, "%s: [%s] %s = '%s' is %zu characters long; use a path of at most %zu",
+                 ps->origin[k], ks->section, ks->name, s, strlen(s_full), sizeof sc->output - 1);
         else
-            snprintf(field, sizeof sc->output, "%s", s);
+            snprintf(field, sizeof sc->output, "%s", s_full);
         return;
     }
     if (ks->kind == K_BOOL) {
-        if (!strcmp(s, "true") || !strcmp(s, "yes") || !strcmp(s, "1"))
+        if (!strcmp(s_full, "true") || !strcmp(s_full, "yes") || !strcmp(s_full, "1"))
             *(int *)field = 1;
-        else if (!strcmp(s, "false") || !strcmp(s, "no") || !strcmp(s, "0"))
+        else if (!strcmp(s_full, "false") || !strcmp(s_full, "no") || !strcmp(s_full, "0"))
             *(int *)field = 0;
         else
             fail(ps, "%s: [%s] %s = '%s' is not a boolean; expected true or false", ps->origin[k],
@@ -345,14 +529,14 @@ static void convert(parse_state *ps, int k, mpc_scene *sc)
         const char *c = ks->choices;
         while (*c) {
             size_t n = strcspn(c, "|");
-            if (strlen(s) == n && !strncmp(s, c, n)) {
+            if (strlen(s_full) == n && !strncmp(s_full, c, n)) {
                 *(int *)field = idx;
                 return;
             }
             c += n + (c[n] == '|');
             idx++;
         }
-        if (!strcmp(ks->name, "collision") && !strcmp(s, "srd"))
+        if (!strcmp(ks->name, "collision") && !strcmp(s_full, "srd"))
             fail(ps, "%s: [solvent] collision = srd is not implemented yet; expected %s",
                  ps->origin[k], range);
         else
@@ -361,12 +545,12 @@ static void convert(parse_state *ps, int k, mpc_scene *sc)
         return;
     }
     double v;
-    if (ks->kind == K_REAL_AUTO && !strcmp(s, "auto")) {
+    if (ks->kind == K_REAL_AUTO && !strcmp(s_full, "auto")) {
         *(double *)field = NAN;
         return;
     }
     int real = ks->kind == K_REAL || ks->kind == K_REAL_AUTO;
-    int bad = real ? parse_real(s, &v) : parse_integer(s, &v);
+    int bad = real ? parse_real(s_full, &v) : parse_integer(s_full, &v);
     if (bad) {
         fail(ps, "%s: [%s] %s = '%s' is not %s number; expected %s (%s), e.g. %s = %s",
              ps->origin[k], ks->section, ks->name, s, real ? "a" : "an integer", range,
@@ -411,6 +595,19 @@ static void derive_vesicle(parse_state *ps, mpc_scene *sc)
     sc->l0 = 2 * M_PI * R0;
     sc->r0 = sc->l0 / sc->beads;
     sc->disk_radius = sc->disk_factor * sc->r0;
+    /* Too few beads cannot hold the shape (beads = 8 at R0 = 7.6 collapses to <S/S0-1> = -0.94):
+     * the bead spacing r0 must resolve the collision cell (r0 <= MPC_MAX_BEAD_SPACING a: the solvent
+     * meets the membrane cell by cell, and the area stiffness k_A = kappa_S/r0^4 fades as r0 grows),
+     * and the bond angle of the ring, 2 pi/N_p, must stay small (N_p >= MPC_MIN_BEADS: 0.2 rad, where
+     * the discrete bending energy matches the continuum one to 0.3 %). */
+    int need = (int)ceil(sc->l0 / MPC_MAX_BEAD_SPACING - 1e-9);
+    if (need < MPC_MIN_BEADS)
+        need = MPC_MIN_BEADS;
+    if (sc->beads < need)
+        FAIL_RETURN(ps, "%s: [vesicle] beads = %d is too few to hold the shape (bead spacing r0 = 2 pi "
+                        "R0/N_p = %.3g cells for radius %g); use beads >= %d (r0 <= %g cells and at "
+                        "least %d beads)", p, sc->beads, sc->r0, R0, need, MPC_MAX_BEAD_SPACING,
+                    MPC_MIN_BEADS);
     sc->s0 = sc->reduced_area * M_PI * R0 * R0;
     const double ly = sc->cells_y, R3 = R0 * R0 * R0;
     if (!isnan(sc->mach_target)) {
@@ -460,6 +657,11 @@ static void derive_vesicle(parse_state *ps, mpc_scene *sc)
     sc->omega_dtp = sc->omega_max * sc->dt / sc->substeps;
 
     double half_height = sqrt(sc->reduced_area) * R0 + sc->disk_radius; /* b <= sqrt(S*) R0 */
+    if (2 * half_height >= ly)
+        FAIL_RETURN(ps, "%s: [box] cells_y = %d is too narrow for the vesicle (radius %g, half height "
+                        "%.3g with its bead disks): no y0 fits; use cells_y >= %d or a smaller "
+                        "[vesicle] radius", p, sc->cells_y, R0, half_height,
+                    (int)floor(2 * half_height) + 1);
     if (sc->y0 - half_height <= 0 || sc->y0 + half_height >= ly)
         FAIL_RETURN(ps, "%s: [vesicle] y0 = %g puts the vesicle (half height %.3g) outside the channel "
                         "0 < y < %g; choose y0 in (%.3g, %.3g)",
@@ -485,6 +687,68 @@ static void derive_vesicle(parse_state *ps, mpc_scene *sc)
         FAIL_RETURN(ps, "%s: the membrane integrator is inaccurate: %s mode omega dt_p = %.3g > 0.5; "
                         "raise [vesicle] substeps to %d, or set [vesicle] accept_limits = true",
                     p, sc->omega_mode, sc->omega_dtp, (int)ceil(sc->omega_max * sc->dt / 0.3));
+}
+
+
+/* Run-time scales and sizes that make a scene absurd whatever the number of ranks (see scene.h for
+ * the bounds and why). */
+static void check_limits(parse_state *ps, mpc_scene *sc)
+{
+    const char *p = ps->path;
+    const double dt = sc->dt, kT = sc->kT, ly = sc->cells_y, lx = sc->cells_x;
+    /* mean free path of each species (m = 1 outside, viscosity_contrast inside) */
+    double m_heavy = sc->has_vesicle && sc->viscosity_contrast > 1 ? sc->viscosity_contrast : 1.0;
+    double m_light = sc->has_vesicle && sc->viscosity_contrast < 1 ? sc->viscosity_contrast : 1.0;
+    double lam_min = dt * sqrt(kT / m_heavy), lam_max = dt * sqrt(kT / m_light);
+    if (!(lam_min >= MPC_MIN_MEAN_FREE_PATH))
+        FAIL_RETURN(ps, "%s: [solvent] dt = %g gives a mean free path dt sqrt(kT/m) = %.3g cells%s, "
+                        "below %g: a particle would take %.3g steps to cross a cell and the viscosity "
+                        "(%.3g) is meaningless; use dt >= %.3g", p, dt, lam_min,
+                    m_heavy > 1 ? " (inner fluid)" : "", MPC_MIN_MEAN_FREE_PATH, 1 / lam_min,
+                    sc->eta_formula, MPC_MIN_MEAN_FREE_PATH / sqrt(kT / m_heavy));
+    double lbox = sc->walls_enabled ? fmin(lx, ly) : fmin(lx, ly);
+    if (!(lam_max <= lbox))
+        FAIL_RETURN(ps, "%s: [solvent] dt = %g gives a mean free path dt sqrt(kT/m) = %.3g cells, more "
+                        "than the box (%g cells): particles cross it between collisions (Knudsen number "
+                        "> 1, not a fluid); use dt <= %.3g", p, dt, lam_max, lbox,
+                    lbox / sqrt(kT / m_light));
+    if (sc->walls_enabled && !(fabs(sc->wall_velocity) * dt <= MPC_MAX_WALL_STEP))
+        FAIL_RETURN(ps, "%s: [walls] velocity = %g moves the wall %.3g cells per step (v_wall dt with dt "
+                        "= %g); a bounce changes a particle's velocity by 2 v_wall, so keep v_wall dt "
+                        "<= %g cell: |velocity| <= %.4g", p, sc->wall_velocity,
+                    fabs(sc->wall_velocity) * dt, dt, MPC_MAX_WALL_STEP, MPC_MAX_WALL_STEP / dt);
+    if (sc->body_force != 0) {
+        double g = fabs(sc->body_force);
+        double umax = g * sc->density * ly * ly / (8 * sc->eta_formula); /* Poiseuille centre */
+        if (!(g * dt * dt <= MPC_MAX_WALL_STEP) || !(umax * dt <= MPC_MAX_WALL_STEP))
+            FAIL_RETURN(ps, "%s: [solvent] body_force = %g is too strong: per step it moves a particle "
+                            "g dt^2 = %.3g cells and drives a Poiseuille flow of %.3g a/time (%.3g cells "
+                            "per step); keep both <= %g cell: |body_force| <= %.3g", p, sc->body_force,
+                        g * dt * dt, umax, umax * dt, MPC_MAX_WALL_STEP,
+                        MPC_MAX_WALL_STEP / fmax(dt * dt, sc->density * ly * ly * dt /
+                                                              (8 * sc->eta_formula)));
+    }
+    /* integer types: cells are indexed with int (cells.c, fields.c), particle counts travel as int
+     * MPI counts (domain.c) */
+    double cells = lx * (ly + 2), particles = sc->density * lx * ly;
+    if (cells > INT_MAX)
+        FAIL_RETURN(ps, "%s: [box] %d x %d cells (%.4g with the wall rows) is more than the %d cells the "
+                        "program can index; use a smaller box", p, sc->cells_x, sc->cells_y, cells,
+                    INT_MAX);
+    if (particles > (double)MPC_MAX_PARTICLES)
+        FAIL_RETURN(ps, "%s: [box] %d x %d cells at [solvent] density = %g hold %.4g particles, more than "
+                        "the %lld (2^31 - 1) the program can count; use a smaller box or density", p,
+                    sc->cells_x, sc->cells_y, sc->density, particles, MPC_MAX_PARTICLES);
+    int groups = sc->has_vesicle ? 2 : 1;
+    if (sc->fields_every && (lx + 2) * ly * 4 * groups > INT_MAX)
+        FAIL_RETURN(ps, "%s: [run] fields_every needs %.4g field accumulators, more than %d; use "
+                        "fields_every = 0 or a smaller box", p, (lx + 2) * ly * 4 * groups, INT_MAX);
+    /* memory: what no number of ranks can spread (rank 0's sample series plus the thinnest slab) */
+    double phys = scene_physical_memory();
+    int most_ranks = sc->cells_x / 2 > 0 ? sc->cells_x / 2 : 1;
+    char why[MPC_SCENE_ERRLEN];
+    if (phys > 0 && scene_memory_check(sc, most_ranks, 1, phys, why, sizeof why))
+        FAIL_RETURN(ps, "%s: %s", p, why);
 }
 
 /* Checks between keys, and the derived parameters. */
@@ -514,6 +778,8 @@ static void derive(parse_state *ps, mpc_scene *sc)
         derive_vesicle(ps, sc);
     sc->gamma_dot = sc->walls_enabled ? 2.0 * sc->wall_velocity / sc->cells_y : 0.0;
     sc->mach = fabs(sc->wall_velocity) / sqrt(2.0 * sc->kT);
+    if (!ps->failed)
+        check_limits(ps, sc);
     if (!strcmp(sc->checkpoint, "auto")) {
         size_t n = strlen(sc->output);
         if (!strcmp(sc->output, "none"))
@@ -551,23 +817,20 @@ int scene_fingerprint(const mpc_scene *sc, char *buf, size_t len)
 int scene_parse(const char *path, const char *text, int noverrides, char *const *overrides,
                 mpc_scene *sc, char *err, size_t errlen)
 {
+    return scene_parse_text(path, text, strlen(text), noverrides, overrides, sc, err, errlen);
+}
+
+int scene_parse_text(const char *path, const char *text, size_t len, int noverrides,
+                     char *const *overrides, mpc_scene *sc, char *err, size_t errlen)
+{
     parse_state ps = {.path = path, .err = err, .errlen = errlen};
     memset(sc, 0, sizeof *sc);
     snprintf(sc->path, sizeof sc->path, "%s", path);
     err[0] = '\0';
 
-    int line = ini_parse_string(text, on_ini_entry, &ps);
-    if (line > 0 && !ps.failed)
-        fail(&ps, "%s:%d: not a 'key = value' line or a [section] header", path, line);
-
-    /* A [vesicle] header (even with no keys under it) or a vesicle.* override turns the vesicle on. */
-    for (const char *p = text; (p = strstr(p, "[vesicle]")); p++) {
-        const char *q = p;
-        while (q > text && (q[-1] == ' ' || q[-1] == '\t'))
-            q--;
-        if (q == text || q[-1] == '\n')
-            ps.has_vesicle = 1;
-    }
+    /* A [vesicle] header (even with no keys under it) or a vesicle.* override turns the vesicle on:
+     * the parser sets has_vesicle when it meets the header. */
+    parse_text(&ps, text, len);
     for (int i = 0; i < noverrides; i++)
         if (!strncmp(overrides[i], "vesicle.", 8))
             ps.has_vesicle = 1;
@@ -581,6 +844,14 @@ int scene_parse(const char *path, const char *text, int noverrides, char *const 
             fail(&ps, "%s: expected --set section.key=value, e.g. --set solvent.dt=0.1", origin);
             break;
         }
+        for (const char *q = o; *q; q++)
+            if ((unsigned char)*q < 0x20 || *q == 0x7F) {
+                fail(&ps, "--set %.*s: the value contains control character 0x%02X; give plain text",
+                     (int)(eq - o), o, (unsigned char)*q);
+                break;
+            }
+        if (ps.failed)
+            break;
         char section[64], name[64];
         snprintf(section, sizeof section, "%.*s", (int)(dot - o), o);
         snprintf(name, sizeof name, "%.*s", (int)(eq - dot - 1), dot + 1);
@@ -656,4 +927,63 @@ void scene_print_keys(FILE *out)
         fprintf(out, "| `%s.%s` | %s | %s | %s | %s |\n", KEYS[k].section, KEYS[k].name,
                 KEYS[k].def ? KEYS[k].def : "**required**", range, KEYS[k].unit, KEYS[k].meaning);
     }
+}
+
+/* Bytes per particle on a rank: x, y, vx, vy, species (solvent.c) and order, cell, rx, ry (cells.c),
+ * each with the 1/4 growth margin the arrays are given, plus the skip flag with a vesicle. */
+static double bytes_per_particle(const mpc_scene *sc)
+{
+    double b = (4 * sizeof(double) + 1) + (sizeof(size_t) + sizeof(int) + 2 * sizeof(double));
+    if (sc->has_vesicle)
+        b += 1;
+    return 1.25 * b;
+}
+
+double scene_memory_estimate(const mpc_scene *sc, int ranks)
+{
+    if (ranks < 1)
+        ranks = 1;
+    double cols = ceil((double)sc->cells_x / ranks) + (ranks > 1 ? 1 : 0);
+    if (cols > sc->cells_x)
+        cols = sc->cells_x;
+    double ly = sc->cells_y, groups = sc->has_vesicle ? 2 : 1;
+    double particles = sc->density * cols * ly;
+    double per_cell = sizeof(size_t);                       /* cells.c start[] */
+    if (sc->fields_every)
+        per_cell += 4 * groups * sizeof(double) + 3 * groups * sizeof(float); /* fields.c */
+    double cells = cols * (ly + 2);
+    /* rank 0 keeps every sample: profile (L_y), ~8 scalar series, the vesicle's 10 series and mode
+     * spectrum; series double when full, so up to 2x */
+    double samples = (double)sc->steps / (double)sc->sample_every;
+    double per_sample = (ly + 8 + (sc->has_vesicle ? 10 + 2.0 * (sc->modes + 1) : 0)) * sizeof(double);
+    double membrane = sc->has_vesicle ? (double)sc->beads * 40 * sizeof(double) : 0;
+    return particles * bytes_per_particle(sc) + cells * per_cell + 2 * samples * per_sample +
+           membrane + MPC_RANK_OVERHEAD;
+}
+
+double scene_physical_memory(void)
+{
+    long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGE_SIZE);
+    return pages > 0 && size > 0 ? (double)pages * (double)size : 0;
+}
+
+int scene_memory_check(const mpc_scene *sc, int ranks, int ranks_here, double phys, char *err,
+                       size_t len)
+{
+    if (ranks_here < 1)
+        ranks_here = 1;
+    double per_rank = scene_memory_estimate(sc, ranks), need = per_rank * ranks_here;
+    if (!(phys > 0) || need <= phys)
+        return 0;
+    double cols = ceil((double)sc->cells_x / (ranks > 0 ? ranks : 1));
+    snprintf(err, len,
+             "the scene needs about %.3g GiB per rank on %d rank%s (%.4g particles x %.0f bytes, %.4g "
+             "samples kept in memory, %.0f MiB fixed), %.3g GiB for the %d rank%s on this machine, "
+             "which has %.3g GiB; use a smaller box, density or run.steps/run.sample_every, or more "
+             "machines",
+             per_rank / 1073741824.0, ranks, ranks > 1 ? "s" : "",
+             sc->density * cols * sc->cells_y, bytes_per_particle(sc),
+             (double)sc->steps / (double)sc->sample_every, MPC_RANK_OVERHEAD / 1048576.0,
+             need / 1073741824.0, ranks_here, ranks_here > 1 ? "s" : "", phys / 1073741824.0);
+    return -1;
 }

@@ -72,6 +72,48 @@ typedef struct {
  * Returns 0 on success; otherwise writes one line into err and returns -1. */
 int scene_parse(const char *path, const char *text, int noverrides, char *const *overrides,
                 mpc_scene *scene, char *err, size_t errlen);
+/* The same for a text of len bytes that may hold NUL bytes (refused with their line): the driver
+ * should call this one with the file's length, so that a NUL is named instead of cutting the file. */
+int scene_parse_text(const char *path, const char *text, size_t len, int noverrides,
+                     char *const *overrides, mpc_scene *scene, char *err, size_t errlen);
+
+/* Bounds the validation applies (scene.c check_limits), whatever the number of ranks:
+ *  - mean free path dt sqrt(kT/m) >= MPC_MIN_MEAN_FREE_PATH cells for every species: below it a
+ *    particle needs more than 10^4 steps to cross a cell, the collisional viscosity ~ 1/dt grows
+ *    without bound (dt = 1e-300 gave eta = 3e299: the Schmidt number ~ 1/lambda^2) and a run spans
+ *    no diffusion time in any affordable number of steps; the smallest shipped scene
+ *    (paper_S0.80_k164.5, dt = 0.0018) has 1.8e-3, an 18x margin;
+ *  - mean free path <= the box (Knudsen number <= 1): beyond it particles cross the channel between
+ *    collisions (free-molecular flow, no viscosity), and the streaming kernel's absurd-velocity
+ *    guard (MPC_STREAM_MAX_CROSSINGS box lengths per step) is then ~1000 sigma away;
+ *  - v_wall dt <= MPC_MAX_WALL_STEP cell: a bounce turns v into 2 v_wall - v, so the wall alone
+ *    moves a particle up to 2 v_wall dt along x per step; more than a cell per step and the wall
+ *    cells' no-slip layer (one cell thick) and the grid shift no longer see the wall's motion
+ *    resolved; the same bound for the body force on g dt^2 and on the Poiseuille centre velocity
+ *    g n L_y^2/(8 eta) times dt;
+ *  - a vesicle's bead spacing r0 = 2 pi R0/N_p <= MPC_MAX_BEAD_SPACING cells and N_p >=
+ *    MPC_MIN_BEADS (see derive_vesicle);
+ *  - cells_x (cells_y + 2) <= INT_MAX and density cells_x cells_y <= MPC_MAX_PARTICLES (int
+ *    indices and MPI counts);
+ *  - the memory no rank count can spread (scene_memory_check at cells_x/2 ranks). */
+#define MPC_MIN_MEAN_FREE_PATH 1e-4
+#define MPC_MAX_WALL_STEP 1.0
+#define MPC_MAX_BEAD_SPACING 0.5
+#define MPC_MIN_BEADS 32
+/* MPI, HDF5 and the program itself, per rank (resident size of a tiny run, rounded up). */
+#define MPC_RANK_OVERHEAD (96.0 * 1048576.0)
+
+/* Estimated bytes one rank needs for the scene on ranks ranks (its widest slab's particles and
+ * cells, rank 0's sample series, the membrane, a fixed overhead). */
+double scene_memory_estimate(const mpc_scene *scene, int ranks);
+/* This machine's physical memory in bytes (sysconf), 0 if unknown. */
+double scene_physical_memory(void);
+/* 0 if ranks_here ranks of the scene (of ranks in all) fit in phys bytes; otherwise writes one
+ * line with the figures into err (no file name: the caller prefixes it) and returns -1. The driver
+ * calls it before allocating, with MPI_Comm_size and the ranks sharing this node
+ * (MPI_Comm_split_type MPI_COMM_TYPE_SHARED), and refuses with mpc_check_all. */
+int scene_memory_check(const mpc_scene *scene, int ranks, int ranks_here, double phys, char *err,
+                       size_t len);
 
 /* Calls fn once for every key with its effective value as text (defaults included). */
 typedef void (*scene_visit_fn)(void *user, const char *section, const char *key, const char *value,

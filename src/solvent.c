@@ -23,19 +23,51 @@ void solvent_destroy(mpc_solvent *s)
     memset(s, 0, sizeof *s);
 }
 
+/* The next capacity for n particles: 1.5 times the current one (amortised growth), at least n;
+ * no loop, so no count can make it spin. n <= MPC_MAX_PARTICLES keeps every product in range. */
+static size_t grown(const mpc_solvent *s, size_t n)
+{
+    size_t cap = s->capacity ? s->capacity : 64;
+    cap += cap / 2 + 1;
+    return cap < n ? n : cap;
+}
+
 void solvent_reserve(mpc_solvent *s, size_t n)
 {
     if (n <= s->capacity && s->x)
         return;
-    size_t cap = s->capacity ? s->capacity : 64;
-    while (cap < n)
-        cap += cap / 2 + 1;
+    if (n > (size_t)MPC_MAX_PARTICLES)
+        MPC_DIE("%zu solvent particles on one rank is more than the %lld the program handles (a "
+                "corrupt count?)", n, MPC_MAX_PARTICLES);
+    size_t cap = grown(s, n);
     s->x = mpc_realloc(s->x, cap * sizeof *s->x);
     s->y = mpc_realloc(s->y, cap * sizeof *s->y);
     s->vx = mpc_realloc(s->vx, cap * sizeof *s->vx);
     s->vy = mpc_realloc(s->vy, cap * sizeof *s->vy);
     s->species = mpc_realloc(s->species, cap * sizeof *s->species);
     s->capacity = cap;
+}
+
+int solvent_try_reserve(mpc_solvent *s, size_t n)
+{
+    if (n <= s->capacity && s->x)
+        return 0;
+    if (n > (size_t)MPC_MAX_PARTICLES)
+        return -1;
+    size_t cap = grown(s, n);
+    double **arrays[] = {&s->x, &s->y, &s->vx, &s->vy};
+    for (int k = 0; k < 4; k++) {
+        double *p = realloc(*arrays[k], cap * sizeof(double));
+        if (!p)
+            return -1; /* the arrays grown so far stay valid; capacity is unchanged */
+        *arrays[k] = p;
+    }
+    unsigned char *sp = realloc(s->species, cap);
+    if (!sp)
+        return -1;
+    s->species = sp;
+    s->capacity = cap;
+    return 0;
 }
 
 void solvent_append(mpc_solvent *s, double x, double y, double vx, double vy, int species)

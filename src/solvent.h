@@ -11,6 +11,11 @@
 
 #define MPC_MAX_SPECIES 2
 
+/* The most particles the program handles in one run (and so on one rank): domain.c sends particle
+ * counts as int MPI counts and cells.c indexes cells with int, so the scene validation refuses more
+ * (scene.c), and a count beyond it (a corrupt checkpoint) is refused by solvent_try_reserve. */
+#define MPC_MAX_PARTICLES 2147483647LL
+
 typedef struct {
     size_t n, capacity;
     double *x, *y, *vx, *vy;
@@ -20,8 +25,12 @@ typedef struct {
 
 void solvent_init(mpc_solvent *s, size_t capacity);
 void solvent_destroy(mpc_solvent *s);
-/* Makes room for at least n particles (contents kept). */
+/* Makes room for at least n particles (contents kept). Dies with one line if n exceeds
+ * MPC_MAX_PARTICLES (a bug or a corrupt count: callers with untrusted counts use the next one). */
 void solvent_reserve(mpc_solvent *s, size_t n);
+/* The same, but returns -1 (nothing changed) if n exceeds MPC_MAX_PARTICLES or memory runs out;
+ * 0 on success. For counts read from a file. */
+int solvent_try_reserve(mpc_solvent *s, size_t n);
 void solvent_append(mpc_solvent *s, double x, double y, double vx, double vy, int species);
 /* Removes particle i by moving the last particle into its slot (order is not kept). */
 void solvent_remove(mpc_solvent *s, size_t i);

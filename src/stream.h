@@ -4,9 +4,16 @@
  * particle meets a wall is exact: the particle moves to the wall, its velocity becomes
  * 2 u_wall - v, and it flies on for the rest of the step (several bounces are followed if needed).
  * The momentum each wall hands to the fluid is summed, for the wall stress and the momentum balance.
+ *
+ * Every loop is bounded. A particle that cannot be streamed — a non-finite or absurd velocity, a
+ * position outside the box, an unknown species — is left untouched and counted; the kernel does no
+ * MPI and never stops the run itself: the driver reports the first such particle (see
+ * stream_fault_describe) and stops every rank.
  */
 #ifndef MPC_STREAM_H
 #define MPC_STREAM_H
+
+#include <stddef.h>
 
 #include "solvent.h"
 
@@ -22,8 +29,42 @@ typedef struct {
     double bottom[2], top[2];
 } mpc_wall_momentum;
 
-/* Streams every particle of s for a time dt; adds the wall momentum to *dp. */
-void stream_solvent(mpc_solvent *s, const mpc_geometry *geo, double dt, mpc_wall_momentum *dp);
+/* A particle moving more than this many box lengths (L_x along x, L_y across) in one step is
+ * absurd: the scene validation keeps the mean free path dt sqrt(kT/m) below L_y (Knudsen number
+ * <= 1) and v_wall dt, the Poiseuille velocity times dt below a cell, so a physical particle would
+ * have to be a ~1000-sigma thermal outlier. It also bounds the number of wall bounces per step. */
+#define MPC_STREAM_MAX_CROSSINGS 1000.0
+
+typedef enum {
+    MPC_STREAM_OK = 0,
+    MPC_STREAM_NONFINITE, /* position or velocity NaN/inf before the step */
+    MPC_STREAM_TOO_FAST,  /* |v| dt beyond MPC_STREAM_MAX_CROSSINGS box lengths */
+    MPC_STREAM_OUTSIDE,   /* position outside [0, L_x) x [0, L_y] before the step */
+    MPC_STREAM_SPECIES,   /* species index >= MPC_MAX_SPECIES */
+    MPC_STREAM_BLOWUP     /* the step itself produced a non-finite position or velocity */
+} mpc_stream_fault_kind;
+
+/* The first particle a call could not stream, and how many there were. */
+typedef struct {
+    long count;    /* particles left unstreamed in this call (0: none) */
+    size_t index;  /* local index of the first one */
+    int kind;      /* mpc_stream_fault_kind */
+    int species;
+    double x, y, vx, vy; /* its state before the step */
+} mpc_stream_fault;
+
+/* Streams every particle of s for a time dt; adds the wall momentum to *dp. Returns the number of
+ * particles that could not be streamed (0 normally); the first is described in *fault (may be
+ * NULL). Those particles are left as they were: the caller must stop the run. */
+long stream_solvent_checked(mpc_solvent *s, const mpc_geometry *geo, double dt,
+                            mpc_wall_momentum *dp, mpc_stream_fault *fault);
+
+/* The same without the description (kept for the existing callers). */
+long stream_solvent(mpc_solvent *s, const mpc_geometry *geo, double dt, mpc_wall_momentum *dp);
+
+/* One line for the driver: "solvent particle 12 (species 0) at (x, y) with velocity (vx, vy) ...
+ * at step S; ..." naming the quantity and a fix. */
+void stream_fault_describe(const mpc_stream_fault *fault, long step, char *buf, size_t len);
 
 /* Wraps x into [0, l). */
 static inline double wrap_periodic(double x, double l)
