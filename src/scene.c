@@ -382,6 +382,7 @@ static void parse_line(parse_state *ps, const char *b, const char *e, int n, cha
     *eq = '\0';
     char *key = t, *value = eq + 1;
     strip(key);
+    value += strspn(value, " \t");
     if (!*key)
         fail(ps, "%s: '= %s' has no key; write 'key = value'", origin, shown(value, shortv, sizeof shortv));
     else if (!*cur)
@@ -473,8 +474,8 @@ static int parse_real(const char *s, double *out)
     return 0;
 }
 
-/* An integer, also in exponent form (1e6, 2.5e3) as long as the value is integral and exact in a
- * double (|v| <= 2^53); the range check that follows keeps it within its type. */
+/* An integer, also in exponent form (1e6, 2.5e3) as long as the value is integral; the range check
+ * that follows keeps it within its type (every range is inside +-2^53, where doubles are exact). */
 static int parse_integer(const char *s, double *out)
 {
     if (!*s)
@@ -487,8 +488,8 @@ static int parse_integer(const char *s, double *out)
         return 0;
     }
     double d;
-    if (parse_real(s, &d) || d != floor(d) || fabs(d) > 9007199254740992.0)
-        return -1;
+    if (parse_real(s, &d) || d != floor(d))
+        return -1; /* beyond 2^53 every double is integral: the range check refuses it */
     *out = d == 0 ? 0.0 : d; /* -0 is 0 */
     return 0;
 }
@@ -552,9 +553,13 @@ static void convert(parse_state *ps, int k, mpc_scene *sc)
     int real = ks->kind == K_REAL || ks->kind == K_REAL_AUTO;
     int bad = real ? parse_real(s_full, &v) : parse_integer(s_full, &v);
     if (bad) {
-        fail(ps, "%s: [%s] %s = '%s' is not %s number; expected %s (%s), e.g. %s = %s",
-             ps->origin[k], ks->section, ks->name, s, real ? "a" : "an integer", range,
-             ks->unit, ks->name, *def ? def : "1");
+        if (!*s_full)
+            fail(ps, "%s: [%s] %s has no value; expected %s (%s), e.g. %s = %s", ps->origin[k],
+                 ks->section, ks->name, range, ks->unit, ks->name, *def ? def : "1");
+        else
+            fail(ps, "%s: [%s] %s = '%s' is not %s; expected %s (%s), e.g. %s = %s",
+                 ps->origin[k], ks->section, ks->name, s, real ? "a number" : "an integer", range,
+                 ks->unit, ks->name, *def ? def : "1");
         return;
     }
     int below = ks->min_open ? v <= ks->min : v < ks->min;
@@ -743,12 +748,16 @@ static void check_limits(parse_state *ps, mpc_scene *sc)
     if (sc->fields_every && (lx + 2) * ly * 4 * groups > INT_MAX)
         FAIL_RETURN(ps, "%s: [run] fields_every needs %.4g field accumulators, more than %d; use "
                         "fields_every = 0 or a smaller box", p, (lx + 2) * ly * 4 * groups, INT_MAX);
-    /* memory: what no number of ranks can spread (rank 0's sample series plus the thinnest slab) */
+    /* memory that no number of ranks can spread: rank 0 keeps every sample (see
+     * scene_memory_estimate); the rest is the driver's scene_memory_check with the real ranks */
     double phys = scene_physical_memory();
-    int most_ranks = sc->cells_x / 2 > 0 ? sc->cells_x / 2 : 1;
-    char why[MPC_SCENE_ERRLEN];
-    if (phys > 0 && scene_memory_check(sc, most_ranks, 1, phys, why, sizeof why))
-        FAIL_RETURN(ps, "%s: %s", p, why);
+    double samples = (double)sc->steps / (double)sc->sample_every;
+    double kept = 2 * samples * (ly + 8 + (sc->has_vesicle ? 10 + 2.0 * (sc->modes + 1) : 0)) * 8;
+    if (phys > 0 && kept + MPC_RANK_OVERHEAD > phys)
+        FAIL_RETURN(ps, "%s: [run] steps = %ld with sample_every = %ld keeps %.4g samples in rank 0's "
+                        "memory, about %.3g GiB, more than this machine's %.3g GiB; raise "
+                        "run.sample_every or split the run (run.steps, --restart)", p, sc->steps,
+                    sc->sample_every, samples, kept / 1073741824.0, phys / 1073741824.0);
 }
 
 /* Checks between keys, and the derived parameters. */
