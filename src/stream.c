@@ -45,7 +45,7 @@ long stream_solvent_checked(mpc_solvent *s, const mpc_geometry *geo, double dt,
         double yn = yi + uy0 * dt;
         if (!geo->walls || (yn >= 0.0 && yn <= ly)) {
             double xn = wrap_periodic(xi + ux0 * dt + 0.5 * g * dt * dt, lx), un = ux0 + g * dt;
-            if (!isfinite(xn) || !isfinite(un)) {
+            if (!isfinite(xn) || !(fabs(un) <= vxmax)) {
                 record(fault, &bad, i, MPC_STREAM_BLOWUP, s);
                 continue;
             }
@@ -87,7 +87,7 @@ long stream_solvent_checked(mpc_solvent *s, const mpc_geometry *geo, double dt,
             t -= tc;
         }
         double xn = wrap_periodic(px, lx);
-        if (hits > max_hits || !isfinite(xn) || !isfinite(ux) || !(py >= 0.0 && py <= ly)) {
+        if (hits > max_hits || !isfinite(xn) || !(fabs(ux) <= vxmax) || !(py >= 0.0 && py <= ly)) {
             record(fault, &bad, i, MPC_STREAM_BLOWUP, s);
             continue;
         }
@@ -118,7 +118,7 @@ void stream_fault_describe(const mpc_stream_fault *f, long step, char *buf, size
         [MPC_STREAM_TOO_FAST] = "moves more than 1000 box lengths in one step",
         [MPC_STREAM_OUTSIDE] = "lies outside the box",
         [MPC_STREAM_SPECIES] = "has an unknown species",
-        [MPC_STREAM_BLOWUP] = "reached a non-finite position or velocity while streaming",
+        [MPC_STREAM_BLOWUP] = "reached a non-finite or absurd velocity while streaming",
     };
     static const char *const fix[] = {
         [MPC_STREAM_OK] = "",

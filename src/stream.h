@@ -41,7 +41,7 @@ typedef enum {
     MPC_STREAM_TOO_FAST,  /* |v| dt beyond MPC_STREAM_MAX_CROSSINGS box lengths */
     MPC_STREAM_OUTSIDE,   /* position outside [0, L_x) x [0, L_y] before the step */
     MPC_STREAM_SPECIES,   /* species index >= MPC_MAX_SPECIES */
-    MPC_STREAM_BLOWUP     /* the step itself produced a non-finite position or velocity */
+    MPC_STREAM_BLOWUP     /* the step itself made the position non-finite or the velocity absurd */
 } mpc_stream_fault_kind;
 
 /* The first particle a call could not stream, and how many there were. */

@@ -35,3 +35,16 @@ add_test(NAME restart COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart.sh $<TARG
 set_tests_properties(restart PROPERTIES TIMEOUT 900 PROCESSORS 2)
 add_test(NAME tools COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE})
 set_tests_properties(tools PROPERTIES TIMEOUT 600 PROCESSORS 2)
+
+# Hostile input (issue 13): the streaming kernel on bad particles, the corpus of bad scenes and
+# command lines through the real binary, and a time-bounded mutational fuzz of the shipped scenes
+# (FUZZ_SECONDS=600 for a longer run).
+add_executable(test_stream_faults hostile/test_stream_faults.c)
+target_include_directories(test_stream_faults PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_stream_faults PRIVATE mpccore PkgConfig::CHECK)
+add_test(NAME test_stream_faults COMMAND test_stream_faults)
+set_tests_properties(test_stream_faults PROPERTIES TIMEOUT 60)
+add_test(NAME hostile COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/hostile)
+set_tests_properties(hostile PROPERTIES TIMEOUT 900 PROCESSORS 2 LABELS shell)
+add_test(NAME fuzz COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR}/input)
+set_tests_properties(fuzz PROPERTIES TIMEOUT 900 PROCESSORS 2 LABELS shell)

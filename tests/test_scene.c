@@ -89,6 +89,108 @@ START_TEST(bad_inputs_are_named)
 }
 END_TEST
 
+/* The line parser: the real reason for broken text, and what it accepts. */
+START_TEST(parser_tells_the_reason)
+{
+    mpc_scene sc;
+    char err[MPC_SCENE_ERRLEN];
+    /* a NUL byte is named when the length is passed */
+    static const char nul[] = "[box]\ncells_x = 30\ncells_y = 12\n[run]\nsteps = 1\0" "00\n";
+    ck_assert_int_eq(scene_parse_text("t.ini", nul, sizeof nul - 1, 0, NULL, &sc, err, sizeof err), -1);
+    ck_assert_msg(strstr(err, "t.ini:5: a NUL byte at column 10"), "%s", err);
+    /* CR-only and CRLF endings parse like LF, with the right line numbers */
+    char text[8192];
+    snprintf(text, sizeof text, "%s", GOOD);
+    for (char *p = text; *p; p++)
+        if (*p == '\n')
+            *p = '\r';
+    ck_assert_msg(parse(text, 0, NULL, &sc, err) == 0, "%s", err);
+    ck_assert_int_eq(sc.cells_y, 12);
+    ck_assert_int_eq(parse("[box]\r\ncells_x = 30\r\ncells_y = 1x\r\n", 0, NULL, &sc, err), -1);
+    ck_assert_msg(strstr(err, "t.ini:3: [box] cells_y = '1x'"), "%s", err);
+    /* a BOM before a first [vesicle] keeps the vesicle */
+    snprintf(text, sizeof text, "\xEF\xBB\xBF[vesicle]\nradius = 3\nbeads = 96\nsubsteps = 16\n"
+             "area_stiffness = 0.05\n[box]\ncells_x = 32\ncells_y = 16\n[solvent]\ndt = 0.015\n"
+             "[run]\nsteps = 100\nsample_every = 10\n");
+    ck_assert_msg(parse(text, 0, NULL, &sc, err) == 0, "%s", err);
+    ck_assert_int_eq(sc.has_vesicle, 1);
+    ck_assert_int_eq(sc.beads, 96);
+    /* no line-length limit: a 5000-character comment; exponent-form integers */
+    snprintf(text, sizeof text, "%s# %04990d\n[run]\n", GOOD, 0);
+    ck_assert_msg(parse(text, 0, NULL, &sc, err) == 0, "%s", err);
+    char *big[] = {"run.steps=1e15", "run.sample_every=1e9", "run.profile_every=1e9"};
+    ck_assert_msg(parse(GOOD, 3, big, &sc, err) == 0, "%s", err);
+    ck_assert_int_eq(sc.steps, 1000000000000000L);
+    /* indentation is ignored (no continuation lines) */
+    ck_assert_msg(parse("[box]\n  cells_x = 30\n\tcells_y = 12\n[run]\n steps = 10\nsample_every = 10\n",
+                        0, NULL, &sc, err) == 0, "%s", err);
+    ck_assert_int_eq(sc.cells_x, 30);
+    char *tiny[] = {"solvent.dt=1e-300"};
+    ck_assert_int_eq(parse(GOOD, 1, tiny, &sc, err), -1);
+    ck_assert_msg(strstr(err, "mean free path") && strstr(err, "use dt >= 0.0001"), "%s", err);
+    const struct {
+        const char *extra, *want;
+    } bad[] = {
+        {"[solvent\ndensity = 10\n", "t.ini:11: section header '[solvent' lacks its closing ']'"},
+        {"[vesicel]\n", "t.ini:11: unknown section [vesicel] (did you mean [vesicle]?)"},
+        {"[]\n", "t.ini:11: empty section header []"},
+        {"[box]\ncells_y = 12\n", "t.ini:12: key 'cells_y' appears twice in [box] (first at line 3)"},
+        {"\xEF\xBB\xBF[run]\n", "t.ini:11: a UTF-8 byte-order mark"},
+        {"[run]\nseed = \x01\n", "t.ini:12: control character 0x01 at column 8"},
+        {"[run]\nsteps = 1e16\n", "steps = 1e16 is out of range; expected an integer in [1, 1000000000000000]"},
+        {"[solvent]\ndensity = 10\n", NULL},
+        {"[walls]\nvelocity = 1e300\n", "keep v_wall dt <= 1 cell"},
+        {"[solvent]\nbody_force = 1e300\n", "body_force = 1e+300 is too strong"},
+        {"[solvent]\nkT = 1\n[run]\nseed = 1\n", NULL},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        if (!bad[i].want) /* good extras */
+            continue;
+        char t2[4096];
+        snprintf(t2, sizeof t2, "%s", GOOD);
+        /* GOOD sets steps and velocity already: replace rather than duplicate */
+        const char *extra = bad[i].extra;
+        if (strstr(extra, "steps =") || strstr(extra, "velocity =")) {
+            mpc_scene tmp;
+            char *o[] = {strstr(extra, "steps") ? "run.steps=1e16" : "walls.velocity=1e300"};
+            ck_assert_int_eq(parse(GOOD, 1, o, &tmp, err), -1);
+        } else {
+            strncat(t2, extra, sizeof t2 - strlen(t2) - 1);
+            ck_assert_int_eq(parse(t2, 0, NULL, &sc, err), -1);
+        }
+        ck_assert_ptr_null(strchr(err, '\n'));
+        ck_assert_msg(strstr(err, bad[i].want), "case %zu: '%s' lacks '%s'", i, err, bad[i].want);
+    }
+}
+END_TEST
+
+/* Too few beads, a vesicle wider than the channel, memory of the kept samples. */
+START_TEST(vesicle_and_size_limits)
+{
+    mpc_scene sc;
+    char err[MPC_SCENE_ERRLEN];
+    static const char VES[] = "[box]\ncells_x = 32\ncells_y = 16\n[solvent]\ndt = 0.015\n"
+                              "[vesicle]\nradius = 3\nbeads = 96\nsubsteps = 16\n"
+                              "area_stiffness = 0.05\n[run]\nsteps = 100\nsample_every = 10\n";
+    ck_assert_msg(parse(VES, 0, NULL, &sc, err) == 0, "%s", err);
+    char *few[] = {"vesicle.beads=8"};
+    ck_assert_int_eq(parse(VES, 1, few, &sc, err), -1);
+    ck_assert_msg(strstr(err, "beads = 8 is too few") && strstr(err, "beads >= 38"), "%s", err);
+    char *wide[] = {"vesicle.radius=50", "vesicle.beads=700"};
+    ck_assert_int_eq(parse(VES, 2, wide, &sc, err), -1);
+    ck_assert_msg(strstr(err, "too narrow") && strstr(err, "cells_y >= 91"), "%s", err);
+    char *many[] = {"box.cells_x=1000000", "box.cells_y=300"};
+    ck_assert_int_eq(parse(GOOD, 2, many, &sc, err), -1);
+    ck_assert_msg(strstr(err, "3e+09 particles") && strstr(err, "2147483647"), "%s", err);
+    ck_assert_msg(parse(GOOD, 0, NULL, &sc, err) == 0, "%s", err);
+    double one = scene_memory_estimate(&sc, 1), two = scene_memory_estimate(&sc, 2);
+    ck_assert(one > MPC_RANK_OVERHEAD && two < one);
+    ck_assert_int_eq(scene_memory_check(&sc, 2, 2, 1e12, err, sizeof err), 0);
+    ck_assert_int_eq(scene_memory_check(&sc, 2, 2, 1e6, err, sizeof err), -1);
+    ck_assert_msg(strstr(err, "GiB per rank on 2 ranks"), "%s", err);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("scene");
@@ -96,6 +198,8 @@ int main(void)
     tcase_add_test(tc, good_scene_and_defaults);
     tcase_add_test(tc, overrides_replace_and_add_keys);
     tcase_add_test(tc, bad_inputs_are_named);
+    tcase_add_test(tc, parser_tells_the_reason);
+    tcase_add_test(tc, vesicle_and_size_limits);
     suite_add_tcase(s, tc);
     return unittest_run(s);
 }
