@@ -135,6 +135,18 @@ mpc_sim *sim_create(const mpc_comm *comm, const mpc_scene *sc, const char *scene
     return s;
 }
 
+/* A particle the kernel cannot stream (non-finite, absurdly fast, outside the box) stops every
+ * rank with one line naming it and the step, before it can corrupt the migration or the cells. */
+static void stage_stream(mpc_sim *s)
+{
+    mpc_stream_fault fault;
+    long bad = stream_solvent_checked(&s->sol, &s->geo, s->sc.dt, &s->win.dp, &fault);
+    char msg[600] = "";
+    if (bad)
+        stream_fault_describe(&fault, s->step + 1, msg, sizeof msg);
+    comm_check_all(&s->comm, bad > 0, msg);
+}
+
 static void stage_couple(mpc_sim *s)
 {
     if (s->sol.n > s->skip_capacity) {
@@ -183,7 +195,7 @@ static void run_stage(mpc_sim *s, mpc_timer_id id)
     switch (id) {
     case TIMER_MEMBRANE: vesicle_md(&s->ves, &s->geo, &s->win.dp); break;
     case TIMER_HANDOFF: vesicle_share(&s->ves); break;
-    case TIMER_STREAM: stream_solvent(&s->sol, &s->geo, sc->dt, &s->win.dp); break;
+    case TIMER_STREAM: stage_stream(s); break;
     case TIMER_MIGRATE:
         s->shift[0] = s->shift[1] = 0;
         if (sc->grid_shift) {

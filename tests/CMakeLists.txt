@@ -43,3 +43,16 @@ set_tests_properties(tools PROPERTIES TIMEOUT 600 PROCESSORS 2 LABELS shell SKIP
 # docs/keys.md and docs/observables.md are the program's own tables (tools/gendocs rewrites them).
 add_test(NAME docs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs.sh $<TARGET_FILE:mpcves> ${PROJECT_SOURCE_DIR})
 set_tests_properties(docs PROPERTIES TIMEOUT 60 LABELS shell)
+
+# Hostile input (issue 13): the streaming kernel on bad particles, the corpus of bad scenes and
+# command lines through the real binary, and a time-bounded mutational fuzz of the shipped scenes
+# (FUZZ_SECONDS=600 for a longer run).
+add_executable(test_stream_faults hostile/test_stream_faults.c)
+target_include_directories(test_stream_faults PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_stream_faults PRIVATE mpccore PkgConfig::CHECK)
+add_test(NAME test_stream_faults COMMAND test_stream_faults)
+set_tests_properties(test_stream_faults PROPERTIES TIMEOUT 60 LABELS unit)
+add_test(NAME hostile COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/hostile)
+set_tests_properties(hostile PROPERTIES TIMEOUT 900 PROCESSORS 2 LABELS shell)
+add_test(NAME fuzz COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR}/input)
+set_tests_properties(fuzz PROPERTIES TIMEOUT 900 PROCESSORS 2 LABELS shell)
