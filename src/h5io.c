@@ -260,9 +260,14 @@ hid_t h5io_series_reopen(hid_t loc, const char *name, hsize_t keep, hsize_t *row
     hid_t d = CHECK(loc, name, H5Dopen2(loc, name, H5P_DEFAULT));
     hsize_t dims[H5IO_MAX_RANK];
     extent(d, dims);
-    if (dims[0] > keep)
+    int cut = dims[0] > keep;
+    if (cut)
         dims[0] = keep;
     CHECK(d, NULL, H5Dset_extent(d, dims));
+    /* Parallel HDF5 1.10 keeps a chunk it trims cached and writes it back at a later flush, over
+     * the rows appended meanwhile (fields/step lost a row on a restart that cut back): flush now. */
+    if (cut)
+        CHECK(d, NULL, H5Fflush(d, H5F_SCOPE_GLOBAL));
     if (rows)
         *rows = dims[0];
     return d;

@@ -50,7 +50,7 @@ hid_t h5io_dataset(hid_t loc, const char *name, hid_t type, int nd, const hsize_
 hid_t h5io_series_create(hid_t loc, const char *name, hid_t type, int ninner, const hsize_t *inner,
                          hsize_t chunk_rows);
 /* Opens series name and cuts it back to at most keep rows, the count it then has going to *rows
- * (if not NULL). Dies if it is missing. */
+ * (if not NULL); a cut flushes the file. Dies if the series is missing. */
 hid_t h5io_series_reopen(hid_t loc, const char *name, hsize_t keep, hsize_t *rows);
 /* Serial: writes buf (one whole row) as row `row`, growing the series to row + 1 rows. */
 void h5io_series_append(hid_t d, hid_t type, hsize_t row, const void *buf);

@@ -110,7 +110,7 @@ static int needed(const obs_spec *s, const mpc_scene *sc)
 {
     switch (s->when) {
     case WHEN_ALWAYS: return 1;
-    case WHEN_SHEAR: return sc->gamma_dot != 0;
+    case WHEN_SHEAR: return sc->derived.gamma_dot != 0;
     case WHEN_WALLS: return sc->walls_enabled;
     case WHEN_BODY_FORCE: return sc->body_force != 0;
     case WHEN_VESICLE: return sc->has_vesicle;

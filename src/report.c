@@ -10,7 +10,7 @@
 void report_banner(const mpc_sim *s)
 {
     const mpc_scene *sc = &s->sc;
-    double tmom = sc->density * sc->cells_y * sc->cells_y / sc->eta_formula;
+    double tmom = sc->density * sc->cells_y * sc->cells_y / sc->derived.eta_formula;
     printf("mpcves %s: %s on %d rank%s, slabs of", MPCVES_VERSION, sc->path, s->size,
            s->size > 1 ? "s" : "");
     for (int r = 0; r < s->size; r++)
@@ -21,24 +21,24 @@ void report_banner(const mpc_sim *s)
            sc->collision == MPC_AT_PLUS_A ? "AT+a" : sc->collision == MPC_SRD ? "SRD" : "AT-a", sc->grid_shift ? "" : ", no grid shift");
     if (sc->walls_enabled)
         printf("  walls: v_wall = %g, shear rate %.6g, Ma = %.4f; body force %g\n", sc->wall_velocity,
-               sc->gamma_dot, sc->mach, sc->body_force);
+               sc->derived.gamma_dot, sc->derived.mach, sc->body_force);
     else
         printf("  no walls: y is periodic\n");
     printf("  eta (formula) = %.6g; momentum diffusion time L_y^2 rho/eta = %.4g = %.0f steps\n",
-           sc->eta_formula, tmom, tmom / sc->dt);
+           sc->derived.eta_formula, tmom, tmom / sc->dt);
     if (sc->has_vesicle) {
         printf("  vesicle: R0 = %g, S* = %g, N_p = %d, r0 = %.4g, r_v = %.4g, lambda = %g (m_in), "
                "kappa = %.5g (kappa/(kT R0) = %g)\n",
-               sc->radius, sc->reduced_area, sc->beads, sc->r0, sc->disk_radius,
-               sc->viscosity_contrast, sc->kappa, sc->bending);
+               sc->radius, sc->reduced_area, sc->beads, sc->derived.r0, sc->derived.rv,
+               sc->viscosity_contrast, sc->derived.kappa, sc->bending);
         printf("  eta_out = %.5g (%s), gamma_dot* = %g -> gamma_dot = %.5g, v_wall = %.5g\n",
-               sc->eta_out, sc->eta_out_from_formula ? "formula" : "scene", sc->reduced_shear_rate,
-               sc->gamma_dot, sc->wall_velocity);
+               sc->derived.eta_out, sc->derived.eta_out_from_formula ? "formula" : "scene", sc->reduced_shear_rate,
+               sc->derived.gamma_dot, sc->wall_velocity);
         printf("  Re = %.4f, Ma = %.4f, Pe = %.4g, tau_c = %.5g = %.0f steps, phi = %.4f\n",
-               sc->reynolds, sc->mach, sc->peclet, sc->tau_c, sc->tau_c / sc->dt, sc->phi);
+               sc->derived.reynolds, sc->derived.mach, sc->derived.peclet, sc->derived.tau_c, sc->derived.tau_c / sc->dt, sc->derived.phi);
         printf("  membrane: dt_p = dt/%d, fastest mode %s omega = %.4g, omega dt_p = %.3f\n",
-               sc->substeps, sc->omega_mode, sc->omega_max, sc->omega_dtp);
-        printf("  run: %.4g tau_c\n", sc->steps * sc->dt / sc->tau_c);
+               sc->substeps, sc->derived.omega_mode, sc->derived.omega_max, sc->derived.omega_dtp);
+        printf("  run: %.4g tau_c\n", sc->steps * sc->dt / sc->derived.tau_c);
     }
     printf("  stages:");
     for (int k = 0; k < s->nstages; k++)
@@ -56,7 +56,7 @@ void report_progress(mpc_sim *s, double now)
     printf("step %ld/%ld  t = %.6g", s->step, sc->steps, s->step * sc->dt);
     const mpc_series *eta = s->obs.series[OBS_VISCOSITY], *temp = s->obs.series[OBS_TEMPERATURE];
     if (eta && eta->n)
-        printf("  <eta> = %.5g (formula %.5g)", stats_mean(eta->v, eta->n), sc->eta_formula);
+        printf("  <eta> = %.5g (formula %.5g)", stats_mean(eta->v, eta->n), sc->derived.eta_formula);
     if (temp->n)
         printf("  T = %.4f", temp->v[temp->n - 1]);
     printf("  %.3g updates/s  ETA %.0f s\n", rate, eta_time);
@@ -69,28 +69,28 @@ void report_summary(const mpc_sim *s, const mpc_results *r)
     printf("summary over %d samples (after discarding the first %.0f%% of the run):\n", r->samples,
            100 * sc->discard);
     obs_print_summary(&s->obs, stdout);
-    if (sc->gamma_dot != 0) {
+    if (sc->derived.gamma_dot != 0) {
         printf("  viscosity (wall stress)  eta = %.5g +- %.2g   formula %.5g   deviation %+.2f%% "
                "(+- %.2f%%)\n",
-               r->eta, r->eta_err, sc->eta_formula, 100 * (r->eta / sc->eta_formula - 1),
-               100 * r->eta_err / sc->eta_formula);
+               r->eta, r->eta_err, sc->derived.eta_formula, 100 * (r->eta / sc->derived.eta_formula - 1),
+               100 * r->eta_err / sc->derived.eta_formula);
         printf("  viscosity (wall stress / bulk slope) eta = %.5g +- %.2g   deviation %+.2f%%; "
                "wall slip %.2f%%\n",
-               r->eta_bulk, r->eta_bulk_err, 100 * (r->eta_bulk / sc->eta_formula - 1),
+               r->eta_bulk, r->eta_bulk_err, 100 * (r->eta_bulk / sc->derived.eta_formula - 1),
                100 * (1 - r->slope_ratio));
     }
     if (sc->body_force != 0)
         printf("  viscosity (Poiseuille fit) eta = %.5g +- %.2g   formula %.5g   deviation %+.2f%%\n",
-               r->eta_poiseuille, r->eta_poiseuille_err, sc->eta_formula,
-               100 * (r->eta_poiseuille / sc->eta_formula - 1));
+               r->eta_poiseuille, r->eta_poiseuille_err, sc->derived.eta_formula,
+               100 * (r->eta_poiseuille / sc->derived.eta_formula - 1));
     if (sc->has_vesicle)
         printf("  vesicle over %.4g tau_c: <eta_I> = %.4g +- %.2g (wall stress), %.4g +- %.2g "
                "(stresslet); eta_out %.5g from the %s; bond variance kT/k_s = %.3g; %lld "
                "scattering events\n",
-               sc->steps * (1 - sc->discard) * sc->dt / sc->tau_c, r->eta_intrinsic,
-               r->eta_intrinsic_err, r->eta_intrinsic_s, r->eta_intrinsic_s_err, sc->eta_out,
-               sc->eta_out_from_formula ? "formula" : "scene",
-               sc->kT * sc->r0 * sc->r0 / sc->bond_stiffness, r->scatter_events);
+               sc->steps * (1 - sc->discard) * sc->dt / sc->derived.tau_c, r->eta_intrinsic,
+               r->eta_intrinsic_err, r->eta_intrinsic_s, r->eta_intrinsic_s_err, sc->derived.eta_out,
+               sc->derived.eta_out_from_formula ? "formula" : "scene",
+               sc->kT * sc->derived.r0 * sc->derived.r0 / sc->bond_stiffness, r->scatter_events);
     printf("self-check: particles %lld -> %lld (%s); momentum balance residual %.2e sqrt(N kT) (%s)",
            r->particles_start, r->particles_end,
            r->particles_start == r->particles_end ? "ok" : "LOST", r->momentum_residual,

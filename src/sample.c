@@ -42,7 +42,7 @@ void sample_init(mpc_sim *s)
             mw->modes = modes_create(sc->beads, nmodes);
         /* eta_in at this dt: the outer viscosity scaled as the formula scales with the mass */
         mw->eta_difference =
-            sc->eta_out * (scene_formula_viscosity(sc, sc->dt, sc->viscosity_contrast) /
+            sc->derived.eta_out * (scene_formula_viscosity(sc, sc->dt, sc->viscosity_contrast) /
                                scene_formula_viscosity(sc, sc->dt, 1.0) - 1.0);
         s->mode_mean = mpc_calloc(nm, sizeof(double));
         s->mode_err = mpc_calloc(nm, sizeof(double));
@@ -132,19 +132,19 @@ static void sample_vesicle(mpc_sim *s, double eta, double leaks)
     for (int k = 0; k < 2 * nm; k++)
         mw->sum[k] /= mw->count ? (double)mw->count : 1.0;
     double gyr[2] = {sh.big, sh.small}, com[2] = {sh.cx, sh.cy};
-    obs_set1(o, OBS_ETA_INTRINSIC, (eta - sc->eta_out) / (sc->eta_out * sc->phi));
+    obs_set1(o, OBS_ETA_INTRINSIC, (eta - sc->derived.eta_out) / (sc->derived.eta_out * sc->derived.phi));
     double sxy = mw->stress_count ? mw->stress / (double)mw->stress_count : NAN;
     obs_set1(o, OBS_STRESSLET, sxy);
     obs_set1(o, OBS_ETA_INTRINSIC_STRESSLET,
-             sc->gamma_dot != 0 ? sxy / (sc->eta_out * sc->gamma_dot * sc->s0) : NAN);
+             sc->derived.gamma_dot != 0 ? sxy / (sc->derived.eta_out * sc->derived.gamma_dot * sc->derived.s0) : NAN);
     obs_set1(o, OBS_INCLINATION, sh.theta);
     obs_set(o, OBS_GYRATION, gyr);
     obs_set1(o, OBS_ASPHERICITY, sh.asphericity);
     obs_set(o, OBS_CENTER_OF_MASS, com);
     obs_set1(o, OBS_AREA, sh.area);
-    obs_set1(o, OBS_AREA_ERROR, sh.area / sc->s0 - 1);
+    obs_set1(o, OBS_AREA_ERROR, sh.area / sc->derived.s0 - 1);
     obs_set1(o, OBS_LENGTH, sh.length);
-    obs_set1(o, OBS_LENGTH_ERROR, sh.length / sc->l0 - 1);
+    obs_set1(o, OBS_LENGTH_ERROR, sh.length / sc->derived.l0 - 1);
     obs_set1(o, OBS_LEAKS, leaks);
     obs_set1(o, OBS_MEMBRANE_TEMPERATURE, kin / (2.0 * (m->n - 1)));
     obs_set1(o, OBS_BOND_VARIANCE, bvar);
@@ -197,7 +197,7 @@ void sample_take(mpc_sim *s)
     mpc_observables *o = &s->obs;
     double time = s->step * sc->dt, norm = sc->cells_x * sc->dt * (double)sc->sample_every;
     double stress[2] = {-glob[R_DP] / norm, glob[R_DP + 2] / norm};
-    double eta = sc->gamma_dot != 0 ? 0.5 * (stress[0] + stress[1]) / sc->gamma_dot : NAN;
+    double eta = sc->derived.gamma_dot != 0 ? 0.5 * (stress[0] + stress[1]) / sc->derived.gamma_dot : NAN;
     double *u = o->value[OBS_VELOCITY_PROFILE];
     for (int j = 0; j < ly; j++)
         u[j] = glob[R_PROFILE + j] > 0 ? glob[R_PROFILE + ly + j] / glob[R_PROFILE + j] : 0.0;
@@ -210,9 +210,9 @@ void sample_take(mpc_sim *s)
     obs_set1(o, OBS_TEMPERATURE, glob[R_DOF] > 0 ? glob[R_THERMAL] / glob[R_DOF] : NAN);
     obs_set1(o, OBS_PARTICLES, glob[R_PARTICLES]);
     obs_set(o, OBS_MOMENTUM, glob + R_MOMENTUM);
-    if (sc->gamma_dot != 0) {
+    if (sc->derived.gamma_dot != 0) {
         obs_set1(o, OBS_VISCOSITY, eta);
-        obs_set1(o, OBS_PROFILE_SLOPE, C / sc->gamma_dot);
+        obs_set1(o, OBS_PROFILE_SLOPE, C / sc->derived.gamma_dot);
     }
     if (sc->walls_enabled)
         obs_set(o, OBS_WALL_STRESS, stress);
@@ -361,13 +361,13 @@ static void fill_results(const mpc_sim *s, mpc_results *res)
         return;
     MEAN_ERR(OBS_ETA_INTRINSIC, 0, eta_intrinsic, eta_intrinsic_err);
     /* the reference viscosity's own error: d eta_I / d eta_out = -eta / (eta_out^2 phi) */
-    double deriv = res->eta / (sc->eta_out * sc->eta_out * sc->phi);
+    double deriv = res->eta / (sc->derived.eta_out * sc->derived.eta_out * sc->derived.phi);
     res->eta_intrinsic_err = hypot(res->eta_intrinsic_err, deriv * sc->eta_out_error);
     MEAN_ERR(OBS_STRESSLET, 0, stresslet, stresslet_err);
     /* eta_out enters the stresslet's eta_I only as a factor: its relative error carries over */
     MEAN_ERR(OBS_ETA_INTRINSIC_STRESSLET, 0, eta_intrinsic_s, eta_intrinsic_s_err);
     res->eta_intrinsic_s_err = hypot(res->eta_intrinsic_s_err,
-                                     res->eta_intrinsic_s * sc->eta_out_error / sc->eta_out);
+                                     res->eta_intrinsic_s * sc->eta_out_error / sc->derived.eta_out);
     MEAN_ERR(OBS_INCLINATION, 0, theta, theta_err);
     res->theta_sd = obs_stat(o, OBS_INCLINATION, 0).sd;
     MEAN_ERR(OBS_ASPHERICITY, 0, asphericity, asphericity_err);

@@ -142,7 +142,7 @@ static const key_spec KEYS[] = {
     {"vesicle", "modes", K_INT, "16", 2, 1e4, 0, 0, NULL, "-",
      "highest Fourier mode of the shape spectrum", OFF(modes)},
     {"vesicle", "disk_radius", K_REAL, "1", 0.5, 5, 0, 0, NULL, "r0",
-     "r_v, radius of the beads' rough disks (the paper: r_v = r0)", OFF(disk_factor)},
+     "r_v, radius of the beads' rough disks (the paper: r_v = r0)", OFF(disk_radius)},
     {"vesicle", "skip_collision", K_BOOL, "true", 0, 0, 0, 0, NULL, "-",
      "solvent particles that scattered off a bead skip that step's collision (the paper's rule)",
      OFF(skip_collision)},
@@ -617,24 +617,24 @@ static void derive_vesicle(parse_state *ps, mpc_scene *sc)
                         "remove [walls] velocity", p);
     if (sc->body_force != 0)
         FAIL_RETURN(ps, "%s: [solvent] body_force is not supported with a [vesicle]; set it to 0", p);
-    sc->kappa = sc->bending * kT * R0;
-    sc->l0 = 2 * M_PI * R0;
-    sc->r0 = sc->l0 / sc->beads;
-    sc->disk_radius = sc->disk_factor * sc->r0;
+    sc->derived.kappa = sc->bending * kT * R0;
+    sc->derived.l0 = 2 * M_PI * R0;
+    sc->derived.r0 = sc->derived.l0 / sc->beads;
+    sc->derived.rv = sc->disk_radius * sc->derived.r0;
     /* Too few beads cannot hold the shape (beads = 8 at R0 = 7.6 collapses to <S/S0-1> = -0.94):
      * the bead spacing r0 must resolve the collision cell (r0 <= MPC_MAX_BEAD_SPACING a: the solvent
      * meets the membrane cell by cell, and the area stiffness k_A = kappa_S/r0^4 fades as r0 grows),
      * and the bond angle of the ring, 2 pi/N_p, must stay small (N_p >= MPC_MIN_BEADS: 0.2 rad, where
      * the discrete bending energy matches the continuum one to 0.3 %). */
-    int need = (int)ceil(sc->l0 / MPC_MAX_BEAD_SPACING - 1e-9);
+    int need = (int)ceil(sc->derived.l0 / MPC_MAX_BEAD_SPACING - 1e-9);
     if (need < MPC_MIN_BEADS)
         need = MPC_MIN_BEADS;
     if (sc->beads < need)
         FAIL_RETURN(ps, "%s: [vesicle] beads = %d is too few to hold the shape (bead spacing r0 = 2 pi "
                         "R0/N_p = %.3g cells for radius %g); use beads >= %d (r0 <= %g cells and at "
-                        "least %d beads)", p, sc->beads, sc->r0, R0, need, MPC_MAX_BEAD_SPACING,
+                        "least %d beads)", p, sc->beads, sc->derived.r0, R0, need, MPC_MAX_BEAD_SPACING,
                     MPC_MIN_BEADS);
-    sc->s0 = sc->reduced_area * M_PI * R0 * R0;
+    sc->derived.s0 = sc->reduced_area * M_PI * R0 * R0;
     const double ly = sc->cells_y, R3 = R0 * R0 * R0;
     if (!isnan(sc->mach_target)) {
         if (!isnan(sc->eta_out_given))
@@ -644,47 +644,47 @@ static void derive_vesicle(parse_state *ps, mpc_scene *sc)
          * must equal the eta that gives v_wall = Ma sqrt(2 kT). */
         double e1 = formula_viscosity(sc, 1.0), e2 = formula_viscosity(sc, 2.0);
         double A = (2 * e2 - e1) / 3, B = e1 - A;
-        double target = sc->reduced_shear_rate * sc->kappa * ly / (2 * R3 * sc->mach_target * sqrt(2 * kT));
+        double target = sc->reduced_shear_rate * sc->derived.kappa * ly / (2 * R3 * sc->mach_target * sqrt(2 * kT));
         double disc = target * target - 4 * A * B;
         if (disc < 0)
             FAIL_RETURN(ps, "%s: [solvent] mach = %g cannot be reached: it needs eta = %.4g but the "
                             "formula viscosity at n = %g is at least %.4g; lower the Mach number",
                         p, sc->mach_target, target, n, 2 * sqrt(A * B));
         sc->dt = (target - sqrt(disc)) / (2 * A); /* the small-dt (collisional) branch */
-        sc->eta_formula = formula_viscosity(sc, sc->dt);
+        sc->derived.eta_formula = formula_viscosity(sc, sc->dt);
     }
-    sc->eta_out_from_formula = isnan(sc->eta_out_given);
-    sc->eta_out = sc->eta_out_from_formula ? sc->eta_formula : sc->eta_out_given;
-    sc->gamma_dot = sc->reduced_shear_rate * sc->kappa / (sc->eta_out * R3);
-    sc->wall_velocity = 0.5 * sc->gamma_dot * ly;
-    sc->mach = sc->wall_velocity / sqrt(2 * kT);
-    sc->tau_c = sc->eta_out * R3 / sc->kappa;
-    sc->reynolds = sc->gamma_dot * n * R0 * R0 / sc->eta_out;
-    sc->peclet = 4 * M_PI * sc->reduced_shear_rate * sc->bending;
-    sc->phi = sc->s0 / (sc->cells_x * ly);
+    sc->derived.eta_out_from_formula = isnan(sc->eta_out_given);
+    sc->derived.eta_out = sc->derived.eta_out_from_formula ? sc->derived.eta_formula : sc->eta_out_given;
+    sc->derived.gamma_dot = sc->reduced_shear_rate * sc->derived.kappa / (sc->derived.eta_out * R3);
+    sc->wall_velocity = 0.5 * sc->derived.gamma_dot * ly;
+    sc->derived.mach = sc->wall_velocity / sqrt(2 * kT);
+    sc->derived.tau_c = sc->derived.eta_out * R3 / sc->derived.kappa;
+    sc->derived.reynolds = sc->derived.gamma_dot * n * R0 * R0 / sc->derived.eta_out;
+    sc->derived.peclet = 4 * M_PI * sc->reduced_shear_rate * sc->bending;
+    sc->derived.phi = sc->derived.s0 / (sc->cells_x * ly);
     if (isnan(sc->x0))
         sc->x0 = 0.5 * sc->cells_x;
     if (isnan(sc->y0))
         sc->y0 = 0.5 * ly;
 
     /* Fastest membrane modes (see DESIGN.md): bonds, bending, area breathing. */
-    double mp = sc->bead_mass, r0 = sc->r0;
+    double mp = sc->bead_mass, r0 = sc->derived.r0;
     double w_bond = 2 * sqrt(sc->bond_stiffness / (r0 * r0) / mp);
-    double w_bend = 4 * sqrt(sc->kappa / (mp * r0 * r0 * r0));
+    double w_bend = 4 * sqrt(sc->derived.kappa / (mp * r0 * r0 * r0));
     double w_area = r0 * sqrt(sc->beads * sc->area_stiffness / (r0 * r0 * r0 * r0) / mp);
-    sc->omega_max = w_bond;
-    sc->omega_mode = "bond";
-    if (w_bend > sc->omega_max) {
-        sc->omega_max = w_bend;
-        sc->omega_mode = "bending";
+    sc->derived.omega_max = w_bond;
+    sc->derived.omega_mode = "bond";
+    if (w_bend > sc->derived.omega_max) {
+        sc->derived.omega_max = w_bend;
+        sc->derived.omega_mode = "bending";
     }
-    if (w_area > sc->omega_max) {
-        sc->omega_max = w_area;
-        sc->omega_mode = "area";
+    if (w_area > sc->derived.omega_max) {
+        sc->derived.omega_max = w_area;
+        sc->derived.omega_mode = "area";
     }
-    sc->omega_dtp = sc->omega_max * sc->dt / sc->substeps;
+    sc->derived.omega_dtp = sc->derived.omega_max * sc->dt / sc->substeps;
 
-    double half_height = sqrt(sc->reduced_area) * R0 + sc->disk_radius; /* b <= sqrt(S*) R0 */
+    double half_height = sqrt(sc->reduced_area) * R0 + sc->derived.rv; /* b <= sqrt(S*) R0 */
     if (2 * half_height >= ly)
         FAIL_RETURN(ps, "%s: [box] cells_y = %d is too narrow for the vesicle (radius %g, half height "
                         "%.3g with its bead disks): no y0 fits; use cells_y >= %d or a smaller "
@@ -697,24 +697,24 @@ static void derive_vesicle(parse_state *ps, mpc_scene *sc)
     if (4 * R0 >= sc->cells_x)
         FAIL_RETURN(ps, "%s: [box] cells_x = %d is too short for a vesicle of radius %g; use at least "
                         "%d", p, sc->cells_x, R0, (int)ceil(4 * R0) + 1);
-    if (sc->omega_dtp >= 2)
+    if (sc->derived.omega_dtp >= 2)
         FAIL_RETURN(ps, "%s: the membrane integrator is unstable: %s mode omega = %.4g, omega dt_p = "
                         "%.3g >= 2; raise [vesicle] substeps to at least %d",
-                    p, sc->omega_mode, sc->omega_max, sc->omega_dtp,
-                    (int)ceil(sc->omega_max * sc->dt / 0.3));
+                    p, sc->derived.omega_mode, sc->derived.omega_max, sc->derived.omega_dtp,
+                    (int)ceil(sc->derived.omega_max * sc->dt / 0.3));
     if (sc->accept_limits)
         return;
-    if (sc->reynolds > 0.15)
+    if (sc->derived.reynolds > 0.15)
         FAIL_RETURN(ps, "%s: Re = %.3g exceeds the paper's limit 0.15; lower the shear (vesicle."
                         "reduced_shear_rate), raise the viscosity (smaller solvent.dt), or set "
-                        "[vesicle] accept_limits = true", p, sc->reynolds);
-    if (sc->mach > 0.25)
+                        "[vesicle] accept_limits = true", p, sc->derived.reynolds);
+    if (sc->derived.mach > 0.25)
         FAIL_RETURN(ps, "%s: Ma = %.3g exceeds the paper's limit 0.25; use a smaller solvent.dt (or "
-                        "solvent.mach), or set [vesicle] accept_limits = true", p, sc->mach);
-    if (sc->omega_dtp > 0.5)
+                        "solvent.mach), or set [vesicle] accept_limits = true", p, sc->derived.mach);
+    if (sc->derived.omega_dtp > 0.5)
         FAIL_RETURN(ps, "%s: the membrane integrator is inaccurate: %s mode omega dt_p = %.3g > 0.5; "
                         "raise [vesicle] substeps to %d, or set [vesicle] accept_limits = true",
-                    p, sc->omega_mode, sc->omega_dtp, (int)ceil(sc->omega_max * sc->dt / 0.3));
+                    p, sc->derived.omega_mode, sc->derived.omega_dtp, (int)ceil(sc->derived.omega_max * sc->dt / 0.3));
 }
 
 
@@ -733,7 +733,7 @@ static void check_limits(parse_state *ps, mpc_scene *sc)
                         "below %g: a particle would take %.3g steps to cross a cell and the viscosity "
                         "(%.3g) is meaningless; use dt >= %.3g", p, dt, lam_min,
                     m_heavy > 1 ? " (inner fluid)" : "", MPC_MIN_MEAN_FREE_PATH, 1 / lam_min,
-                    sc->eta_formula, MPC_MIN_MEAN_FREE_PATH / sqrt(kT / m_heavy));
+                    sc->derived.eta_formula, MPC_MIN_MEAN_FREE_PATH / sqrt(kT / m_heavy));
     double lbox = sc->walls_enabled ? fmin(lx, ly) : fmin(lx, ly);
     if (!(lam_max <= lbox))
         FAIL_RETURN(ps, "%s: [solvent] dt = %g gives a mean free path dt sqrt(kT/m) = %.3g cells, more "
@@ -747,14 +747,14 @@ static void check_limits(parse_state *ps, mpc_scene *sc)
                     fabs(sc->wall_velocity) * dt, dt, MPC_MAX_WALL_STEP, MPC_MAX_WALL_STEP / dt);
     if (sc->body_force != 0) {
         double g = fabs(sc->body_force);
-        double umax = g * sc->density * ly * ly / (8 * sc->eta_formula); /* Poiseuille centre */
+        double umax = g * sc->density * ly * ly / (8 * sc->derived.eta_formula); /* Poiseuille centre */
         if (!(g * dt * dt <= MPC_MAX_WALL_STEP) || !(umax * dt <= MPC_MAX_WALL_STEP))
             FAIL_RETURN(ps, "%s: [solvent] body_force = %g is too strong: per step it moves a particle "
                             "g dt^2 = %.3g cells and drives a Poiseuille flow of %.3g a/time (%.3g cells "
                             "per step); keep both <= %g cell: |body_force| <= %.3g", p, sc->body_force,
                         g * dt * dt, umax, umax * dt, MPC_MAX_WALL_STEP,
                         MPC_MAX_WALL_STEP / fmax(dt * dt, sc->density * ly * ly * dt /
-                                                              (8 * sc->eta_formula)));
+                                                              (8 * sc->derived.eta_formula)));
     }
     /* integer types: cells are indexed with int (cells.c, fields.c), particle counts travel as int
      * MPI counts (domain.c) */
@@ -805,11 +805,11 @@ static void derive(parse_state *ps, mpc_scene *sc)
                  "field slice has a membrane sample beside it)", p, sc->fields_every, sc->sample_every);
     if (!sc->has_vesicle && !isnan(sc->mach_target))
         fail(ps, "%s: [solvent] mach derives dt only in a scene with a [vesicle]; give solvent.dt", p);
-    sc->eta_formula = formula_viscosity(sc, sc->dt);
+    sc->derived.eta_formula = formula_viscosity(sc, sc->dt);
     if (sc->has_vesicle && !ps->failed)
         derive_vesicle(ps, sc);
-    sc->gamma_dot = sc->walls_enabled ? 2.0 * sc->wall_velocity / sc->cells_y : 0.0;
-    sc->mach = fabs(sc->wall_velocity) / sqrt(2.0 * sc->kT);
+    sc->derived.gamma_dot = sc->walls_enabled ? 2.0 * sc->wall_velocity / sc->cells_y : 0.0;
+    sc->derived.mach = fabs(sc->wall_velocity) / sqrt(2.0 * sc->kT);
     if (!ps->failed)
         check_limits(ps, sc);
     if (!strcmp(sc->checkpoint, "auto")) {

@@ -18,6 +18,25 @@
 typedef enum { MPC_AT_PLUS_A = 0, MPC_AT_MINUS_A = 1, MPC_SRD = 2 } mpc_collision_rule;
 typedef enum { MPC_FLOW_STEADY = 0, MPC_FLOW_REST = 1 } mpc_initial_flow;
 
+/* Values derived from the keys, computed once by scene_parse (scene.c derive()); the banner,
+ * parameters/derived and the summary print from them. */
+typedef struct {
+    double gamma_dot;   /* 2 v_wall / L_y, 0 without walls */
+    double eta_formula; /* the collision rule's formula viscosity at dt */
+    double mach;        /* v_wall / sqrt(2 kT / m_out) */
+    /* with a vesicle: */
+    double kappa;       /* bending rigidity, bending * kT * R0 */
+    double eta_out;     /* outer viscosity used for gamma_dot and eta_I */
+    int eta_out_from_formula;
+    double tau_c, reynolds, peclet, phi; /* tau_c = eta_out R0^3/kappa; phi = S0/(L_x L_y) */
+    double r0, rv, s0, l0; /* bond length L0/N_p, disk radius r_v, area S0, contour L0 */
+    double omega_max, omega_dtp; /* fastest membrane mode and omega * dt_p */
+    const char *omega_mode;
+} mpc_derived;
+
+/* The keys (as given, or their defaults; dt and v_wall are the effective values in a vesicle
+ * scene, where they follow from solvent.mach and vesicle.reduced_shear_rate), and what is
+ * derived from them. */
 typedef struct {
     /* [box] */
     int cells_x, cells_y;
@@ -46,24 +65,11 @@ typedef struct {
     int has_vesicle;
     double reduced_area, radius, viscosity_contrast, bending, reduced_shear_rate, bead_mass;
     double bond_stiffness, area_stiffness, x0, y0, eta_out_given; /* NaN = auto */
-    double disk_factor; /* r_v / r0 */
+    double disk_radius; /* r_v / r0 */
     double eta_out_error; /* error bar of a scene-given eta_out */
     int beads, substeps, modes, accept_limits, skip_collision;
 
-    /* Derived with a vesicle (see scene.c derive()): */
-    double kappa;       /* bending rigidity, bending * kT * R0 */
-    double eta_out;     /* outer viscosity used for gamma_dot and eta_I */
-    int eta_out_from_formula;
-    double tau_c, reynolds, peclet, phi; /* tau_c = eta_out R0^3/kappa; phi = S0/(L_x L_y) */
-    double r0, disk_radius, s0, l0;
-    double omega_max, omega_dtp; /* fastest membrane mode and omega * dt_p */
-    const char *omega_mode;
-
-    /* Derived (scene_derive): */
-    double gamma_dot;   /* 2 v_wall / L_y, 0 without walls */
-    double eta_formula; /* paper eq. (3) */
-    double mach;        /* v_wall / sqrt(2 kT / m_out) */
-
+    mpc_derived derived;
     char path[512]; /* file the scene came from, for messages */
 } mpc_scene;
 

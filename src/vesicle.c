@@ -20,13 +20,13 @@ void vesicle_init(mpc_vesicle *v, const mpc_scene *sc, const mpc_comm *comm, gsl
     membrane_ellipse(m, sc->radius, sc->reduced_area, sc->x0, sc->y0);
     m->mass = sc->bead_mass;
     m->kappa_h = sc->bond_stiffness * sc->kT;
-    m->kappa = sc->kappa;
+    m->kappa = sc->derived.kappa;
     m->kappa_s = sc->area_stiffness * sc->kT;
-    m->s0 = sc->s0;
-    m->r0 = sc->r0;
+    m->s0 = sc->derived.s0;
+    m->r0 = sc->derived.r0;
     v->nsub = sc->substeps;
     v->dtp = sc->dt / sc->substeps;
-    v->rv = sc->disk_radius;
+    v->rv = sc->derived.rv;
     v->lx = sc->cells_x;
     v->share = mpc_malloc(4 * (size_t)n * sizeof(double));
     v->dp = mpc_calloc(2 * (size_t)n, sizeof(double));

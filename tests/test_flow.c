@@ -73,15 +73,15 @@ static void check_viscosity(const char *dt, const char *cells_x, const char *cel
     char *over[] = {a, b, c, d, e, NULL};
     mpc_scene sc = test_scene(CHANNEL, over);
     mpc_results r = given ? *given : run(MPI_COMM_WORLD, CHANNEL, over);
-    double dev = r.eta_bulk / sc.eta_formula - 1, rel = r.eta_bulk_err / sc.eta_formula;
+    double dev = r.eta_bulk / sc.derived.eta_formula - 1, rel = r.eta_bulk_err / sc.derived.eta_formula;
     if (rank0())
         printf("viscosity %s dt=%s: eta %.4f +- %.4f (nominal shear rate %.4f, slip %.2f%%), formula "
                "%.4f, deviation %+.2f%% +- %.2f%%\n",
-               rule, dt, r.eta_bulk, r.eta_bulk_err, r.eta, 100 * (1 - r.slope_ratio), sc.eta_formula,
+               rule, dt, r.eta_bulk, r.eta_bulk_err, r.eta, 100 * (1 - r.slope_ratio), sc.derived.eta_formula,
                100 * dev, 100 * rel);
     ck_assert_msg(rel < 0.08 / 3, "error bar %.2f%% too large for the 8%% check", 100 * rel);
     ck_assert_msg(fabs(dev) < 0.08, "eta %.4f deviates %.2f%% from the formula %.4f", r.eta_bulk,
-                  100 * dev, sc.eta_formula);
+                  100 * dev, sc.derived.eta_formula);
 }
 
 START_TEST(viscosity_dt_1)

@@ -37,7 +37,7 @@ START_TEST(good_scene_and_defaults)
     ck_assert_double_eq(sc.density, 10);
     ck_assert_int_eq(sc.collision, MPC_AT_PLUS_A);
     ck_assert_int_eq(sc.grid_shift, 1);
-    ck_assert_double_eq_tol(sc.gamma_dot, 2 * 0.1 / 12, 1e-15);
+    ck_assert_double_eq_tol(sc.derived.gamma_dot, 2 * 0.1 / 12, 1e-15);
     ck_assert_str_eq(sc.output, "mpcves.h5");
 }
 END_TEST

@@ -38,7 +38,7 @@ START_TEST(equilibrium_spectrum_in_solvent)
     int nmax = sim_mode_spectrum(sim, &R, &mean, &err);
     ck_assert_int_ge(nmax, 10);
     /* Fit the reduced tension s: <|a_n|^2> = kT R / (pi kappa (n^2-1)(n^2-1+s)), n = 2..10. */
-    double c = sc.kT * R / (M_PI * sc.kappa), best = 0, best_chi = INFINITY;
+    double c = sc.kT * R / (M_PI * sc.derived.kappa), best = 0, best_chi = INFINITY;
     for (double sig = -2.5; sig <= 10; sig += 0.001) {
         double chi = 0;
         for (int q = 2; q <= 10; q++) {
@@ -67,7 +67,7 @@ START_TEST(equilibrium_spectrum_in_solvent)
         ck_assert_msg(fabs(mean[q] / th - 1) < tol, "n = %d: %.1f%% off theory", q,
                       100 * (mean[q] / th - 1));
     }
-    double ks = sc.bond_stiffness * sc.kT / (sc.r0 * sc.r0);
+    double ks = sc.bond_stiffness * sc.kT / (sc.derived.r0 * sc.derived.r0);
     if (rank0())
         printf("  bond variance %.3f kT/k_s; bead kinetic temperature %.4f kT; leaks %lld\n",
                r.bond_variance * ks / sc.kT, r.membrane_kT / sc.kT, r.leaks_max);
@@ -96,7 +96,7 @@ START_TEST(paper_case_holds_area_length_and_membrane)
     if (rank0())
         printf("paper case, %.2f tau_c: <S/S0-1> %+.2e (max %.2e), <L/L0-1> %+.2e (max %.2e), leaks "
                "%lld, %lld scattering events, residual %.1e\n",
-               sc.steps * sc.dt / sc.tau_c, r.area_error, r.area_error_max, r.length_error,
+               sc.steps * sc.dt / sc.derived.tau_c, r.area_error, r.area_error_max, r.length_error,
                r.length_error_max, r.leaks_max, r.scatter_events, r.momentum_residual);
     ck_assert(fabs(r.area_error) < 0.01);
     ck_assert(fabs(r.length_error) < 0.01);
