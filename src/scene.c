@@ -1,5 +1,10 @@
 /* scene.c — the key table and the parser built on it (see scene.h).
  *
+ * Why this file is long (about 1000 lines): the key table (60 entries with their ranges, units and
+ * meanings), the line parser and the validation with its one-line messages all read the table
+ * and the parse state; they are kept together so the table stays private to them. Splitting it
+ * into keys, parser and derivations (each with that state in a private header) is planned.
+ *
  * Values are collected as text first (file, then --set overrides), then converted and checked key by
  * key, so that a message can name where a bad value came from. Numbers are parsed strictly: trailing
  * junk, NaN and infinities are errors. A text after '#' or ';' following whitespace is a comment.
