@@ -67,44 +67,54 @@ void collide_cell(int n, const double *rx, const double *ry, double *vx, double 
         return;
     }
     rng_gaussians(r, g, 2 * (size_t)n);
-    double M = 0, px = 0, py = 0, sx = 0, sy = 0, prx = 0, pry = 0;
-    double lv = 0, lr = 0, irr = 0;
-    for (int i = 0; i < n; i++) {
-        double mi = t->mass[sp[i]], sd = t->sd[sp[i]];
-        double wx = sd * g[2 * i], wy = sd * g[2 * i + 1];
-        g[2 * i] = wx;
-        g[2 * i + 1] = wy;
-        M += mi;
-        px += mi * vx[i];
-        py += mi * vy[i];
-        prx += mi * wx;
-        pry += mi * wy;
-        if (rule->angular) {
-            sx += mi * rx[i];
-            sy += mi * ry[i];
-            lv += mi * (rx[i] * vy[i] - ry[i] * vx[i]);
-            lr += mi * (rx[i] * wy - ry[i] * wx);
-            irr += mi * (rx[i] * rx[i] + ry[i] * ry[i]);
-        }
-    }
-    /* Velocity each particle keeps besides its own random draw. */
-    double im = 1.0 / M, cx = (px - prx) * im, cy = (py - pry) * im;
+    /* Local restrict copies: the stores to vx, vy cannot then alias the tables or the draws. */
+    const double *restrict mass = t->mass, *restrict sd = t->sd, *restrict G = g;
+    const double *restrict X0 = rx, *restrict Y0 = ry;
+    double *restrict VX = vx, *restrict VY = vy;
+    double M = 0, px = 0, py = 0, prx = 0, pry = 0;
     if (!rule->angular) {
         for (int i = 0; i < n; i++) {
-            vx[i] = cx + g[2 * i];
-            vy[i] = cy + g[2 * i + 1];
+            double mi = mass[sp[i]], s = sd[sp[i]];
+            M += mi;
+            px += mi * VX[i];
+            py += mi * VY[i];
+            prx += mi * s * G[2 * i];
+            pry += mi * s * G[2 * i + 1];
+        }
+        /* Velocity each particle keeps besides its own random draw. */
+        double im = 1.0 / M, cx = (px - prx) * im, cy = (py - pry) * im;
+        for (int i = 0; i < n; i++) {
+            double s = sd[sp[i]];
+            VX[i] = cx + s * G[2 * i];
+            VY[i] = cy + s * G[2 * i + 1];
         }
         return;
     }
+    double sx = 0, sy = 0, lv = 0, lr = 0, irr = 0;
+    for (int i = 0; i < n; i++) {
+        double mi = mass[sp[i]], s = sd[sp[i]];
+        double wx = s * G[2 * i], wy = s * G[2 * i + 1], x = X0[i], y = Y0[i];
+        M += mi;
+        px += mi * VX[i];
+        py += mi * VY[i];
+        prx += mi * wx;
+        pry += mi * wy;
+        sx += mi * x;
+        sy += mi * y;
+        lv += mi * (x * VY[i] - y * VX[i]);
+        lr += mi * (x * wy - y * wx);
+        irr += mi * (x * x + y * y);
+    }
+    double im = 1.0 / M, cx = (px - prx) * im, cy = (py - pry) * im;
     double X = sx * im, Y = sy * im;
     double inertia = irr - M * (X * X + Y * Y);
     /* Angular momentum about the centre of mass of (v - v^R). */
     double dl = (lv - lr) - (X * (py - pry) - Y * (px - prx));
     double omega = inertia > 0 ? dl / inertia : 0.0;
     for (int i = 0; i < n; i++) {
-        double xc = rx[i] - X, yc = ry[i] - Y;
-        vx[i] = cx + g[2 * i] - omega * yc;
-        vy[i] = cy + g[2 * i + 1] + omega * xc;
+        double s = sd[sp[i]];
+        VX[i] = cx + s * G[2 * i] - omega * (Y0[i] - Y);
+        VY[i] = cy + s * G[2 * i + 1] + omega * (X0[i] - X);
     }
 }
 
