@@ -15,6 +15,12 @@ void bead_grid_destroy(mpc_bead_grid *g)
 
 void bead_grid_build(mpc_bead_grid *g, const mpc_membrane *m, double rv, double lx)
 {
+    bead_grid_build_margin(g, m, rv, rv, lx);
+}
+
+void bead_grid_build_margin(mpc_bead_grid *g, const mpc_membrane *m, double rv, double margin,
+                            double lx)
+{
     double xmin = m->x[0], xmax = xmin, ymin = m->y[0], ymax = ymin;
     for (int i = 1; i < m->n; i++) {
         xmin = fmin(xmin, m->x[i]);
@@ -25,10 +31,10 @@ void bead_grid_build(mpc_bead_grid *g, const mpc_membrane *m, double rv, double 
     g->rv = rv;
     g->lx = lx;
     g->h = 2 * rv;
-    g->x0 = xmin - rv;
-    g->y0 = ymin - rv;
-    g->nx = (int)((xmax - xmin + 2 * rv) / g->h) + 1;
-    g->ny = (int)((ymax - ymin + 2 * rv) / g->h) + 1;
+    g->x0 = xmin - margin;
+    g->y0 = ymin - margin;
+    g->nx = (int)((xmax - xmin + 2 * margin) / g->h) + 1;
+    g->ny = (int)((ymax - ymin + 2 * margin) / g->h) + 1;
     size_t nbins = (size_t)g->nx * (size_t)g->ny;
     if (nbins + 1 > g->bins_capacity) {
         g->bins_capacity = nbins + 1 + nbins / 4;
@@ -156,6 +162,144 @@ size_t couple_scatter(mpc_solvent *s, mpc_membrane *m, const mpc_bead_grid *g, d
         m->vy[k] = vy[2];
         skip[i] = 1;
         events++;
+    }
+    return events;
+}
+
+/* Bond b -> b + 1 (mod n) against the point (x, y): fills h if it is nearer than h->dist2 (or as
+ * near, through the same vertex, with the point further off the bond's line). */
+static void try_bond(const mpc_membrane *m, int b, double x, double y, mpc_bond_hit *h)
+{
+    int c = b + 1 < m->n ? b + 1 : 0;
+    double ex = m->x[c] - m->x[b], ey = m->y[c] - m->y[b], l2 = ex * ex + ey * ey;
+    if (!(l2 > 0))
+        return;
+    double px = x - m->x[b], py = y - m->y[b];
+    double t = (px * ex + py * ey) / l2, d2;
+    if (t <= 0)
+        d2 = px * px + py * py;
+    else if (t >= 1) {
+        double qx = x - m->x[c], qy = y - m->y[c];
+        d2 = qx * qx + qy * qy;
+    } else {
+        double cross = px * ey - py * ex; /* = l * (signed distance to the line) */
+        d2 = cross * cross / l2;
+    }
+    double l = sqrt(l2), nx = ey / l, ny = -ex / l; /* outward for a counter-clockwise ring */
+    double d = px * nx + py * ny;
+    if (d2 < h->dist2 || (h->j >= 0 && d2 == h->dist2 && fabs(d) > fabs(h->d))) {
+        h->j = b;
+        h->k = c;
+        h->t = t;
+        h->d = d;
+        h->nx = nx;
+        h->ny = ny;
+        h->dist2 = d2;
+    }
+}
+
+int bead_grid_nearest_bond(const mpc_bead_grid *g, const mpc_membrane *m, double x, double y,
+                           double reach, mpc_bond_hit *h)
+{
+    h->j = -1;
+    h->dist2 = reach * reach;
+    double fx = (x - g->x0) / g->h, fy = (y - g->y0) / g->h;
+    if (fx < 0 || fy < 0 || fx >= g->nx || fy >= g->ny)
+        return -1;
+    int bx = (int)fx, by = (int)fy, n = m->n;
+    for (int ix = bx - 1; ix <= bx + 1; ix++) {
+        if (ix < 0 || ix >= g->nx)
+            continue;
+        for (int iy = by - 1; iy <= by + 1; iy++) {
+            if (iy < 0 || iy >= g->ny)
+                continue;
+            size_t b = (size_t)ix * g->ny + iy;
+            for (int q = g->start[b]; q < g->start[b + 1]; q++) {
+                int j = g->order[q];
+                try_bond(m, j ? j - 1 : n - 1, x, y, h);
+                try_bond(m, j, x, y, h);
+            }
+        }
+    }
+    return h->j;
+}
+
+/* Whether a particle may be moved to lab x (any, wrapped later) and y: inside the channel and in
+ * this rank's shifted columns, so that the collision's binning still finds it. */
+static int may_move_to(const mpc_couple_bounds *bd, double x, double y)
+{
+    if (bd->ly > 0 && !(y > 0 && y < bd->ly))
+        return 0;
+    if (bd->ncols <= 0)
+        return 1;
+    double X = x + bd->sx;
+    X -= bd->lx * floor(X / bd->lx);
+    int col = (int)floor(X);
+    return col >= bd->col0 && col < bd->col0 + bd->ncols;
+}
+
+size_t couple_scatter_normal(mpc_solvent *s, mpc_membrane *m, const mpc_bead_grid *g,
+                             const mpc_couple_bounds *bd, double *dpx, double *dpy,
+                             unsigned char *skip, mpc_couple_counts *counts)
+{
+    size_t events = 0;
+    const double rv = g->rv, reach = COUPLE_RETURN_REACH * rv;
+    const double y1 = g->y0 + g->ny * g->h;
+    for (size_t i = 0; i < s->n; i++) {
+        double py = s->y[i];
+        if (py < g->y0 || py >= y1)
+            continue;
+        double px = bead_grid_image(g, s->x[i]);
+        mpc_bond_hit h;
+        if (bead_grid_nearest_bond(g, m, px, py, reach, &h) < 0)
+            continue;
+        int j = h.j, k = h.k;
+        double sigma = s->species[i] == 1 ? -1.0 : 1.0;
+        int wrong = sigma * h.d < 0;
+        if (!wrong && h.dist2 >= rv * rv)
+            continue; /* on its side, beyond the layer */
+        double vsx = (1 - h.t) * m->vx[j] + h.t * m->vx[k];
+        double vsy = (1 - h.t) * m->vy[j] + h.t * m->vy[k];
+        double un = (s->vx[i] - vsx) * h.nx + (s->vy[i] - vsy) * h.ny;
+        if (sigma * un < 0) {
+            double mass[3] = {s->mass[s->species[i]], m->mass, m->mass};
+            double x[3] = {px, m->x[j], m->x[k]}, y[3] = {py, m->y[j], m->y[k]};
+            double vx[3] = {s->vx[i], m->vx[j], m->vx[k]};
+            double vy[3] = {s->vy[i], m->vy[j], m->vy[k]};
+            couple_three_body(mass, x, y, vx, vy);
+            dpx[j] += m->mass * (vx[1] - m->vx[j]);
+            dpy[j] += m->mass * (vy[1] - m->vy[j]);
+            dpx[k] += m->mass * (vx[2] - m->vx[k]);
+            dpy[k] += m->mass * (vy[2] - m->vy[k]);
+            s->vx[i] = vx[0];
+            s->vy[i] = vy[0];
+            m->vx[j] = vx[1];
+            m->vy[j] = vy[1];
+            m->vx[k] = vx[2];
+            m->vy[k] = vy[2];
+            skip[i] = 1;
+            events++;
+        }
+        if (wrong) {
+            /* Sent back by free flight along its (new) velocity to the mirror distance on its own
+             * side of the bond's line: a free flight keeps momentum, angular momentum and energy. */
+            if (counts)
+                counts->wrong_side++;
+            double wn = sigma * (s->vx[i] * h.nx + s->vy[i] * h.ny);
+            double tau = wn > 0 ? 2 * fabs(h.d) / wn : INFINITY;
+            double hop = tau * hypot(s->vx[i], s->vy[i]);
+            if (tau <= bd->dt && hop <= COUPLE_RETURN_HOP * rv) {
+                double xn = s->x[i] + tau * s->vx[i], yn = py + tau * s->vy[i];
+                if (may_move_to(bd, xn, yn)) {
+                    xn -= bd->lx * floor(xn / bd->lx);
+                    s->x[i] = xn < bd->lx ? xn : 0.0;
+                    s->y[i] = yn;
+                    if (counts)
+                        counts->returned++;
+                }
+            }
+            skip[i] = 1;
+        }
     }
     return events;
 }

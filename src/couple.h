@@ -1,12 +1,26 @@
 /* couple.h — solvent-membrane coupling by rough hard disks (plain arrays, no MPI).
  *
- * Each bead is a disk of radius r_v. A solvent particle i and a bead j scatter when
- * |r_j - r_i| < r_v and (r_j - r_i).(v_j - v_i) < 0 (the nearest such bead). With k = j +- 1 the
- * neighbour of j nearest to i, the three bodies take
+ * The map (the paper's): a particle i scatters with two neighbouring beads j, k; the three bodies
+ * take
  *     v_l' = 2 (v_G + Omega z x r_lc) - v_l,   l in {i, j, k},
  * v_G and Omega the centre-of-mass and rigid-rotation velocities of the three: a mass-weighted
  * reflection through the rigid motions, so momentum, angular momentum and kinetic energy are kept
- * exactly. Scattered particles are flagged so that they skip this step's collision.
+ * exactly. Because the rigid motion u(r) is affine in r, the map also reverses exactly the
+ * particle's velocity normal to the line j-k relative to the segment velocity interpolated at the
+ * particle's projection, v_seg = (1 - t) v_j + t v_k: (v_i' - v_seg').n = -(v_i - v_seg).n.
+ *
+ * When the map fires (vesicle.coupling):
+ *  paper  (couple_scatter): bead j within r_v of i with (r_j - r_i).(v_j - v_i) < 0, the nearest
+ *         such bead; k = j +- 1 the neighbour nearest to i. Lets particles through: near the middle
+ *         of a stretched bond a particle recedes from both centres whatever its normal velocity.
+ *  normal (couple_scatter_normal): j-k the bond nearest to i, n its outward normal (counter-
+ *         clockwise ring), sigma = +1 for the outer fluid (species 0), -1 for the inner; fires when
+ *         i is within r_v of the bond and sigma (v_i - v_seg).n < 0, i.e. whenever the particle
+ *         heads through the membrane. A particle found on the wrong side of the bond's line (within
+ *         COUPLE_RETURN_REACH r_v) gets the map if it heads further in, and is then flown on, free,
+ *         along its velocity to the mirror distance on its own side (free flight keeps P, L and E;
+ *         at most dt and COUPLE_RETURN_HOP r_v, only within this rank's columns and the channel).
+ * Scattered and returned particles are flagged so that they skip this step's collision.
  *
  * Beads are found through a grid of bins of side >= r_v over the membrane's bounding box; a solvent
  * particle outside the box costs one comparison.
@@ -28,15 +42,40 @@ typedef struct {
     double rv, lx;
 } mpc_bead_grid;
 
+typedef enum { MPC_COUPLING_PAPER = 0, MPC_COUPLING_NORMAL = 1 } mpc_coupling;
+
+/* How far (in r_v) from its nearest bond a wrong-side particle is still found and sent back. With
+ * bins of side 2 r_v the nearest bond within this reach is always among those searched for bonds
+ * up to 2 sqrt(4 - 1.5^2) r_v = 2.6 r_v long; the grid then needs a margin of 1.5 r_v. */
+#define COUPLE_RETURN_REACH 1.5
+/* The longest free flight (in r_v) that sends a particle back. */
+#define COUPLE_RETURN_HOP 4.0
+
 void bead_grid_destroy(mpc_bead_grid *g);
-/* Bins the beads of m (positions unwrapped in x; lx the period). */
+/* Bins the beads of m (positions unwrapped in x; lx the period), the box r_v beyond the beads. */
 void bead_grid_build(mpc_bead_grid *g, const mpc_membrane *m, double rv, double lx);
+/* The same with the box margin beyond the beads given (>= COUPLE_RETURN_REACH r_v for the normal
+ * coupling). */
+void bead_grid_build_margin(mpc_bead_grid *g, const mpc_membrane *m, double rv, double margin,
+                            double lx);
 /* Nearest image of a solvent x for the grid's box. */
 double bead_grid_image(const mpc_bead_grid *g, double x);
 /* Index of the nearest bead within rv of (x, y) (x already imaged), or -1. With (vx, vy) not NULL,
  * only beads the particle is approaching count: (r_j - r).(v_j - v) < 0. */
 int bead_grid_nearest(const mpc_bead_grid *g, const mpc_membrane *m, double x, double y,
                       const double *v);
+
+/* The bond nearest to a point: j -> k = j + 1 (mod n), the projection parameter t on the line
+ * (unclamped), the signed distance d to the line (> 0 outside a counter-clockwise ring), the
+ * outward normal and the squared distance to the segment. */
+typedef struct {
+    int j, k;
+    double t, d, nx, ny, dist2;
+} mpc_bond_hit;
+/* Nearest bond within reach (<= 2 r_v minus half the longest bond) of (x, y) (x imaged), or -1. At
+ * a vertex (both bonds equally near) the bond whose line the point is further from. */
+int bead_grid_nearest_bond(const mpc_bead_grid *g, const mpc_membrane *m, double x, double y,
+                           double reach, mpc_bond_hit *h);
 
 /* The three-body rule on masses m, positions (x, y), velocities (vx, vy) updated in place. */
 void couple_three_body(const double m[3], const double x[3], const double y[3], double vx[3],
@@ -47,5 +86,23 @@ void couple_three_body(const double m[3], const double x[3], const double y[3], 
  * (dpx, dpy); skip[i] is set for each scattered particle. Returns the number of events. */
 size_t couple_scatter(mpc_solvent *s, mpc_membrane *m, const mpc_bead_grid *g, double *dpx,
                       double *dpy, unsigned char *skip);
+
+/* Where a particle sent back may go: the channel 0 < y < ly (ly = 0: anywhere) and this rank's
+ * shifted columns [col0, col0 + ncols) under the grid shift sx (ncols = 0: any); dt bounds the
+ * free flight; lx the period. */
+typedef struct {
+    double dt, lx, ly, sx;
+    int col0, ncols;
+} mpc_couple_bounds;
+
+typedef struct {
+    long long wrong_side; /* particles found on the wrong side of their nearest bond */
+    long long returned;   /* ... and flown back to their side */
+} mpc_couple_counts;
+
+/* The normal coupling (see above), otherwise as couple_scatter; counts (may be NULL) are added to. */
+size_t couple_scatter_normal(mpc_solvent *s, mpc_membrane *m, const mpc_bead_grid *g,
+                             const mpc_couple_bounds *bd, double *dpx, double *dpy,
+                             unsigned char *skip, mpc_couple_counts *counts);
 
 #endif

@@ -130,6 +130,11 @@ static const key_spec KEYS[] = {
     {"vesicle", "skip_collision", K_BOOL, "true", 0, 0, 0, 0, NULL, "-",
      "solvent particles that scattered off a bead skip that step's collision (the paper's rule)",
      OFF(skip_collision)},
+    {"vesicle", "coupling", K_ENUM, "normal", 0, 0, 0, 0, "paper|normal", "-",
+     "when a particle scatters off the membrane: paper, off the nearest bead within r_v it approaches "
+     "(lets particles through between beads); normal, whenever it is within r_v of its nearest bond "
+     "and heads through it (relative to the bond), particles found across sent back",
+     OFF(coupling)},
     {"vesicle", "accept_limits", K_BOOL, "false", 0, 0, 0, 0, NULL, "-",
      "run even if Re > 0.15, Ma > 0.25 or omega dt_p > 0.5 (never past omega dt_p >= 2)",
      OFF(accept_limits)},

@@ -47,6 +47,7 @@ typedef struct {
     double disk_factor; /* r_v / r0 */
     double eta_out_error; /* error bar of a scene-given eta_out */
     int beads, substeps, modes, accept_limits, skip_collision;
+    int coupling; /* mpc_coupling (couple.h): 0 paper, 1 normal */
 
     /* Derived with a vesicle (see scene.c derive()): */
     double kappa;       /* bending rigidity, bending * kT * R0 */

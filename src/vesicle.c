@@ -28,6 +28,9 @@ void vesicle_init(mpc_vesicle *v, const mpc_scene *sc, const mpc_comm *comm, gsl
     v->dtp = sc->dt / sc->substeps;
     v->rv = sc->disk_radius;
     v->lx = sc->cells_x;
+    v->ly = sc->walls_enabled ? sc->cells_y : 0;
+    v->dt = sc->dt;
+    v->coupling = sc->coupling;
     v->share = mpc_malloc(4 * (size_t)n * sizeof(double));
     v->dp = mpc_calloc(2 * (size_t)n, sizeof(double));
     if (v->rank == v->owner) {
@@ -81,7 +84,9 @@ void vesicle_share(mpc_vesicle *v)
         memcpy(m->vx, v->share + 2 * n, n * sizeof(double));
         memcpy(m->vy, v->share + 3 * n, n * sizeof(double));
     }
-    bead_grid_build(&v->grid, m, v->rv, v->lx);
+    bead_grid_build_margin(&v->grid, m, v->rv,
+                           v->coupling == MPC_COUPLING_NORMAL ? COUPLE_RETURN_REACH * v->rv : v->rv,
+                           v->lx);
 }
 
 /* Whether this rank's slab [col0, col0 + ncols) (lab x within half a cell of it, by the grid
@@ -99,7 +104,8 @@ static int slab_meets_box(const mpc_vesicle *v, int col0, int ncols)
     return 0;
 }
 
-size_t vesicle_scatter(mpc_vesicle *v, mpc_solvent *s, unsigned char *skip, int col0, int ncols)
+size_t vesicle_scatter(mpc_vesicle *v, mpc_solvent *s, unsigned char *skip, int col0, int ncols,
+                       double sx)
 {
     mpc_membrane *m = &v->mem;
     int size = v->comm->size, n = m->n;
@@ -125,7 +131,12 @@ size_t vesicle_scatter(mpc_vesicle *v, mpc_solvent *s, unsigned char *skip, int 
             comm_recv_doubles(v->comm, m->vy, n, prev);
         }
         memset(v->dp, 0, 2 * (size_t)n * sizeof(double));
-        events = couple_scatter(s, m, &v->grid, v->dp, v->dp + n, skip);
+        if (v->coupling == MPC_COUPLING_NORMAL) {
+            mpc_couple_bounds bd = {.dt = v->dt, .lx = v->lx, .ly = v->ly, .sx = sx, .col0 = col0,
+                                    .ncols = ncols};
+            events = couple_scatter_normal(s, m, &v->grid, &bd, v->dp, v->dp + n, skip, &v->counts);
+        } else
+            events = couple_scatter(s, m, &v->grid, v->dp, v->dp + n, skip);
         int to = next >= 0 ? next : v->owner;
         if (to != v->rank) {
             comm_send_doubles(v->comm, m->vx, n, to);

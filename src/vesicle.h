@@ -33,6 +33,9 @@ typedef struct {
     int nsub;
     double dtp, rv, lx;
     long long events; /* scattering events on this rank since the start */
+    int coupling;     /* mpc_coupling */
+    double dt, ly;
+    mpc_couple_counts counts; /* normal coupling: wrong-side particles on this rank since the start */
 } mpc_vesicle;
 
 /* Collective. Lays the ellipse (identically on every rank) and draws the bead velocities on the
@@ -47,8 +50,10 @@ void vesicle_md(mpc_vesicle *v, const mpc_geometry *geo, mpc_wall_momentum *dp);
 void vesicle_share(mpc_vesicle *v);
 /* Collective: scatters the particles of s (this rank holds shifted columns [col0, col0 + ncols));
  * sets skip[i] (length s->n, cleared by the caller) for each scattered particle; leaves the final
- * bead velocities on the owner. Returns this rank's number of events. */
-size_t vesicle_scatter(mpc_vesicle *v, mpc_solvent *s, unsigned char *skip, int col0, int ncols);
+ * bead velocities on the owner; sx is this step's grid shift (a particle sent back stays in this
+ * rank's columns). Returns this rank's number of events. */
+size_t vesicle_scatter(mpc_vesicle *v, mpc_solvent *s, unsigned char *skip, int col0, int ncols,
+                       double sx);
 
 /* Local, using this rank's copy of the beads: */
 int vesicle_inside(const mpc_vesicle *v, double x, double y); /* geometric inside of the ring */

@@ -5,6 +5,7 @@
 #include <gsl/gsl_randist.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 
 #include "couple.h"
 #include "membrane.h"
@@ -270,6 +271,214 @@ START_TEST(scatter_finds_approaching_particles)
 }
 END_TEST
 
+/* The map reverses the particle's velocity normal to the line j-k relative to the segment velocity
+ * interpolated at the particle's projection (the property the normal coupling rests on). */
+START_TEST(three_body_map_reverses_normal_velocity)
+{
+    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    double worst = 0;
+    for (int t = 0; t < 10000; t++) {
+        double m[3] = {0.1 + 15 * gsl_rng_uniform(r), 3, 3}, x[3], y[3], vx[3], vy[3];
+        double l = 0.05 + 0.3 * gsl_rng_uniform(r), phi = 2 * M_PI * gsl_rng_uniform(r);
+        x[1] = 5 + gsl_rng_uniform(r);
+        y[1] = 3 + gsl_rng_uniform(r);
+        x[2] = x[1] + l * cos(phi);
+        y[2] = y[1] + l * sin(phi);
+        double tp = -0.5 + 2 * gsl_rng_uniform(r), dn = l * (gsl_rng_uniform(r) - 0.5);
+        double ex = cos(phi), ey = sin(phi), nx = ey, ny = -ex;
+        x[0] = x[1] + tp * l * ex + dn * nx;
+        y[0] = y[1] + tp * l * ey + dn * ny;
+        for (int q = 0; q < 3; q++) {
+            vx[q] = gsl_ran_gaussian(r, q ? 0.6 : 2);
+            vy[q] = gsl_ran_gaussian(r, q ? 0.6 : 2);
+        }
+        double t_ = ((x[0] - x[1]) * ex + (y[0] - y[1]) * ey) / l;
+        double u0 = (vx[0] - (1 - t_) * vx[1] - t_ * vx[2]) * nx +
+                    (vy[0] - (1 - t_) * vy[1] - t_ * vy[2]) * ny;
+        couple_three_body(m, x, y, vx, vy);
+        double u1 = (vx[0] - (1 - t_) * vx[1] - t_ * vx[2]) * nx +
+                    (vy[0] - (1 - t_) * vy[1] - t_ * vy[2]) * ny;
+        double dev = fabs(u1 + u0) / (1 + fabs(u0));
+        worst = dev > worst ? dev : worst;
+        ck_assert_msg(dev < 1e-12, "case %d: normal velocity %.17g -> %.17g", t, u0, u1);
+    }
+    printf("three-body map: normal relative velocity reversed to %.1e\n", worst);
+    gsl_rng_free(r);
+}
+END_TEST
+
+static void totals(const mpc_solvent *s, const mpc_membrane *m, const double *sx, double out[4])
+{
+    out[0] = out[1] = out[2] = out[3] = 0;
+    for (size_t i = 0; i < s->n; i++) {
+        double mi = s->mass[s->species[i]], x = sx ? sx[i] : s->x[i];
+        out[0] += mi * s->vx[i];
+        out[1] += mi * s->vy[i];
+        out[2] += mi * (x * s->vy[i] - s->y[i] * s->vx[i]);
+        out[3] += 0.5 * mi * (s->vx[i] * s->vx[i] + s->vy[i] * s->vy[i]);
+    }
+    for (int j = 0; j < m->n; j++) {
+        out[0] += m->mass * m->vx[j];
+        out[1] += m->mass * m->vy[j];
+        out[2] += m->mass * (m->x[j] * m->vy[j] - m->y[j] * m->vx[j]);
+        out[3] += 0.5 * m->mass * (m->vx[j] * m->vx[j] + m->vy[j] * m->vy[j]);
+    }
+}
+
+/* The normal coupling on a rough, hot ring with a crowd of particles of both species on both sides
+ * of the membrane (some on the wrong side): momentum, angular momentum and energy of solvent plus
+ * beads are kept to round-off, the beads' change is reported in dp, every particle that was
+ * approaching its bond within r_v is left receding, and wrong-side particles are sent back. */
+START_TEST(normal_coupling_conserves_and_sends_back)
+{
+    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    mpc_membrane m;
+    irregular_ring(&m, r, 48);
+    for (int j = 0; j < m.n; j++) {
+        m.vx[j] = gsl_ran_gaussian(r, 0.6);
+        m.vy[j] = gsl_ran_gaussian(r, 0.6);
+    }
+    double rv = m.r0, lx = 40;
+    mpc_bead_grid g = {0};
+    bead_grid_build_margin(&g, &m, rv, COUPLE_RETURN_REACH * rv, lx);
+    mpc_solvent s;
+    solvent_init(&s, 4000);
+    s.mass[0] = 1;
+    s.mass[1] = 0.1;
+    for (int q = 0; q < 4000; q++) {
+        int j = (int)gsl_rng_uniform_int(r, (unsigned long)m.n);
+        double ang = 2 * M_PI * gsl_rng_uniform(r), d = 1.6 * rv * gsl_rng_uniform(r);
+        double x = m.x[j] + d * cos(ang), y = m.y[j] + d * sin(ang);
+        int in = polygon_contains(m.n, m.x, m.y, x, y);
+        int species = gsl_rng_uniform(r) < 0.1 ? !in : in; /* a tenth on the wrong side */
+        double sd = species ? sqrt(10.0) : 1.0;
+        solvent_append(&s, x, y, gsl_ran_gaussian(r, sd), gsl_ran_gaussian(r, sd), species);
+    }
+    double before[4], after[4], dp[2] = {0, 0};
+    totals(&s, &m, NULL, before);
+    double *bvx = malloc(m.n * sizeof *bvx), *bvy = malloc(m.n * sizeof *bvy);
+    for (int j = 0; j < m.n; j++) {
+        bvx[j] = m.vx[j];
+        bvy[j] = m.vy[j];
+    }
+    double dpx[48] = {0}, dpy[48] = {0};
+    unsigned char *skip = calloc(s.n, 1);
+    mpc_couple_bounds bd = {.dt = 1.0, .lx = lx, .ly = 0, .sx = 0, .col0 = 0, .ncols = 0};
+    mpc_couple_counts counts = {0};
+    size_t events = couple_scatter_normal(&s, &m, &g, &bd, dpx, dpy, skip, &counts);
+    totals(&s, &m, NULL, after);
+    for (int j = 0; j < m.n; j++) {
+        dp[0] += dpx[j];
+        dp[1] += dpy[j];
+        ck_assert_double_eq_tol(dpx[j], m.mass * (m.vx[j] - bvx[j]), 1e-12);
+        ck_assert_double_eq_tol(dpy[j], m.mass * (m.vy[j] - bvy[j]), 1e-12);
+    }
+    printf("normal coupling: %zu events, %lld wrong side, %lld returned; dP (%.1e, %.1e), dL %.1e, "
+           "dE %.1e\n",
+           events, counts.wrong_side, counts.returned, after[0] - before[0], after[1] - before[1],
+           after[2] - before[2], after[3] - before[3]);
+    fflush(stdout);
+    ck_assert(events > 500);
+    ck_assert(counts.wrong_side > 100 && counts.returned > counts.wrong_side / 2);
+    ck_assert_double_eq_tol(after[0], before[0], 1e-11);
+    ck_assert_double_eq_tol(after[1], before[1], 1e-11);
+    ck_assert_double_eq_tol(after[2], before[2], 1e-10);
+    ck_assert_double_eq_tol(after[3], before[3], 1e-11 * before[3]);
+    /* a second pass over the same state finds no particle heading through its bond within r_v,
+     * except the few that later events on their bond's beads turned round again */
+    long heading = 0, near = 0, wrong = 0;
+    for (size_t i = 0; i < s.n; i++) {
+        mpc_bond_hit h;
+        if (bead_grid_nearest_bond(&g, &m, bead_grid_image(&g, s.x[i]), s.y[i], 1.5 * rv, &h) < 0)
+            continue;
+        double sigma = s.species[i] ? -1 : 1;
+        wrong += sigma * h.d < 0;
+        if (h.dist2 >= rv * rv)
+            continue;
+        near++;
+        double vsx = (1 - h.t) * m.vx[h.j] + h.t * m.vx[h.k], vsy = (1 - h.t) * m.vy[h.j] + h.t * m.vy[h.k];
+        heading += sigma * ((s.vx[i] - vsx) * h.nx + (s.vy[i] - vsy) * h.ny) < 0;
+    }
+    printf("  after: %ld of %ld within r_v heading in, %ld on the wrong side\n", heading, near, wrong);
+    fflush(stdout);
+    ck_assert(heading < near / 5);
+    ck_assert(wrong <= counts.wrong_side - counts.returned + counts.wrong_side / 20);
+    free(skip);
+    free(bvx);
+    free(bvy);
+    solvent_destroy(&s);
+    bead_grid_destroy(&g);
+    membrane_destroy(&m);
+    gsl_rng_free(r);
+}
+END_TEST
+
+/* The paper's leak, by hand: bond 0-1 stretched to 1.6 r0 and stretching (its beads moving apart
+ * along it), a particle near the chord's middle heading slowly in. It is within r_v of both beads
+ * but recedes from both centres, so the paper's trigger passes it (and a streaming step later it
+ * is inside); the normal trigger scatters it and leaves it heading out relative to the bond. */
+START_TEST(normal_trigger_catches_the_chord_leak)
+{
+    mpc_membrane m;
+    membrane_init(&m, 32);
+    membrane_ellipse(&m, 1.0, 0.99, 5.0, 5.0);
+    m.mass = 3;
+    double rv = m.r0;
+    double ex = m.x[1] - m.x[0], ey = m.y[1] - m.y[0], l = hypot(ex, ey);
+    ex /= l;
+    ey /= l;
+    double cx = 0.5 * (m.x[0] + m.x[1]), cy = 0.5 * (m.y[0] + m.y[1]), L = 1.6 * rv;
+    m.x[0] = cx - 0.5 * L * ex;
+    m.y[0] = cy - 0.5 * L * ey;
+    m.x[1] = cx + 0.5 * L * ex;
+    m.y[1] = cy + 0.5 * L * ey;
+    m.vx[0] = -2 * ex;
+    m.vy[0] = -2 * ey;
+    m.vx[1] = 2 * ex;
+    m.vy[1] = 2 * ey;
+    double nx = ey, ny = -ex; /* outward */
+    double px = cx + 0.3 * rv * nx, py = cy + 0.3 * rv * ny, vin = 0.5;
+    for (int mode = 0; mode < 2; mode++) {
+        mpc_membrane mm;
+        membrane_init(&mm, m.n);
+        for (int j = 0; j < m.n; j++) {
+            mm.x[j] = m.x[j];
+            mm.y[j] = m.y[j];
+            mm.vx[j] = m.vx[j];
+            mm.vy[j] = m.vy[j];
+        }
+        mm.mass = m.mass;
+        mm.r0 = m.r0;
+        mpc_bead_grid g = {0};
+        bead_grid_build_margin(&g, &mm, rv, COUPLE_RETURN_REACH * rv, 20.0);
+        mpc_solvent s;
+        solvent_init(&s, 1);
+        solvent_append(&s, px, py, -vin * nx, -vin * ny, 0);
+        ck_assert(hypot(px - mm.x[0], py - mm.y[0]) < rv && hypot(px - mm.x[1], py - mm.y[1]) < rv);
+        double dpx[32] = {0}, dpy[32] = {0};
+        unsigned char skip[1] = {0};
+        mpc_couple_bounds bd = {.dt = 0.05, .lx = 20.0};
+        size_t ev = mode ? couple_scatter_normal(&s, &mm, &g, &bd, dpx, dpy, skip, NULL)
+                         : couple_scatter(&s, &mm, &g, dpx, dpy, skip);
+        double un = s.vx[0] * nx + s.vy[0] * ny - 0.5 * ((mm.vx[0] + mm.vx[1]) * nx + (mm.vy[0] + mm.vy[1]) * ny);
+        if (mode == 0) {
+            ck_assert_int_eq((int)ev, 0);
+            /* streamed on for 0.6 r_v / vin it is inside the ring: the leak */
+            double tt = 0.6 * rv / vin;
+            ck_assert(polygon_contains(mm.n, mm.x, mm.y, s.x[0] + tt * s.vx[0], s.y[0] + tt * s.vy[0]));
+        } else {
+            ck_assert_int_eq((int)ev, 1);
+            ck_assert(skip[0]);
+            ck_assert_double_eq_tol(un, vin, 1e-12);
+        }
+        solvent_destroy(&s);
+        bead_grid_destroy(&g);
+        membrane_destroy(&mm);
+    }
+    membrane_destroy(&m);
+}
+END_TEST
+
 START_TEST(modes_recover_a_known_shape)
 {
     const int n = 128;
@@ -333,6 +542,9 @@ int main(void)
     tcase_add_test(tc, canonical_ring_spectrum_follows_theory);
     tcase_add_test(tc, three_body_scattering_conserves_exactly);
     tcase_add_test(tc, scatter_finds_approaching_particles);
+    tcase_add_test(tc, three_body_map_reverses_normal_velocity);
+    tcase_add_test(tc, normal_coupling_conserves_and_sends_back);
+    tcase_add_test(tc, normal_trigger_catches_the_chord_leak);
     tcase_add_test(tc, modes_recover_a_known_shape);
     tcase_add_test(tc, ellipse_and_shape_observables);
     suite_add_tcase(s, tc);
