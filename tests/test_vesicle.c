@@ -190,15 +190,43 @@ START_TEST(hard_cases_stay_stable)
 }
 END_TEST
 
+/* A deliberately leaky scene: the vesicle demo (input/vesicle_demo.ini) at dt = 0.05, three times its
+ * step, at the paper's r_v = r0. The paper's trigger (vesicle.coupling = paper) lets particles
+ * through here (net leaks growing through the run, see docs/limitations.md); the default normal
+ * coupling must hold every particle on its side over 6000 steps. */
+START_TEST(leaky_scene_holds_with_the_normal_coupling)
+{
+    static const char LEAKY[] =
+        "[box]\ncells_x = 32\ncells_y = 16\n[solvent]\ndensity = 10\ndt = 0.05\n"
+        "[vesicle]\nradius = 3\nbeads = 96\nreduced_area = 0.8\nbending = 6.58\nsubsteps = 16\n"
+        "area_stiffness = 0.05\naccept_limits = true\n"
+        "[run]\nsteps = 6000\nsample_every = 10\ndiscard = 0\noutput = none\n";
+    mpc_scene sc = test_scene(LEAKY, NULL);
+    ck_assert_int_eq(sc.coupling, 1); /* the default: normal */
+    mpc_sim *sim = sim_create((mpc_comm[]){comm_of(MPI_COMM_WORLD)}, &sc, LEAKY, 0, NULL, 0, NULL);
+    mpc_results r;
+    sim_run(sim, &r);
+    sim_destroy(&sim);
+    if (rank0())
+        printf("leaky scene (dt 0.05, r_v = r0), normal coupling, %ld steps: leaks %lld (largest at a "
+               "sample), kT_m %.3f, %lld scattering events, residual %.1e\n",
+               sc.steps, r.leaks_max, r.membrane_kT, r.scatter_events, r.momentum_residual);
+    ck_assert(r.leaks_max == 0);
+    ck_assert(r.particles_end == r.particles_start);
+    ck_assert(r.momentum_residual < 1e-10);
+}
+END_TEST
+
 int main(int argc, char **argv)
 {
     MPI_Init(&argc, &argv);
     Suite *s = suite_create("vesicle");
     /* one case each, so that CK_RUN_CASE=hard (for example) runs one alone */
-    const char *names[] = {"spectrum", "paper", "ranks", "hard"};
+    const char *names[] = {"spectrum", "paper", "ranks", "hard", "leaky"};
     const TTest *tests[] = {equilibrium_spectrum_in_solvent, paper_case_holds_area_length_and_membrane,
-                            one_and_two_ranks_agree_with_a_vesicle, hard_cases_stay_stable};
-    for (int k = 0; k < 4; k++) {
+                            one_and_two_ranks_agree_with_a_vesicle, hard_cases_stay_stable,
+                            leaky_scene_holds_with_the_normal_coupling};
+    for (int k = 0; k < 5; k++) {
         TCase *tc = tcase_create(names[k]);
         tcase_set_timeout(tc, 900);
         tcase_add_test(tc, tests[k]);
