@@ -81,13 +81,14 @@ START_TEST(equilibrium_spectrum_in_solvent)
 END_TEST
 
 /* The paper's S* = 0.80, kappa/(kT R0) = 6.58 (Pe = 82) case, shortened: area and contour length
- * held within 1 %, no leaks, momentum balanced. With the paper's r_v = r0 a few particles slip
- * between two beads (see README); r_v = 1.5 r0 closes the gaps. */
+ * held within 1 %, no leaks, momentum balanced, at the paper's r_v = r0 with the default (normal)
+ * coupling. (With vesicle.coupling = paper particles slip between two beads here; see
+ * docs/limitations.md.) */
 START_TEST(paper_case_holds_area_length_and_membrane)
 {
     static const char PAPER[] =
         "[box]\ncells_x = 144\ncells_y = 44\n[solvent]\ndt = 0.016\n"
-        "[vesicle]\nreduced_area = 0.80\nbending = 6.58\ndisk_radius = 1.5\n"
+        "[vesicle]\nreduced_area = 0.80\nbending = 6.58\n"
         "[run]\nsteps = 6000\nsample_every = 200\ndiscard = 0\noutput = none\n";
     mpc_scene sc = test_scene(PAPER, NULL);
     mpc_sim *sim = sim_create((mpc_comm[]){comm_of(MPI_COMM_WORLD)}, &sc, PAPER, 0, NULL, 0, NULL);
