@@ -15,22 +15,30 @@ static volatile sig_atomic_t stop_signal = 0;
 void sim_request_stop(int signal_number) { stop_signal = signal_number; }
 
 /* The limit keeps a margin of 5 % (at most a minute) for the checkpoint. */
+/* why: the signal, CONTROL_TIME_LIMIT or CONTROL_TARGETS_MET. */
 int control_must_stop(mpc_sim *s, int *why)
 {
-    int flags[2] = {stop_signal, 0};
+    int flags[3] = {stop_signal, 0, 0};
     double limit = s->sc.max_hours * 3600.0;
     if (limit > 0 && s->rank == 0) {
         double margin = fmin(60.0, 0.05 * limit);
         flags[1] = comm_time() - s->wall_start > limit - margin;
     }
-    comm_max_int(&s->comm, flags, 2);
-    *why = flags[0] ? flags[0] : -1;
-    return flags[0] || flags[1];
+    if (s->rank == 0 && s->obs.ntargets && s->step >= s->sc.min_steps)
+        flags[2] = obs_targets_met(&s->obs, s->target_line, sizeof s->target_line);
+    comm_max_int(&s->comm, flags, 3);
+    *why = flags[0] ? flags[0] : flags[1] ? CONTROL_TIME_LIMIT : CONTROL_TARGETS_MET;
+    return flags[0] || flags[1] || flags[2];
 }
 
 void control_report_stop(const mpc_sim *s, int why)
 {
     const mpc_scene *sc = &s->sc;
+    if (why == CONTROL_TARGETS_MET) {
+        printf("target errors reached at step %ld of %ld (%s); checkpoint %s\n", s->step, sc->steps,
+               s->target_line, sc->checkpoint);
+        return;
+    }
     printf("stopped at step %ld of %ld (%s); checkpoint %s; continue with: mpcves run %s "
            "--restart %s\n",
            s->step, sc->steps,

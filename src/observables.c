@@ -299,6 +299,81 @@ mpc_series *obs_kept_series(mpc_observables *o, int i, char *name, size_t len)
     return NULL;
 }
 
+int obs_targets_parse(mpc_observables *o, const char *spec, char *err, size_t len)
+{
+    o->ntargets = 0;
+    if (!strcmp(spec, "none"))
+        return 0;
+    const char *p = spec;
+    while (*p) {
+        p += strspn(p, " \t,");
+        if (!*p)
+            break;
+        size_t n = strcspn(p, ",");
+        char item[128], name[96];
+        snprintf(item, sizeof item, "%.*s", (int)(n < 127 ? n : 127), p);
+        p += n;
+        char *colon = strchr(item, ':'), *end;
+        double target = colon ? strtod(colon + 1, &end) : NAN;
+        if (!colon || end == colon + 1 || *end || !(target > 0) || !isfinite(target)) {
+            snprintf(err, len, "[run] target_error: '%s' is not name:error with an error > 0, e.g. "
+                               "eta_intrinsic_stresslet:0.05", item);
+            return -1;
+        }
+        snprintf(name, sizeof name, "%.*s", (int)(colon - item), item);
+        char *dot = strchr(name, '.');
+        int k = 0;
+        if (dot) {
+            k = atoi(dot + 1);
+            *dot = '\0';
+        }
+        int id = -1;
+        for (int q = 0; q < OBS_COUNT; q++)
+            if (!strcmp(OBS[q].name, name))
+                id = q;
+        if (id < 0 || !o->active[id] || !o->series[id] || k < 0 || k >= o->width[id]) {
+            char kept[600] = "";
+            for (int q = 0; q < OBS_COUNT; q++)
+                if (o->series[q]) {
+                    size_t used = strlen(kept);
+                    snprintf(kept + used, sizeof kept - used, "%s%s%s", used ? ", " : "",
+                             OBS[q].name, o->width[q] > 1 ? ".k" : "");
+                }
+            snprintf(err, len, "[run] target_error: '%s%s%s' is not a mean this scene keeps; it "
+                               "keeps: %s", name, dot ? "." : "", dot ? dot + 1 : "", kept);
+            return -1;
+        }
+        if (o->ntargets == OBS_MAX_TARGETS) {
+            snprintf(err, len, "[run] target_error: at most %d targets", OBS_MAX_TARGETS);
+            return -1;
+        }
+        o->target[o->ntargets++] = (mpc_obs_target){id, k, target};
+    }
+    return 0;
+}
+
+int obs_targets_met(const mpc_observables *o, char *line, size_t len)
+{
+    int met = o->ntargets > 0;
+    line[0] = '\0';
+    for (int t = 0; t < o->ntargets; t++) {
+        const mpc_obs_target *g = &o->target[t];
+        const mpc_series *v = &o->series[g->id][g->k];
+        size_t k0 = obs_discarded(o, v->n), n = v->n - k0;
+        double e = n >= OBS_TARGET_MIN_SAMPLES ? stats_block_error(v->v + k0, n) : NAN;
+        met &= e < g->error;
+        char name[112];
+        if (o->width[g->id] > 1)
+            snprintf(name, sizeof name, "%s.%d", OBS[g->id].name, g->k);
+        else
+            snprintf(name, sizeof name, "%s", OBS[g->id].name);
+        size_t used = strlen(line);
+        snprintf(line + used, len - used, "%s%s +-%.4g %s %.4g", t ? ", " : "", name, e,
+                 e < g->error ? "<" : ">=", g->error);
+    }
+    return met;
+}
+
 void obs_print_table(FILE *out)
 {
     static const char *const WIDTH[] = {"[T]", "[T][2]", "[T][L_y]", "[T][2 (nmax+1)]",

@@ -57,6 +57,17 @@ typedef struct {
     double mean, err, sd, max_abs;
 } mpc_obs_stat;
 
+/* A target of run.target_error: the block error of component k of observable id. */
+typedef struct {
+    int id, k;
+    double error;
+} mpc_obs_target;
+
+#define OBS_MAX_TARGETS 8
+/* Fewest kept samples before a target may count as met: the block error needs several blocking
+ * levels (stats.h) before its plateau means anything. */
+#define OBS_TARGET_MIN_SAMPLES 64
+
 typedef struct {
     const mpc_scene *sc;
     int active[OBS_COUNT];
@@ -66,6 +77,8 @@ typedef struct {
     mpc_obs_stat *stat[OBS_COUNT]; /* per component, after obs_summarize (every rank) */
     int out_id[OBS_COUNT];      /* H5MD series handle, or -1 */
     int nmodes;
+    mpc_obs_target target[OBS_MAX_TARGETS];
+    int ntargets;
 } mpc_observables;
 
 /* Decides which observables scene sc needs; nmodes is the highest mode of the spectrum. Local. */
@@ -95,6 +108,13 @@ void obs_print_summary(const mpc_observables *o, FILE *out);
  * for index i < that number, its name (NAME, or NAME.k for component k) and series. */
 int obs_kept_count(const mpc_observables *o);
 mpc_series *obs_kept_series(mpc_observables *o, int i, char *name, size_t len);
+
+/* Parses run.target_error ("none", or "name:error[, name:error]..."; name.k for component k).
+ * Returns 0, or -1 with one line in err naming the bad entry. Local. */
+int obs_targets_parse(mpc_observables *o, const char *spec, char *err, size_t len);
+/* Rank 0: whether every target is met (each error below its target after at least
+ * OBS_TARGET_MIN_SAMPLES kept samples); line gets "name +-err < target, ..." for the message. */
+int obs_targets_met(const mpc_observables *o, char *line, size_t len);
 
 /* The table as markdown, for `mpcves observables` and docs/observables.md. */
 void obs_print_table(FILE *out);

@@ -112,6 +112,13 @@ static const key_spec KEYS[] = {
     {"run", "max_hours", K_REAL, "0", 0, 1e6, 0, 0, NULL, "h (wall clock)",
      "stop with a checkpoint before this much time has passed (0: no limit)", OFF(max_hours)},
 
+    {"run", "target_error", K_STRING, "none", 0, 0, 0, 0, NULL, "observable:error",
+     "stop (with a checkpoint, exit 0) once the block error of each named mean is below its target, "
+     "e.g. 'eta_intrinsic_stresslet:0.05, inclination:0.01' (names: mpcves observables; NAME.k for "
+     "component k); none: run all steps", OFF(target_error)},
+    {"run", "min_steps", K_LONG, "0", 0, 1e15, 0, 0, NULL, "steps",
+     "run.target_error is not checked before this step", OFF(min_steps)},
+
     {"run", "fields_every", K_LONG, "0", 0, 1e15, 0, 0, NULL, "steps",
      "write time-averaged flow fields (OUTPUT.fields.h5, OUTPUT.xdmf) every this many steps; "
      "0: none; a multiple of sample_every", OFF(fields_every)},
@@ -840,7 +847,8 @@ int scene_fingerprint(const mpc_scene *sc, char *buf, size_t len)
         const key_spec *ks = &KEYS[k];
         /* keys that may change between the legs of a run */
         static const char *const free_keys[] = {"steps", "output", "checkpoint", "checkpoint_every",
-                                                "max_hours", "progress_interval", NULL};
+                                                "max_hours", "progress_interval", "target_error",
+                                                "min_steps", NULL};
         int skip = 0;
         for (int f = 0; free_keys[f] && !strcmp(ks->section, "run"); f++)
             skip |= !strcmp(ks->name, free_keys[f]);

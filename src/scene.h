@@ -59,6 +59,8 @@ typedef struct {
     char checkpoint[512]; /* "auto": OUTPUT with .h5 -> .ckpt.h5; "none": never */
     long checkpoint_every; /* steps; 0: only at the end and when stopped */
     double max_hours;      /* wall-clock limit of this job; 0: none */
+    char target_error[512]; /* "name:error, ..." or "none" (observables.c parses it) */
+    long min_steps;        /* target_error is not checked before this step */
     long fields_every;     /* steps between flow-field slices; 0: no fields file */
 
     /* [vesicle]: present only if the scene has a [vesicle] section */
@@ -133,7 +135,8 @@ void scene_visit(const mpc_scene *scene, scene_visit_fn fn, void *user);
 void scene_value(const mpc_scene *scene, int k, char *buf, size_t len);
 
 /* "section.key=value" lines of every key that must not change across a restart (all but run.steps,
- * run.output, the checkpoint keys, run.max_hours and run.progress_interval). Returns -1 if buf is
+ * run.output, the checkpoint keys, run.max_hours, run.progress_interval, run.target_error and
+ * run.min_steps). Returns -1 if buf is
  * too short. */
 int scene_fingerprint(const mpc_scene *scene, char *buf, size_t len);
 

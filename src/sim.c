@@ -110,6 +110,8 @@ mpc_sim *sim_create(const mpc_comm *comm, const mpc_scene *sc, const char *scene
     if (sc->has_vesicle)
         vesicle_init(&s->ves, sc, &s->comm, s->rng.local, setup_steady_flow);
     sample_init(s);
+    if (obs_targets_parse(&s->obs, sc->target_error, err, sizeof err))
+        comm_fail_all(&s->comm, "%s: %s", sc->path, err);
     setup_fill_solvent(s);
 
     s->n_start = comm_sum_ll(&s->comm, (long long)s->sol.n);

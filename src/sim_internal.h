@@ -64,6 +64,7 @@ struct mpc_sim {
     long long leaks_max;
     /* End-of-run means every rank can read (sim_profile, sim_mode_spectrum). */
     double *profile_mean, *mode_mean, *mode_err, radius_mean;
+    char target_line[512]; /* rank 0: the target errors at the last check */
 
     /* Rank 0: the output file. */
     int have_output;
@@ -110,7 +111,8 @@ void report_banner(const mpc_sim *s);
 void report_progress(mpc_sim *s, double now);
 void report_summary(const mpc_sim *s, const mpc_results *r);
 
-/* control.c */
+/* control.c; a stop is for a signal (its number), or: */
+enum { CONTROL_TIME_LIMIT = -1, CONTROL_TARGETS_MET = -2 };
 int control_must_stop(mpc_sim *s, int *why); /* collective */
 void control_checkpoint(mpc_sim *s);       /* collective */
 void control_restart(mpc_sim *s, const char *path);

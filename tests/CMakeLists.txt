@@ -56,3 +56,5 @@ add_test(NAME hostile COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile.sh $<TARG
 set_tests_properties(hostile PROPERTIES TIMEOUT 900 PROCESSORS 2 LABELS shell)
 add_test(NAME fuzz COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR}/input)
 set_tests_properties(fuzz PROPERTIES TIMEOUT 900 PROCESSORS 2 LABELS shell)
+add_test(NAME target COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/target.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR})
+set_tests_properties(target PROPERTIES TIMEOUT 600 PROCESSORS 2 LABELS shell)
