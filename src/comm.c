@@ -18,6 +18,8 @@ enum {
 
 mpc_comm comm_world(void) { return comm_of(MPI_COMM_WORLD); }
 
+mpc_comm comm_self(void) { return comm_of(MPI_COMM_SELF); }
+
 mpc_comm comm_of(MPI_Comm comm)
 {
     mpc_comm c = {.comm = comm};

@@ -28,6 +28,8 @@ typedef enum { COMM_MIGRATE, COMM_HALO, COMM_KIND_COUNT } mpc_exchange_kind;
 /* Local. The world communicator of this process, or any other (tests run on MPI_COMM_SELF). */
 mpc_comm comm_world(void);
 mpc_comm comm_of(MPI_Comm comm);
+/* Local. This process alone (a calibration without communication). */
+mpc_comm comm_self(void);
 /* Local. Wall-clock seconds. */
 double comm_time(void);
 

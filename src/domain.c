@@ -9,6 +9,38 @@
 
 #define FIELDS 5 /* x, y, vx, vy, species */
 
+int domain_split(int cells_x, int size, int min_cols, double owner_load, int *col_start, char *err,
+                 size_t errlen)
+{
+    /* Equal work: (cells_x + owner_load) / size per rank, rank 0's columns reduced by owner_load
+     * (but never below min_cols, nor below an even share's half). */
+    double share = (cells_x + owner_load) / size;
+    int first = size > 1 ? (int)(share - owner_load + 0.5) : cells_x;
+    int floor_cols = min_cols > cells_x / (2 * size) ? min_cols : cells_x / (2 * size);
+    if (first < floor_cols)
+        first = floor_cols;
+    if (owner_load <= 0 || first > cells_x / size)
+        first = cells_x / size;
+    col_start[0] = 0;
+    for (int r = 1; r <= size; r++)
+        col_start[r] = first + (int)((long)(r - 1) * (cells_x - first) / (size - 1 > 0 ? size - 1 : 1));
+    if (size == 1)
+        col_start[1] = cells_x;
+    int narrowest = cells_x;
+    for (int r = 0; r < size; r++)
+        if (col_start[r + 1] - col_start[r] < narrowest)
+            narrowest = col_start[r + 1] - col_start[r];
+    if (size > 1 && narrowest < min_cols) {
+        snprintf(err, errlen,
+                 "box.cells_x = %d split over %d ranks gives slabs of %d columns, but a particle can "
+                 "cross up to %d columns in one step; use at most %d ranks, a longer box or a "
+                 "smaller solvent.dt",
+                 cells_x, size, narrowest, min_cols, cells_x / min_cols > 0 ? cells_x / min_cols : 1);
+        return -1;
+    }
+    return 0;
+}
+
 int domain_init(mpc_domain *d, const mpc_comm *comm, int cells_x, int min_cols, double owner_load, char *err,
                 size_t errlen)
 {
@@ -20,35 +52,10 @@ int domain_init(mpc_domain *d, const mpc_comm *comm, int cells_x, int min_cols, 
     d->left = (d->rank - 1 + d->size) % d->size;
     d->right = (d->rank + 1) % d->size;
     d->col_start = mpc_malloc((size_t)(d->size + 1) * sizeof *d->col_start);
-    /* Equal work: (cells_x + owner_load) / size per rank, rank 0's columns reduced by owner_load
-     * (but never below min_cols, nor below an even share's half). */
-    double share = (cells_x + owner_load) / d->size;
-    int first = d->size > 1 ? (int)(share - owner_load + 0.5) : cells_x;
-    int floor_cols = min_cols > cells_x / (2 * d->size) ? min_cols : cells_x / (2 * d->size);
-    if (first < floor_cols)
-        first = floor_cols;
-    if (owner_load <= 0 || first > cells_x / d->size)
-        first = cells_x / d->size;
-    d->col_start[0] = 0;
-    for (int r = 1; r <= d->size; r++)
-        d->col_start[r] = first + (int)((long)(r - 1) * (cells_x - first) / (d->size - 1 > 0 ? d->size - 1 : 1));
-    if (d->size == 1)
-        d->col_start[1] = cells_x;
+    int rc = domain_split(cells_x, d->size, min_cols, owner_load, d->col_start, err, errlen);
     d->col0 = d->col_start[d->rank];
     d->ncols = d->col_start[d->rank + 1] - d->col0;
-    int narrowest = cells_x;
-    for (int r = 0; r < d->size; r++)
-        if (d->col_start[r + 1] - d->col_start[r] < narrowest)
-            narrowest = d->col_start[r + 1] - d->col_start[r];
-    if (d->size > 1 && narrowest < min_cols) {
-        snprintf(err, errlen,
-                 "box.cells_x = %d split over %d ranks gives slabs of %d columns, but a particle can "
-                 "cross up to %d columns in one step; use at most %d ranks, a longer box or a "
-                 "smaller solvent.dt",
-                 cells_x, d->size, narrowest, min_cols, cells_x / min_cols > 0 ? cells_x / min_cols : 1);
-        return -1;
-    }
-    return 0;
+    return rc;
 }
 
 void domain_destroy(mpc_domain *d)

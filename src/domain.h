@@ -35,6 +35,9 @@ typedef struct {
 int domain_init(mpc_domain *d, const mpc_comm *comm, int cells_x, int min_cols, double owner_load, char *err,
                 size_t errlen);
 void domain_destroy(mpc_domain *d);
+/* Local. The split domain_init makes, for planning: col_start[0..size] (size + 1 entries). */
+int domain_split(int cells_x, int size, int min_cols, double owner_load, int *col_start, char *err,
+                 size_t errlen);
 
 /* Rank that owns shifted column col. */
 int domain_owner(const mpc_domain *d, int col);

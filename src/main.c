@@ -3,6 +3,7 @@
  *   mpcves run SCENE.ini [--set section.key=value]... [-o OUT.h5]
  *   mpcves keys        print every scene key with default, range, unit and meaning
  *   mpcves observables print every observable of the registry (name, path, shape, unit, ...)
+ *   mpcves plan SCENE  predicted cost and error bars (plan.c); mpcves bench: its calibration
  *
  * Rank 0 reads the scene file and broadcasts its text; every rank parses the same text, so a bad
  * scene stops every rank with the same verdict (printed once).
@@ -17,11 +18,15 @@
 #include "comm.h"
 #include "error.h"
 #include "observables.h"
+#include "plan.h"
 #include "scene.h"
 #include "sim.h"
 
 static const char USAGE[] =
     "usage: mpcves run SCENE.ini [--set section.key=value]... [-o OUT.h5] [--restart CKPT.h5] [--quiet]\n"
+    "       mpcves plan SCENE.ini [--set ...]... [--ranks N] [--target observable:error]...\n"
+    "                             [--calibration FILE]   (predicted cost and error bars)\n"
+    "       mpcves bench [--calibration FILE]   (measure this machine for plan, about 30 s)\n"
     "       mpcves keys          (list every scene key)\n"
     "       mpcves observables   (list every observable the output can hold)\n"
     "       mpcves --version\n";
@@ -61,60 +66,127 @@ static char *read_scene(const mpc_comm *comm, const char *path)
     return text;
 }
 
-static int cmd_run(int argc, char **argv)
+/* The command line after the command: the scene and the flags a command allows. */
+typedef struct {
+    const char *path, *restart, *calibration;
+    int verbose, nover, ranks, ntargets;
+    char **over, **targets;
+    char *output_override;
+} options;
+
+enum { OPT_RUN = 1, OPT_PLAN = 2, OPT_BENCH = 4 };
+
+static void parse_options(const mpc_comm *comm, int argc, char **argv, int command, options *o)
 {
-    mpc_comm world = comm_world();
-    const mpc_comm *comm = &world;
-    const char *path = NULL;
-    int verbose = 2, nover = 0;
-    char **over = mpc_calloc((size_t)argc + 1, sizeof *over);
-    char *output_override = NULL;
-    const char *restart = NULL;
+    memset(o, 0, sizeof *o);
+    o->verbose = 2;
+    o->ranks = comm->size;
+    o->calibration = getenv("MPCVES_CALIBRATION") ? getenv("MPCVES_CALIBRATION")
+                                                  : "mpcves-calibration.ini";
+    o->over = mpc_calloc((size_t)argc + 1, sizeof *o->over);
+    o->targets = mpc_calloc((size_t)argc + 1, sizeof *o->targets);
     for (int i = 2; i < argc; i++) {
-        if (!strcmp(argv[i], "--set") || !strcmp(argv[i], "-s")) {
-            if (i + 1 >= argc)
+        const char *a = argv[i];
+        int has_value = i + 1 < argc;
+        if ((!strcmp(a, "--set") || !strcmp(a, "-s")) && command != OPT_BENCH) {
+            if (!has_value)
                 comm_fail_all(comm, "--set needs an argument section.key=value, e.g. --set solvent.dt=0.1");
-            over[nover++] = argv[++i];
-        } else if (!strcmp(argv[i], "-o")) {
-            if (i + 1 >= argc)
+            o->over[o->nover++] = argv[++i];
+        } else if (!strcmp(a, "-o") && command == OPT_RUN) {
+            if (!has_value)
                 comm_fail_all(comm, "-o needs an output path, e.g. -o run.h5");
             size_t n = strlen(argv[i + 1]) + 16;
-            output_override = mpc_malloc(n);
-            snprintf(output_override, n, "run.output=%s", argv[++i]);
-        } else if (!strcmp(argv[i], "--restart")) {
-            if (i + 1 >= argc)
+            o->output_override = mpc_malloc(n);
+            snprintf(o->output_override, n, "run.output=%s", argv[++i]);
+        } else if (!strcmp(a, "--restart") && command == OPT_RUN) {
+            if (!has_value)
                 comm_fail_all(comm, "--restart needs a checkpoint file, e.g. --restart run.ckpt.h5");
-            restart = argv[++i];
-        } else if (!strcmp(argv[i], "--quiet")) {
-            verbose = 1;
-        } else if (argv[i][0] == '-' || path) {
-            comm_fail_all(comm, "unexpected argument '%s'\n%s", argv[i], USAGE);
+            o->restart = argv[++i];
+        } else if (!strcmp(a, "--quiet") && command == OPT_RUN) {
+            o->verbose = 1;
+        } else if (!strcmp(a, "--ranks") && command == OPT_PLAN) {
+            char *end;
+            long n = has_value ? strtol(argv[i + 1], &end, 10) : 0;
+            if (!has_value || *end || n < 1 || n > 1 << 20)
+                comm_fail_all(comm, "--ranks needs a number of ranks, e.g. --ranks 8");
+            o->ranks = (int)n;
+            i++;
+        } else if (!strcmp(a, "--target") && command == OPT_PLAN) {
+            if (!has_value || !strchr(argv[i + 1], ':'))
+                comm_fail_all(comm, "--target needs observable:error, e.g. --target inclination:0.01");
+            o->targets[o->ntargets++] = argv[++i];
+        } else if (!strcmp(a, "--calibration") && command != OPT_RUN) {
+            if (!has_value)
+                comm_fail_all(comm, "--calibration needs a file, e.g. --calibration calib.ini");
+            o->calibration = argv[++i];
+        } else if (a[0] == '-' || o->path || command == OPT_BENCH) {
+            comm_fail_all(comm, "unexpected argument '%s'\n%s", a, USAGE);
         } else {
-            path = argv[i];
+            o->path = a;
         }
     }
-    if (!path)
+    if (!o->path && command != OPT_BENCH)
         comm_fail_all(comm, "no scene file given\n%s", USAGE);
-    if (output_override)
-        over[nover++] = output_override;
+    if (o->output_override)
+        o->over[o->nover++] = o->output_override;
+}
 
-    char *text = read_scene(comm, path);
-    mpc_scene sc;
+static void free_options(options *o)
+{
+    free(o->output_override);
+    free(o->over);
+    free(o->targets);
+}
+
+/* Collective: reads and parses the scene of o, or stops every rank with its message. */
+static char *load_scene(const mpc_comm *comm, const options *o, mpc_scene *sc)
+{
+    char *text = read_scene(comm, o->path);
     char err[MPC_SCENE_ERRLEN];
-    if (scene_parse(path, text, nover, over, &sc, err, sizeof err))
+    if (scene_parse(o->path, text, o->nover, o->over, sc, err, sizeof err))
         comm_fail_all(comm, "%s", err);
+    return text;
+}
 
+static int cmd_run(const mpc_comm *comm, int argc, char **argv)
+{
+    options o;
+    parse_options(comm, argc, argv, OPT_RUN, &o);
+    mpc_scene sc;
+    char *text = load_scene(comm, &o, &sc);
     /* SIGUSR1 / SIGTERM (SLURM: --signal=USR1@120, or scancel): finish the step, checkpoint, exit 0 */
     signal(SIGUSR1, sim_request_stop);
     signal(SIGTERM, sim_request_stop);
-    mpc_sim *sim = sim_create(comm, &sc, text, nover, over, verbose, restart);
+    mpc_sim *sim = sim_create(comm, &sc, text, o.nover, o.over, o.verbose, o.restart);
     mpc_results res;
     sim_run(sim, &res);
     sim_destroy(&sim);
     free(text);
-    free(output_override);
-    free(over);
+    free_options(&o);
     return res.particles_start == res.particles_end && res.momentum_residual < 1e-8 ? 0 : 2;
+}
+
+static int cmd_plan(const mpc_comm *comm, int argc, char **argv)
+{
+    options o;
+    parse_options(comm, argc, argv, OPT_PLAN, &o);
+    mpc_scene sc;
+    char *text = load_scene(comm, &o, &sc);
+    int rc = plan_print(comm, &sc, o.ranks, o.ntargets, o.targets, o.calibration);
+    comm_bcast(comm, &rc, sizeof rc, 0);
+    free(text);
+    free_options(&o);
+    return rc;
+}
+
+static int cmd_bench(const mpc_comm *comm, int argc, char **argv)
+{
+    options o;
+    parse_options(comm, argc, argv, OPT_BENCH, &o);
+    int rc = plan_bench(comm, o.calibration);
+    comm_bcast(comm, &rc, sizeof rc, 0);
+    free_options(&o);
+    return rc;
 }
 
 int main(int argc, char **argv)
@@ -123,7 +195,11 @@ int main(int argc, char **argv)
     mpc_comm world = comm_world();
     int rank = world.rank, rc = 0;
     if (argc >= 2 && !strcmp(argv[1], "run")) {
-        rc = cmd_run(argc, argv);
+        rc = cmd_run(&world, argc, argv);
+    } else if (argc >= 2 && !strcmp(argv[1], "plan")) {
+        rc = cmd_plan(&world, argc, argv);
+    } else if (argc >= 2 && !strcmp(argv[1], "bench")) {
+        rc = cmd_bench(&world, argc, argv);
     } else if (argc >= 2 && !strcmp(argv[1], "keys")) {
         if (rank == 0)
             scene_print_keys(stdout);

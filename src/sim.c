@@ -63,28 +63,26 @@ static void open_output(mpc_sim *s, const char *scene_text, int nover, char *con
     obs_open_output(&s->obs, &s->out);
 }
 
-/* The stages this scene runs, in the order of a step. */
-static void build_stages(mpc_sim *s)
+int sim_stages(const mpc_scene *sc, int *ids)
 {
-    const mpc_scene *sc = &s->sc;
     int n = 0;
     if (sc->has_vesicle) {
-        s->stages[n++] = TIMER_MEMBRANE;
-        s->stages[n++] = TIMER_HANDOFF;
+        ids[n++] = TIMER_MEMBRANE;
+        ids[n++] = TIMER_HANDOFF;
     }
-    s->stages[n++] = TIMER_STREAM;
-    s->stages[n++] = TIMER_MIGRATE;
+    ids[n++] = TIMER_STREAM;
+    ids[n++] = TIMER_MIGRATE;
     if (sc->has_vesicle)
-        s->stages[n++] = TIMER_COUPLE;
-    s->stages[n++] = TIMER_BIN;
-    s->stages[n++] = TIMER_COLLIDE;
-    s->stages[n++] = TIMER_OBSERVE;
-    if (s->have_fields)
-        s->stages[n++] = TIMER_FIELDS;
-    s->stages[n++] = TIMER_OUTPUT;
+        ids[n++] = TIMER_COUPLE;
+    ids[n++] = TIMER_BIN;
+    ids[n++] = TIMER_COLLIDE;
+    ids[n++] = TIMER_OBSERVE;
+    if (sc->fields_every > 0 && strcmp(sc->output, "none"))
+        ids[n++] = TIMER_FIELDS;
+    ids[n++] = TIMER_OUTPUT;
     if (strcmp(sc->checkpoint, "none"))
-        s->stages[n++] = TIMER_CHECKPOINT; /* run by sim_run between steps */
-    s->nstages = n;
+        ids[n++] = TIMER_CHECKPOINT; /* run by sim_run between steps */
+    return n;
 }
 
 mpc_sim *sim_create(const mpc_comm *comm, const mpc_scene *sc, const char *scene_text,
@@ -128,7 +126,7 @@ mpc_sim *sim_create(const mpc_comm *comm, const mpc_scene *sc, const char *scene
         if (!restart) /* a restart reopens it for appending, in control_restart */
             fields_open(&s->fields, &s->comm, sc, &s->dom, s->fields_file, -1);
     }
-    build_stages(s);
+    s->nstages = sim_stages(sc, s->stages);
     if (restart)
         control_restart(s, restart);
     open_output(s, scene_text, noverrides, overrides, restart != NULL);
@@ -274,6 +272,7 @@ void sim_run(mpc_sim *s, mpc_results *res)
         h5md_flush(&s->out);
     if (s->verbose && s->rank == 0)
         report_summary(s, res);
+    timers_average(&s->timers, &s->comm, res->stage_seconds);
     if (s->verbose)
         timers_report(&s->timers, &s->comm, s->stages, s->nstages, res->updates, stdout);
 }

@@ -9,6 +9,7 @@
 #include "checkpoint.h"
 #include "fields.h"
 #include "observables.h"
+#include "setup.h"
 #include "sim.h"
 #include "vesicle.h"
 
@@ -82,10 +83,7 @@ struct mpc_sim {
     size_t skip_capacity;
 };
 
-/* setup.c */
-double setup_steady_flow(const mpc_scene *sc, double y);
-int setup_max_columns_per_step(const mpc_scene *sc);
-double setup_owner_load(const mpc_scene *sc);
+/* setup.c (and setup.h) */
 void setup_fill_solvent(mpc_sim *s);
 void setup_total_momentum(const mpc_sim *s, double p[2]);
 

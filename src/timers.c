@@ -27,3 +27,12 @@ void timers_report(const mpc_timers *t, const mpc_comm *c, const int *ids, int n
     fprintf(out, "  %-16s %10s %10.3f %10s  100.0%%   %12.4g\n", "loop", "", loop, "",
             loop > 0 ? updates / size / loop : 0);
 }
+
+void timers_average(const mpc_timers *t, const mpc_comm *c, double avg[TIMER_COUNT])
+{
+    for (int k = 0; k < TIMER_COUNT; k++)
+        avg[k] = t->total[k];
+    comm_sum_double(c, avg, TIMER_COUNT);
+    for (int k = 0; k < TIMER_COUNT; k++)
+        avg[k] /= c->size;
+}

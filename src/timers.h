@@ -35,6 +35,9 @@ static inline void timer_stop(mpc_timers *t, mpc_timer_id id)
     t->total[id] += comm_time() - t->started[id];
 }
 
+/* Collective. The mean over ranks of each timer, on every rank. */
+void timers_average(const mpc_timers *t, const mpc_comm *c, double avg[TIMER_COUNT]);
+
 /* Collective. Rank 0 prints a table of the n timers in ids: per stage min/avg/max seconds over
  * ranks, share of the loop, and particle updates per second per core (updates = particles x steps
  * over all ranks). */

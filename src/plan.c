@@ -1,0 +1,264 @@
+/* plan.c — what a run will cost before it runs: `mpcves bench` measures this machine,
+ * `mpcves plan` predicts a scene's time and error bars from that measurement.
+ *
+ * Cost model (per collision step, on N ranks):
+ *     t_step = (N_s c_solvent + N_p n_sub c_bead + N_p c_couple) / N,
+ * c_solvent the solvent stages' cost per particle and step (stream, migrate, bin, collide,
+ * observe, output; measured on the bench's ranks, so it includes their communication), c_bead
+ * the membrane's cost per bead and substep, c_couple the scattering per bead and step (both
+ * measured on one rank, where no stage waits for another rank). The owner's narrower slab (domain.c) spreads the serial membrane over the ranks; where
+ * the owner's membrane alone exceeds a rank's share, the prediction is optimistic and plan says so.
+ *
+ * Error models (T the run's length after run.discard):
+ *   eta:      the Green-Kubo bound of a T-long mean of the wall stress of the channel (area V),
+ *             Var = 2 eta kT / (V T), divided by the shear rate;
+ *   eta_I (wall stress): that error over eta_out phi;
+ *   eta_I (stresslet), Theta, A: err = rate / sqrt(T / tau_c), the rates measured on shipped
+ *             scenes (RATES below names the run each comes from).
+ */
+#include "plan.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "domain.h"
+#include "error.h"
+#include "setup.h"
+#include "sim.h"
+
+/* Error rates per sqrt(tau_c), from block errors of shipped runs (docs/plan.md). */
+static const struct {
+    const char *name, *from;
+    double rate;
+} RATES[] = {
+    {"eta_intrinsic_stresslet", "input/vesicle_demo.ini, 16.5 tau_c: 0.088", 0.088 * 4.057},
+    {"inclination", "input/paper_S0.80_k6.58.ini, 45.2 tau_c: 0.027 rad", 0.027 * 6.723},
+    {"asphericity", "input/paper_S0.80_k6.58.ini, 45.2 tau_c: 0.0008", 0.0008 * 6.723},
+};
+
+typedef struct {
+    double solvent_ns, bead_ns, couple_ns; /* per particle step, bead substep, bead step */
+    int ranks;
+    char when[64], host[64];
+} calibration;
+
+static const char BENCH_SOLVENT[] =
+    "[box]\ncells_x = 144\ncells_y = 44\n[solvent]\ndensity = 10\ndt = 0.016\n[walls]\n"
+    "velocity = 0.3\n[run]\nsteps = 600\nsample_every = 100\noutput = none\n";
+static const char BENCH_VESICLE[] =
+    "[box]\ncells_x = 32\ncells_y = 16\n[solvent]\ndensity = 10\ndt = 0.015\n[vesicle]\n"
+    "radius = 3\nbeads = 96\nsubsteps = 16\narea_stiffness = 0.05\n[run]\nsteps = 1500\n"
+    "sample_every = 100\noutput = none\n";
+
+static mpc_results bench_one(const mpc_comm *c, const char *name, const char *text)
+{
+    mpc_scene sc;
+    char err[MPC_SCENE_ERRLEN];
+    if (scene_parse(name, text, 0, NULL, &sc, err, sizeof err))
+        MPC_DIE("built-in bench scene refused: %s", err);
+    mpc_sim *sim = sim_create(c, &sc, text, 0, NULL, 0, NULL);
+    mpc_results r;
+    sim_run(sim, &r);
+    sim_destroy(&sim);
+    return r;
+}
+
+static double solvent_seconds(const mpc_results *r)
+{
+    static const int ids[] = {TIMER_STREAM, TIMER_MIGRATE, TIMER_BIN, TIMER_COLLIDE, TIMER_OBSERVE,
+                              TIMER_OUTPUT};
+    double t = 0;
+    for (size_t k = 0; k < sizeof ids / sizeof ids[0]; k++)
+        t += r->stage_seconds[ids[k]];
+    return t;
+}
+
+int plan_bench(const mpc_comm *c, const char *path)
+{
+    double t0 = comm_time();
+    mpc_results sol = bench_one(c, "bench: solvent", BENCH_SOLVENT);
+    mpc_results ves;
+    if (c->rank == 0) {
+        mpc_comm self = comm_self();
+        ves = bench_one(&self, "bench: vesicle", BENCH_VESICLE);
+    }
+    comm_bcast(c, &ves, sizeof ves, 0);
+    /* per core: a rank holds particles_start / size particles */
+    double per_rank = (double)sol.particles_start / c->size;
+    calibration cal = {.ranks = c->size};
+    cal.solvent_ns = 1e9 * solvent_seconds(&sol) / (per_rank * (double)sol.step);
+    cal.bead_ns = 1e9 * ves.stage_seconds[TIMER_MEMBRANE] / (96.0 * 16.0 * ves.step);
+    cal.couple_ns = 1e9 * ves.stage_seconds[TIMER_COUPLE] / (96.0 * ves.step);
+    if (c->rank)
+        return 0;
+    time_t now = time(NULL);
+    strftime(cal.when, sizeof cal.when, "%Y-%m-%d %H:%M UTC", gmtime(&now));
+    if (gethostname(cal.host, sizeof cal.host))
+        snprintf(cal.host, sizeof cal.host, "unknown");
+    FILE *f = fopen(path, "w");
+    if (!f) {
+        fprintf(stderr, "mpcves: error: cannot write the calibration %s; give a writable path with "
+                        "--calibration FILE\n", path);
+        return 1;
+    }
+    fprintf(f, "# mpcves calibration (calibrate on an idle node: the costs are wall-clock times)\n");
+    fprintf(f, "# written by mpcves bench on %s, %s, %d rank%s (%.0f s)\n",
+            cal.host, cal.when, c->size, c->size > 1 ? "s" : "", comm_time() - t0);
+    fprintf(f, "solvent_ns_per_particle_step = %.6g\nmembrane_ns_per_bead_substep = %.6g\n"
+               "couple_ns_per_bead_step = %.6g\nranks = %d\nwhen = %s\nhost = %s\n",
+            cal.solvent_ns, cal.bead_ns, cal.couple_ns, cal.ranks, cal.when, cal.host);
+    fclose(f);
+    printf("calibration written to %s: solvent %.4g ns per particle step, membrane %.4g ns per "
+           "bead substep, couple %.4g ns per bead step (%d rank%s)\n",
+           path, cal.solvent_ns, cal.bead_ns, cal.couple_ns, c->size, c->size > 1 ? "s" : "");
+    return 0;
+}
+
+static int read_calibration(const char *path, calibration *cal)
+{
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return -1;
+    char line[256];
+    int found = 0;
+    memset(cal, 0, sizeof *cal);
+    while (fgets(line, sizeof line, f)) {
+        line[strcspn(line, "\n")] = '\0';
+        char *eq = strstr(line, " = ");
+        if (line[0] == '#' || !eq)
+            continue;
+        *eq = '\0';
+        const char *v = eq + 3;
+        if (!strcmp(line, "solvent_ns_per_particle_step"))
+            found += sscanf(v, "%lf", &cal->solvent_ns) == 1;
+        else if (!strcmp(line, "membrane_ns_per_bead_substep"))
+            found += sscanf(v, "%lf", &cal->bead_ns) == 1;
+        else if (!strcmp(line, "couple_ns_per_bead_step"))
+            found += sscanf(v, "%lf", &cal->couple_ns) == 1;
+        else if (!strcmp(line, "ranks"))
+            found += sscanf(v, "%d", &cal->ranks) == 1;
+        else if (!strcmp(line, "when"))
+            snprintf(cal->when, sizeof cal->when, "%s", v);
+        else if (!strcmp(line, "host"))
+            snprintf(cal->host, sizeof cal->host, "%s", v);
+    }
+    fclose(f);
+    return found == 4 && cal->solvent_ns > 0 ? 0 : -1;
+}
+
+static double rate_of(const char *name)
+{
+    for (size_t k = 0; k < sizeof RATES / sizeof RATES[0]; k++)
+        if (!strcmp(RATES[k].name, name))
+            return RATES[k].rate;
+    return NAN;
+}
+
+/* Prints one predicted error and, for a target, the run it needs. */
+static void predict(const char *label, const char *name, double err, double T, double tstep,
+                    double dt, int ranks, int ntargets, char *const *targets)
+{
+    printf("  %-34s +- %.3g after the run\n", label, err);
+    for (int t = 0; t < ntargets; t++) {
+        size_t n = strcspn(targets[t], ":");
+        if (strlen(name) != n || strncmp(targets[t], name, n) || !targets[t][n])
+            continue;
+        double want = atof(targets[t] + n + 1);
+        if (!(want > 0))
+            continue;
+        double Tneed = T * (err / want) * (err / want), steps = Tneed / dt;
+        printf("    target +- %g: about %.3g steps (%.3g time units), %.3g core-hours on %d rank%s\n",
+               want, steps, Tneed, steps * tstep * ranks / 3600.0, ranks, ranks > 1 ? "s" : "");
+    }
+}
+
+int plan_print(const mpc_comm *c, const mpc_scene *sc, int ranks, int ntargets,
+               char *const *targets, const char *calibration_path)
+{
+    if (c->rank)
+        return 0;
+    const mpc_derived *d = &sc->derived;
+    int *cols = mpc_malloc((size_t)(ranks + 1) * sizeof *cols);
+    char err[MPC_SCENE_ERRLEN];
+    if (domain_split(sc->cells_x, ranks, setup_max_columns_per_step(sc), setup_owner_load(sc), cols,
+                     err, sizeof err)) {
+        fprintf(stderr, "mpcves: error: %s: %s\n", sc->path, err);
+        free(cols);
+        return 1;
+    }
+    double phys = scene_physical_memory();
+    if (scene_memory_check(sc, ranks, ranks, phys, err, sizeof err))
+        printf("warning: %s: %s (if all %d ranks share one node)\n", sc->path, err, ranks);
+
+    double area = (double)sc->cells_x * sc->cells_y, particles = sc->density * area;
+    printf("plan for %s on %d rank%s\n", sc->path, ranks, ranks > 1 ? "s" : "");
+    printf("  box %d x %d cells, %.0f particles, dt = %g, %ld steps; slabs of", sc->cells_x,
+           sc->cells_y, particles, sc->dt, sc->steps);
+    for (int r = 0; r < ranks; r++)
+        printf("%s%d", r ? "/" : " ", cols[r + 1] - cols[r]);
+    printf(" columns; memory about %.3g MB per rank\n", scene_memory_estimate(sc, ranks) / 1e6);
+    free(cols);
+    if (sc->walls_enabled)
+        printf("  v_wall = %.5g, shear rate %.5g, Ma = %.4f, eta (formula) = %.5g\n", sc->wall_velocity,
+               d->gamma_dot, d->mach, d->eta_formula);
+    int stages[TIMER_COUNT], ns = sim_stages(sc, stages);
+    printf("  stages:");
+    for (int k = 0; k < ns; k++)
+        printf(" %s", TIMER_NAMES[stages[k]]);
+    printf("\n");
+    if (sc->has_vesicle)
+        printf("  Re = %.4f, Ma = %.4f, Pe = %.3g, tau_c = %.5g = %.0f steps; omega dt_p = %.3f "
+               "(%s mode; stable below 2, accurate below 0.5: margin %.2fx)\n",
+               d->reynolds, d->mach, d->peclet, d->tau_c, d->tau_c / sc->dt, d->omega_dtp,
+               d->omega_mode, 0.5 / d->omega_dtp);
+
+    calibration cal;
+    if (read_calibration(calibration_path, &cal)) {
+        printf("  no calibration in %s: run `mpirun -n %d mpcves bench --calibration %s` (about 30 s) "
+               "for the time predictions\n", calibration_path, ranks, calibration_path);
+        return 0;
+    }
+    double beads = sc->has_vesicle ? sc->beads : 0, substeps = sc->has_vesicle ? sc->substeps : 0;
+    double owner = 1e-9 * beads * (substeps * cal.bead_ns + cal.couple_ns);
+    double tstep = (1e-9 * particles * cal.solvent_ns) / ranks + owner / ranks;
+    printf("  cost model from %s (%s, %s, %d rank%s): %.4g ns per particle step, %.4g ns per bead "
+           "substep\n", calibration_path, cal.host, cal.when, cal.ranks, cal.ranks > 1 ? "s" : "",
+           cal.solvent_ns, cal.bead_ns);
+    if (ranks > 1 && owner > tstep)
+        printf("  note: the owner's membrane alone (%.3g ms per step) exceeds a rank's share; the "
+               "times below are optimistic: use fewer ranks\n", 1e3 * owner);
+    double run_s = tstep * sc->steps;
+    printf("  predicted: %.3g ms per step, %.3g s per run (%.3g core-hours)", 1e3 * tstep, run_s,
+           run_s * ranks / 3600.0);
+    if (sc->has_vesicle)
+        printf(", %.3g s per tau_c", tstep * d->tau_c / sc->dt);
+    printf("\n");
+
+    double T = sc->steps * sc->dt * (1 - sc->discard);
+    printf("predicted error bars after %.4g time units%s (models: docs/plan.md):\n", T,
+           sc->has_vesicle ? "" : "");
+    if (d->gamma_dot != 0) {
+        double eta = sc->has_vesicle ? d->eta_out : d->eta_formula;
+        double err_eta = sqrt(2 * eta * sc->kT / (area * T)) / fabs(d->gamma_dot);
+        predict("eta (Green-Kubo bound)", "viscosity", err_eta, T, tstep, sc->dt, ranks, ntargets,
+                targets);
+        if (sc->has_vesicle)
+            predict("<eta_I> (wall stress)", "eta_intrinsic", err_eta / (d->eta_out * d->phi), T,
+                    tstep, sc->dt, ranks, ntargets, targets);
+    }
+    if (sc->has_vesicle) {
+        double tc = T / d->tau_c;
+        predict("<eta_I> (stresslet)", "eta_intrinsic_stresslet",
+                rate_of("eta_intrinsic_stresslet") / sqrt(tc), T, tstep, sc->dt, ranks, ntargets,
+                targets);
+        predict("<Theta> [rad]", "inclination", rate_of("inclination") / sqrt(tc), T, tstep, sc->dt,
+                ranks, ntargets, targets);
+        predict("<A>", "asphericity", rate_of("asphericity") / sqrt(tc), T, tstep, sc->dt, ranks,
+                ntargets, targets);
+    }
+    return 0;
+}

@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# mpcves plan: prints its figures for every shipped scene and exits 0; refuses what `run` refuses,
+# with the same first line; the paper case's Pe is 82.7; a calibration gives time predictions and
+# a target gives the run it needs. Usage: plan.sh MPCVES MPIEXEC SRC
+set -u
+mpcves=$1 mpiexec=$2 src=$3
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+work=$(mktemp -d); trap 'rm -rf "$work"' EXIT; cd "$work"
+fails=0
+ok() { echo "ok:   $*"; }
+bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
+
+for scene in "$src"/input/*.ini; do
+    name=$(basename "$scene")
+    if timeout 60 "$mpcves" plan "$scene" --ranks 2 --calibration none.ini > out.txt 2> err.txt &&
+       grep -q "^plan for $scene on 2 ranks" out.txt && grep -q "stages: " out.txt &&
+       grep -q "no calibration in none.ini" out.txt && [ ! -s err.txt ]; then
+        ok "plan $name"
+    else
+        bad "plan $name"; cat out.txt err.txt | head -5
+    fi
+done
+if grep -q "Pe = 82.7," <(timeout 60 "$mpcves" plan "$src/input/paper_S0.80_k6.58.ini" 2>&1); then
+    ok "paper case Pe = 82.7"
+else
+    bad "paper case Pe"
+fi
+
+# the same refusals as run: a bad value, an unknown key, a paper limit, too many ranks
+cases=("--set solvent.dt=-1" "--set solvent.densty=10" "--set vesicle.reduced_shear_rate=50"
+       "--set box.cells_x=40 --set solvent.dt=1")
+ranks=(1 1 1 8)
+for k in "${!cases[@]}"; do
+    read -r -a extra <<< "${cases[$k]}"
+    scene=$src/input/vesicle_demo.ini
+    [ $k -eq 3 ] && scene=$src/input/demo.ini
+    timeout 60 "$mpiexec" -n "${ranks[$k]}" "$mpcves" run "$scene" "${extra[@]}" -o r.h5 > /dev/null 2> run.txt
+    timeout 60 "$mpcves" plan "$scene" --ranks "${ranks[$k]}" "${extra[@]}" > /dev/null 2> plan.txt
+    rc=$?
+    want=$(grep -m1 '^mpcves: error' run.txt)
+    if [ $rc -ne 0 ] && [ -n "$want" ] && [ "$(head -1 plan.txt)" = "$want" ]; then
+        ok "refuses like run: ${cases[$k]}"
+    else
+        bad "refusal differs for ${cases[$k]} (rc $rc): run '$want', plan '$(head -1 plan.txt)'"
+    fi
+done
+
+# with a (hand-written) calibration: time per tau_c and the run a target needs
+cat > cal.ini <<'CAL'
+solvent_ns_per_particle_step = 60
+membrane_ns_per_bead_substep = 20
+couple_ns_per_bead_step = 500
+ranks = 2
+when = test
+host = test
+CAL
+timeout 60 "$mpcves" plan "$src/input/paper_S0.80_k6.58.ini" --ranks 2 --calibration cal.ini \
+    --target inclination:0.01 > out.txt 2>&1
+# 63360 particles x 60 ns / 2 + 480 x (64 x 20 + 500) ns / 2 = 2.328 ms per step
+if grep -q "predicted: 2.33 ms per step" out.txt && grep -q "target +- 0.01: about" out.txt; then
+    ok "time prediction and target from a calibration"
+else
+    bad "calibrated plan"; cat out.txt | head -20
+fi
+[ $fails -eq 0 ] && echo "plan: all passed" || echo "plan: $fails failed"
+[ $fails -eq 0 ]
