@@ -1,6 +1,7 @@
 /* main.c — the mpcves command line.
  *
  *   mpcves run SCENE.ini [--set section.key=value]... [-o OUT.h5]
+ *   mpcves reference SCENE.ini [...]  measure the scene's eta_out (reference.c)
  *   mpcves keys        print every scene key with default, range, unit and meaning
  *   mpcves observables print every observable of the registry (name, path, shape, unit, ...)
  *   mpcves plan SCENE  predicted cost and error bars (plan.c); mpcves bench: its calibration
@@ -19,6 +20,7 @@
 #include "error.h"
 #include "observables.h"
 #include "plan.h"
+#include "reference.h"
 #include "scene.h"
 #include "sim.h"
 
@@ -27,6 +29,8 @@ static const char USAGE[] =
     "       mpcves plan SCENE.ini [--set ...]... [--ranks N] [--target observable:error]...\n"
     "                             [--calibration FILE]   (predicted cost and error bars)\n"
     "       mpcves bench [--calibration FILE]   (measure this machine for plan, about 30 s)\n"
+    "       mpcves reference SCENE.ini [--set section.key=value]... [-o REF.h5] [--target-error E]\n"
+    "                        [--wall-velocity V] [--max-steps N] [--quiet]   (measure eta_out)\n"
     "       mpcves keys          (list every scene key)\n"
     "       mpcves observables   (list every observable the output can hold)\n"
     "       mpcves --version\n";
@@ -145,6 +149,8 @@ static char *load_scene(const mpc_comm *comm, const options *o, mpc_scene *sc)
     char err[MPC_SCENE_ERRLEN];
     if (scene_parse(o->path, text, o->nover, o->over, sc, err, sizeof err))
         comm_fail_all(comm, "%s", err);
+    if (sc->eta_out_file[0]) /* vesicle.eta_out = REF.h5 */
+        reference_apply(comm, o->path, text, o->nover, o->over, sc);
     return text;
 }
 
@@ -200,6 +206,8 @@ int main(int argc, char **argv)
         rc = cmd_plan(&world, argc, argv);
     } else if (argc >= 2 && !strcmp(argv[1], "bench")) {
         rc = cmd_bench(&world, argc, argv);
+    } else if (argc >= 2 && !strcmp(argv[1], "reference")) {
+        rc = reference_command(&world, argc, argv, read_scene);
     } else if (argc >= 2 && !strcmp(argv[1], "keys")) {
         if (rank == 0)
             scene_print_keys(stdout);

@@ -7,6 +7,18 @@
 
 #include "sim_internal.h"
 
+/* Where eta_out came from, for the banner and the summary. */
+static const char *eta_out_source(const mpc_scene *sc)
+{
+    static char buf[600];
+    if (sc->derived.eta_out_from_formula)
+        return "formula";
+    if (!sc->eta_out_file[0])
+        return "scene";
+    snprintf(buf, sizeof buf, "reference %s, +- %.3g", sc->eta_out_file, sc->eta_out_error);
+    return buf;
+}
+
 void report_banner(const mpc_sim *s)
 {
     const mpc_scene *sc = &s->sc;
@@ -32,7 +44,7 @@ void report_banner(const mpc_sim *s)
                sc->radius, sc->reduced_area, sc->beads, sc->derived.r0, sc->derived.rv,
                sc->viscosity_contrast, sc->derived.kappa, sc->bending);
         printf("  eta_out = %.5g (%s), gamma_dot* = %g -> gamma_dot = %.5g, v_wall = %.5g\n",
-               sc->derived.eta_out, sc->derived.eta_out_from_formula ? "formula" : "scene", sc->reduced_shear_rate,
+               sc->derived.eta_out, eta_out_source(sc), sc->reduced_shear_rate,
                sc->derived.gamma_dot, sc->wall_velocity);
         printf("  Re = %.4f, Ma = %.4f, Pe = %.4g, tau_c = %.5g = %.0f steps, phi = %.4f\n",
                sc->derived.reynolds, sc->derived.mach, sc->derived.peclet, sc->derived.tau_c, sc->derived.tau_c / sc->dt, sc->derived.phi);
@@ -89,7 +101,7 @@ void report_summary(const mpc_sim *s, const mpc_results *r)
                "scattering events\n",
                sc->steps * (1 - sc->discard) * sc->dt / sc->derived.tau_c, r->eta_intrinsic,
                r->eta_intrinsic_err, r->eta_intrinsic_s, r->eta_intrinsic_s_err, sc->derived.eta_out,
-               sc->derived.eta_out_from_formula ? "formula" : "scene",
+               eta_out_source(sc),
                sc->kT * sc->derived.r0 * sc->derived.r0 / sc->bond_stiffness, r->scatter_events);
     printf("self-check: particles %lld -> %lld (%s); momentum balance residual %.2e sqrt(N kT) (%s)",
            r->particles_start, r->particles_end,

@@ -32,8 +32,10 @@
 #include "solvent.h"
 #include "theory.h"
 
-typedef enum { K_INT, K_LONG, K_REAL, K_REAL_AUTO, K_BOOL, K_STRING, K_ENUM } key_kind;
-/* K_REAL_AUTO: a real, or 'auto' (stored as NaN) for a value the program derives. */
+typedef enum { K_INT, K_LONG, K_REAL, K_REAL_AUTO, K_BOOL, K_STRING, K_ENUM, K_REAL_FILE } key_kind;
+/* K_REAL_AUTO: a real, or 'auto' (stored as NaN) for a value the program derives.
+ * K_REAL_FILE: the same, or the path of a file that holds the value (vesicle.eta_out: a reference
+ * file of `mpcves reference`), kept in mpc_scene.eta_out_file; the driver reads the file. */
 
 typedef struct {
     const char *section, *name;
@@ -146,11 +148,13 @@ static const key_spec KEYS[] = {
      "initial centre x (auto: L_x / 2)", OFF(x0)},
     {"vesicle", "y0", K_REAL_AUTO, "auto", -1e9, 1e9, 0, 0, NULL, "cells",
      "initial centre height (auto: L_y / 2)", OFF(y0)},
-    {"vesicle", "eta_out", K_REAL_AUTO, "auto", 0, 1e9, 1, 0, NULL, "m_out/time",
-     "reference outer viscosity, e.g. from a matching solvent run (auto: the formula)",
+    {"vesicle", "eta_out", K_REAL_FILE, "auto", 0, 1e9, 1, 0, NULL, "m_out/time",
+     "outer viscosity for gamma_dot, tau_c and eta_I: auto (the formula), a number, or a reference "
+     "file REF.h5 of `mpcves reference` (its eta_out and error; its solvent keys must match)",
      OFF(eta_out_given)},
     {"vesicle", "eta_out_error", K_REAL, "0", 0, 1e9, 0, 0, NULL, "m_out/time",
-     "error bar of vesicle.eta_out; it enters the error bar of <eta_I>", OFF(eta_out_error)},
+     "error bar of a numeric vesicle.eta_out; it enters the error bars of <eta_I>",
+     OFF(eta_out_error)},
     {"vesicle", "modes", K_INT, "16", 2, 1e4, 0, 0, NULL, "-",
      "highest Fourier mode of the shape spectrum", OFF(modes)},
     {"vesicle", "disk_radius", K_REAL, "1", 0.5, 5, 0, 0, NULL, "r0",
@@ -179,6 +183,7 @@ typedef struct {
     int has_vesicle; /* the text has a [vesicle] header or a vesicle.* override */
     int line[NKEYS]; /* line of the file that set each key (0: not from the file) */
     int cur_line;    /* line being parsed (0: not in the file) */
+    const mpc_eta_reference *ref; /* the values of the file vesicle.eta_out names, or NULL */
 } parse_state;
 
 static int given(const parse_state *ps, const char *section, const char *name);
@@ -213,6 +218,8 @@ static int find_key(const char *section, const char *name)
             return k;
     return -1;
 }
+
+int scene_key_index(const char *section, const char *name) { return find_key(section, name); }
 
 static int section_known(const char *section)
 {
@@ -448,6 +455,10 @@ static void describe_range(const key_spec *ks, char *buf, size_t len)
 {
     switch (ks->kind) {
     case K_BOOL: snprintf(buf, len, "true or false"); return;
+    case K_REAL_FILE:
+        snprintf(buf, len, "auto, a real in %c%.10g, %.10g%c, or a file path", ks->min_open ? '(' : '[',
+                 ks->min, ks->max, ks->max_open ? ')' : ']');
+        return;
     case K_REAL_AUTO:
         if (ks->min <= -1e9 && ks->max >= 1e9)
             snprintf(buf, len, "auto or a real");
@@ -566,12 +577,21 @@ static void convert(parse_state *ps, int k, mpc_scene *sc)
         return;
     }
     double v;
-    if (ks->kind == K_REAL_AUTO && !strcmp(s_full, "auto")) {
+    if ((ks->kind == K_REAL_AUTO || ks->kind == K_REAL_FILE) && !strcmp(s_full, "auto")) {
         *(double *)field = NAN;
         return;
     }
-    int real = ks->kind == K_REAL || ks->kind == K_REAL_AUTO;
+    int real = ks->kind == K_REAL || ks->kind == K_REAL_AUTO || ks->kind == K_REAL_FILE;
     int bad = real ? parse_real(s_full, &v) : parse_integer(s_full, &v);
+    if (bad && ks->kind == K_REAL_FILE && *s_full) {
+        /* not a number: the path of the file that holds the value (the driver reads it) */
+        if (strlen(s_full) >= sizeof sc->eta_out_file)
+            fail(ps, "%s: [%s] %s = '%s' is %zu characters long; use a path of at most %zu",
+                 ps->origin[k], ks->section, ks->name, s, strlen(s_full), sizeof sc->eta_out_file - 1);
+        snprintf(sc->eta_out_file, sizeof sc->eta_out_file, "%s", s_full);
+        *(double *)field = ps->ref ? ps->ref->eta : NAN;
+        return;
+    }
     if (bad) {
         if (!*s_full)
             fail(ps, "%s: [%s] %s has no value; expected %s (%s), e.g. %s = %s", ps->origin[k],
@@ -653,8 +673,14 @@ static void derive_vesicle(parse_state *ps, mpc_scene *sc)
                     MPC_MIN_BEADS);
     sc->derived.s0 = sc->reduced_area * M_PI * R0 * R0;
     const double ly = sc->cells_y, R3 = R0 * R0 * R0;
+    if (sc->eta_out_file[0] && given(ps, "vesicle", "eta_out_error"))
+        FAIL_RETURN(ps, "%s: [vesicle] eta_out = %s takes its error bar from that file; remove "
+                        "[vesicle] eta_out_error", p, sc->eta_out_file);
+    if (sc->eta_out_file[0] && ps->ref)
+        sc->eta_out_error = ps->ref->err;
+    /* a reference file was measured at the dt the formula gives here, so mach may derive it */
     if (!isnan(sc->mach_target)) {
-        if (!isnan(sc->eta_out_given))
+        if (!isnan(sc->eta_out_given) && !sc->eta_out_file[0])
             FAIL_RETURN(ps, "%s: [solvent] mach derives dt through the formula viscosity; it cannot be "
                             "combined with [vesicle] eta_out: give solvent.dt instead", p);
         /* eta(dt) = A dt + B/dt (every rule's formula has that form: A and B from eta(1), eta(2))
@@ -725,9 +751,10 @@ static void derive_vesicle(parse_state *ps, mpc_scene *sc)
         FAIL_RETURN(ps, "%s: Re = %.3g exceeds the paper's limit 0.15; lower the shear (vesicle."
                         "reduced_shear_rate), raise the viscosity (smaller solvent.dt), or set "
                         "[vesicle] accept_limits = true", p, sc->derived.reynolds);
-    if (sc->derived.mach > 0.25)
-        FAIL_RETURN(ps, "%s: Ma = %.3g exceeds the paper's limit 0.25; use a smaller solvent.dt (or "
-                        "solvent.mach), or set [vesicle] accept_limits = true", p, sc->derived.mach);
+    if (sc->derived.mach > MPC_MAX_MACH)
+        FAIL_RETURN(ps, "%s: Ma = %.3g exceeds the paper's limit %g; use a smaller solvent.dt (or "
+                        "solvent.mach), or set [vesicle] accept_limits = true", p, sc->derived.mach,
+                    MPC_MAX_MACH);
     if (sc->derived.omega_dtp > 0.5)
         FAIL_RETURN(ps, "%s: the membrane integrator is inaccurate: %s mode omega dt_p = %.3g > 0.5; "
                         "raise [vesicle] substeps to %d, or set [vesicle] accept_limits = true",
@@ -873,7 +900,14 @@ int scene_parse(const char *path, const char *text, int noverrides, char *const 
 int scene_parse_text(const char *path, const char *text, size_t len, int noverrides,
                      char *const *overrides, mpc_scene *sc, char *err, size_t errlen)
 {
-    parse_state ps = {.path = path, .err = err, .errlen = errlen};
+    return scene_parse_reference(path, text, len, noverrides, overrides, NULL, sc, err, errlen);
+}
+
+int scene_parse_reference(const char *path, const char *text, size_t len, int noverrides,
+                          char *const *overrides, const mpc_eta_reference *ref, mpc_scene *sc,
+                          char *err, size_t errlen)
+{
+    parse_state ps = {.path = path, .err = err, .errlen = errlen, .ref = ref};
     memset(sc, 0, sizeof *sc);
     snprintf(sc->path, sizeof sc->path, "%s", path);
     err[0] = '\0';
@@ -937,6 +971,12 @@ void scene_value(const mpc_scene *sc, int k, char *buf, size_t len)
     switch (ks->kind) {
     case K_INT: snprintf(buf, len, "%d", *(const int *)field); break;
     case K_LONG: snprintf(buf, len, "%ld", *(const long *)field); break;
+    case K_REAL_FILE:
+        if (sc->eta_out_file[0]) {
+            snprintf(buf, len, "%s", sc->eta_out_file);
+            break;
+        }
+        /* fall through */
     case K_REAL:
     case K_REAL_AUTO: {
         double v = *(const double *)field;

@@ -68,7 +68,8 @@ typedef struct {
     double reduced_area, radius, viscosity_contrast, bending, reduced_shear_rate, bead_mass;
     double bond_stiffness, area_stiffness, x0, y0, eta_out_given; /* NaN = auto */
     double disk_radius; /* r_v / r0 */
-    double eta_out_error; /* error bar of a scene-given eta_out */
+    double eta_out_error; /* error bar of a scene-given eta_out (or of the reference file's) */
+    char eta_out_file[512]; /* the reference file vesicle.eta_out names, "" for auto or a number */
     int beads, substeps, modes, accept_limits, skip_collision;
     int coupling; /* mpc_coupling (couple.h): 0 paper, 1 normal */
 
@@ -87,6 +88,18 @@ int scene_parse(const char *path, const char *text, int noverrides, char *const 
  * should call this one with the file's length, so that a NUL is named instead of cutting the file. */
 int scene_parse_text(const char *path, const char *text, size_t len, int noverrides,
                      char *const *overrides, mpc_scene *scene, char *err, size_t errlen);
+
+/* A measured outer viscosity and its error bar, as read from a reference file. */
+typedef struct {
+    double eta, err;
+} mpc_eta_reference;
+/* When vesicle.eta_out names a file (scene->eta_out_file), scene_parse cannot read it (no I/O
+ * here): eta_out and what follows from it (gamma_dot, v_wall, tau_c, Re, Ma) are then the
+ * formula's. The driver reads the file (reference.c reference_apply) and parses again with its
+ * values through this function; ref = NULL is scene_parse_text. */
+int scene_parse_reference(const char *path, const char *text, size_t len, int noverrides,
+                          char *const *overrides, const mpc_eta_reference *ref, mpc_scene *scene,
+                          char *err, size_t errlen);
 
 /* Bounds the validation applies (scene.c check_limits), whatever the number of ranks:
  *  - mean free path dt sqrt(kT/m) >= MPC_MIN_MEAN_FREE_PATH cells for every species: below it a
@@ -108,6 +121,9 @@ int scene_parse_text(const char *path, const char *text, size_t len, int noverri
  *    indices and MPI counts);
  *  - the memory no rank count can spread (scene_memory_check at cells_x/2 ranks). */
 #define MPC_MIN_MEAN_FREE_PATH 1e-4
+/* The paper's Mach limit v_wall / sqrt(2 kT / m_out) of a vesicle scene (accept_limits lifts it);
+ * `mpcves reference` shears at it. */
+#define MPC_MAX_MACH 0.25
 #define MPC_MAX_WALL_STEP 1.0
 #define MPC_MAX_BEAD_SPACING 0.5
 #define MPC_MIN_BEADS 32
@@ -133,6 +149,8 @@ void scene_visit(const mpc_scene *scene, scene_visit_fn fn, void *user);
 
 /* The effective value of key number k as text. */
 void scene_value(const mpc_scene *scene, int k, char *buf, size_t len);
+/* The number k of key section.name, or -1. */
+int scene_key_index(const char *section, const char *name);
 
 /* "section.key=value" lines of every key that must not change across a restart (all but run.steps,
  * run.output, the checkpoint keys, run.max_hours, run.progress_interval, run.target_error and

@@ -1,0 +1,413 @@
+/* reference.c — the measured outer viscosity (see reference.h and docs/reference.md).
+ *
+ * The run: a solvent-only copy of the scene (the keys that set the viscosity, nothing else) is
+ * written as scene text and run with sim_create/sim_run in legs that continue one another through
+ * a checkpoint beside REF.h5 (removed at the end). The first leg's length follows from the
+ * Green-Kubo bound on the noise of the mean wall stress, Var(<sigma>) = 2 eta kT / (V T), V = L_x L_y:
+ * with sigma = eta gamma_dot, a relative error e needs T = 2 kT / (eta V gamma_dot^2 e^2). The real
+ * block error is larger (the wall stress is the noisiest place to read the stress), so each leg
+ * ends with the error measured and, if it is above the target, the run is extended to
+ * T (err/target)^2, 10 % more, up to --max-steps. The fastest shear wins: the error at a fixed
+ * time falls as 1/v_wall, and an MPC fluid's viscosity does not depend on the shear rate
+ * (tests/test_reference.sh checks that at two wall velocities).
+ */
+#include "reference.h"
+
+#include <hdf5.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "error.h"
+#include "h5io.h"
+#include "sim.h"
+
+#define REFERENCE_KIND "mpcves reference"
+/* The first leg spans at least this many slowest-mode momentum relaxation times L_y^2 n/(pi^2 eta):
+ * the block error needs a series much longer than the wall stress's correlation time. */
+#define REFERENCE_MIN_RELAXATIONS 20.0
+/* Samples in the first leg (the blocking levels need a few hundred). */
+#define REFERENCE_SAMPLES 512
+/* Default cap: this many times the first leg (a block error 5x the Green-Kubo bound). */
+#define REFERENCE_CAP_FACTOR 25
+
+static const char USAGE[] =
+    "usage: mpcves reference SCENE.ini [--set section.key=value]... [-o REF.h5] [--target-error E]\n"
+    "                        [--wall-velocity V] [--max-steps N] [--quiet]\n";
+
+/* What a reference file holds, as rank 0 read it (broadcast as bytes). */
+typedef struct {
+    double eta, err, density, kT, dt, srd_angle, wall_velocity;
+    long long steps, cells_x, cells_y, srd_thermostat, grid_shift;
+    char collision[16];
+    char why[600]; /* "" when read */
+} ref_values;
+
+static const char *bool_text(int b) { return b ? "true" : "false"; }
+
+/* The text of scene key section.name (its effective value). */
+static void key_text(const mpc_scene *sc, const char *section, const char *name, char *buf, size_t len)
+{
+    scene_value(sc, scene_key_index(section, name), buf, len);
+}
+
+/* The scene text of the solvent alone: the keys that set its viscosity, walls at +-v. */
+static char *solvent_text(const mpc_scene *sc, double v, long sample_every, const char *ckpt)
+{
+    char coll[16];
+    key_text(sc, "solvent", "collision", coll, sizeof coll);
+    size_t len = 2048 + strlen(ckpt);
+    char *t = mpc_malloc(len);
+    snprintf(t, len,
+             "[box]\ncells_x = %d\ncells_y = %d\n"
+             "[solvent]\ndensity = %.17g\ndt = %.17g\nkT = %.17g\ncollision = %s\nsrd_angle = %.17g\n"
+             "srd_thermostat = %s\ngrid_shift = %s\ninitial_flow = steady\n"
+             "[walls]\nenabled = true\nvelocity = %.17g\n"
+             "[run]\nsteps = %ld\nsample_every = %ld\nseed = %ld\noutput = none\ncheckpoint = %s\n"
+             "; run.steps is set for each leg (--set run.steps=N)\n",
+             sc->cells_x, sc->cells_y, sc->density, sc->dt, sc->kT, coll, sc->srd_angle,
+             bool_text(sc->srd_thermostat), bool_text(sc->grid_shift), v, sample_every, sample_every,
+             sc->seed, ckpt);
+    return t;
+}
+
+/* Rank 0: can path be created? (checked before the run, so that hours are not lost to a typo) */
+static int can_create(const char *path)
+{
+    hid_t f;
+    H5E_BEGIN_TRY { f = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT); }
+    H5E_END_TRY;
+    if (f < 0)
+        return 0;
+    H5Fclose(f);
+    return 1;
+}
+
+typedef struct {
+    double eta, err, v, target, seconds, time;
+    long steps;
+    int legs, ranks;
+} ref_result;
+
+/* Rank 0: REF.h5, every value a typed attribute of the root group. */
+static void write_reference(const char *out, const mpc_scene *sc, const char *scene_path,
+                            const char *text, const ref_result *r)
+{
+    hid_t f = H5Fcreate(out, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    if (f < 0)
+        MPC_DIE("cannot create %s", out);
+    char coll[16];
+    key_text(sc, "solvent", "collision", coll, sizeof coll);
+    h5io_attr_string(f, "kind", REFERENCE_KIND);
+    h5io_attr_string(f, "version", MPCVES_VERSION);
+    h5io_attr_string(f, "scene", scene_path);
+    h5io_attr_string(f, "solvent_scene", text);
+    h5io_attr_double(f, "eta_out", r->eta);
+    h5io_attr_double(f, "eta_out_error", r->err);
+    h5io_attr_double(f, "target_error", r->target);
+    h5io_attr_llong(f, "steps", r->steps);
+    h5io_attr_double(f, "time", r->time);
+    h5io_attr_double(f, "wall_velocity", r->v);
+    h5io_attr_double(f, "mach", r->v / sqrt(2 * sc->kT));
+    h5io_attr_double(f, "eta_formula", sc->derived.eta_formula);
+    h5io_attr_double(f, "seconds", r->seconds);
+    h5io_attr_int(f, "ranks", r->ranks);
+    h5io_attr_double(f, "density", sc->density);
+    h5io_attr_double(f, "kT", sc->kT);
+    h5io_attr_double(f, "dt", sc->dt);
+    h5io_attr_int(f, "cells_x", sc->cells_x);
+    h5io_attr_int(f, "cells_y", sc->cells_y);
+    h5io_attr_string(f, "collision", coll);
+    h5io_attr_double(f, "srd_angle", sc->srd_angle);
+    h5io_attr_int(f, "srd_thermostat", sc->srd_thermostat);
+    h5io_attr_int(f, "grid_shift", sc->grid_shift);
+    H5IO_CHECK(f, H5Fclose(f));
+}
+
+static double parse_positive(const mpc_comm *comm, const char *opt, const char *s)
+{
+    char *end;
+    double v = strtod(s, &end);
+    if (*end || !(v > 0) || !isfinite(v))
+        comm_fail_all(comm, "%s = '%s' is not a positive number; e.g. %s 0.003", opt, s, opt);
+    return v;
+}
+
+/* Collective: one leg, from the checkpoint if resume, to total steps. */
+static void run_leg(const mpc_comm *comm, const char *text, long total, int resume,
+                    const char *ckpt, mpc_results *res)
+{
+    char over[64], err[MPC_SCENE_ERRLEN];
+    snprintf(over, sizeof over, "run.steps=%ld", total);
+    char *overs[1] = {over};
+    mpc_scene leg;
+    if (scene_parse("reference", text, 1, overs, &leg, err, sizeof err))
+        comm_fail_all(comm, "the solvent-only scene of the reference is invalid: %s", err);
+    mpc_sim *sim = sim_create(comm, &leg, text, 1, overs, 0, resume ? ckpt : NULL);
+    sim_run(sim, res);
+    sim_destroy(&sim);
+}
+
+int reference_command(const mpc_comm *comm, int argc, char **argv, reference_read_fn read)
+{
+    const char *path = NULL, *out_opt = NULL;
+    double target = 0.003, v_opt = NAN;
+    long cap_opt = 0;
+    int quiet = 0, nover = 0;
+    char **over = mpc_calloc((size_t)argc + 1, sizeof *over);
+    for (int i = 2; i < argc; i++) {
+        const char *a = argv[i];
+        int has = i + 1 < argc;
+        if (!strcmp(a, "--set") || !strcmp(a, "-s")) {
+            if (!has)
+                comm_fail_all(comm, "--set needs an argument section.key=value, e.g. --set solvent.dt=0.1");
+            over[nover++] = argv[++i];
+        } else if (!strcmp(a, "-o") || !strcmp(a, "--target-error") || !strcmp(a, "--wall-velocity") ||
+                   !strcmp(a, "--max-steps")) {
+            if (!has)
+                comm_fail_all(comm, "%s needs a value\n%s", a, USAGE);
+            const char *val = argv[++i];
+            if (!strcmp(a, "-o"))
+                out_opt = val;
+            else if (!strcmp(a, "--target-error"))
+                target = parse_positive(comm, a, val);
+            else if (!strcmp(a, "--wall-velocity"))
+                v_opt = parse_positive(comm, a, val);
+            else
+                cap_opt = (long)parse_positive(comm, a, val);
+        } else if (!strcmp(a, "--quiet")) {
+            quiet = 1;
+        } else if (a[0] == '-' || path) {
+            comm_fail_all(comm, "unexpected argument '%s'\n%s", a, USAGE);
+        } else {
+            path = a;
+        }
+    }
+    if (!path)
+        comm_fail_all(comm, "no scene file given\n%s", USAGE);
+    if (target >= 1)
+        comm_fail_all(comm, "--target-error = %g is a relative error; give one below 1, e.g. 0.003",
+                      target);
+
+    char *scene_text = read(comm, path);
+    mpc_scene sc;
+    char err[MPC_SCENE_ERRLEN];
+    if (scene_parse(path, scene_text, nover, over, &sc, err, sizeof err))
+        comm_fail_all(comm, "%s", err);
+    char out[600], ckpt[620];
+    if (out_opt)
+        snprintf(out, sizeof out, "%s", out_opt);
+    else
+        h5io_sibling(sc.output, ".ref.h5", out, sizeof out);
+    h5io_sibling(out, ".ckpt.h5", ckpt, sizeof ckpt);
+
+    /* the fastest wall: Ma = MPC_MAX_MACH, and at most MPC_MAX_WALL_STEP cells per step */
+    double v_max = fmin(MPC_MAX_MACH * sqrt(2 * sc.kT), MPC_MAX_WALL_STEP / sc.dt);
+    double v = isnan(v_opt) ? v_max : v_opt;
+    if (v > v_max * (1 + 1e-12))
+        comm_fail_all(comm, "--wall-velocity = %g exceeds what the limits allow at kT = %g, dt = %g: "
+                            "%.6g (Ma <= %g and v_wall dt <= %g cell); give a smaller one or leave "
+                            "it out", v, sc.kT, sc.dt, v_max, MPC_MAX_MACH, MPC_MAX_WALL_STEP);
+
+    int ok = comm->rank == 0 ? can_create(out) : 1;
+    comm_bcast(comm, &ok, sizeof ok, 0);
+    if (!ok)
+        comm_fail_all(comm, "-o %s cannot be created; check that its directory exists and is "
+                            "writable", out);
+
+    /* the first leg: the Green-Kubo bound, at least REFERENCE_MIN_RELAXATIONS relaxation times,
+     * both for the samples kept after run.discard */
+    double eta0 = sc.derived.eta_formula, ly = sc.cells_y, gd = 2 * v / ly;
+    double t_gk = 2 * sc.kT / (eta0 * sc.cells_x * ly * gd * gd * target * target);
+    double t_relax = ly * ly * sc.density / (M_PI * M_PI * eta0);
+    double keep = 1 - sc.discard;
+    double first = fmax(t_gk, REFERENCE_MIN_RELAXATIONS * t_relax) / keep / sc.dt;
+    long every = (long)fmax(10, ceil(first / REFERENCE_SAMPLES));
+    long total = (long)ceil(first / every) * every;
+    long cap = cap_opt ? cap_opt : REFERENCE_CAP_FACTOR * total;
+    if (total > cap)
+        total = cap;
+    if (total < 16 * every)
+        comm_fail_all(comm, "--max-steps = %ld is too short for a block error (%ld samples of %ld "
+                            "steps); allow at least %ld", cap, total / every, every, 16 * every);
+    char *text = solvent_text(&sc, v, every, ckpt);
+    if (comm->rank == 0 && !quiet)
+        printf("reference for %s: %d x %d cells, n = %g, kT = %g, dt = %.6g, collision %s; v_wall = "
+               "%.6g (Ma %.3g); target %.3g %% (Green-Kubo bound: %.4g steps; first leg %ld, cap "
+               "%ld)\n", path, sc.cells_x, sc.cells_y, sc.density, sc.kT, sc.dt,
+               sc.collision == MPC_AT_PLUS_A ? "at+a" : sc.collision == MPC_SRD ? "srd" : "at-a", v,
+               v / sqrt(2 * sc.kT), 100 * target, t_gk / keep / sc.dt, total, cap);
+
+    ref_result r = {.v = v, .target = target, .ranks = comm->size};
+    mpc_results res;
+    for (int leg = 1;; leg++) {
+        run_leg(comm, text, total, leg > 1, ckpt, &res);
+        r.seconds += res.seconds;
+        r.legs = leg;
+        double rel = res.eta_err / res.eta;
+        int done = rel <= target, capped = !done && total >= cap;
+        long next = total;
+        if (!done && !capped) {
+            next = (long)ceil(total * 1.1 * (rel / target) * (rel / target) / every) * every;
+            if (next > cap)
+                next = cap;
+        }
+        if (comm->rank == 0 && !quiet) {
+            printf("  leg %d: %ld steps, eta = %.6g +- %.3g (%.3g %%), %.0f s", leg, total, res.eta,
+                   res.eta_err, 100 * rel, res.seconds);
+            if (next > total) {
+                double per_step = res.seconds * sc.density * sc.cells_x * ly / res.updates;
+                printf("; extending to %ld steps (about %.0f s more)", next, per_step * (next - total));
+            }
+            printf("\n");
+            fflush(stdout);
+        }
+        if (res.particles_start != res.particles_end || !(res.momentum_residual < 1e-8))
+            comm_fail_all(comm, "reference run failed its self-check (particles %lld -> %lld, "
+                                "momentum residual %.3g): a bug; report it with the scene",
+                          res.particles_start, res.particles_end, res.momentum_residual);
+        if (done || capped)
+            break;
+        total = next;
+    }
+    r.eta = res.eta;
+    r.err = res.eta_err;
+    r.steps = total;
+    r.time = total * sc.dt;
+    int reached = r.err / r.eta <= target;
+    if (comm->rank == 0) {
+        write_reference(out, &sc, path, text, &r);
+        remove(ckpt);
+        if (!reached)
+            printf("reference: stopped at the cap of %ld steps (--max-steps) at %.3g %%, above the "
+                   "target %.3g %%; %s holds that error bar; for the target allow about %.3g steps\n",
+                   cap, 100 * r.err / r.eta, 100 * target, out,
+                   total * (r.err / r.eta / target) * (r.err / r.eta / target));
+        printf("reference: eta_out = %.6g +- %.3g (%.3g %%; formula %.6g, %+.2f %%) at v_wall = %.4g "
+               "after %ld steps = %.4g time units, %d leg%s, %.3g core-hours on %d rank%s; wrote %s\n",
+               r.eta, r.err, 100 * r.err / r.eta, eta0, 100 * (r.eta / eta0 - 1), v, r.steps, r.time,
+               r.legs, r.legs > 1 ? "s" : "", r.seconds * comm->size / 3600, comm->size,
+               comm->size > 1 ? "s" : "", out);
+        fflush(stdout);
+    }
+    free(text);
+    free(scene_text);
+    free(over);
+    return reached ? 0 : 3;
+}
+
+/* ---- reading a reference file for vesicle.eta_out ---- */
+
+static int read_double(hid_t loc, const char *name, double *value)
+{
+    int rc = -1;
+    H5E_BEGIN_TRY
+    {
+        if (H5Aexists(loc, name) > 0) {
+            hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
+            rc = a >= 0 && H5Aread(a, H5T_NATIVE_DOUBLE, value) >= 0 ? 0 : -1;
+            H5Aclose(a);
+        }
+    }
+    H5E_END_TRY;
+    return rc;
+}
+
+/* Rank 0: fills rv, or rv->why with the reason it cannot. */
+static void read_reference(const char *file, ref_values *rv)
+{
+    hid_t f;
+    H5E_BEGIN_TRY { f = H5Fopen(file, H5F_ACC_RDONLY, H5P_DEFAULT); }
+    H5E_END_TRY;
+    if (f < 0) {
+        snprintf(rv->why, sizeof rv->why, "it is neither auto, a number nor a readable HDF5 file");
+        return;
+    }
+    char *kind = NULL, *coll = NULL;
+    const char *missing = NULL;
+    struct {
+        const char *name;
+        double *d;
+    } reals[] = {{"eta_out", &rv->eta},        {"eta_out_error", &rv->err}, {"density", &rv->density},
+                 {"kT", &rv->kT},               {"dt", &rv->dt},             {"srd_angle", &rv->srd_angle},
+                 {"wall_velocity", &rv->wall_velocity}};
+    struct {
+        const char *name;
+        long long *i;
+    } ints[] = {{"steps", &rv->steps},       {"cells_x", &rv->cells_x},
+                {"cells_y", &rv->cells_y},   {"srd_thermostat", &rv->srd_thermostat},
+                {"grid_shift", &rv->grid_shift}};
+    if (h5io_read_attr_string(f, "kind", &kind) || strcmp(kind, REFERENCE_KIND))
+        missing = "kind";
+    for (size_t k = 0; !missing && k < sizeof reals / sizeof reals[0]; k++)
+        if (read_double(f, reals[k].name, reals[k].d))
+            missing = reals[k].name;
+    for (size_t k = 0; !missing && k < sizeof ints / sizeof ints[0]; k++)
+        if (h5io_read_attr_llong(f, ints[k].name, ints[k].i))
+            missing = ints[k].name;
+    if (!missing && h5io_read_attr_string(f, "collision", &coll))
+        missing = "collision";
+    if (missing)
+        snprintf(rv->why, sizeof rv->why, "it is not a reference file of `mpcves reference` (no "
+                                          "attribute '%s' = ...)", missing);
+    else
+        snprintf(rv->collision, sizeof rv->collision, "%s", coll);
+    if (!missing && !(rv->eta > 0 && rv->err >= 0))
+        snprintf(rv->why, sizeof rv->why, "its eta_out = %g +- %g is not a viscosity", rv->eta,
+                 rv->err);
+    free(kind);
+    free(coll);
+    H5Fclose(f);
+}
+
+static int differ(double a, double b) { return !(fabs(a - b) <= 1e-12 * fmax(fabs(a), fabs(b))); }
+
+void reference_apply(const mpc_comm *comm, const char *path, const char *text, int noverrides,
+                     char *const *overrides, mpc_scene *sc)
+{
+    ref_values rv;
+    memset(&rv, 0, sizeof rv);
+    char file[sizeof sc->eta_out_file];
+    snprintf(file, sizeof file, "%s", sc->eta_out_file);
+    if (comm->rank == 0)
+        read_reference(file, &rv);
+    comm_bcast(comm, &rv, sizeof rv, 0);
+    if (rv.why[0])
+        comm_fail_all(comm, "%s: [vesicle] eta_out = %s: %s; give auto, a number, or a file that "
+                            "`mpcves reference %s -o REF.h5` wrote", path, file, rv.why, path);
+    /* the keys that set the solvent's viscosity, the scene's effective values against the file's */
+    char coll[16], what[160] = "";
+    key_text(sc, "solvent", "collision", coll, sizeof coll);
+    int srd = sc->collision == MPC_SRD;
+    if (rv.cells_x != sc->cells_x)
+        snprintf(what, sizeof what, "box.cells_x = %lld, the scene has %d", rv.cells_x, sc->cells_x);
+    else if (rv.cells_y != sc->cells_y)
+        snprintf(what, sizeof what, "box.cells_y = %lld, the scene has %d", rv.cells_y, sc->cells_y);
+    else if (differ(rv.density, sc->density))
+        snprintf(what, sizeof what, "solvent.density = %.10g, the scene has %.10g", rv.density,
+                 sc->density);
+    else if (differ(rv.kT, sc->kT))
+        snprintf(what, sizeof what, "solvent.kT = %.10g, the scene has %.10g", rv.kT, sc->kT);
+    else if (differ(rv.dt, sc->dt))
+        snprintf(what, sizeof what, "solvent.dt = %.10g, the scene runs dt = %.10g", rv.dt, sc->dt);
+    else if (strcmp(rv.collision, coll))
+        snprintf(what, sizeof what, "solvent.collision = %s, the scene has %s", rv.collision, coll);
+    else if (srd && differ(rv.srd_angle, sc->srd_angle))
+        snprintf(what, sizeof what, "solvent.srd_angle = %.10g, the scene has %.10g", rv.srd_angle,
+                 sc->srd_angle);
+    else if (srd && rv.srd_thermostat != sc->srd_thermostat)
+        snprintf(what, sizeof what, "solvent.srd_thermostat = %s, the scene has %s",
+                 bool_text((int)rv.srd_thermostat), bool_text(sc->srd_thermostat));
+    else if (rv.grid_shift != sc->grid_shift)
+        snprintf(what, sizeof what, "solvent.grid_shift = %s, the scene has %s",
+                 bool_text((int)rv.grid_shift), bool_text(sc->grid_shift));
+    if (what[0])
+        comm_fail_all(comm, "%s: [vesicle] eta_out = %s was measured with %s; measure the scene's "
+                            "own with: mpcves reference %s -o REF.h5", path, file, what, path);
+    mpc_eta_reference ref = {rv.eta, rv.err};
+    char err[MPC_SCENE_ERRLEN];
+    if (scene_parse_reference(path, text, strlen(text), noverrides, overrides, &ref, sc, err,
+                              sizeof err))
+        comm_fail_all(comm, "%s (with eta_out = %.6g from %s)", err, rv.eta, file);
+}
