@@ -249,7 +249,17 @@ size_t obs_samples(const mpc_observables *o, mpc_obs_id id)
     return n - obs_discarded(o, n);
 }
 
-void obs_print_summary(const mpc_observables *o, FILE *out)
+void obs_cost_text(const mpc_obs_cost *c, double err, double factor, char *buf, size_t len)
+{
+    char half[48] = "half the errors need";
+    if (!isnan(err))
+        snprintf(half, sizeof half, "+- %.2g needs", err / 2);
+    snprintf(buf, len, "after %.4g %s; %s about %.4g %s, ~%.3g core-hours on %d rank%s", c->time,
+             c->unit, half, factor * c->time, c->unit, factor * c->core_hours, c->ranks,
+             c->ranks > 1 ? "s" : "");
+}
+
+void obs_print_summary(const mpc_observables *o, FILE *out, const mpc_obs_cost *cost)
 {
     for (int id = 0; id < OBS_COUNT; id++) {
         const obs_spec *s = &OBS[id];
@@ -266,8 +276,16 @@ void obs_print_summary(const mpc_observables *o, FILE *out)
             else
                 fprintf(out, "%s %s%.6g +- %.2g", sep, k == 0 || s->component >= 0 ? "= " : "",
                         st->mean, st->err);
+        }
+        if (s->summary != SUM_MAX) {
+            /* one mean: its own half error; several: "half the errors" */
+            int k0 = s->component >= 0 ? s->component : 0;
+            int one = s->component >= 0 || o->width[id] == 1;
+            char c[200];
+            obs_cost_text(cost, one ? o->stat[id][k0].err : NAN, 4, c, sizeof c);
+            fprintf(out, " %s", c);
             if (s->summary == SUM_MEAN_SD)
-                fprintf(out, ", spread %.4g", st->sd);
+                fprintf(out, "; spread %.4g", o->stat[id][k0].sd);
         }
         fprintf(out, "\n");
     }

@@ -101,8 +101,21 @@ void obs_summarize(mpc_observables *o);
 mpc_obs_stat obs_stat(const mpc_observables *o, mpc_obs_id id, int k);
 /* Number of kept samples of id after the discard. */
 size_t obs_samples(const mpc_observables *o, mpc_obs_id id);
-/* Rank 0: one line per kept observable that has a summary label. */
-void obs_print_summary(const mpc_observables *o, FILE *out);
+/* What a run's error bars cost, for the summary: block errors fall as 1/sqrt(T), so half an error
+ * bar needs four times the run. */
+typedef struct {
+    double time;       /* time spanned by the kept samples, in unit */
+    const char *unit;  /* "tau_c" (vesicle scenes) or "time units" */
+    double core_hours; /* of this whole run at its rate (this leg's, after a restart) */
+    int ranks;
+} mpc_obs_cost;
+/* "after T UNIT; +- ERR/2 needs about F T UNIT, ~H core-hours on N ranks" into buf, F the factor
+ * of run time that halves the error (4 for a mean of the run alone; err NaN: "half the errors
+ * need ..." for a line of several means). */
+void obs_cost_text(const mpc_obs_cost *cost, double err, double factor, char *buf, size_t len);
+/* Rank 0: one line per kept observable that has a summary label, each mean with its block error
+ * and what half of it would cost. */
+void obs_print_summary(const mpc_observables *o, FILE *out, const mpc_obs_cost *cost);
 
 /* The kept series, for the checkpoints: returns the number of (observable, component) series and,
  * for index i < that number, its name (NAME, or NAME.k for component k) and series. */

@@ -81,6 +81,7 @@ static int can_create(const char *path)
     if (f < 0)
         return 0;
     H5Fclose(f);
+    remove(path); /* written at the end; a failed run leaves none */
     return 1;
 }
 
@@ -223,14 +224,15 @@ int reference_command(const mpc_comm *comm, int argc, char **argv, reference_rea
     double t_relax = ly * ly * sc.density / (M_PI * M_PI * eta0);
     double keep = 1 - sc.discard;
     double first = fmax(t_gk, REFERENCE_MIN_RELAXATIONS * t_relax) / keep / sc.dt;
+    long cap = cap_opt ? cap_opt : REFERENCE_CAP_FACTOR * (long)ceil(first);
+    first = fmin(first, (double)cap);
     long every = (long)fmax(10, ceil(first / REFERENCE_SAMPLES));
     long total = (long)ceil(first / every) * every;
-    long cap = cap_opt ? cap_opt : REFERENCE_CAP_FACTOR * total;
     if (total > cap)
-        total = cap;
+        total -= every;
     if (total < 16 * every)
         comm_fail_all(comm, "--max-steps = %ld is too short for a block error (%ld samples of %ld "
-                            "steps); allow at least %ld", cap, total / every, every, 16 * every);
+                            "steps); allow at least %d", cap, total / every, every, 16 * 10);
     char *text = solvent_text(&sc, v, every, ckpt);
     if (comm->rank == 0 && !quiet)
         printf("reference for %s: %d x %d cells, n = %g, kT = %g, dt = %.6g, collision %s; v_wall = "

@@ -75,34 +75,73 @@ void report_progress(mpc_sim *s, double now)
     fflush(stdout);
 }
 
+/* The kept time and this run's rate, for the cost of the error bars. */
+static mpc_obs_cost run_cost(const mpc_sim *s, const mpc_results *r)
+{
+    const mpc_scene *sc = &s->sc;
+    long done = s->step - s->start_step; /* this leg's steps: r->seconds is this leg's time */
+    mpc_obs_cost c = {.time = (double)r->samples * sc->sample_every * sc->dt,
+                      .unit = "time units",
+                      .core_hours = done > 0 ? r->seconds / done * s->step * s->size / 3600 : NAN,
+                      .ranks = s->size};
+    if (sc->has_vesicle) {
+        c.time /= sc->derived.tau_c;
+        c.unit = "tau_c";
+    }
+    return c;
+}
+
+/* One eta_I estimator: err holds the run's own block error run_err and eta_out's part, which a
+ * longer run does not shrink; half of err needs run_err^2 / ((err/2)^2 - ref^2) times the run. */
+static void eta_intrinsic_line(const char *label, double mean, double err, double run_err,
+                               const mpc_obs_cost *c)
+{
+    double ref2 = fmax(0, err * err - run_err * run_err), room = err * err / 4 - ref2;
+    char cost[240];
+    if (room > 0)
+        obs_cost_text(c, err, run_err * run_err / room, cost, sizeof cost);
+    else
+        snprintf(cost, sizeof cost, "after %.4g %s; +- %.2g needs a better eta_out first (its error "
+                 "alone gives +- %.2g: mpcves reference --target-error)", c->time, c->unit, err / 2,
+                 sqrt(ref2));
+    printf("  <eta_I> (%s) = %.4g +- %.2g %s\n", label, mean, err, cost);
+}
+
 void report_summary(const mpc_sim *s, const mpc_results *r)
 {
     const mpc_scene *sc = &s->sc;
-    printf("summary over %d samples (after discarding the first %.0f%% of the run):\n", r->samples,
-           100 * sc->discard);
-    obs_print_summary(&s->obs, stdout);
+    mpc_obs_cost cost = run_cost(s, r);
+    char c[240];
+    printf("summary over %d samples (after discarding the first %.0f%% of the run; costs at this "
+           "run's rate):\n", r->samples, 100 * sc->discard);
+    obs_print_summary(&s->obs, stdout, &cost);
     if (sc->derived.gamma_dot != 0) {
-        printf("  viscosity (wall stress)  eta = %.5g +- %.2g   formula %.5g   deviation %+.2f%% "
+        obs_cost_text(&cost, r->eta_err, 4, c, sizeof c);
+        printf("  viscosity (wall stress)  eta = %.5g +- %.2g %s; formula %.5g, deviation %+.2f%% "
                "(+- %.2f%%)\n",
-               r->eta, r->eta_err, sc->derived.eta_formula, 100 * (r->eta / sc->derived.eta_formula - 1),
+               r->eta, r->eta_err, c, sc->derived.eta_formula, 100 * (r->eta / sc->derived.eta_formula - 1),
                100 * r->eta_err / sc->derived.eta_formula);
-        printf("  viscosity (wall stress / bulk slope) eta = %.5g +- %.2g   deviation %+.2f%%; "
+        obs_cost_text(&cost, r->eta_bulk_err, 4, c, sizeof c);
+        printf("  viscosity (wall stress / bulk slope) eta = %.5g +- %.2g %s; deviation %+.2f%%; "
                "wall slip %.2f%%\n",
-               r->eta_bulk, r->eta_bulk_err, 100 * (r->eta_bulk / sc->derived.eta_formula - 1),
+               r->eta_bulk, r->eta_bulk_err, c, 100 * (r->eta_bulk / sc->derived.eta_formula - 1),
                100 * (1 - r->slope_ratio));
     }
-    if (sc->body_force != 0)
-        printf("  viscosity (Poiseuille fit) eta = %.5g +- %.2g   formula %.5g   deviation %+.2f%%\n",
-               r->eta_poiseuille, r->eta_poiseuille_err, sc->derived.eta_formula,
+    if (sc->body_force != 0) {
+        obs_cost_text(&cost, r->eta_poiseuille_err, 4, c, sizeof c);
+        printf("  viscosity (Poiseuille fit) eta = %.5g +- %.2g %s; formula %.5g, deviation %+.2f%%\n",
+               r->eta_poiseuille, r->eta_poiseuille_err, c, sc->derived.eta_formula,
                100 * (r->eta_poiseuille / sc->derived.eta_formula - 1));
-    if (sc->has_vesicle)
-        printf("  vesicle over %.4g tau_c: <eta_I> = %.4g +- %.2g (wall stress), %.4g +- %.2g "
-               "(stresslet); eta_out %.5g from the %s; bond variance kT/k_s = %.3g; %lld "
-               "scattering events\n",
-               sc->steps * (1 - sc->discard) * sc->dt / sc->derived.tau_c, r->eta_intrinsic,
-               r->eta_intrinsic_err, r->eta_intrinsic_s, r->eta_intrinsic_s_err, sc->derived.eta_out,
-               eta_out_source(sc),
+    }
+    if (sc->has_vesicle) {
+        eta_intrinsic_line("wall stress", r->eta_intrinsic, r->eta_intrinsic_err,
+                           obs_stat(&s->obs, OBS_ETA_INTRINSIC, 0).err, &cost);
+        eta_intrinsic_line("stresslet", r->eta_intrinsic_s, r->eta_intrinsic_s_err,
+                           obs_stat(&s->obs, OBS_ETA_INTRINSIC_STRESSLET, 0).err, &cost);
+        printf("  vesicle: eta_out %.5g from the %s; bond variance kT/k_s = %.3g; %lld scattering "
+               "events\n", sc->derived.eta_out, eta_out_source(sc),
                sc->kT * sc->derived.r0 * sc->derived.r0 / sc->bond_stiffness, r->scatter_events);
+    }
     printf("self-check: particles %lld -> %lld (%s); momentum balance residual %.2e sqrt(N kT) (%s)",
            r->particles_start, r->particles_end,
            r->particles_start == r->particles_end ? "ok" : "LOST", r->momentum_residual,
