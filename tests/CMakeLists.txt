@@ -60,3 +60,6 @@ add_test(NAME target COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/target.sh $<TARGET
 set_tests_properties(target PROPERTIES TIMEOUT 600 PROCESSORS 2 LABELS shell)
 add_test(NAME plan COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plan.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR})
 set_tests_properties(plan PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS shell)
+# The measured eta_out (issue 9): mpcves reference at two wall velocities, and vesicle.eta_out = REF.h5.
+add_test(NAME reference COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_reference.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR})
+set_tests_properties(reference PROPERTIES TIMEOUT 600 PROCESSORS 2 LABELS shell)
