@@ -8,11 +8,14 @@
  * scene stops every rank with the same verdict (printed once).
  */
 #include <errno.h>
+#include <fcntl.h>
 #include <mpi.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "comm.h"
 #include "error.h"
@@ -26,30 +29,47 @@ static const char USAGE[] =
     "       mpcves observables   (list every observable the output can hold)\n"
     "       mpcves --version\n";
 
-/* Collective: rank 0 reads path; every rank gets the text (NUL-terminated) or every rank stops. */
-static char *read_scene(const mpc_comm *comm, const char *path)
+/* A scene is a page of keys (the largest shipped one is under 2 KB); anything far bigger is not
+ * a scene, and refusing it here keeps a wrong path (a log, a data file) from being broadcast. */
+#define MAIN_MAX_SCENE_BYTES (1L << 20)
+
+/* Collective: rank 0 reads path, a regular file of at most MAIN_MAX_SCENE_BYTES; every rank gets the
+ * text (NUL-terminated; it may hold NUL bytes, which the parser names) and its length, or every
+ * rank stops. */
+static char *read_scene(const mpc_comm *comm, const char *path, size_t *length)
 {
     int rank = comm->rank;
     long len = -1;
     char *text = NULL;
     char why[256] = "";
     if (rank == 0) {
-        FILE *f = fopen(path, "rb");
-        if (!f) {
+        /* O_NONBLOCK: opening a FIFO must not wait for a writer before fstat can refuse it */
+        int fd = open(path, O_RDONLY | O_NONBLOCK);
+        struct stat st;
+        if (fd < 0 || fstat(fd, &st) != 0) {
             snprintf(why, sizeof why, "%s", strerror(errno));
+        } else if (!S_ISREG(st.st_mode)) {
+            snprintf(why, sizeof why, "not a regular file (%s)",
+                     S_ISDIR(st.st_mode) ? "a directory" : "a device, pipe or socket");
+        } else if (st.st_size > MAIN_MAX_SCENE_BYTES) {
+            snprintf(why, sizeof why, "%lld bytes, more than a scene's limit of %ld",
+                     (long long)st.st_size, MAIN_MAX_SCENE_BYTES);
         } else {
-            fseek(f, 0, SEEK_END);
-            len = ftell(f);
-            fseek(f, 0, SEEK_SET);
+            len = (long)st.st_size;
             text = mpc_malloc((size_t)len + 1);
-            if (len < 0 || fread(text, 1, (size_t)len, f) != (size_t)len) {
-                snprintf(why, sizeof why, "read error");
+            long got = 0;
+            for (ssize_t r = 1; got < len && r > 0; got += r > 0 ? r : 0)
+                r = read(fd, text + got, (size_t)(len - got));
+            if (got != len) {
+                snprintf(why, sizeof why, "read error after %ld of %ld bytes: %s", got, len,
+                         strerror(errno));
                 len = -1;
             } else {
                 text[len] = '\0';
             }
-            fclose(f);
         }
+        if (fd >= 0)
+            close(fd);
     }
     comm_bcast(comm, &len, sizeof len, 0);
     if (len < 0)
@@ -58,6 +78,7 @@ static char *read_scene(const mpc_comm *comm, const char *path)
     if (rank)
         text = mpc_malloc((size_t)len + 1);
     comm_bcast(comm, text, (size_t)len + 1, 0);
+    *length = (size_t)len;
     return text;
 }
 
@@ -98,10 +119,11 @@ static int cmd_run(int argc, char **argv)
     if (output_override)
         over[nover++] = output_override;
 
-    char *text = read_scene(comm, path);
+    size_t len;
+    char *text = read_scene(comm, path, &len);
     mpc_scene sc;
     char err[MPC_SCENE_ERRLEN];
-    if (scene_parse(path, text, nover, over, &sc, err, sizeof err))
+    if (scene_parse_text(path, text, len, nover, over, &sc, err, sizeof err))
         comm_fail_all(comm, "%s", err);
 
     /* SIGUSR1 / SIGTERM (SLURM: --signal=USR1@120, or scancel): finish the step, checkpoint, exit 0 */
@@ -137,8 +159,9 @@ int main(int argc, char **argv)
         if (rank == 0)
             fputs(USAGE, stdout);
     } else {
-        comm_fail_all(&world, "%s%s", argc >= 2 ? "unknown command\n" : "no command given\n",
-                     USAGE);
+        if (argc >= 2)
+            comm_fail_all(&world, "unknown command '%s'\n%s", argv[1], USAGE);
+        comm_fail_all(&world, "no command given\n%s", USAGE);
     }
     MPI_Finalize();
     return rc;
