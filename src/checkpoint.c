@@ -5,13 +5,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "error.h"
 #include "h5io.h"
 
 /* 2: the state in sections (run, solvent, rng, membrane, window, series, fields) and the random
- * generator named. */
-#define FORMAT "mpcves-checkpoint-2"
+ * generator named; 3: the run id. */
+#define FORMAT "mpcves-checkpoint-3"
 
 struct mpc_ckpt {
     const mpc_comm *comm;
@@ -19,6 +20,7 @@ struct mpc_ckpt {
     hid_t file, group;
     long step;
     int ranks;
+    char run_id[17];
 };
 
 static hid_t h5type(mpc_ckpt_type t)
@@ -34,7 +36,7 @@ static hid_t mpio_access(const mpc_comm *c)
 }
 
 mpc_ckpt *ckpt_create(const mpc_comm *c, const char *path, const mpc_scene *sc, long step,
-                      const char *generator)
+                      const char *generator, const char *run_id)
 {
     mpc_ckpt *ck = mpc_calloc(1, sizeof *ck);
     ck->comm = c;
@@ -56,6 +58,7 @@ mpc_ckpt *ckpt_create(const mpc_comm *c, const char *path, const mpc_scene *sc, 
     h5io_attr_string(ck->file, "format", FORMAT);
     h5io_attr_string(ck->file, "fingerprint", fp);
     h5io_attr_string(ck->file, "generator", generator);
+    h5io_attr_string(ck->file, "run_id", run_id);
     h5io_attr_llong(ck->file, "step", step);
     h5io_attr_llong(ck->file, "ranks", c->size);
     h5io_attr_llong(ck->file, "seed", sc->seed);
@@ -118,6 +121,11 @@ mpc_ckpt *ckpt_open(const mpc_comm *c, const char *path, const mpc_scene *sc, co
     ck->comm = c;
     ck->group = -1;
     snprintf(ck->path, sizeof ck->path, "%s", path);
+    /* a directory or device would give pages of MPI-IO errors from H5Fopen */
+    struct stat st;
+    if (comm_any(c, stat(path, &st) == 0 && !S_ISREG(st.st_mode)))
+        ckpt_refuse(ck, S_ISDIR(st.st_mode) ? "is a directory, not a checkpoint file"
+                                             : "is not a regular file");
     hid_t fapl = mpio_access(c);
     H5E_BEGIN_TRY { ck->file = H5Fopen(path, H5F_ACC_RDONLY, fapl); }
     H5E_END_TRY;
@@ -145,6 +153,12 @@ mpc_ckpt *ckpt_open(const mpc_comm *c, const char *path, const mpc_scene *sc, co
         ckpt_refuse(ck, msg);
     }
     free(gen);
+    char *id = NULL;
+    if (h5io_read_attr_string(ck->file, "run_id", &id) || strlen(id) != 16 ||
+        strspn(id, "0123456789abcdef") != 16)
+        ckpt_refuse(ck, "has no valid run_id attribute");
+    memcpy(ck->run_id, id, 17);
+    free(id);
     long long step = 0, ranks = 0;
     if (h5io_read_attr_llong(ck->file, "step", &step) ||
         h5io_read_attr_llong(ck->file, "ranks", &ranks) || ranks < 1 || ranks > 1 << 24 || step < 0)
@@ -173,6 +187,7 @@ long ckpt_step(const mpc_ckpt *ck) { return ck->step; }
 int ckpt_ranks(const mpc_ckpt *ck) { return ck->ranks; }
 int ckpt_same_ranks(const mpc_ckpt *ck) { return ck->ranks == ck->comm->size; }
 const char *ckpt_path(const mpc_ckpt *ck) { return ck->path; }
+const char *ckpt_run_id(const mpc_ckpt *ck) { return ck->run_id; }
 
 void ckpt_section(mpc_ckpt *ck, const char *name)
 {

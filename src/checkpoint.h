@@ -2,7 +2,7 @@
  *
  * A checkpoint is one HDF5 file written by every rank at once: written to PATH.tmp, closed, then
  * renamed over PATH, so that the last complete checkpoint survives a run killed while writing. Its
- * attributes name the format, the scene's fingerprint (the keys that must not change across a
+ * attributes name the format, the run id, the scene's fingerprint (the keys that must not change across a
  * restart), the step, the number of ranks and the random generator. The state itself lives in
  * sections (HDF5 groups), each written and read by the module that owns the state (state.c: the
  * solvent, the membrane and the random streams; sample.c: the window accumulators and the kept
@@ -27,7 +27,7 @@ typedef struct mpc_ckpt mpc_ckpt;
 
 /* Creates PATH.tmp for writing at step. Stops every rank with a message if it cannot. */
 mpc_ckpt *ckpt_create(const mpc_comm *c, const char *path, const mpc_scene *sc, long step,
-                      const char *generator);
+                      const char *generator, const char *run_id);
 /* Closes the file and renames PATH.tmp over PATH. */
 void ckpt_commit(mpc_ckpt **ck);
 /* Opens PATH for a restart and checks format, fingerprint and step against sc and generator. */
@@ -40,6 +40,8 @@ int ckpt_ranks(const mpc_ckpt *ck);
 /* Whether it was written on this many ranks (then the run continues bitwise). */
 int ckpt_same_ranks(const mpc_ckpt *ck);
 const char *ckpt_path(const mpc_ckpt *ck);
+/* The id of the run that wrote it (16 hex digits; the output carries the same). */
+const char *ckpt_run_id(const mpc_ckpt *ck);
 
 /* Sections: subsequent datasets go into group `name` (created or opened). */
 void ckpt_section(mpc_ckpt *ck, const char *name);

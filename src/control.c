@@ -1,12 +1,21 @@
 /* control.c — run control: signals, the wall-clock limit, and when checkpoints are written and
  * read. SIGUSR1 / SIGTERM (SLURM: --signal=USR1@120, or scancel) finish the step, write a
  * checkpoint and exit 0; run.max_hours does the same before the job's time is up. */
+#include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
 
 #include "error.h"
+#include "h5io.h"
 #include "rng.h"
 #include "sim_internal.h"
 
@@ -76,7 +85,8 @@ void control_checkpoint(mpc_sim *s)
     timer_start(&s->timers, TIMER_CHECKPOINT);
     if (s->rank == 0 && s->have_output)
         h5md_flush(&s->out);
-    mpc_ckpt *ck = ckpt_create(&s->comm, s->sc.checkpoint, &s->sc, s->step, rng_generator_name());
+    mpc_ckpt *ck = ckpt_create(&s->comm, s->sc.checkpoint, &s->sc, s->step, rng_generator_name(),
+                               s->run_id);
     state_save(s, ck);
     sample_save(s, ck);
     if (s->have_fields)
@@ -85,9 +95,45 @@ void control_checkpoint(mpc_sim *s)
     timer_stop(&s->timers, TIMER_CHECKPOINT);
 }
 
+/* A restart appends to the output of the run that wrote the checkpoint, never to another's: an
+ * existing output must carry the checkpoint's run id (one that cannot be opened is left to
+ * open_output's message). */
+static void control_check_output_run(mpc_sim *s, const char *ckpt)
+{
+    const mpc_scene *sc = &s->sc;
+    char msg[1600] = "";
+    if (s->rank == 0 && strcmp(sc->output, "none") && access(sc->output, F_OK) == 0) {
+        hid_t f;
+        H5E_BEGIN_TRY { f = H5Fopen(sc->output, H5F_ACC_RDONLY, H5P_DEFAULT); }
+        H5E_END_TRY;
+        if (f >= 0) {
+            char *theirs = NULL;
+            hid_t g;
+            H5E_BEGIN_TRY { g = H5Gopen2(f, "parameters", H5P_DEFAULT); }
+            H5E_END_TRY;
+            if (g < 0 || h5io_read_attr_string(g, "run_id", &theirs) || strcmp(theirs, s->run_id))
+                snprintf(msg, sizeof msg,
+                         "%s: -o points at another run's output: %s carries run id %s, the "
+                         "checkpoint %s run id %s; restart with the output of the run that wrote "
+                         "the checkpoint (-o PATH)",
+                         sc->path, sc->output, theirs ? theirs : "(none)", ckpt, s->run_id);
+            free(theirs);
+            if (g >= 0)
+                H5Gclose(g);
+            H5Fclose(f);
+        }
+    }
+    int bad = msg[0] != '\0';
+    comm_bcast(&s->comm, &bad, sizeof bad, 0);
+    if (bad)
+        comm_fail_all(&s->comm, "%s", msg);
+}
+
 void control_restart(mpc_sim *s, const char *path)
 {
     mpc_ckpt *ck = ckpt_open(&s->comm, path, &s->sc, rng_generator_name());
+    snprintf(s->run_id, sizeof s->run_id, "%s", ckpt_run_id(ck));
+    control_check_output_run(s, path);
     state_load(s, ck);
     sample_load(s, ck);
     if (s->have_fields)
@@ -99,4 +145,234 @@ void control_restart(mpc_sim *s, const char *path)
                    : "; written on another number of ranks: particles redistributed and random "
                      "streams reseeded, so the continuation is statistically, not bitwise, the same");
     ckpt_close(&ck);
+}
+
+/* ---- before step 1: the files of a run ---- */
+
+/* A path with what identifies its file: dev and inode when it exists, and its canonical name (the
+ * real path of its directory and its own name) either way, so that "out.h5", "./out.h5" and a
+ * hard or symbolic link to it are all the same file. */
+typedef struct {
+    const char *key;
+    char path[1024];
+    char canon[PATH_MAX + 1100];
+    int exists, dir_ok;
+    dev_t dev;
+    ino_t ino;
+} control_file;
+
+static void control_identify(control_file *f, const char *key, const char *path)
+{
+    f->key = key;
+    snprintf(f->path, sizeof f->path, "%s", path);
+    struct stat st;
+    f->exists = stat(path, &st) == 0;
+    if (f->exists) {
+        f->dev = st.st_dev;
+        f->ino = st.st_ino;
+    }
+    char dir[1024], real[PATH_MAX];
+    snprintf(dir, sizeof dir, "%s", path);
+    char *slash = strrchr(dir, '/');
+    const char *base = slash ? slash + 1 : path;
+    if (slash == dir)
+        snprintf(dir, sizeof dir, "/");
+    else if (slash)
+        *slash = '\0';
+    else
+        snprintf(dir, sizeof dir, ".");
+    f->dir_ok = realpath(dir, real) != NULL;
+    if (f->exists && realpath(path, f->canon))
+        return;
+    if (f->dir_ok)
+        snprintf(f->canon, sizeof f->canon, "%s/%s", strcmp(real, "/") ? real : "", base);
+    else
+        snprintf(f->canon, sizeof f->canon, "%s", path);
+}
+
+static int control_same_file(const control_file *a, const control_file *b)
+{
+    if (a->exists && b->exists && a->dev == b->dev && a->ino == b->ino)
+        return 1;
+    return strcmp(a->canon, b->canon) == 0;
+}
+
+/* Creates and removes a file next to path: its directory exists and takes new files. */
+static int control_probe_directory(const char *path, char *why, size_t len)
+{
+    char probe[1100];
+    snprintf(probe, sizeof probe, "%s.probe-%ld", path, (long)getpid());
+    int fd = open(probe, O_WRONLY | O_CREAT | O_EXCL, 0600);
+    if (fd < 0) {
+        snprintf(why, len, "%s", strerror(errno));
+        return -1;
+    }
+    close(fd);
+    unlink(probe);
+    return 0;
+}
+
+/* Locks held by this process for its run (rank 0): PATH.lock of the output and of the checkpoint,
+ * flock'ed for the whole run and removed at its end (also at an exit through comm_fail_all). */
+#define CONTROL_MAX_LOCKS 2
+static struct {
+    char path[1100];
+    int fd;
+} control_locks[CONTROL_MAX_LOCKS];
+static int control_nlocks = 0;
+
+void control_release_locks(void)
+{
+    /* unlink while holding the lock: a run waiting on this inode sees it gone and retries */
+    for (int k = 0; k < control_nlocks; k++) {
+        unlink(control_locks[k].path);
+        close(control_locks[k].fd);
+    }
+    control_nlocks = 0;
+}
+
+/* Takes PATH.lock, or returns -1 with the holder (as it wrote itself into the file) in why. */
+static int control_lock(const char *path, char *why, size_t len)
+{
+    static int registered = 0;
+    if (!registered) {
+        atexit(control_release_locks);
+        registered = 1;
+    }
+    char lock[1100];
+    snprintf(lock, sizeof lock, "%s.lock", path);
+    for (int attempt = 0; attempt < 100; attempt++) {
+        int fd = open(lock, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+        if (fd < 0) {
+            snprintf(why, len, "cannot create %s: %s", lock, strerror(errno));
+            return -1;
+        }
+        if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+            char holder[200] = "";
+            ssize_t n = read(fd, holder, sizeof holder - 1);
+            holder[n > 0 ? n : 0] = '\0';
+            holder[strcspn(holder, "\n")] = '\0';
+            snprintf(why, len, "%s is locked%s%s", lock, *holder ? " by " : "", holder);
+            close(fd);
+            return -1;
+        }
+        /* the holder before us may have removed the file between our open and our flock */
+        struct stat mine, now;
+        if (fstat(fd, &mine) == 0 && stat(lock, &now) == 0 && mine.st_dev == now.st_dev &&
+            mine.st_ino == now.st_ino) {
+            char host[128] = "?", me[300];
+            gethostname(host, sizeof host);
+            host[sizeof host - 1] = '\0';
+            int n = snprintf(me, sizeof me, "pid %ld on %s\n", (long)getpid(), host);
+            if (ftruncate(fd, 0) != 0 || write(fd, me, (size_t)n) != n)
+                (void)0; /* the holder's name is for messages only */
+            snprintf(control_locks[control_nlocks].path, sizeof control_locks[0].path, "%s", lock);
+            control_locks[control_nlocks++].fd = fd;
+            return 0;
+        }
+        close(fd);
+    }
+    snprintf(why, len, "%s keeps being replaced", lock);
+    return -1;
+}
+
+/* Rank 0: the checks of control_preflight; writes the one line into msg and returns -1 on a
+ * refusal. */
+static int control_check_files(const mpc_sim *s, const char *restart, char *msg, size_t len)
+{
+    const mpc_scene *sc = &s->sc;
+    const int output = strcmp(sc->output, "none") != 0;
+    const int ckpt = strcmp(sc->checkpoint, "none") != 0;
+    const int fields = output && sc->fields_every > 0;
+    char name[1100];
+    control_file f[10];
+    int n = 0;
+    control_identify(&f[n++], "the scene file", sc->path);
+    if (output) {
+        control_identify(&f[n++], "run.output", sc->output);
+        snprintf(name, sizeof name, "%s.lock", sc->output);
+        control_identify(&f[n++], "run.output's lock", name);
+    }
+    if (fields) {
+        h5io_sibling(sc->output, ".fields.h5", name, sizeof name);
+        control_identify(&f[n++], "the fields file", name);
+        h5io_sibling(sc->output, ".xdmf", name, sizeof name);
+        control_identify(&f[n++], "the XDMF file", name);
+    }
+    if (ckpt) {
+        control_identify(&f[n++], "run.checkpoint", sc->checkpoint);
+        snprintf(name, sizeof name, "%s.tmp", sc->checkpoint);
+        control_identify(&f[n++], "run.checkpoint's .tmp", name);
+        snprintf(name, sizeof name, "%s.lock", sc->checkpoint);
+        control_identify(&f[n++], "run.checkpoint's lock", name);
+    }
+    if (restart)
+        control_identify(&f[n++], "--restart", restart);
+    for (int i = 0; i < n; i++)
+        for (int j = i + 1; j < n; j++) {
+            /* restarting from the checkpoint this run goes on writing is the usual case */
+            int usual = !strcmp(f[i].key, "run.checkpoint") && !strcmp(f[j].key, "--restart");
+            if (!usual && control_same_file(&f[i], &f[j])) {
+                snprintf(msg, len,
+                         "%s: %s (%s) and %s (%s) are the same file; give each its own path "
+                         "(-o, --set run.checkpoint=PATH)",
+                         sc->path, f[j].key, f[j].path, f[i].key, f[i].path);
+                return -1;
+            }
+        }
+    char why[1400];
+    if (output && (!f[1].dir_ok || control_probe_directory(sc->output, why, sizeof why))) {
+        snprintf(msg, len,
+                 "%s: [run] output = %s cannot be created; check that its directory exists and is "
+                 "writable, or pass -o PATH",
+                 sc->path, sc->output);
+        return -1;
+    }
+    if (ckpt && control_probe_directory(sc->checkpoint, why, sizeof why)) {
+        snprintf(msg, len,
+                 "%s: [run] checkpoint = %s cannot be created (%s); create its directory or set "
+                 "run.checkpoint to a writable path",
+                 sc->path, sc->checkpoint, why);
+        return -1;
+    }
+    if (output && control_lock(sc->output, why, sizeof why)) {
+        snprintf(msg, len,
+                 "%s: [run] output = %s is in use by another run (%s); wait for it to end or pass "
+                 "another -o PATH",
+                 sc->path, sc->output, why);
+        return -1;
+    }
+    if (ckpt && control_lock(sc->checkpoint, why, sizeof why)) {
+        snprintf(msg, len,
+                 "%s: [run] checkpoint = %s is in use by another run (%s); wait for it to end or "
+                 "set another run.checkpoint",
+                 sc->path, sc->checkpoint, why);
+        return -1;
+    }
+    return 0;
+}
+
+/* 64 random bits from the seed, the time and the process (splitmix64's finaliser). */
+static unsigned long long control_new_run_id(long seed)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    unsigned long long z = (unsigned long long)seed ^ ((unsigned long long)ts.tv_sec << 30) ^
+                           (unsigned long long)ts.tv_nsec ^ ((unsigned long long)getpid() << 48);
+    z += 0x9e3779b97f4a7c15ULL;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+}
+
+void control_preflight(mpc_sim *s, const char *restart)
+{
+    char msg[4096] = "";
+    int failed = s->rank == 0 && control_check_files(s, restart, msg, sizeof msg);
+    comm_bcast(&s->comm, &failed, sizeof failed, 0);
+    if (failed)
+        comm_fail_all(&s->comm, "%s", msg);
+    unsigned long long id = s->rank == 0 ? control_new_run_id(s->sc.seed) : 0;
+    comm_bcast(&s->comm, &id, sizeof id, 0);
+    snprintf(s->run_id, sizeof s->run_id, "%016llx", id);
 }

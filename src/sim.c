@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "error.h"
+#include "h5io.h"
 #include "sim_internal.h"
 #include "xdmf.h"
 
@@ -21,6 +22,8 @@ static void open_output(mpc_sim *s, const char *scene_text, int nover, char *con
     if (s->rank == 0)
         failed = append ? h5md_open_append(&s->out, sc->output, s->step / sc->sample_every, sc) != 0
                         : h5md_create(&s->out, sc->output, sc, scene_text, nover, over) != 0;
+    if (s->rank == 0 && !append && !failed) /* a restart checks that its output carries it */
+        h5io_attr_string(s->out.parameters, "run_id", s->run_id);
     comm_bcast(&s->comm, &failed, sizeof failed, 0);
     if (failed)
         comm_fail_all(&s->comm,
@@ -97,6 +100,8 @@ mpc_sim *sim_create(const mpc_comm *comm, const mpc_scene *sc, const char *scene
     s->size = comm->size;
     s->verbose = verbose;
     s->wall_start = comm_time();
+
+    control_preflight(s, restart);
 
     s->geo = (mpc_geometry){.lx = sc->cells_x, .ly = sc->cells_y, .walls = sc->walls_enabled,
                             .wall_speed = sc->wall_velocity, .body_force = sc->body_force};
@@ -306,6 +311,8 @@ void sim_destroy(mpc_sim **sp)
     cells_destroy(&s->cells);
     rng_destroy(&s->rng);
     cell_scratch_destroy(&s->scratch);
+    if (s->rank == 0)
+        control_release_locks();
     free(s);
     *sp = NULL;
 }

@@ -65,6 +65,8 @@ struct mpc_sim {
     /* End-of-run means every rank can read (sim_profile, sim_mode_spectrum). */
     double *profile_mean, *mode_mean, *mode_err, radius_mean;
 
+    char run_id[17]; /* 16 hex digits, in the output and every checkpoint of the run (control.c) */
+
     /* Rank 0: the output file. */
     int have_output;
     mpc_h5md out;
@@ -114,6 +116,12 @@ void report_summary(const mpc_sim *s, const mpc_results *r);
 int control_must_stop(mpc_sim *s, int *why); /* collective */
 void control_checkpoint(mpc_sim *s);       /* collective */
 void control_restart(mpc_sim *s, const char *path);
+/* Collective, before anything is allocated or created: refuses a run whose files coincide (scene,
+ * output, fields, XDMF, checkpoint, its .tmp, the restart file), whose output or checkpoint
+ * directory takes no file, or whose output or checkpoint another run holds (PATH.lock); then sets
+ * a new run id. */
+void control_preflight(mpc_sim *s, const char *restart);
+void control_release_locks(void); /* local: the locks control_preflight took */
 void control_report_stop(const mpc_sim *s, int why); /* rank 0 */
 
 #endif

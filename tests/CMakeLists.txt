@@ -56,3 +56,6 @@ add_test(NAME hostile COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile.sh $<TARG
 set_tests_properties(hostile PROPERTIES TIMEOUT 900 PROCESSORS 2 LABELS shell)
 add_test(NAME fuzz COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR}/input)
 set_tests_properties(fuzz PROPERTIES TIMEOUT 900 PROCESSORS 2 LABELS shell)
+# Faults (issue 13, driver side): the files of a run (duplicates, locks, run ids).
+add_test(NAME paths COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/paths.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE})
+set_tests_properties(paths PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS shell)
