@@ -10,8 +10,10 @@
  *
  * A dataset is one of three layouts: CONCAT (each rank's items, concatenated in rank order: the
  * solvent particles), ROWS (one row of fixed length per rank: accumulators, random states) and
- * ROOT (rank 0's items). Reading refuses, with one line on every rank, a dataset that is missing or
- * has another shape than the scene needs.
+ * ROOT (rank 0's items). Every dataset NAME has a companion NAME_crc32: the CRC-32 (zlib's) of each
+ * writer rank's block (CONCAT, ROWS) or of the whole (ROOT). Reading refuses, with one line on every
+ * rank, a dataset that is missing, has another shape than the scene needs, or fails its checksum;
+ * what the values mean (inside the box, finite, ...) the owners check (state.c).
  */
 #ifndef MPC_CHECKPOINT_H
 #define MPC_CHECKPOINT_H
@@ -28,8 +30,15 @@ typedef struct mpc_ckpt mpc_ckpt;
 /* Creates PATH.tmp for writing at step. Stops every rank with a message if it cannot. */
 mpc_ckpt *ckpt_create(const mpc_comm *c, const char *path, const mpc_scene *sc, long step,
                       const char *generator, const char *run_id);
-/* Closes the file and renames PATH.tmp over PATH. */
-void ckpt_commit(mpc_ckpt **ck);
+/* Closes the file and renames PATH.tmp over PATH; returns 0. If an HDF5 write failed on any rank
+ * (h5io_failed), renames nothing and returns -1: the caller closes its files and calls
+ * ckpt_fault_exit, which removes the .tmp. */
+int ckpt_commit(mpc_ckpt **ck);
+/* Collective: after an HDF5 write failed on some rank (h5io_failed), removes a checkpoint .tmp
+ * being written, prints one line from the lowest failing rank ("no space left on DIR writing FILE;
+ * the last complete checkpoint is CKPT at step N", or "cannot write FILE (...)") and exits every
+ * rank with status 1, after cleanup (if not NULL; the caller's locks, say). */
+void ckpt_fault_exit(const mpc_comm *c, void (*cleanup)(void)) __attribute__((noreturn));
 /* Opens PATH for a restart and checks format, fingerprint and step against sc and generator. */
 mpc_ckpt *ckpt_open(const mpc_comm *c, const char *path, const mpc_scene *sc, const char *generator);
 void ckpt_close(mpc_ckpt **ck);

@@ -24,15 +24,35 @@ static volatile sig_atomic_t stop_signal = 0;
 void sim_request_stop(int signal_number) { stop_signal = signal_number; }
 
 /* The limit keeps a margin of 5 % (at most a minute) for the checkpoint. */
+static void control_free_reserve(void);
+
+/* After an HDF5 write failed on some rank: every rank stops with one line (ckpt_fault_exit). */
+static void control_fault_stop(mpc_sim *s) __attribute__((noreturn));
+static void control_fault_stop(mpc_sim *s)
+{
+    /* the reserve freed, then the output and the fields file closed: what they hold up to the
+     * failure stays readable */
+    if (s->rank == 0)
+        control_free_reserve();
+    comm_barrier(&s->comm);
+    if (s->rank == 0 && s->have_output)
+        h5md_close(&s->out);
+    if (s->have_fields)
+        fields_close(&s->fields);
+    ckpt_fault_exit(&s->comm, s->rank == 0 ? control_release_locks : NULL);
+}
+
 int control_must_stop(mpc_sim *s, int *why)
 {
-    int flags[2] = {stop_signal, 0};
+    int flags[3] = {stop_signal, 0, h5io_failed()};
     double limit = s->sc.max_hours * 3600.0;
     if (limit > 0 && s->rank == 0) {
         double margin = fmin(60.0, 0.05 * limit);
         flags[1] = comm_time() - s->wall_start > limit - margin;
     }
-    comm_max_int(&s->comm, flags, 2);
+    comm_max_int(&s->comm, flags, 3);
+    if (flags[2])
+        control_fault_stop(s);
     *why = flags[0] ? flags[0] : -1;
     return flags[0] || flags[1];
 }
@@ -91,7 +111,8 @@ void control_checkpoint(mpc_sim *s)
     sample_save(s, ck);
     if (s->have_fields)
         fields_save(s, ck);
-    ckpt_commit(&ck);
+    if (ckpt_commit(&ck))
+        control_fault_stop(s);
     timer_stop(&s->timers, TIMER_CHECKPOINT);
 }
 
@@ -221,8 +242,37 @@ static struct {
 } control_locks[CONTROL_MAX_LOCKS];
 static int control_nlocks = 0;
 
+/* A reserve of disk space next to the output (rank 0): OUTPUT.reserve, removed when a write fails
+ * so that the output's and the fields file's last flush and close find room (HDF5 rewrites its
+ * metadata in place; a flush cut short by a full disk leaves a file no reader opens). */
+#define CONTROL_RESERVE_BYTES (1L << 20)
+static char control_reserve[1100] = "";
+
+static void control_make_reserve(const char *output)
+{
+    snprintf(control_reserve, sizeof control_reserve, "%s.reserve", output);
+    int fd = open(control_reserve, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0 || posix_fallocate(fd, 0, CONTROL_RESERVE_BYTES) != 0) {
+        /* no room even for the reserve: the run would fail at its first samples */
+        if (fd >= 0)
+            close(fd);
+        unlink(control_reserve);
+        control_reserve[0] = '\0';
+        return;
+    }
+    close(fd);
+}
+
+static void control_free_reserve(void)
+{
+    if (control_reserve[0])
+        unlink(control_reserve);
+    control_reserve[0] = '\0';
+}
+
 void control_release_locks(void)
 {
+    control_free_reserve();
     /* unlink while holding the lock: a run waiting on this inode sees it gone and retries */
     for (int k = 0; k < control_nlocks; k++) {
         unlink(control_locks[k].path);
@@ -285,13 +335,15 @@ static int control_check_files(const mpc_sim *s, const char *restart, char *msg,
     const int ckpt = strcmp(sc->checkpoint, "none") != 0;
     const int fields = output && sc->fields_every > 0;
     char name[1100];
-    control_file f[10];
+    control_file f[12];
     int n = 0;
     control_identify(&f[n++], "the scene file", sc->path);
     if (output) {
         control_identify(&f[n++], "run.output", sc->output);
         snprintf(name, sizeof name, "%s.lock", sc->output);
         control_identify(&f[n++], "run.output's lock", name);
+        snprintf(name, sizeof name, "%s.reserve", sc->output);
+        control_identify(&f[n++], "run.output's disk reserve", name);
     }
     if (fields) {
         h5io_sibling(sc->output, ".fields.h5", name, sizeof name);
@@ -349,6 +401,8 @@ static int control_check_files(const mpc_sim *s, const char *restart, char *msg,
                  sc->path, sc->checkpoint, why);
         return -1;
     }
+    if (output)
+        control_make_reserve(sc->output);
     return 0;
 }
 

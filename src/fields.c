@@ -149,6 +149,7 @@ void fields_close(mpc_fields *f)
         H5Dclose(f->value[k]);
     H5Dclose(f->step);
     H5Dclose(f->time);
+    H5IO_CHECK(f->file, H5Fflush(f->file, H5F_SCOPE_GLOBAL)); /* checked, with the name */
     H5Fclose(f->file);
     free(f->acc);
     for (int k = 0; k < 2; k++)

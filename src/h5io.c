@@ -1,20 +1,55 @@
 #include "h5io.h"
 
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/statvfs.h>
 
 #include "error.h"
 
 /* As H5IO_CHECK, with the name of the object that loc is the parent of. */
 #define CHECK(loc, name, call) h5io_check_at((call), (loc), (name), #call, __FILE__, __LINE__)
 
+/* The first HDF5 failure of this process: writers record it and go on (see h5io.h). */
+static struct {
+    int failed, no_space, err;
+    char file[512], what[800];
+} h5io_first;
+
+static herr_t h5io_stack_no_space(unsigned n, const H5E_error2_t *e, void *found)
+{
+    if (e->desc && (strstr(e->desc, "No space left") || strstr(e->desc, "errno = 28")))
+        *(int *)found = 1;
+    return 0;
+}
+
+/* Whether the directory of path has (almost) no room left: some drivers (MPI-IO) do not pass
+ * ENOSPC on. */
+static int h5io_directory_full(const char *path)
+{
+    char dir[512];
+    snprintf(dir, sizeof dir, "%s", path);
+    char *slash = strrchr(dir, '/');
+    if (slash)
+        *(slash == dir ? slash + 1 : slash) = '\0';
+    else
+        snprintf(dir, sizeof dir, ".");
+    struct statvfs st;
+    return statvfs(dir, &st) == 0 && (double)st.f_bavail * (double)st.f_frsize < 262144.0;
+}
+
 hid_t h5io_check_at(hid_t rc, hid_t loc, const char *object, const char *call, const char *file,
                     int line)
 {
     if (rc >= 0)
         return rc;
-    char path[512], where[512];
+    int err = errno, stack_says = 0;
+    if (h5io_first.failed)
+        return rc;
+    /* the stack first: the calls below clear it */
+    H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, h5io_stack_no_space, &stack_says);
+    char path[512] = "", where[512] = "";
     ssize_t np, nw;
     H5E_BEGIN_TRY
     {
@@ -23,12 +58,29 @@ hid_t h5io_check_at(hid_t rc, hid_t loc, const char *object, const char *call, c
     }
     H5E_END_TRY;
     if (np < 0) /* loc is no file object (a property list, say) */
-        mpc_die_at(file, line, "HDF5 call failed: %s", call);
+        path[0] = '\0';
     if (nw <= 0)
         where[0] = '\0';
     size_t n = strlen(where);
-    mpc_die_at(file, line, "HDF5 call failed on %s (%s%s%s): %s", path, where,
-               object && n && where[n - 1] != '/' ? "/" : "", object ? object : "", call);
+    h5io_first.failed = 1;
+    h5io_first.err = err;
+    h5io_first.no_space = err == ENOSPC || stack_says || (np > 0 && h5io_directory_full(path));
+    snprintf(h5io_first.file, sizeof h5io_first.file, "%s", np > 0 ? path : "an HDF5 file");
+    snprintf(h5io_first.what, sizeof h5io_first.what, "%s%s%s: %s at %s:%d", where,
+             object && n && where[n - 1] != '/' ? "/" : "", object ? object : "", call, file, line);
+    return rc;
+}
+
+int h5io_failed(void) { return h5io_first.failed; }
+
+int h5io_fault(char *file, size_t flen, char *what, size_t wlen)
+{
+    if (!h5io_first.failed)
+        return 0;
+    snprintf(file, flen, "%s", h5io_first.file);
+    snprintf(what, wlen, "%s%s%s", h5io_first.what, h5io_first.err ? ": " : "",
+             h5io_first.err ? strerror(h5io_first.err) : "");
+    return h5io_first.no_space ? 2 : 1;
 }
 
 /* ---- attributes ---- */
@@ -247,6 +299,11 @@ static int extent(hid_t d, hsize_t *dims)
 {
     hid_t fs = CHECK(d, NULL, H5Dget_space(d));
     int nd = (int)CHECK(d, NULL, H5Sget_simple_extent_ndims(fs));
+    if (nd < 1 && h5io_first.failed) { /* d was never created: the calls on it fail, recorded */
+        H5Sclose(fs);
+        dims[0] = 0;
+        return 1;
+    }
     if (nd < 1 || nd > H5IO_MAX_RANK)
         MPC_DIE("an HDF5 dataset of rank %d where a series of rank 1 to %d was expected", nd,
                 H5IO_MAX_RANK);
@@ -291,6 +348,8 @@ static void append(hid_t d, hid_t type, hsize_t row, hid_t xfer, int mine, const
 
 void h5io_series_append(hid_t d, hid_t type, hsize_t row, const void *buf)
 {
+    if (h5io_first.failed) /* serial: nothing more to a file that failed (collective calls go on) */
+        return;
     append(d, type, row, H5P_DEFAULT, 1, NULL, NULL, buf);
 }
 

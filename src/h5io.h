@@ -1,7 +1,11 @@
 /* h5io.h — the HDF5 helpers shared by the output (h5md.c), the fields (fields.c) and the checkpoints.
  *
- * Writers die (MPC_DIE, naming the HDF5 file, the object and the call) when HDF5 fails: a run whose
- * output cannot be written is not worth continuing. Readers return an error code instead, quietly,
+ * Writers record the first HDF5 failure of the process (the file, the object, the call, errno,
+ * and whether the disk is full) and go on, so that every rank still makes the same collective
+ * calls; the driver asks h5io_failed() at its collective points (the checkpoint commit, the stop
+ * check, the end of the run) and stops every rank with one line (ckpt_fault_exit). A serial series
+ * append does nothing once a failure is recorded. HDF5's own diagnostics are silenced at start
+ * (main.c), so these messages are the only ones. Readers return an error code instead, quietly,
  * because a checkpoint may be truncated or foreign and its reader words the message.
  *
  * In a file opened with the MPI-IO driver, every call that creates, resizes or writes an object is
@@ -19,10 +23,15 @@
 /* Reader results. */
 enum { H5IO_MISSING = -1, H5IO_SHAPE = -2, H5IO_READ = -3 };
 
-/* Returns rc, or dies naming the file and object of loc and the call if rc < 0. */
+/* Returns rc; if rc < 0 records the failure (the first one only) with the file and object of loc,
+ * the call and errno. */
 hid_t h5io_check_at(hid_t rc, hid_t loc, const char *object, const char *call, const char *file,
                     int line);
 #define H5IO_CHECK(loc, call) h5io_check_at((call), (loc), NULL, #call, __FILE__, __LINE__)
+/* Local. Whether a failure was recorded; h5io_fault: 0 none, 1 a failure, 2 the disk was full,
+ * with the file and a description (object: call at source:line: errno text). */
+int h5io_failed(void);
+int h5io_fault(char *file, size_t flen, char *what, size_t wlen);
 
 /* Scalar attributes of loc (a file, group or dataset); strings fixed-length, NUL-terminated. */
 void h5io_attr_int(hid_t loc, const char *name, int value);

@@ -209,6 +209,7 @@ void h5md_close(mpc_h5md *h)
     }
     H5Gclose(h->observables);
     H5Gclose(h->parameters);
+    h5md_flush(h); /* checked, with the file's name, before the close */
     H5Fclose(h->file);
     memset(h, 0, sizeof *h);
 }

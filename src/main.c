@@ -9,6 +9,7 @@
  */
 #include <errno.h>
 #include <fcntl.h>
+#include <hdf5.h>
 #include <mpi.h>
 #include <signal.h>
 #include <stdio.h>
@@ -17,7 +18,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "checkpoint.h"
 #include "comm.h"
+#include "h5io.h"
 #include "error.h"
 #include "observables.h"
 #include "scene.h"
@@ -133,6 +136,8 @@ static int cmd_run(int argc, char **argv)
     mpc_results res;
     sim_run(sim, &res);
     sim_destroy(&sim);
+    if (comm_any(comm, h5io_failed())) /* the output's last flush or close */
+        ckpt_fault_exit(comm, NULL);
     free(text);
     free(output_override);
     free(over);
@@ -142,6 +147,8 @@ static int cmd_run(int argc, char **argv)
 int main(int argc, char **argv)
 {
     MPI_Init(&argc, &argv);
+    /* HDF5's own error stack printing off: h5io and checkpoint.c word every failure in one line */
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
     mpc_comm world = comm_world();
     int rank = world.rank, rc = 0;
     if (argc >= 2 && !strcmp(argv[1], "run")) {

@@ -298,6 +298,8 @@ void sim_destroy(mpc_sim **sp)
     mpc_sim *s = *sp;
     if (!s)
         return;
+    if (s->rank == 0) /* the disk reserve first: the close's flush may need its room */
+        control_release_locks();
     if (s->rank == 0 && s->have_output)
         h5md_close(&s->out);
     if (s->have_fields)
@@ -311,8 +313,6 @@ void sim_destroy(mpc_sim **sp)
     cells_destroy(&s->cells);
     rng_destroy(&s->rng);
     cell_scratch_destroy(&s->scratch);
-    if (s->rank == 0)
-        control_release_locks();
     free(s);
     *sp = NULL;
 }

@@ -118,10 +118,12 @@ void control_checkpoint(mpc_sim *s);       /* collective */
 void control_restart(mpc_sim *s, const char *path);
 /* Collective, before anything is allocated or created: refuses a run whose files coincide (scene,
  * output, fields, XDMF, checkpoint, its .tmp, the restart file), whose output or checkpoint
- * directory takes no file, or whose output or checkpoint another run holds (PATH.lock); then sets
- * a new run id. */
+ * directory takes no file, or whose output or checkpoint another run holds (PATH.lock); keeps a
+ * disk reserve (OUTPUT.reserve, 1 MiB) that a failed write frees for the output's last flush;
+ * then sets a new run id. */
 void control_preflight(mpc_sim *s, const char *restart);
-void control_release_locks(void); /* local: the locks control_preflight took */
+/* Local: the locks control_preflight took, and the disk reserve next to the output. */
+void control_release_locks(void);
 void control_report_stop(const mpc_sim *s, int why); /* rank 0 */
 
 #endif
