@@ -20,7 +20,6 @@
  * ROWS) or of the whole (ROOT, one entry). A reader checks every block it reads whole; CONCAT blocks
  * may also be read in consecutive pieces (another number of ranks reads in chunks), which a
  * verifier per dataset follows. */
-#define CKPT_VERIFIERS 8
 typedef struct {
     char name[128];
     int nblocks, block; /* block: the one being read, nblocks when none */
@@ -38,8 +37,8 @@ struct mpc_ckpt {
     long step;
     int ranks;
     char run_id[17];
-    ckpt_verifier verify[CKPT_VERIFIERS];
-    int nverify;
+    ckpt_verifier *verify; /* one per dataset read in this section */
+    int nverify, verify_capacity;
 };
 
 /* The last complete checkpoint of this process (written, or the one a restart read), and the
@@ -307,6 +306,7 @@ void ckpt_close(mpc_ckpt **ckp)
 {
     mpc_ckpt *ck = *ckp;
     close_group(ck);
+    free(ck->verify);
     H5Fclose(ck->file);
     free(ck);
     *ckp = NULL;
@@ -462,8 +462,10 @@ static ckpt_verifier *verifier(mpc_ckpt *ck, const char *name)
     for (int k = 0; k < ck->nverify; k++)
         if (!strcmp(ck->verify[k].name, name))
             return &ck->verify[k];
-    if (ck->nverify == CKPT_VERIFIERS)
-        MPC_DIE("more than %d datasets read at once in a checkpoint section (a bug)", CKPT_VERIFIERS);
+    if (ck->nverify == ck->verify_capacity) {
+        ck->verify_capacity = 2 * ck->verify_capacity + 8;
+        ck->verify = mpc_realloc(ck->verify, (size_t)ck->verify_capacity * sizeof *ck->verify);
+    }
     ckpt_verifier *v = &ck->verify[ck->nverify++];
     memset(v, 0, sizeof *v);
     snprintf(v->name, sizeof v->name, "%s", name);

@@ -59,3 +59,6 @@ set_tests_properties(fuzz PROPERTIES TIMEOUT 900 PROCESSORS 2 LABELS shell)
 # Faults (issue 13, driver side): the files of a run (duplicates, locks, run ids).
 add_test(NAME paths COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/paths.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE})
 set_tests_properties(paths PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS shell)
+# ... damaged and edited checkpoints refused with one line
+add_test(NAME corrupt COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/corrupt.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE})
+set_tests_properties(corrupt PROPERTIES TIMEOUT 600 PROCESSORS 2 LABELS shell)
