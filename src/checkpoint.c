@@ -157,17 +157,9 @@ void ckpt_fault_exit(const mpc_comm *c, void (*cleanup)(void))
         fprintf(stderr, "mpcves: error: %s\n", line);
         fflush(stderr);
     }
-    /* Every file still open is closed here; one whose close fails (its flush finds the disk
-     * full) stays open, and HDF5 1.10 then crashes closing it again inside MPI_Finalize: leave
-     * without it, as every rank has reported and stopped writing. */
-    ssize_t nopen = H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_FILE);
-    if (nopen > 0) {
-        hid_t *ids = mpc_malloc((size_t)nopen * sizeof *ids);
-        nopen = H5Fget_obj_ids(H5F_OBJ_ALL, H5F_OBJ_FILE, (size_t)nopen, ids);
-        for (ssize_t k = 0; k < nopen; k++)
-            H5Fclose(ids[k]);
-        free(ids);
-    }
+    /* A file still open here is one whose close failed (its flush found the disk full): HDF5
+     * 1.10 crashes closing it again, also inside MPI_Finalize, so the ranks leave without it
+     * (every rank has reported and stopped writing). */
     int stuck = H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_FILE) > 0;
     if (cleanup)
         cleanup();
