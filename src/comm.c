@@ -94,6 +94,18 @@ void comm_allgather_ll(const mpc_comm *c, long long mine, long long *all)
 
 void comm_barrier(const mpc_comm *c) { MPI_Barrier(c->comm); }
 
+int comm_ranks_on_node(const mpc_comm *c)
+{
+    MPI_Comm node;
+    int n = 1;
+    if (MPI_Comm_split_type(c->comm, MPI_COMM_TYPE_SHARED, c->rank, MPI_INFO_NULL, &node) !=
+        MPI_SUCCESS)
+        return 1;
+    MPI_Comm_size(node, &n);
+    MPI_Comm_free(&node);
+    return n;
+}
+
 void comm_send_doubles(const mpc_comm *c, const double *buf, int n, int to)
 {
     MPI_Send(buf, n, MPI_DOUBLE, to, TAG_BEADS, c->comm);

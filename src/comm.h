@@ -45,6 +45,8 @@ void comm_bcast(const mpc_comm *c, void *buf, size_t bytes, int root);
 void comm_allgather_int(const mpc_comm *c, int mine, int *all);
 void comm_allgather_ll(const mpc_comm *c, long long mine, long long *all);
 void comm_barrier(const mpc_comm *c);
+/* The number of ranks of c that share this rank's node (its memory): MPI_COMM_TYPE_SHARED. */
+int comm_ranks_on_node(const mpc_comm *c);
 
 /* Point to point (not collective): blocking send / receive of n doubles, for the bead hand-off
  * between the ranks a vesicle spans. */

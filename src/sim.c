@@ -101,11 +101,21 @@ mpc_sim *sim_create(const mpc_comm *comm, const mpc_scene *sc, const char *scene
     s->verbose = verbose;
     s->wall_start = comm_time();
 
+    /* the memory first, before anything is allocated or any file touched: the ranks sharing a
+     * node share its memory (a node with the most ranks decides) */
+    char err[MPC_SCENE_ERRLEN];
+    int here = comm_ranks_on_node(comm), phys_fail;
+    phys_fail = scene_memory_check(sc, s->size, here, scene_physical_memory(), err, sizeof err) != 0;
+    if (comm_any(comm, phys_fail)) {
+        int speaker = phys_fail ? s->size - s->rank : 0; /* the lowest failing rank's figures */
+        comm_max_int(comm, &speaker, 1);
+        comm_bcast(comm, err, sizeof err, s->size - speaker);
+        comm_fail_all(comm, "%s: %s", sc->path, err);
+    }
     control_preflight(s, restart);
 
     s->geo = (mpc_geometry){.lx = sc->cells_x, .ly = sc->cells_y, .walls = sc->walls_enabled,
                             .wall_speed = sc->wall_velocity, .body_force = sc->body_force};
-    char err[MPC_SCENE_ERRLEN];
     if (domain_init(&s->dom, &s->comm, sc->cells_x, setup_max_columns_per_step(sc),
                     setup_owner_load(sc), err, sizeof err))
         comm_fail_all(&s->comm, "%s: %s", sc->path, err);

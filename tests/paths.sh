@@ -4,7 +4,8 @@
 #    OUT.lock), and the first finishes with exit 0 and a complete, readable output;
 #  - two runs sharing run.checkpoint: the same;
 #  - --restart with -o pointing at another run's output: refused with one line, that output untouched;
-#  - a restart with its own output continues (the run id matches), and no lock file is left.
+#  - a restart with its own output continues (the run id matches), and no lock file is left;
+#  - a scene whose 2 ranks do not fit this node's memory is refused before allocating.
 # The duplicate paths and the missing checkpoint directory are cases of the hostile corpus.
 # Usage: paths.sh MPCVES MPIEXEC
 set -u
@@ -76,6 +77,17 @@ second_refused other-output "-o points at another run's output: b.h5 carries run
 if run -o a.h5 --restart a.ckpt.h5 --set run.steps=400 > a2.txt 2>&1 && grep -q "restarted from a.ckpt.h5 at step 200" a2.txt; then ok; else bad "own restart"; cat a2.txt; fi
 left=$(ls ./*.lock 2> /dev/null)
 [ -z "$left" ] && ok || bad "lock files left: $left"
+
+# 5. memory: 2 ranks of a 14000 x 14000 box (about 141 GiB) on this node, refused before allocating
+#    (only where the machine has less than 128 GiB: elsewhere the run would start)
+mem_kb=$(awk '/^MemTotal:/ {print $2}' /proc/meminfo 2> /dev/null)
+if [ -n "$mem_kb" ] && [ "$mem_kb" -lt $((128 * 1024 * 1024)) ]; then
+    second_refused node-memory "needs about 70.4 GiB per rank on 2 ranks .*, 141 GiB for the 2 ranks on this machine, which has" \
+        --set box.cells_x=14000 --set box.cells_y=14000 -o mem.h5
+    [ -e mem.h5 ] && bad "node-memory: the refused run created its output" || ok
+else
+    echo "skipped: the node-memory refusal (this machine has 128 GiB or more)"
+fi
 
 echo "paths: $passes passed, $fails failed"
 [ $fails -eq 0 ]
