@@ -167,8 +167,61 @@ static void sample_vesicle(mpc_sim *s, double eta, double leaks)
     mw->stress_count = 0;
 }
 
+/* Bounds of a ring that is still a vesicle. The shipped vesicle demo (20000 steps, sampled every
+ * 50) keeps |S/S0 - 1| <= 2.2e-2 and every bond within [0.74, 1.28] r0 (standard deviation
+ * 0.058 r0): an area off by half, or a bond below 0.2 r0 (beads nearly on top of each other, 9
+ * deviations down) or above 3 r0 (a gap solvent particles pass through, 30 up) is no fluctuation
+ * but a ring that collapsed, tangled or blew up (too large a dt, too soft a membrane). */
+#define SAMPLE_MAX_AREA_ERROR 0.5
+#define SAMPLE_MIN_BOND 0.2
+#define SAMPLE_MAX_BOND 3.0
+
+/* The owner: 0 if the ring is still a vesicle, else writes one line into msg. */
+static int sample_ring_fault(const mpc_sim *s, char *msg, size_t len)
+{
+    const mpc_membrane *m = &s->ves.mem;
+    const double r0 = m->r0;
+    for (int i = 0; i < m->n; i++) {
+        int im = i ? i - 1 : m->n - 1;
+        if (!isfinite(m->x[i]) || !isfinite(m->y[i])) {
+            snprintf(msg, len, "bead %d has a non-finite position", i);
+            return -1;
+        }
+        double b = hypot(m->x[i] - m->x[im], m->y[i] - m->y[im]);
+        if (!(b > SAMPLE_MIN_BOND * r0 && b < SAMPLE_MAX_BOND * r0)) {
+            snprintf(msg, len, "the bond %d-%d has length %.3g r0, outside (%.1f, %.1f) r0", im, i,
+                     b / r0, SAMPLE_MIN_BOND, SAMPLE_MAX_BOND);
+            return -1;
+        }
+    }
+    mpc_shape sh;
+    membrane_shape(m, &sh);
+    double err = sh.area / s->sc.derived.s0 - 1;
+    if (!(fabs(err) <= SAMPLE_MAX_AREA_ERROR)) {
+        snprintf(msg, len, "its area is S/S0 - 1 = %.3g, beyond +-%.1f", err, SAMPLE_MAX_AREA_ERROR);
+        return -1;
+    }
+    return 0;
+}
+
+/* Collective: a ring that stopped being a vesicle stops every rank with its step. */
+static void sample_check_ring(mpc_sim *s)
+{
+    char why[200] = "", msg[1200] = "";
+    int bad = s->rank == s->ves.owner && sample_ring_fault(s, why, sizeof why);
+    if (bad)
+        snprintf(msg, sizeof msg,
+                 "%s: at step %ld the vesicle is no longer one: %s; reduce solvent.dt (or "
+                 "solvent.mach), or stiffen the membrane (vesicle.bending, area_stiffness, "
+                 "bond_stiffness)",
+                 s->sc.path, s->step, why);
+    comm_check_all(&s->comm, bad, msg);
+}
+
 void sample_take(mpc_sim *s)
 {
+    if (s->sc.has_vesicle)
+        sample_check_ring(s);
     const mpc_scene *sc = &s->sc;
     mpc_window *w = &s->win;
     int ly = sc->cells_y;
