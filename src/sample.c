@@ -168,9 +168,10 @@ static void sample_vesicle(mpc_sim *s, double eta, double leaks)
 }
 
 /* Bounds of a ring that is still a vesicle. The shipped vesicle demo (20000 steps, sampled every
- * 50) keeps |S/S0 - 1| <= 2.2e-2 and every bond within [0.74, 1.28] r0 (standard deviation
- * 0.058 r0): an area off by half, or a bond below 0.2 r0 (beads nearly on top of each other, 9
- * deviations down) or above 3 r0 (a gap solvent particles pass through, 30 up) is no fluctuation
+ * 50) keeps |S/S0 - 1| <= 2.2e-2 and every bond within [0.74, 1.28] r0, paper_S0.80_k6.58 (3000
+ * steps) 7.7e-3 and [0.72, 1.26] r0, both with a bond standard deviation of 0.058 r0: an area off
+ * by half (20 times the largest seen), or a bond below 0.2 r0 (beads nearly on top of each other,
+ * 9 deviations down) or above 3 r0 (a gap solvent particles pass through, 30 up) is no fluctuation
  * but a ring that collapsed, tangled or blew up (too large a dt, too soft a membrane). */
 #define SAMPLE_MAX_AREA_ERROR 0.5
 #define SAMPLE_MIN_BOND 0.2
