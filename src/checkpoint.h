@@ -2,7 +2,7 @@
  *
  * A checkpoint is one HDF5 file written by every rank at once: written to PATH.tmp, closed, then
  * renamed over PATH, so that the last complete checkpoint survives a run killed while writing. Its
- * attributes name the format, the scene's fingerprint (the keys that must not change across a
+ * attributes name the format, the run id, the scene's fingerprint (the keys that must not change across a
  * restart), the step, the number of ranks and the random generator. The state itself lives in
  * sections (HDF5 groups), each written and read by the module that owns the state (state.c: the
  * solvent, the membrane and the random streams; sample.c: the window accumulators and the kept
@@ -10,8 +10,10 @@
  *
  * A dataset is one of three layouts: CONCAT (each rank's items, concatenated in rank order: the
  * solvent particles), ROWS (one row of fixed length per rank: accumulators, random states) and
- * ROOT (rank 0's items). Reading refuses, with one line on every rank, a dataset that is missing or
- * has another shape than the scene needs.
+ * ROOT (rank 0's items). Every dataset NAME has a companion NAME_crc32: the CRC-32 (zlib's) of each
+ * writer rank's block (CONCAT, ROWS) or of the whole (ROOT). Reading refuses, with one line on every
+ * rank, a dataset that is missing, has another shape than the scene needs, or fails its checksum;
+ * what the values mean (inside the box, finite, ...) the owners check (state.c).
  */
 #ifndef MPC_CHECKPOINT_H
 #define MPC_CHECKPOINT_H
@@ -27,9 +29,16 @@ typedef struct mpc_ckpt mpc_ckpt;
 
 /* Creates PATH.tmp for writing at step. Stops every rank with a message if it cannot. */
 mpc_ckpt *ckpt_create(const mpc_comm *c, const char *path, const mpc_scene *sc, long step,
-                      const char *generator);
-/* Closes the file and renames PATH.tmp over PATH. */
-void ckpt_commit(mpc_ckpt **ck);
+                      const char *generator, const char *run_id);
+/* Closes the file and renames PATH.tmp over PATH; returns 0. If an HDF5 write failed on any rank
+ * (h5io_failed), renames nothing and returns -1: the caller closes its files and calls
+ * ckpt_fault_exit, which removes the .tmp. */
+int ckpt_commit(mpc_ckpt **ck);
+/* Collective: after an HDF5 write failed on some rank (h5io_failed), removes a checkpoint .tmp
+ * being written, prints one line from the lowest failing rank ("no space left on DIR writing FILE;
+ * the last complete checkpoint is CKPT at step N", or "cannot write FILE (...)") and exits every
+ * rank with status 1, after cleanup (if not NULL; the caller's locks, say). */
+void ckpt_fault_exit(const mpc_comm *c, void (*cleanup)(void)) __attribute__((noreturn));
 /* Opens PATH for a restart and checks format, fingerprint and step against sc and generator. */
 mpc_ckpt *ckpt_open(const mpc_comm *c, const char *path, const mpc_scene *sc, const char *generator);
 void ckpt_close(mpc_ckpt **ck);
@@ -40,6 +49,8 @@ int ckpt_ranks(const mpc_ckpt *ck);
 /* Whether it was written on this many ranks (then the run continues bitwise). */
 int ckpt_same_ranks(const mpc_ckpt *ck);
 const char *ckpt_path(const mpc_ckpt *ck);
+/* The id of the run that wrote it (16 hex digits; the output carries the same). */
+const char *ckpt_run_id(const mpc_ckpt *ck);
 
 /* Sections: subsequent datasets go into group `name` (created or opened). */
 void ckpt_section(mpc_ckpt *ck, const char *name);

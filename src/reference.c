@@ -191,10 +191,11 @@ int reference_command(const mpc_comm *comm, int argc, char **argv, reference_rea
         comm_fail_all(comm, "--target-error = %g is a relative error; give one below 1, e.g. 0.003",
                       target);
 
-    char *scene_text = read(comm, path);
+    size_t len;
+    char *scene_text = read(comm, path, &len);
     mpc_scene sc;
     char err[MPC_SCENE_ERRLEN];
-    if (scene_parse(path, scene_text, nover, over, &sc, err, sizeof err))
+    if (scene_parse_text(path, scene_text, len, nover, over, &sc, err, sizeof err))
         comm_fail_all(comm, "%s", err);
     char out[600], ckpt[620];
     if (out_opt)

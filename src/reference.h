@@ -13,8 +13,9 @@
 #include "comm.h"
 #include "scene.h"
 
-/* Collective: every rank gets the NUL-terminated text of the file at path, or every rank stops. */
-typedef char *(*reference_read_fn)(const mpc_comm *comm, const char *path);
+/* Collective: every rank gets the text of the file at path (NUL-terminated; its length, NULs
+ * included, in *length), or every rank stops. */
+typedef char *(*reference_read_fn)(const mpc_comm *comm, const char *path, size_t *length);
 
 /* Collective: the `reference` command (argv[1] == "reference"); read reads the scene file.
  * Returns the exit status: 0, or 3 when --max-steps stopped it above the target error (REF.h5 is

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "error.h"
+#include "h5io.h"
 #include "sim_internal.h"
 #include "xdmf.h"
 
@@ -21,6 +22,8 @@ static void open_output(mpc_sim *s, const char *scene_text, int nover, char *con
     if (s->rank == 0)
         failed = append ? h5md_open_append(&s->out, sc->output, s->step / sc->sample_every, sc) != 0
                         : h5md_create(&s->out, sc->output, sc, scene_text, nover, over) != 0;
+    if (s->rank == 0 && !append && !failed) /* a restart checks that its output carries it */
+        h5io_attr_string(s->out.parameters, "run_id", s->run_id);
     comm_bcast(&s->comm, &failed, sizeof failed, 0);
     if (failed)
         comm_fail_all(&s->comm,
@@ -96,9 +99,21 @@ mpc_sim *sim_create(const mpc_comm *comm, const mpc_scene *sc, const char *scene
     s->verbose = verbose;
     s->wall_start = comm_time();
 
+    /* the memory first, before anything is allocated or any file touched: the ranks sharing a
+     * node share its memory (a node with the most ranks decides) */
+    char err[MPC_SCENE_ERRLEN];
+    int here = comm_ranks_on_node(comm), phys_fail;
+    phys_fail = scene_memory_check(sc, s->size, here, scene_physical_memory(), err, sizeof err) != 0;
+    if (comm_any(comm, phys_fail)) {
+        int speaker = phys_fail ? s->size - s->rank : 0; /* the lowest failing rank's figures */
+        comm_max_int(comm, &speaker, 1);
+        comm_bcast(comm, err, sizeof err, s->size - speaker);
+        comm_fail_all(comm, "%s: %s", sc->path, err);
+    }
+    control_preflight(s, restart);
+
     s->geo = (mpc_geometry){.lx = sc->cells_x, .ly = sc->cells_y, .walls = sc->walls_enabled,
                             .wall_speed = sc->wall_velocity, .body_force = sc->body_force};
-    char err[MPC_SCENE_ERRLEN];
     if (domain_init(&s->dom, &s->comm, sc->cells_x, setup_max_columns_per_step(sc),
                     setup_owner_load(sc), err, sizeof err))
         comm_fail_all(&s->comm, "%s: %s", sc->path, err);
@@ -294,6 +309,8 @@ void sim_destroy(mpc_sim **sp)
     mpc_sim *s = *sp;
     if (!s)
         return;
+    if (s->rank == 0) /* the disk reserve first: the close's flush may need its room */
+        control_release_locks();
     if (s->rank == 0 && s->have_output)
         h5md_close(&s->out);
     if (s->have_fields)

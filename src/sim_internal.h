@@ -67,6 +67,8 @@ struct mpc_sim {
     double *profile_mean, *mode_mean, *mode_err, radius_mean;
     char target_line[512]; /* rank 0: the target errors at the last check */
 
+    char run_id[17]; /* 16 hex digits, in the output and every checkpoint of the run (control.c) */
+
     /* Rank 0: the output file. */
     int have_output;
     mpc_h5md out;
@@ -114,6 +116,14 @@ enum { CONTROL_TIME_LIMIT = -1, CONTROL_TARGETS_MET = -2 };
 int control_must_stop(mpc_sim *s, int *why); /* collective */
 void control_checkpoint(mpc_sim *s);       /* collective */
 void control_restart(mpc_sim *s, const char *path);
+/* Collective, before anything is allocated or created: refuses a run whose files coincide (scene,
+ * output, fields, XDMF, checkpoint, its .tmp, the restart file), whose output or checkpoint
+ * directory takes no file, or whose output or checkpoint another run holds (PATH.lock); keeps a
+ * disk reserve (OUTPUT.reserve, 1 MiB) that a failed write frees for the output's last flush;
+ * then sets a new run id. */
+void control_preflight(mpc_sim *s, const char *restart);
+/* Local: the locks control_preflight took, and the disk reserve next to the output. */
+void control_release_locks(void);
 void control_report_stop(const mpc_sim *s, int why); /* rank 0 */
 
 #endif

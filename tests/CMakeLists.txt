@@ -63,3 +63,15 @@ set_tests_properties(plan PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS shell)
 # The measured eta_out (issue 9): mpcves reference at two wall velocities, and vesicle.eta_out = REF.h5.
 add_test(NAME reference COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_reference.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR})
 set_tests_properties(reference PROPERTIES TIMEOUT 600 PROCESSORS 2 LABELS shell)
+# Faults (issue 13, driver side): the files of a run (duplicates, locks, run ids).
+add_test(NAME paths COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/paths.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE})
+set_tests_properties(paths PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS shell)
+# ... damaged and edited checkpoints refused with one line
+add_test(NAME corrupt COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/corrupt.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE})
+set_tests_properties(corrupt PROPERTIES TIMEOUT 600 PROCESSORS 2 LABELS shell)
+# ... a full disk: one line, no .tmp, a readable output (skipped where no tmpfs can be mounted)
+add_test(NAME fullfs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fullfs.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE})
+set_tests_properties(fullfs PROPERTIES TIMEOUT 600 PROCESSORS 2 LABELS shell SKIP_RETURN_CODE 77)
+# ... signals to the ranks and to mpirun
+add_test(NAME signals COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/signals.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE})
+set_tests_properties(signals PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS shell)
