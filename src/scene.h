@@ -72,6 +72,7 @@ typedef struct {
     char eta_out_file[512]; /* the reference file vesicle.eta_out names, "" for auto or a number */
     int beads, substeps, modes, accept_limits, skip_collision;
     int coupling; /* mpc_coupling (couple.h): 0 paper, 1 normal */
+    int coupling_checks; /* K: overlap checks per collision step (normal coupling) */
 
     mpc_derived derived;
     char path[512]; /* file the scene came from, for messages */
