@@ -1,13 +1,74 @@
 #include "fields.h"
 
+#include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "error.h"
 #include "h5io.h"
+#include "h5md.h"
 
 static const char *const NAMES[FIELDS_MAX] = {"density",       "velocity_x",       "velocity_y",
                                               "density_inner", "velocity_x_inner", "velocity_y_inner"};
+
+const char *fields_name(int k) { return NAMES[k]; }
+
+static const char *base(const char *path)
+{
+    const char *s = strrchr(path, '/');
+    return s ? s + 1 : path;
+}
+
+/* What the XDMF readers need once: the cell corners and the polygon's node list. Collective. */
+static void xdmf_static(mpc_fields *f)
+{
+    hid_t g = h5io_group(f->file, "xdmf");
+    const int root = f->comm->rank == 0;
+    const hsize_t dims[3] = {(hsize_t)f->lx + 1, (hsize_t)f->ly + 1, 2}, zero[3] = {0};
+    double *pts = NULL;
+    if (root) {
+        pts = mpc_malloc((size_t)dims[0] * dims[1] * 2 * sizeof *pts);
+        for (hsize_t i = 0; i < dims[0]; i++)
+            for (hsize_t j = 0; j < dims[1]; j++) {
+                pts[2 * (i * dims[1] + j)] = (double)i;
+                pts[2 * (i * dims[1] + j) + 1] = (double)j;
+            }
+    }
+    h5io_write_block(g, "points", H5T_NATIVE_DOUBLE, 3, dims, zero, root ? dims : NULL, pts);
+    free(pts);
+    if (f->beads) {
+        const hsize_t rdims[2] = {1, (hsize_t)f->beads};
+        int *ring = NULL;
+        if (root) {
+            ring = mpc_malloc((size_t)f->beads * sizeof *ring);
+            for (int i = 0; i < f->beads; i++)
+                ring[i] = i;
+        }
+        h5io_write_block(g, "ring", H5T_NATIVE_INT, 2, rdims, zero, root ? rdims : NULL, ring);
+        free(ring);
+    }
+    H5Gclose(g);
+}
+
+static void frame_name(hsize_t k, char *buf, size_t len)
+{
+    snprintf(buf, len, "frame_%06llu", (unsigned long long)k);
+}
+
+/* The frames of the slices a restart cut away (a run killed after its last checkpoint). */
+static void xdmf_cut(mpc_fields *f)
+{
+    hid_t g = h5io_group(f->file, "xdmf");
+    H5G_info_t info;
+    H5IO_CHECK(g, H5Gget_info(g, &info));
+    for (hsize_t k = f->rows; k < info.nlinks; k++) {
+        char name[32];
+        frame_name(k, name, sizeof name);
+        h5io_unlink(g, name);
+    }
+    H5Gclose(g);
+}
 
 void fields_path(const char *output, char *buf, size_t len)
 {
@@ -38,6 +99,7 @@ void fields_open(mpc_fields *f, const mpc_comm *comm, const mpc_scene *sc, const
     f->col0 = dom->col0;
     f->ncols = dom->ncols;
     f->groups = sc->has_vesicle ? 2 : 1;
+    f->beads = sc->has_vesicle ? sc->beads : 0;
     f->nfields = 3 * f->groups;
     f->acc = mpc_calloc((size_t)fields_acc_len(f), sizeof(double));
     for (int k = 0; k < 2; k++)
@@ -55,14 +117,24 @@ void fields_open(mpc_fields *f, const mpc_comm *comm, const mpc_scene *sc, const
     if (comm_any(comm, f->file < 0))
         comm_fail_all(comm, "cannot %s the fields file %s (next to run.output); check the directory",
                       append ? "reopen" : "create", path);
-    if (!append)
-        H5Gclose(h5io_group(f->file, "h5md"));
+    if (!append) {
+        h5md_header(f->file);
+        h5io_attr_string(f->file, "observables_file", base(sc->output));
+    }
     hid_t g = h5io_group(f->file, "fields");
     f->step = series(f, g, "step", H5T_NATIVE_LLONG, 0, NULL, append_rows);
     f->time = series(f, g, "time", H5T_NATIVE_DOUBLE, 0, NULL, append_rows);
     const hsize_t inner[2] = {(hsize_t)f->lx, (hsize_t)f->ly};
     for (int k = 0; k < f->nfields; k++)
         f->value[k] = series(f, g, NAMES[k], H5T_NATIVE_FLOAT, 2, inner, append_rows);
+    if (!append) {
+        h5io_attr_vlstring(f->time, "unit", H5MD_UNIT_TIME);
+        for (int k = 0; k < f->nfields; k++)
+            h5io_attr_vlstring(f->value[k], "unit", k % 3 ? "a tau-1" : "a-2");
+        xdmf_static(f);
+    } else {
+        xdmf_cut(f);
+    }
     H5Gclose(g);
 }
 
@@ -95,7 +167,39 @@ void fields_accumulate(mpc_fields *f, const mpc_solvent *s)
     f->windows++;
 }
 
-void fields_write(mpc_fields *f, long step, double time)
+/* xdmf/frame_<row>: the slice's fields as virtual datasets, the ring as a dataset. Collective. */
+static void xdmf_frame(mpc_fields *f, const double *x, const double *y)
+{
+    char name[32], source[64];
+    frame_name(f->rows, name, sizeof name);
+    hid_t xg = h5io_group(f->file, "xdmf"), g = h5io_group(xg, name);
+    for (int q = 0; q < f->nfields; q++) {
+        snprintf(source, sizeof source, "/fields/%s", NAMES[q]);
+        h5io_virtual_row(g, NAMES[q], source, (hsize_t)f->lx, (hsize_t)f->ly, f->rows);
+    }
+    if (f->beads && x) {
+        const int root = f->comm->rank == 0, n = f->beads;
+        const hsize_t dims[2] = {(hsize_t)n, 2}, zero[2] = {0};
+        double *p = NULL;
+        if (root) {
+            double cx = 0;
+            for (int i = 0; i < n; i++)
+                cx += x[i] / n;
+            double shift = f->lx * floor(cx / f->lx); /* the ring stays whole across the seam */
+            p = mpc_malloc(2 * (size_t)n * sizeof *p);
+            for (int i = 0; i < n; i++) {
+                p[2 * i] = x[i] - shift;
+                p[2 * i + 1] = y[i];
+            }
+        }
+        h5io_write_block(g, "membrane", H5T_NATIVE_DOUBLE, 2, dims, zero, root ? dims : NULL, p);
+        free(p);
+    }
+    H5Gclose(g);
+    H5Gclose(xg);
+}
+
+void fields_write(mpc_fields *f, long step, double time, const double *x, const double *y)
 {
     const int ly = f->ly, stride = 4 * f->groups, n = ly * stride;
     /* Halo columns go to the neighbour that owns them: -1 to the left, ncols to the right. */
@@ -135,6 +239,7 @@ void fields_write(mpc_fields *f, long step, double time)
     const int root = f->comm->rank == 0;
     h5io_series_append_all(f->step, H5T_NATIVE_LLONG, f->rows, root, NULL, NULL, &stp);
     h5io_series_append_all(f->time, H5T_NATIVE_DOUBLE, f->rows, root, NULL, NULL, &time);
+    xdmf_frame(f, x, y);
     H5IO_CHECK(f->file, H5Fflush(f->file, H5F_SCOPE_GLOBAL));
     f->rows++;
     memset(f->acc, 0, (size_t)fields_acc_len(f) * sizeof(double));

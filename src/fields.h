@@ -10,6 +10,14 @@
  * writing its slab's hyperslab.
  * Names: density (particles per cell), velocity_x, velocity_y (mass-weighted), and with an inner
  * fluid density_inner, velocity_x_inner, velocity_y_inner.
+ *
+ * The file is an H5MD file of its own (h5md/ with the units module, a unit on every dataset, the
+ * attribute observables_file naming the OUTPUT.h5 it belongs to). For the XDMF readers, which take
+ * no hyperslab of a series, xdmf/ holds per slice k a group frame_<k> of plain datasets: each field
+ * [cells_x][cells_y] as a virtual view of fields/<name>[k] (no copy), and with a vesicle the ring
+ * at that step, membrane [N_p][2], x shifted by a multiple of L_x so that its centre lies in
+ * [0, L_x); xdmf/points [cells_x + 1][cells_y + 1][2] the cell corners and xdmf/ring [1][N_p] the
+ * polygon's node list.
  */
 #ifndef MPC_FIELDS_H
 #define MPC_FIELDS_H
@@ -33,6 +41,7 @@ typedef struct {
     hid_t file, value[FIELDS_MAX], step, time;
     hsize_t rows;
     int nfields;
+    int beads; /* 0 without a vesicle */
 } mpc_fields;
 
 /* Accumulator length per rank (for checkpoints). */
@@ -43,8 +52,11 @@ int fields_acc_len(const mpc_fields *f);
 void fields_open(mpc_fields *f, const mpc_comm *comm, const mpc_scene *sc, const mpc_domain *dom,
                  const char *path, long append_rows);
 void fields_accumulate(mpc_fields *f, const mpc_solvent *s);
-/* Collective: writes the window means as a new time slice and clears the window. */
-void fields_write(mpc_fields *f, long step, double time);
+/* Collective: writes the window means as a new time slice, its xdmf/frame_<k> (with the ring
+ * x, y of beads beads, the same on every rank; NULL without a vesicle) and clears the window. */
+void fields_write(mpc_fields *f, long step, double time, const double *x, const double *y);
+/* The field names of the fields file, in order (f->nfields of them). */
+const char *fields_name(int k);
 void fields_close(mpc_fields *f);
 /* The fields file of an output file name ("run.h5" -> "run.fields.h5"). */
 void fields_path(const char *output, char *buf, size_t len);

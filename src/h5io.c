@@ -78,6 +78,14 @@ void h5io_attr_string(hid_t loc, const char *name, const char *value)
     H5Tclose(t);
 }
 
+void h5io_attr_vlstring(hid_t loc, const char *name, const char *value)
+{
+    hid_t t = CHECK(loc, name, H5Tcopy(H5T_C_S1));
+    CHECK(loc, name, H5Tset_size(t, H5T_VARIABLE));
+    attr(loc, name, t, scalar(loc, name), &value);
+    H5Tclose(t);
+}
+
 void h5io_attr_int_array(hid_t loc, const char *name, int n, const int *values)
 {
     attr(loc, name, H5T_NATIVE_INT, vector(loc, name, n), values);
@@ -171,6 +179,32 @@ hid_t h5io_dataset(hid_t loc, const char *name, hid_t type, int nd, const hsize_
     CHECK(loc, name, H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf));
     H5Sclose(space);
     return d;
+}
+
+void h5io_virtual_row(hid_t loc, const char *name, const char *source, hsize_t d1, hsize_t d2,
+                      hsize_t row)
+{
+    const hsize_t vdims[2] = {d1, d2}, sdims[3] = {row + 1, d1, d2}, start[3] = {row, 0, 0},
+                  count[3] = {1, d1, d2};
+    hid_t vs = CHECK(loc, name, H5Screate_simple(2, vdims, NULL));
+    hid_t ss = CHECK(loc, name, H5Screate_simple(3, sdims, NULL));
+    CHECK(loc, name, H5Sselect_hyperslab(ss, H5S_SELECT_SET, start, NULL, count, NULL));
+    hid_t dcpl = CHECK(loc, name, H5Pcreate(H5P_DATASET_CREATE));
+    CHECK(loc, name, H5Pset_virtual(dcpl, vs, ".", source, ss)); /* ".": this file */
+    hid_t d = CHECK(loc, name, H5Dcreate2(loc, name, H5T_NATIVE_FLOAT, vs, H5P_DEFAULT, dcpl, H5P_DEFAULT));
+    H5Dclose(d);
+    H5Pclose(dcpl);
+    H5Sclose(ss);
+    H5Sclose(vs);
+}
+
+void h5io_unlink(hid_t loc, const char *name)
+{
+    htri_t exists;
+    H5E_BEGIN_TRY { exists = H5Lexists(loc, name, H5P_DEFAULT); }
+    H5E_END_TRY;
+    if (exists > 0)
+        CHECK(loc, name, H5Ldelete(loc, name, H5P_DEFAULT));
 }
 
 /* ---- selections shared by the series and the blocks ---- */

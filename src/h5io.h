@@ -29,6 +29,8 @@ void h5io_attr_int(hid_t loc, const char *name, int value);
 void h5io_attr_llong(hid_t loc, const char *name, long long value);
 void h5io_attr_double(hid_t loc, const char *name, double value);
 void h5io_attr_string(hid_t loc, const char *name, const char *value);
+/* A variable-length ASCII string (what the H5MD units module asks of unit and system). */
+void h5io_attr_vlstring(hid_t loc, const char *name, const char *value);
 /* One-dimensional attributes of n values; the strings take the length of the longest. */
 void h5io_attr_int_array(hid_t loc, const char *name, int n, const int *values);
 void h5io_attr_string_array(hid_t loc, const char *name, int n, const char *const *values);
@@ -43,6 +45,14 @@ void h5io_dataset_string(hid_t loc, const char *name, const char *value);
 /* Serial. Dataset name [dims] (rank nd), written whole from buf; returned open (close it). */
 hid_t h5io_dataset(hid_t loc, const char *name, hid_t type, int nd, const hsize_t *dims,
                    const void *buf);
+
+/* Collective in a parallel file (metadata only). Dataset name [d1][d2], a virtual view of row `row`
+ * of the dataset source [...][d1][d2] in the same file (type float): a plain dataset for readers
+ * that take no hyperslab (the XDMF readers). */
+void h5io_virtual_row(hid_t loc, const char *name, const char *source, hsize_t d1, hsize_t d2,
+                      hsize_t row);
+/* Removes link name of loc if it exists. */
+void h5io_unlink(hid_t loc, const char *name);
 
 /* Series: a chunked dataset [rows][inner...] whose first dimension grows by one row per append.
  * create: ninner <= 2 inner dimensions, zero rows; chunk_rows rows per chunk, or 0 for about a

@@ -26,6 +26,27 @@ static void write_key(void *user, const char *section, const char *key, const ch
     H5Gclose(g);
 }
 
+void h5md_header(hid_t file)
+{
+    hid_t g = h5io_group(file, "h5md");
+    const int version[2] = {1, 1};
+    h5io_attr_int_array(g, "version", 2, version);
+    hid_t author = h5io_group(g, "author");
+    h5io_attr_string(author, "name", "mpcves user");
+    H5Gclose(author);
+    hid_t creator = h5io_group(g, "creator");
+    h5io_attr_string(creator, "name", "mpcves");
+    h5io_attr_string(creator, "version", MPCVES_VERSION);
+    H5Gclose(creator);
+    hid_t modules = h5io_group(g, "modules"), units = h5io_group(modules, "units");
+    const int uversion[2] = {1, 0};
+    h5io_attr_int_array(units, "version", 2, uversion);
+    h5io_attr_vlstring(units, "system", H5MD_UNIT_SYSTEM);
+    H5Gclose(units);
+    H5Gclose(modules);
+    H5Gclose(g);
+}
+
 int h5md_create(mpc_h5md *h, const char *path, const mpc_scene *sc, const char *scene_text,
                 int noverrides, char *const *overrides)
 {
@@ -38,17 +59,7 @@ int h5md_create(mpc_h5md *h, const char *path, const mpc_scene *sc, const char *
     if (h->file < 0)
         return -1;
 
-    hid_t g = h5io_group(h->file, "h5md");
-    const int version[2] = {1, 1};
-    h5io_attr_int_array(g, "version", 2, version);
-    hid_t author = h5io_group(g, "author");
-    h5io_attr_string(author, "name", "mpcves user");
-    H5Gclose(author);
-    hid_t creator = h5io_group(g, "creator");
-    h5io_attr_string(creator, "name", "mpcves");
-    h5io_attr_string(creator, "version", MPCVES_VERSION);
-    H5Gclose(creator);
-    H5Gclose(g);
+    h5md_header(h->file);
 
     h->parameters = h5io_group(h->file, "parameters");
     visit_ctx ctx = {h->parameters};

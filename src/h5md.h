@@ -33,6 +33,15 @@ typedef struct {
     h5md_series series[H5MD_MAX_SERIES];
 } mpc_h5md;
 
+/* The units module's system: the simulation's own units, a (the cell size), m_out (the solvent
+ * particle's mass) and tau = a sqrt(m_out / E), E the energy unit solvent.kT is given in; a unit
+ * string is a product of those symbols with signed integer powers ("m_out tau-2"). */
+#define H5MD_UNIT_SYSTEM "mpcves"
+#define H5MD_UNIT_TIME "tau"
+
+/* The h5md group of file: version [1, 1], author, creator and modules/units (version [1, 0],
+ * system). Collective when file is parallel. */
+void h5md_header(hid_t file);
 /* Creates (truncates) path and writes h5md/ and parameters/. Returns 0, or -1 if the file cannot be
  * created. */
 int h5md_create(mpc_h5md *h, const char *path, const mpc_scene *sc, const char *scene_text,

@@ -167,12 +167,10 @@ static void stage_fields(mpc_sim *s)
         fields_accumulate(&s->fields, &s->sol);
     if (s->step % sc->fields_every)
         return;
-    fields_write(&s->fields, s->step, s->step * sc->dt);
-    if (s->rank == 0) {
-        if (s->have_output)
-            h5md_flush(&s->out); /* the sidecar points at the membrane samples */
+    const double *x = sc->has_vesicle ? s->ves.mem.x : NULL, *y = sc->has_vesicle ? s->ves.mem.y : NULL;
+    fields_write(&s->fields, s->step, s->step * sc->dt, x, y);
+    if (s->rank == 0)
         xdmf_write(sc, s->fields_file, (long)s->fields.rows, s->fields.nfields);
-    }
 }
 
 static void stage_output(mpc_sim *s)

@@ -91,7 +91,7 @@ then passes=$((passes + 1)); else echo "FAIL h5py read of good.h5"; fails=$((fai
 
 # Flow fields: the right shape, density n on average, and a linear mean Couette profile in y.
 if timeout 120 "$mpiexec" -n 2 "$mpcves" run good.ini --set run.steps=2000 --set run.fields_every=500 -o fields.h5 > f.txt 2>&1 &&
-   [ -f fields.xdmf ] && grep -q 'fields.fields.h5:/fields/velocity_x' fields.xdmf; then
+   [ -f fields.xdmf ] && grep -q 'fields.fields.h5:/xdmf/frame_000003/velocity_x' fields.xdmf; then
     passes=$((passes + 1))
 else
     echo "FAIL fields run or XDMF sidecar"; cat f.txt | tail -5; fails=$((fails + 1))
