@@ -78,6 +78,23 @@ void h5io_attr_string(hid_t loc, const char *name, const char *value)
     H5Tclose(t);
 }
 
+void h5io_attr_bool(hid_t loc, const char *name, int value)
+{
+    hid_t t = CHECK(loc, name, H5Tenum_create(H5T_NATIVE_SCHAR));
+    const signed char no = 0, yes = 1, v = value ? 1 : 0;
+    CHECK(loc, name, H5Tenum_insert(t, "FALSE", &no));
+    CHECK(loc, name, H5Tenum_insert(t, "TRUE", &yes));
+    attr(loc, name, t, scalar(loc, name), &v);
+    H5Tclose(t);
+}
+
+void h5io_attr_reference(hid_t loc, const char *name, const char *target)
+{
+    hobj_ref_t ref;
+    CHECK(loc, target, H5Rcreate(&ref, loc, target, H5R_OBJECT, -1));
+    attr(loc, name, H5T_STD_REF_OBJ, scalar(loc, name), &ref);
+}
+
 void h5io_attr_vlstring(hid_t loc, const char *name, const char *value)
 {
     hid_t t = CHECK(loc, name, H5Tcopy(H5T_C_S1));

@@ -29,6 +29,10 @@ void h5io_attr_int(hid_t loc, const char *name, int value);
 void h5io_attr_llong(hid_t loc, const char *name, long long value);
 void h5io_attr_double(hid_t loc, const char *name, double value);
 void h5io_attr_string(hid_t loc, const char *name, const char *value);
+/* A boolean as the enum {FALSE = 0, TRUE = 1} of an 8-bit integer (h5py reads it as a bool). */
+void h5io_attr_bool(hid_t loc, const char *name, int value);
+/* An object reference to target (a path in loc's file). */
+void h5io_attr_reference(hid_t loc, const char *name, const char *target);
 /* A variable-length ASCII string (what the H5MD units module asks of unit and system). */
 void h5io_attr_vlstring(hid_t loc, const char *name, const char *value);
 /* One-dimensional attributes of n values; the strings take the length of the longest. */

@@ -1,5 +1,6 @@
 #include "h5md.h"
 
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -10,19 +11,27 @@ typedef struct {
     hid_t parameters;
 } visit_ctx;
 
-static void write_key(void *user, const char *section, const char *key, const char *value,
-                      const char *unit, const char *meaning)
+/* One HDF5 type per key, whatever the run: integers as int64, reals as doubles, booleans as the
+ * FALSE/TRUE enum, and a key that may be "auto" as the text it was given (its effective value is
+ * under parameters/derived). */
+static void write_key(void *user, const char *section, const char *key, scene_kind kind,
+                      const char *value, const char *unit, const char *meaning)
 {
+    (void)unit;
+    (void)meaning;
     visit_ctx *ctx = user;
     hid_t g = h5io_group(ctx->parameters, section);
     if (H5Aexists(g, key) > 0) /* a restart updates what may change between legs */
         H5IO_CHECK(g, H5Adelete(g, key));
-    char *end;
-    double v = strtod(value, &end);
-    if (*value && !*end)
-        h5io_attr_double(g, key, v);
-    else
-        h5io_attr_string(g, key, value);
+    switch (kind) {
+    case SCENE_INT:
+    case SCENE_LONG: h5io_attr_llong(g, key, strtoll(value, NULL, 10)); break;
+    case SCENE_REAL: h5io_attr_double(g, key, strtod(value, NULL)); break;
+    case SCENE_BOOL: h5io_attr_bool(g, key, !strcmp(value, "true")); break;
+    case SCENE_REAL_AUTO:
+    case SCENE_STRING:
+    case SCENE_ENUM: h5io_attr_string(g, key, value); break;
+    }
     H5Gclose(g);
 }
 
@@ -128,8 +137,20 @@ void h5md_derived(mpc_h5md *h, const char *name, double value)
     H5Gclose(g);
 }
 
+void h5md_derived_int(mpc_h5md *h, const char *name, long long value, int boolean)
+{
+    if (h->append)
+        return;
+    hid_t g = h5io_group(h->parameters, "derived");
+    if (boolean)
+        h5io_attr_bool(g, name, value != 0);
+    else
+        h5io_attr_llong(g, name, value);
+    H5Gclose(g);
+}
+
 static int series_in(mpc_h5md *h, hid_t parent, const char *name, int ninner, const hsize_t *inner,
-                     const char *unit)
+                     const char *unit, const char *description, int integer)
 {
     if (h->nseries == H5MD_MAX_SERIES)
         MPC_DIE("too many observables (raise H5MD_MAX_SERIES)");
@@ -140,17 +161,23 @@ static int series_in(mpc_h5md *h, hid_t parent, const char *name, int ninner, co
     s->rows = 0;
     s->step = h5io_series_create(g, "step", H5T_NATIVE_LLONG, 0, NULL, 0);
     s->time = h5io_series_create(g, "time", H5T_NATIVE_DOUBLE, 0, NULL, 0);
-    s->value = h5io_series_create(g, "value", H5T_NATIVE_DOUBLE, ninner, inner, 0);
-    if (unit)
-        h5io_attr_string(s->value, "unit", unit);
+    h5io_attr_vlstring(s->time, "unit", H5MD_UNIT_TIME);
+    /* values come as doubles; HDF5 converts them to an integer dataset's type when written */
+    s->value = h5io_series_create(g, "value", integer ? H5T_NATIVE_LLONG : H5T_NATIVE_DOUBLE,
+                                  ninner, inner, 0);
+    if (unit && *unit)
+        h5io_attr_vlstring(s->value, "unit", unit);
+    if (description && *description)
+        h5io_attr_string(s->value, "description", description);
     H5Gclose(g);
     return h->nseries++;
 }
 
-int h5md_series_create(mpc_h5md *h, const char *name, int width, const char *unit)
+int h5md_series_create(mpc_h5md *h, const char *name, int width, const char *unit,
+                       const char *description, int integer)
 {
     hsize_t inner[1] = {(hsize_t)width};
-    return series_in(h, h->observables, name, width ? 1 : 0, inner, unit);
+    return series_in(h, h->observables, name, width ? 1 : 0, inner, unit, description, integer);
 }
 
 int h5md_ring_create(mpc_h5md *h, const char *name, int n, double lx, double ly)
@@ -174,7 +201,7 @@ int h5md_ring_create(mpc_h5md *h, const char *name, int n, double lx, double ly)
     H5Dclose(h5io_dataset(box, "edges", H5T_NATIVE_DOUBLE, 1, &two, edges));
     H5Gclose(box);
     hsize_t inner[2] = {(hsize_t)n, 2};
-    int id = series_in(h, g, "position", 2, inner, "a (x unwrapped)");
+    int id = series_in(h, g, "position", 2, inner, "a", "x unwrapped (not folded into the box)", 0);
     H5Gclose(g);
     H5Gclose(particles);
 
@@ -186,7 +213,9 @@ int h5md_ring_create(mpc_h5md *h, const char *name, int n, double lx, double ly)
         bonds[2 * i + 1] = i;
     }
     hid_t d = h5io_dataset(conn, name, H5T_NATIVE_INT, 2, dims, bonds);
-    h5io_attr_string(d, "particles_group", "/particles/membrane");
+    char group[128];
+    snprintf(group, sizeof group, "/particles/%s", name);
+    h5io_attr_reference(d, "particles_group", group);
     H5Dclose(d);
     H5Gclose(conn);
     free(bonds);

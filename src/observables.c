@@ -21,7 +21,10 @@ typedef struct {
     summary_kind summary;
     int component;      /* the component the summary prints (-1: every one) */
     const char *label;  /* summary label */
-    const char *unit, *stage, *reduce, *meaning;
+    const char *unit;   /* in the H5MD units module's syntax (h5md.h); "" for a pure number */
+    const char *stage, *reduce, *meaning;
+    const char *columns; /* what the columns are (the value's description attribute), or NULL */
+    int integer;         /* written as int64 */
 } obs_spec;
 
 static const char SUM_WINDOW[] = "sum over ranks of the window";
@@ -29,81 +32,86 @@ static const char OWNER[] = "vesicle owner";
 static const char DERIVED[] = "from the reduced window";
 
 static const obs_spec OBS[OBS_COUNT] = {
-    [OBS_VISCOSITY] = {"viscosity", W_SCALAR, WHEN_SHEAR, 1, 1, SUM_NONE, -1, NULL, "m_out/time",
+    [OBS_VISCOSITY] = {"viscosity", W_SCALAR, WHEN_SHEAR, 1, 1, SUM_NONE, -1, NULL, "m_out tau-1",
                        "stream, collide", SUM_WINDOW,
                        "eta = mean wall stress sigma_xy of the window / (2 v_wall / L_y)"},
     [OBS_WALL_STRESS] = {"wall_stress", W_PAIR, WHEN_WALLS, 1, 1, SUM_MEAN, -1,
-                         "wall stress sigma_xy (bottom, top)", "m_out/time^2 (bottom, top)",
+                         "wall stress sigma_xy (bottom, top)", "m_out tau-2",
                          "stream, collide", SUM_WINDOW,
-                         "x-momentum the fluid hands to each wall per unit length and time"},
+                         "x-momentum the fluid hands to each wall per unit length and time",
+                         "bottom, top", 0},
     [OBS_TEMPERATURE] = {"temperature", W_SCALAR, WHEN_ALWAYS, 1, 1, SUM_MEAN, -1, "temperature",
-                         "energy", "collide", SUM_WINDOW,
+                         "m_out a+2 tau-2", "collide", SUM_WINDOW,
                          "kinetic temperature relative to the cell velocities, uncut cells"},
-    [OBS_PARTICLES] = {"particles", W_SCALAR, WHEN_ALWAYS, 1, 0, SUM_NONE, -1, NULL, "count",
-                       "observe", SUM_WINDOW, "solvent particles in the box"},
-    [OBS_MOMENTUM] = {"momentum", W_PAIR, WHEN_ALWAYS, 1, 0, SUM_NONE, -1, NULL, "m_out a/time",
-                      "observe", SUM_WINDOW, "total momentum of solvent and beads"},
+    [OBS_PARTICLES] = {"particles", W_SCALAR, WHEN_ALWAYS, 1, 0, SUM_NONE, -1, NULL, "",
+                       "observe", SUM_WINDOW, "solvent particles in the box", NULL, 1},
+    [OBS_MOMENTUM] = {"momentum", W_PAIR, WHEN_ALWAYS, 1, 0, SUM_NONE, -1, NULL, "m_out a tau-1",
+                      "observe", SUM_WINDOW, "total momentum of solvent and beads", "x, y", 0},
     [OBS_VELOCITY_PROFILE] = {"velocity_profile", W_ROWS, WHEN_ALWAYS, 1, 1, SUM_NONE, -1, NULL,
-                              "a/time", "observe", SUM_WINDOW,
-                              "mass-weighted u_x per cell row, window mean"},
+                              "a tau-1", "observe", SUM_WINDOW,
+                              "mass-weighted u_x per cell row, window mean",
+                              "cell rows j = 0 .. L_y - 1, at y = j + 1/2", 0},
     [OBS_POISEUILLE_VISCOSITY] = {"poiseuille_viscosity", W_SCALAR, WHEN_BODY_FORCE, 1, 0, SUM_NONE,
-                                  -1, NULL, "m_out/time", "observe", DERIVED,
+                                  -1, NULL, "m_out tau-1", "observe", DERIVED,
                                   "rho g / (2 A) from the parabola u = A y (L_y - y) + ... fitted "
                                   "to the window's profile"},
     [OBS_PROFILE_SLOPE] = {"profile_slope_ratio", W_SCALAR, WHEN_SHEAR, 0, 1, SUM_MEAN, -1,
-                           "profile slope / (2 v_wall/L_y)", "-", "observe", DERIVED,
+                           "profile slope / (2 v_wall/L_y)", "", "observe", DERIVED,
                            "bulk slope of the fitted profile over the nominal shear rate"},
     [OBS_PROFILE_CURVATURE] = {"profile_curvature", W_SCALAR, WHEN_BODY_FORCE, 0, 1, SUM_NONE, -1,
-                               NULL, "1/(a time)", "observe", DERIVED,
+                               NULL, "a-1 tau-1", "observe", DERIVED,
                                "A of the fitted parabola (the Poiseuille viscosity is rho g / 2<A>)"},
-    [OBS_ETA_INTRINSIC] = {"eta_intrinsic", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_NONE, -1, NULL, "-",
+    [OBS_ETA_INTRINSIC] = {"eta_intrinsic", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_NONE, -1, NULL, "",
                            "stream, collide", DERIVED,
                            "(eta - eta_out) / (eta_out phi) from the window's wall-stress eta"},
     [OBS_STRESSLET] = {"stresslet", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_MEAN, -1,
-                       "stresslet <S_xy>", "energy", "observe (every step)", OWNER,
+                       "stresslet <S_xy>", "m_out a+2 tau-2", "observe (every step)", OWNER,
                        "the membrane's extra shear stress S_xy (docs/stresslet.md), window mean of "
                        "every step"},
     [OBS_ETA_INTRINSIC_STRESSLET] = {"eta_intrinsic_stresslet", W_SCALAR, WHEN_VESICLE, 1, 1,
-                                     SUM_NONE, -1, NULL, "-", "observe (every step)", OWNER,
+                                     SUM_NONE, -1, NULL, "", "observe (every step)", OWNER,
                                      "S_xy / (eta_out gamma_dot S0), window mean"},
     [OBS_INCLINATION] = {"inclination", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_MEAN_SD, -1,
                          "<Theta> [rad]", "rad", "observe", OWNER,
                          "angle of the gyration tensor's main axis to the flow"},
     [OBS_GYRATION] = {"gyration_eigenvalues", W_PAIR, WHEN_VESICLE, 1, 0, SUM_NONE, -1, NULL,
-                      "a^2 (major, minor)", "observe", OWNER,
-                      "eigenvalues Lambda_M >= Lambda_m of the gyration tensor"},
-    [OBS_ASPHERICITY] = {"asphericity", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_MEAN, -1, "<A>", "-",
+                      "a+2", "observe", OWNER,
+                      "eigenvalues Lambda_M >= Lambda_m of the gyration tensor", "major, minor", 0},
+    [OBS_ASPHERICITY] = {"asphericity", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_MEAN, -1, "<A>", "",
                          "observe", OWNER, "((Lambda_M - Lambda_m) / (Lambda_M + Lambda_m))^2"},
     [OBS_CENTER_OF_MASS] = {"center_of_mass", W_PAIR, WHEN_VESICLE, 1, 1, SUM_MEAN_SD, 1, "<y_cm>",
-                            "a (x unwrapped, y)", "observe", OWNER,
-                            "centre of mass of the beads"},
-    [OBS_AREA] = {"area", W_SCALAR, WHEN_VESICLE, 1, 0, SUM_NONE, -1, NULL, "a^2", "observe",
+                            "a", "observe", OWNER,
+                            "centre of mass of the beads", "x unwrapped, y", 0},
+    [OBS_AREA] = {"area", W_SCALAR, WHEN_VESICLE, 1, 0, SUM_NONE, -1, NULL, "a+2", "observe",
                   OWNER, "enclosed area S of the ring"},
     [OBS_AREA_ERROR] = {"area_error", W_SCALAR, WHEN_VESICLE, 0, 1, SUM_MAX, -1, "area S/S0 - 1",
-                        "-", "observe", OWNER, "S/S0 - 1"},
+                        "", "observe", OWNER, "S/S0 - 1"},
     [OBS_LENGTH] = {"contour_length", W_SCALAR, WHEN_VESICLE, 1, 0, SUM_NONE, -1, NULL, "a",
                     "observe", OWNER, "contour length L of the ring"},
     [OBS_LENGTH_ERROR] = {"length_error", W_SCALAR, WHEN_VESICLE, 0, 1, SUM_MAX, -1,
-                          "contour L/L0 - 1", "-", "observe", OWNER, "L/L0 - 1"},
-    [OBS_LEAKS] = {"leaks", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_NONE, -1, NULL, "count", "observe",
+                          "contour L/L0 - 1", "", "observe", OWNER, "L/L0 - 1"},
+    [OBS_LEAKS] = {"leaks", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_NONE, -1, NULL, "", "observe",
                    "sum over ranks at the sample",
-                   "solvent particles on the wrong side of the membrane (outside the bead disks)"},
+                   "solvent particles on the wrong side of the membrane (outside the bead disks)",
+                   NULL, 1},
     [OBS_MEMBRANE_TEMPERATURE] = {"membrane_temperature", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_MEAN, -1,
-                                  "membrane kT", "energy", "observe", OWNER,
+                                  "membrane kT", "m_out a+2 tau-2", "observe", OWNER,
                                   "bead kinetic temperature relative to the ring's drift"},
     [OBS_BOND_VARIANCE] = {"bond_variance", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_MEAN, -1,
-                           "bond variance <(b - r0)^2>", "a^2", "observe", OWNER,
+                           "bond variance <(b - r0)^2>", "a+2", "observe", OWNER,
                            "mean (b - r0)^2 over the bonds"},
     [OBS_MODE_SPECTRUM] = {"mode_spectrum", W_MODES_AB, WHEN_VESICLE, 1, 0, SUM_NONE, -1, NULL,
-                           "window mean a_n^2 (n = 0..nmax), then b_n^2", "observe", OWNER,
-                           "Fourier modes of the radius R(phi), window means"},
-    [OBS_MODE_POWER] = {"mode_power", W_MODES, WHEN_VESICLE, 0, 1, SUM_NONE, -1, NULL, "a^2",
+                           "", "observe", OWNER,
+                           "Fourier modes of the radius R(phi), window means",
+                           "window means of a_n^2 (n = 0 .. nmax), then of b_n^2", 0},
+    [OBS_MODE_POWER] = {"mode_power", W_MODES, WHEN_VESICLE, 0, 1, SUM_NONE, -1, NULL, "",
                         "observe", OWNER, "(a_n^2 + b_n^2) / 2, window means"},
     [OBS_MODE_RADIUS] = {"mode_radius", W_SCALAR, WHEN_VESICLE, 0, 1, SUM_NONE, -1, NULL, "a",
                          "observe", OWNER, "mean radius R of the mode analysis, window means"},
     [OBS_MEMBRANE_POSITION] = {"position", W_BEADS, WHEN_VESICLE, 1, 0, SUM_NONE, -1, NULL,
-                               "a (x unwrapped)", "observe", OWNER,
-                               "bead positions [N_p][2] (H5MD particles/membrane)"},
+                               "a", "observe", OWNER,
+                               "bead positions [N_p][2] (H5MD particles/membrane)", "x unwrapped",
+                               0},
 };
 
 static int needed(const obs_spec *s, const mpc_scene *sc)
@@ -175,7 +183,7 @@ void obs_open_output(mpc_observables *o, mpc_h5md *out)
             o->out_id[id] = h5md_ring_create(out, "membrane", sc->beads, sc->cells_x, sc->cells_y);
         else
             o->out_id[id] = h5md_series_create(out, s->name, s->width == W_SCALAR ? 0 : o->width[id],
-                                               s->unit);
+                                               s->unit, s->columns, s->integer);
     }
 }
 
@@ -316,8 +324,11 @@ void obs_print_table(FILE *out)
             snprintf(path, sizeof path, "`particles/membrane/position/value`");
         else
             snprintf(path, sizeof path, "`observables/%s/value`", s->name);
+        char unit[128];
+        snprintf(unit, sizeof unit, "%s%s%s%s%s", *s->unit ? "`" : "-", s->unit, *s->unit ? "`" : "",
+                 s->columns ? "; " : "", s->columns ? s->columns : "");
         fprintf(out, "| `%s` | %s | %s | %s | %s | %s | %s | %s | %s |\n", s->name, path,
-                WIDTH[s->width], s->unit, WHEN[s->when], s->stage, s->reduce,
+                WIDTH[s->width], unit, WHEN[s->when], s->stage, s->reduce,
                 s->summary == SUM_NONE ? (s->kept ? "kept" : "-") : s->label, s->meaning);
     }
 }

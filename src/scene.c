@@ -32,7 +32,15 @@
 #include "solvent.h"
 #include "theory.h"
 
-typedef enum { K_INT, K_LONG, K_REAL, K_REAL_AUTO, K_BOOL, K_STRING, K_ENUM } key_kind;
+typedef enum {
+    K_INT = SCENE_INT,
+    K_LONG = SCENE_LONG,
+    K_REAL = SCENE_REAL,
+    K_REAL_AUTO = SCENE_REAL_AUTO,
+    K_BOOL = SCENE_BOOL,
+    K_STRING = SCENE_STRING,
+    K_ENUM = SCENE_ENUM
+} key_kind;
 /* K_REAL_AUTO: a real, or 'auto' (stored as NaN) for a value the program derives. */
 
 typedef struct {
@@ -672,10 +680,8 @@ static void derive_vesicle(parse_state *ps, mpc_scene *sc)
     sc->derived.reynolds = sc->derived.gamma_dot * n * R0 * R0 / sc->derived.eta_out;
     sc->derived.peclet = 4 * M_PI * sc->reduced_shear_rate * sc->bending;
     sc->derived.phi = sc->derived.s0 / (sc->cells_x * ly);
-    if (isnan(sc->x0))
-        sc->x0 = 0.5 * sc->cells_x;
-    if (isnan(sc->y0))
-        sc->y0 = 0.5 * ly;
+    sc->derived.x0 = isnan(sc->x0) ? 0.5 * sc->cells_x : sc->x0;
+    sc->derived.y0 = isnan(sc->y0) ? 0.5 * ly : sc->y0;
 
     /* Fastest membrane modes (see DESIGN.md): bonds, bending, area breathing. */
     double mp = sc->bead_mass, r0 = sc->derived.r0;
@@ -700,10 +706,10 @@ static void derive_vesicle(parse_state *ps, mpc_scene *sc)
                         "%.3g with its bead disks): no y0 fits; use cells_y >= %d or a smaller "
                         "[vesicle] radius", p, sc->cells_y, R0, half_height,
                     (int)floor(2 * half_height) + 1);
-    if (sc->y0 - half_height <= 0 || sc->y0 + half_height >= ly)
+    if (sc->derived.y0 - half_height <= 0 || sc->derived.y0 + half_height >= ly)
         FAIL_RETURN(ps, "%s: [vesicle] y0 = %g puts the vesicle (half height %.3g) outside the channel "
                         "0 < y < %g; choose y0 in (%.3g, %.3g)",
-                    p, sc->y0, half_height, ly, half_height, ly - half_height);
+                    p, sc->derived.y0, half_height, ly, half_height, ly - half_height);
     if (4 * R0 >= sc->cells_x)
         FAIL_RETURN(ps, "%s: [box] cells_x = %d is too short for a vesicle of radius %g; use at least "
                         "%d", p, sc->cells_x, R0, (int)ceil(4 * R0) + 1);
@@ -956,7 +962,8 @@ void scene_visit(const mpc_scene *sc, scene_visit_fn fn, void *user)
     for (int k = 0; k < NKEYS; k++) {
         char buf[600];
         scene_value(sc, k, buf, sizeof buf);
-        fn(user, KEYS[k].section, KEYS[k].name, buf, KEYS[k].unit, KEYS[k].meaning);
+        fn(user, KEYS[k].section, KEYS[k].name, (scene_kind)KEYS[k].kind, buf, KEYS[k].unit,
+           KEYS[k].meaning);
     }
 }
 

@@ -31,6 +31,7 @@ typedef struct {
     double tau_c, reynolds, peclet, phi; /* tau_c = eta_out R0^3/kappa; phi = S0/(L_x L_y) */
     double r0, rv, s0, l0; /* bond length L0/N_p, disk radius r_v, area S0, contour L0 */
     double omega_max, omega_dtp; /* fastest membrane mode and omega * dt_p */
+    double x0, y0;               /* the initial centre (vesicle.x0, y0 or their auto values) */
     const char *omega_mode;
 } mpc_derived;
 
@@ -64,7 +65,7 @@ typedef struct {
     /* [vesicle]: present only if the scene has a [vesicle] section */
     int has_vesicle;
     double reduced_area, radius, viscosity_contrast, bending, reduced_shear_rate, bead_mass;
-    double bond_stiffness, area_stiffness, x0, y0, eta_out_given; /* NaN = auto */
+    double bond_stiffness, area_stiffness, x0, y0, eta_out_given; /* as given, NaN = auto */
     double disk_radius; /* r_v / r0 */
     double eta_out_error; /* error bar of a scene-given eta_out */
     int beads, substeps, modes, accept_limits, skip_collision;
@@ -124,9 +125,21 @@ double scene_physical_memory(void);
 int scene_memory_check(const mpc_scene *scene, int ranks, int ranks_here, double phys, char *err,
                        size_t len);
 
-/* Calls fn once for every key with its effective value as text (defaults included). */
-typedef void (*scene_visit_fn)(void *user, const char *section, const char *key, const char *value,
-                               const char *unit, const char *meaning);
+/* The kind of a key's value: SCENE_REAL_AUTO is a real or "auto" (the value the program derives,
+ * in mpc_scene.derived), SCENE_ENUM one word of a fixed list. */
+typedef enum {
+    SCENE_INT,
+    SCENE_LONG,
+    SCENE_REAL,
+    SCENE_REAL_AUTO,
+    SCENE_BOOL,
+    SCENE_STRING,
+    SCENE_ENUM
+} scene_kind;
+/* Calls fn once for every key with its kind and effective value as text (defaults included;
+ * "auto" for a SCENE_REAL_AUTO key left to the program, "true"/"false" for a SCENE_BOOL). */
+typedef void (*scene_visit_fn)(void *user, const char *section, const char *key, scene_kind kind,
+                               const char *value, const char *unit, const char *meaning);
 void scene_visit(const mpc_scene *scene, scene_visit_fn fn, void *user);
 
 /* The effective value of key number k as text. */

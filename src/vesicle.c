@@ -17,7 +17,7 @@ void vesicle_init(mpc_vesicle *v, const mpc_scene *sc, const mpc_comm *comm, gsl
     int n = sc->beads;
     mpc_membrane *m = &v->mem;
     membrane_init(m, n);
-    membrane_ellipse(m, sc->radius, sc->reduced_area, sc->x0, sc->y0);
+    membrane_ellipse(m, sc->radius, sc->reduced_area, sc->derived.x0, sc->derived.y0);
     m->mass = sc->bead_mass;
     m->kappa_h = sc->bond_stiffness * sc->kT;
     m->kappa = sc->derived.kappa;
