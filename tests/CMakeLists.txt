@@ -40,6 +40,10 @@ set_tests_properties(restart PROPERTIES TIMEOUT 900 PROCESSORS 2 LABELS shell)
 add_test(NAME tools COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE})
 # tools.sh exits 77 when /usr/bin/python3 (or $MPCVES_PYTHON) lacks numpy, h5py or matplotlib.
 set_tests_properties(tools PROPERTIES TIMEOUT 600 PROCESSORS 2 LABELS shell SKIP_RETURN_CODE 77)
+# The output through the readers users have (issue 14): pyh5md (the venv tools/setup makes) and
+# ParaView's three XDMF readers (pvpython); exits 77 when one is missing.
+add_test(NAME readers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readers.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE})
+set_tests_properties(readers PROPERTIES TIMEOUT 600 PROCESSORS 2 LABELS shell SKIP_RETURN_CODE 77)
 # docs/keys.md and docs/observables.md are the program's own tables (tools/gendocs rewrites them).
 add_test(NAME docs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs.sh $<TARGET_FILE:mpcves> ${PROJECT_SOURCE_DIR})
 set_tests_properties(docs PROPERTIES TIMEOUT 60 LABELS shell)
