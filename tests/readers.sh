@@ -10,7 +10,8 @@
 #  * each XDMF reader, in a pvpython of its own, opens OUTPUT.xdmf without a message: one time per
 #    slice, every field with cells_x * cells_y values equal to the file's cell by cell (X = x,
 #    Y = y, z = 0), the membrane a closed polygon of N_p points in that plane, inside the field's
-#    bounds, the ring's points those of OUTPUT.h5 at that step, around the inner fluid.
+#    bounds, the ring's points those of OUTPUT.h5 at that step, around the inner fluid;
+#  * tools/paraview_picture.py renders the vesicle run's last slice (under xvfb-run).
 # Exits 77 (ctest's SKIP_RETURN_CODE) with a message when a reader is missing, after checking with
 # the ones present. MPCVES_PYH5MD_PYTHON and MPCVES_PVPYTHON name other interpreters.
 # Usage: readers.sh MPCVES MPIEXEC
@@ -329,6 +330,27 @@ PY
             fi
         done
     done
+fi
+
+# tools/paraview_picture.py renders the vesicle run, on a display of an Xvfb of its own: Xvfb picks
+# a free display and names it when it is ready (-displayfd); xvfb-run -a can hand over a display
+# number just released, whose server then refuses ParaView.
+if [ $have_pv -eq 1 ] && command -v Xvfb > /dev/null 2>&1; then
+    Xvfb -displayfd 3 -nolisten tcp -screen 0 1600x1200x24 3> display.txt > xvfb.txt 2>&1 &
+    xvfb=$!
+    for _ in $(seq 100); do [ -s display.txt ] && break; sleep 0.1; done
+    DISPLAY=:$(head -n 1 display.txt) timeout 120 "$pvpython" "$here/../tools/paraview_picture.py" \
+        ves.xdmf -o "$work/picture.png" > picture.txt 2>&1
+    rc=$?
+    kill "$xvfb" 2> /dev/null
+    wait "$xvfb" 2> /dev/null
+    if [ $rc -eq 0 ] && [ -s picture.png ] && grep -q "^wrote .*Xdmf3ReaderS" picture.txt; then
+        pass
+    else
+        fail "tools/paraview_picture.py (rc $rc, display :$(head -n 1 display.txt))" picture.txt
+    fi
+elif [ $have_pv -eq 1 ]; then
+    skipped="$skipped tools/paraview_picture.py (no Xvfb: apt-get install xvfb);"
 fi
 
 echo "readers: $passes passed, $fails failed"
