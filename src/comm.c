@@ -28,6 +28,13 @@ mpc_comm comm_of(MPI_Comm comm)
     return c;
 }
 
+void comm_split(const mpc_comm *c, int color, mpc_comm *out)
+{
+    MPI_Comm part;
+    MPI_Comm_split(c->comm, color, c->rank, &part);
+    *out = comm_of(part);
+}
+
 double comm_time(void) { return MPI_Wtime(); }
 
 void comm_sum_double(const mpc_comm *c, double *values, int n)

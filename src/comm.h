@@ -30,6 +30,9 @@ mpc_comm comm_world(void);
 mpc_comm comm_of(MPI_Comm comm);
 /* Local. This process alone (a calibration without communication). */
 mpc_comm comm_self(void);
+/* Collective over c: splits it into one communicator per color (ranks keep their order); *out
+ * gets this rank's part. The ensemble's members (ensemble.c). */
+void comm_split(const mpc_comm *c, int color, mpc_comm *out);
 /* Local. Wall-clock seconds. */
 double comm_time(void);
 

@@ -4,6 +4,7 @@
  *   mpcves keys        print every scene key with default, range, unit and meaning
  *   mpcves observables print every observable of the registry (name, path, shape, unit, ...)
  *   mpcves plan SCENE  predicted cost and error bars (plan.c); mpcves bench: its calibration
+ *   mpcves sweep SWEEP, mpcves ensemble SWEEP|DIR   sweeps and their ensembles (sweep.c, ensemble.c)
  *
  * Rank 0 reads the scene file and broadcasts its text; every rank parses the same text, so a bad
  * scene stops every rank with the same verdict (printed once).
@@ -21,12 +22,16 @@
 #include "plan.h"
 #include "scene.h"
 #include "sim.h"
+#include "sweep.h"
 
 static const char USAGE[] =
     "usage: mpcves run SCENE.ini [--set section.key=value]... [-o OUT.h5] [--restart CKPT.h5] [--quiet]\n"
     "       mpcves plan SCENE.ini [--set ...]... [--ranks N] [--target observable:error]...\n"
     "                             [--calibration FILE]   (predicted cost and error bars)\n"
     "       mpcves bench [--calibration FILE]   (measure this machine for plan, about 30 s)\n"
+    "       mpcves sweep SWEEP [-o DIR]   (a directory of points, references and job scripts)\n"
+    "       mpirun -n N mpcves ensemble SWEEP|DIR --ranks-per-member K [-o DIR]\n"
+    "                             (run the points of a sweep on N/K members of K ranks)\n"
     "       mpcves keys          (list every scene key)\n"
     "       mpcves observables   (list every observable the output can hold)\n"
     "       mpcves --version\n";
@@ -200,6 +205,10 @@ int main(int argc, char **argv)
         rc = cmd_plan(&world, argc, argv);
     } else if (argc >= 2 && !strcmp(argv[1], "bench")) {
         rc = cmd_bench(&world, argc, argv);
+    } else if (argc >= 2 && !strcmp(argv[1], "sweep")) {
+        rc = sweep_command(&world, argc, argv);
+    } else if (argc >= 2 && !strcmp(argv[1], "ensemble")) {
+        rc = ensemble_command(&world, argc, argv);
     } else if (argc >= 2 && !strcmp(argv[1], "keys")) {
         if (rank == 0)
             scene_print_keys(stdout);

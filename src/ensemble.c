@@ -1,0 +1,539 @@
+/* ensemble.c — `mpirun -n N mpcves ensemble SWEEP|DIR --ranks-per-member K` (see sweep.h).
+ *
+ * The world communicator is split into N/K members of K consecutive ranks. Each member's rank 0
+ * claims the next point of DIR that is neither finished nor claimed, by creating the point's
+ * "claim" file with O_CREAT|O_EXCL, and the member runs it with sim_create/sim_run on its own
+ * communicator, its output in the point's directory and its log appended to the point's run.log.
+ * The claim is an atomic file-system operation: it needs no messages between members while they
+ * run (a counter on world rank 0 would need that rank to answer requests in the middle of its own
+ * run, which the blocking comm.h calls cannot do), and it works across jobs: two ensembles, or an
+ * ensemble and a SLURM array, on the same directory never run one point twice. The claims are
+ * removed when the ensemble ends, so that a later one retries the points that failed or stopped.
+ *
+ * A point the scene refuses (a bad override), or that cannot run on K ranks, is reported as failed
+ * (its "failed" file says why) without stopping anything: those checks are made before the run
+ * by every rank of the member on the same text, so they need no communication. A failure inside a
+ * run (an unreadable checkpoint, a particle fault) still stops that member's ranks with
+ * comm_fail_all, which ends the job. SIGUSR1 or SIGTERM stops every member's run with a
+ * checkpoint and no new point is claimed. At the end, world rank 0 prints one table of every
+ * point: what this ensemble did, or the state the directory says it is in.
+ */
+#include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
+#include <math.h>
+#include <signal.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "domain.h"
+#include "error.h"
+#include "observables.h"
+#include "scene.h"
+#include "setup.h"
+#include "sim.h"
+#include "sweep.h"
+
+#define ENSEMBLE_PATH 4096
+
+enum { ST_NOT_RUN = 0, ST_DONE, ST_STOPPED, ST_FAILED };
+/* One row of results per point (filled by the member that ran it, summed over the world). */
+enum { R_STATUS, R_MEMBER, R_STEPS, R_SECONDS, R_MEANS };
+#define NMEANS 5 /* eta_I (stresslet), eta_I (wall stress), Theta, A, eta: mean and error each */
+#define NROW (R_MEANS + 2 * NMEANS)
+
+static volatile sig_atomic_t ensemble_signal = 0;
+
+/* A path inside the sweep directory; the directory's length is checked at the start, so a path
+ * that does not fit is a bug. */
+static void pathf(char *out, size_t len, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static void pathf(char *out, size_t len, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    int n = vsnprintf(out, len, fmt, ap);
+    va_end(ap);
+    if (n < 0 || (size_t)n >= len)
+        MPC_DIE("path too long (a bug: the sweep directory's length is checked)");
+}
+
+static void ensemble_stop(int sig)
+{
+    ensemble_signal = sig;
+    sim_request_stop(sig);
+}
+
+/* Collective over c: rank 0 reads path; every rank gets its text (and length), or NULL. */
+static char *share_file(const mpc_comm *c, const char *path, long *len)
+{
+    char *text = NULL;
+    long n = -1;
+    if (c->rank == 0) {
+        FILE *f = fopen(path, "rb");
+        if (f && !fseek(f, 0, SEEK_END) && (n = ftell(f)) >= 0 && !fseek(f, 0, SEEK_SET)) {
+            text = mpc_malloc((size_t)n + 1);
+            if (fread(text, 1, (size_t)n, f) != (size_t)n)
+                n = -1;
+        }
+        if (f)
+            fclose(f);
+    }
+    comm_bcast(c, &n, sizeof n, 0);
+    if (n < 0) {
+        free(text);
+        return NULL;
+    }
+    if (c->rank)
+        text = mpc_malloc((size_t)n + 1);
+    comm_bcast(c, text, (size_t)n, 0);
+    text[n] = '\0';
+    *len = n;
+    return text;
+}
+
+/* Splits text into its non-empty lines (in place); returns their number. */
+static int split_lines(char *text, char ***lines)
+{
+    int n = 0, cap = 16;
+    *lines = mpc_malloc((size_t)cap * sizeof **lines);
+    for (char *s = text; *s;) {
+        char *e = s + strcspn(s, "\n");
+        int last = !*e;
+        *e = '\0';
+        if (*s) {
+            if (n == cap)
+                *lines = mpc_realloc(*lines, (size_t)(cap *= 2) * sizeof **lines);
+            (*lines)[n++] = s;
+        }
+        if (last)
+            break;
+        s = e + 1;
+    }
+    return n;
+}
+
+static int file_exists(const char *dir, const char *pdir, const char *name)
+{
+    char path[ENSEMBLE_PATH];
+    pathf(path, sizeof path, "%s/%s/%s", dir, pdir, name);
+    return access(path, F_OK) == 0;
+}
+
+static void write_marker(const char *dir, const char *pdir, const char *name, const char *text)
+{
+    char path[ENSEMBLE_PATH];
+    pathf(path, sizeof path, "%s/%s/%s", dir, pdir, name);
+    FILE *f = fopen(path, "w");
+    if (f) {
+        fprintf(f, "%s\n", text);
+        fclose(f);
+    }
+}
+
+/* Member rank 0: the next point from *next on that is not finished and that this member could
+ * claim, or -1. */
+static int claim_next(const char *dir, char **pdirs, int npoints, int *next, const char *session)
+{
+    for (; *next < npoints; (*next)++) {
+        if (file_exists(dir, pdirs[*next], SWEEP_DONE))
+            continue;
+        char path[ENSEMBLE_PATH];
+        pathf(path, sizeof path, "%s/%s/%s", dir, pdirs[*next], SWEEP_CLAIM);
+        int fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0644);
+        if (fd < 0)
+            continue; /* claimed by another member or job */
+        if (write(fd, session, strlen(session)) < 0)
+            perror(path);
+        close(fd);
+        return (*next)++;
+    }
+    return -1;
+}
+
+/* Whether the log, from byte offset on, has the line of a run stopped with a checkpoint. */
+static int log_says_stopped(const char *path, long offset)
+{
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return 0;
+    fseek(f, offset, SEEK_SET);
+    char line[1024];
+    int stopped = 0;
+    while (fgets(line, sizeof line, f))
+        stopped |= !strncmp(line, SWEEP_STOPPED_LINE, strlen(SWEEP_STOPPED_LINE));
+    fclose(f);
+    return stopped;
+}
+
+/* The checks sim_create would stop the job for, made before it on every rank alike. */
+static int precheck(const mpc_scene *sc, int ranks, char *why, size_t len)
+{
+    int *cols = mpc_malloc((size_t)(ranks + 1) * sizeof *cols);
+    char err[MPC_SCENE_ERRLEN];
+    int bad = domain_split(sc->cells_x, ranks, setup_max_columns_per_step(sc), setup_owner_load(sc),
+                           cols, err, sizeof err);
+    free(cols);
+    if (bad) {
+        snprintf(why, len, "%s: %s", sc->path, err);
+        return -1;
+    }
+    mpc_observables o;
+    int nmodes = sc->has_vesicle ? (sc->modes < sc->beads / 2 ? sc->modes : sc->beads / 2) : 0;
+    obs_init(&o, sc, nmodes);
+    bad = obs_targets_parse(&o, sc->target_error, err, sizeof err);
+    obs_destroy(&o);
+    if (bad)
+        snprintf(why, len, "%s: %s", sc->path, err);
+    return bad ? -1 : 0;
+}
+
+/* Collective over the member m: runs point index (directory dir/pdir) for one leg; row gets its
+ * results on the member's rank 0. Returns the status; why gets the reason of a failure. */
+static int run_point(const mpc_comm *m, const char *dir, const char *pdir, int member, double *row,
+                     char *why, size_t whylen)
+{
+    char scene_path[ENSEMBLE_PATH], args_path[ENSEMBLE_PATH], pd[ENSEMBLE_PATH];
+    pathf(pd, sizeof pd, "%s/%s", dir, pdir);
+    pathf(scene_path, sizeof scene_path, "%s/scene.ini", pd);
+    pathf(args_path, sizeof args_path, "%s/point.args", pd);
+    long tlen = 0, alen = 0;
+    char *text = share_file(m, scene_path, &tlen), *args = share_file(m, args_path, &alen);
+    char **over = NULL;
+    int status = ST_FAILED, nover = 0;
+    mpc_scene sc;
+    why[0] = '\0';
+    if (!text || !args) {
+        snprintf(why, whylen, "cannot read %.1000s; rewrite the directory with mpcves sweep",
+                 text ? args_path : scene_path);
+        goto out;
+    }
+    nover = split_lines(args, &over);
+    if (scene_parse_text(scene_path, text, (size_t)tlen, nover, over, &sc, why, whylen) ||
+        precheck(&sc, m->size, why, whylen))
+        goto out;
+
+    int restart = m->rank == 0 && file_exists(dir, pdir, "out.ckpt.h5");
+    comm_bcast(m, &restart, sizeof restart, 0);
+    char cwd[ENSEMBLE_PATH];
+    int moved = getcwd(cwd, sizeof cwd) && !chdir(pd);
+    if (comm_any(m, !moved)) {
+        snprintf(why, whylen, "cannot enter %.1000s: %s", pd, strerror(errno));
+        if (moved && chdir(cwd))
+            MPC_DIE("cannot return to %s", cwd);
+        goto out;
+    }
+    int saved = -1;
+    long offset = 0;
+    if (m->rank == 0) { /* the run's own lines go to its log */
+        fflush(stdout);
+        saved = dup(STDOUT_FILENO);
+        int fd = open("run.log", O_WRONLY | O_CREAT | O_APPEND, 0644);
+        if (saved < 0 || fd < 0)
+            MPC_DIE("cannot open %s/run.log: %s", pd, strerror(errno));
+        offset = (long)lseek(fd, 0, SEEK_END);
+        dup2(fd, STDOUT_FILENO);
+        close(fd);
+    }
+    mpc_sim *sim = sim_create(m, &sc, text, nover, over, 2, restart ? "out.ckpt.h5" : NULL);
+    mpc_results res;
+    sim_run(sim, &res);
+    sim_destroy(&sim);
+    int stopped = 0;
+    if (m->rank == 0) {
+        fflush(stdout);
+        dup2(saved, STDOUT_FILENO);
+        close(saved);
+        stopped = log_says_stopped("run.log", offset);
+    }
+    if (chdir(cwd))
+        MPC_DIE("cannot return to %s", cwd);
+    int selfcheck = res.particles_start == res.particles_end && res.momentum_residual < 1e-8;
+    status = !selfcheck ? ST_FAILED : stopped ? ST_STOPPED : ST_DONE;
+    if (!selfcheck)
+        snprintf(why, whylen, "the self-check failed (particles %lld -> %lld, momentum residual %.3g); "
+                              "see %.1000s/run.log", res.particles_start, res.particles_end,
+                 res.momentum_residual, pd);
+    row[R_STEPS] = (double)res.step;
+    row[R_SECONDS] = res.seconds;
+    const double means[NMEANS][2] = {{res.eta_intrinsic_s, res.eta_intrinsic_s_err},
+                                     {res.eta_intrinsic, res.eta_intrinsic_err},
+                                     {res.theta, res.theta_err},
+                                     {res.asphericity, res.asphericity_err},
+                                     {res.eta, res.eta_err}};
+    for (int k = 0; k < NMEANS; k++) {
+        row[R_MEANS + 2 * k] = means[k][0];
+        row[R_MEANS + 2 * k + 1] = means[k][1];
+    }
+out:
+    row[R_STATUS] = status;
+    row[R_MEMBER] = member;
+    if (m->rank == 0) {
+        if (status == ST_DONE)
+            write_marker(dir, pdir, SWEEP_DONE, "finished by mpcves ensemble");
+        if (status == ST_FAILED)
+            write_marker(dir, pdir, SWEEP_FAILED, why);
+    }
+    free(over);
+    free(text);
+    free(args);
+    return status;
+}
+
+static const char *cell(double mean, double err, char *buf, size_t len)
+{
+    if (!isfinite(mean))
+        return "-";
+    snprintf(buf, len, "%.4g +- %.2g", mean, err);
+    return buf;
+}
+
+/* World rank 0: the table of every point. */
+static void print_summary(const char *dir, char **pdirs, int npoints, const double *rows,
+                          int members, int k)
+{
+    int counts[4] = {0};
+    for (int i = 0; i < npoints; i++)
+        counts[(int)rows[i * NROW + R_STATUS]]++;
+    printf("\nensemble summary: %s, %d member%s of %d rank%s: %d point%s, %d finished, %d stopped "
+           "(run again to continue), %d failed, %d not run by this ensemble\n",
+           dir, members, members == 1 ? "" : "s", k, k == 1 ? "" : "s", npoints,
+           npoints == 1 ? "" : "s", counts[ST_DONE], counts[ST_STOPPED], counts[ST_FAILED],
+           counts[ST_NOT_RUN]);
+    printf("%-5s %-9s %-15s %6s %9s %8s %20s %20s %20s %20s %20s\n", "point", "directory", "status",
+           "member", "steps", "wall [s]", "eta_I (stresslet)", "eta_I (wall)", "<Theta> [rad]",
+           "<A>", "eta (wall)");
+    for (int i = 0; i < npoints; i++) {
+        const double *r = rows + (size_t)i * NROW;
+        int st = (int)r[R_STATUS];
+        const char *status = st == ST_DONE      ? "finished"
+                             : st == ST_STOPPED ? "stopped"
+                             : st == ST_FAILED  ? "failed"
+                             : file_exists(dir, pdirs[i], SWEEP_DONE) ? "finished before"
+                                                                        : "pending";
+        if (st == ST_NOT_RUN) {
+            printf("%-5d %-9s %-15s %6s %9s %8s\n", i, pdirs[i], status, "-", "-", "-");
+            continue;
+        }
+        if (!isfinite(r[R_STEPS])) { /* failed before its run started */
+            printf("%-5d %-9s %-15s %6d %9s %8s\n", i, pdirs[i], status, (int)r[R_MEMBER], "-", "-");
+            continue;
+        }
+        char b[NMEANS][64];
+        printf("%-5d %-9s %-15s %6d %9.0f %8.1f", i, pdirs[i], status, (int)r[R_MEMBER], r[R_STEPS],
+               r[R_SECONDS]);
+        for (int m = 0; m < NMEANS; m++)
+            printf(" %20s", cell(r[R_MEANS + 2 * m], r[R_MEANS + 2 * m + 1], b[m], sizeof b[m]));
+        printf("\n");
+    }
+    for (int i = 0; i < npoints; i++) {
+        if ((int)rows[i * NROW + R_STATUS] != ST_FAILED)
+            continue;
+        char path[ENSEMBLE_PATH], line[2048] = "";
+        pathf(path, sizeof path, "%s/%s/%s", dir, pdirs[i], SWEEP_FAILED);
+        FILE *f = fopen(path, "r");
+        if (f) {
+            if (!fgets(line, sizeof line, f))
+                line[0] = '\0';
+            fclose(f);
+        }
+        line[strcspn(line, "\n")] = '\0';
+        printf("point %d (%s) failed: %s\n", i, pdirs[i], line[0] ? line : "(no reason recorded)");
+    }
+    fflush(stdout);
+}
+
+int ensemble_command(const mpc_comm *world, int argc, char **argv)
+{
+    const char *path = NULL, *out = NULL;
+    long k = 0;
+    for (int i = 2; i < argc; i++) {
+        int has = i + 1 < argc;
+        if (!strcmp(argv[i], "--ranks-per-member")) {
+            char *end;
+            k = has ? strtol(argv[i + 1], &end, 10) : 0;
+            if (!has || *end || k < 1 || k > world->size)
+                comm_fail_all(world, "--ranks-per-member needs a number of ranks in [1, %d] (this job's "
+                                     "ranks), e.g. --ranks-per-member 2", world->size);
+            i++;
+        } else if (!strcmp(argv[i], "-o")) {
+            if (!has)
+                comm_fail_all(world, "-o needs a directory, e.g. -o runs/grid");
+            out = argv[++i];
+        } else if (argv[i][0] == '-' || path) {
+            comm_fail_all(world, "unexpected argument '%s'; usage: mpcves ensemble SWEEP|DIR "
+                                 "--ranks-per-member K [-o DIR]", argv[i]);
+        } else {
+            path = argv[i];
+        }
+    }
+    if (!path)
+        comm_fail_all(world, "no sweep file or directory given; usage: mpcves ensemble SWEEP|DIR "
+                             "--ranks-per-member K [-o DIR]");
+    if (!k)
+        comm_fail_all(world, "--ranks-per-member K is missing: the ranks of each member (the job's %d "
+                             "ranks must be a multiple of it)", world->size);
+    if (world->size % k)
+        comm_fail_all(world, "--ranks-per-member %ld does not divide the job's %d ranks; launch a "
+                             "multiple of %ld ranks", k, world->size, k);
+
+    /* World rank 0 writes the directory of a sweep file (or takes DIR as it is). */
+    char dir[ENSEMBLE_PATH] = "", err[2 * MPC_SCENE_ERRLEN] = "";
+    int rc = 0;
+    if (world->rank == 0) {
+        struct stat st;
+        if (!stat(path, &st) && S_ISDIR(st.st_mode)) {
+            char tsv[PATH_MAX + 16];
+            pathf(tsv, sizeof tsv, "%.*s/points.tsv", PATH_MAX - 1, path);
+            if (out)
+                rc = snprintf(err, sizeof err, "-o is for a sweep file; %.1000s is already a directory",
+                              path) > 0;
+            else if (access(tsv, R_OK))
+                rc = snprintf(err, sizeof err, "%.1000s is not a sweep directory (no points.tsv); write "
+                              "one with mpcves sweep SWEEP -o %.1000s", path, path) > 0;
+            snprintf(dir, sizeof dir, "%.*s", (int)sizeof dir - 1, path);
+        } else {
+            char prog[ENSEMBLE_PATH];
+            snprintf(dir, sizeof dir, "%.*s", (int)sizeof dir - 1, out ? out : "");
+            if (!out)
+                sweep_default_dir(path, dir, sizeof dir);
+            sweep_program_path(argv[0], prog, sizeof prog);
+            rc = sweep_write(path, dir, prog, err, sizeof err) != 0;
+        }
+        char real[PATH_MAX];
+        if (!rc && !realpath(dir, real))
+            rc = snprintf(err, sizeof err, "%.1000s: %s", dir, strerror(errno)) > 0;
+        else if (!rc && strlen(real) > ENSEMBLE_PATH - 256) /* room for the names inside */
+            rc = snprintf(err, sizeof err, "the path of %.1000s is too long; use a shorter one", dir) > 0;
+        else if (!rc) /* the members work inside the point directories */
+            snprintf(dir, sizeof dir, "%.*s", (int)sizeof dir - 1, real);
+    }
+    comm_bcast(world, &rc, sizeof rc, 0);
+    if (rc)
+        comm_fail_all(world, "%s", err);
+    comm_bcast(world, dir, sizeof dir, 0);
+
+    char tsv[ENSEMBLE_PATH + 16];
+    pathf(tsv, sizeof tsv, "%s/points.tsv", dir);
+    long len;
+    char *table = share_file(world, tsv, &len), **lines = NULL;
+    if (!table)
+        comm_fail_all(world, "cannot read %s; write the directory with mpcves sweep", tsv);
+    int nlines = split_lines(table, &lines), npoints = nlines - 1;
+    char **pdirs = mpc_calloc((size_t)(npoints > 0 ? npoints : 1), sizeof *pdirs);
+    for (int i = 0; i < npoints; i++) {
+        char *id = lines[i + 1], *tab = strchr(id, '\t'), *tab2 = tab ? strchr(tab + 1, '\t') : NULL;
+        if (!tab || !tab2 || atoi(id) != i)
+            comm_fail_all(world, "%s:%d: not a line of mpcves sweep (id, directory, overrides); write "
+                                 "the directory again", tsv, i + 2);
+        *tab2 = '\0';
+        pdirs[i] = tab + 1;
+    }
+
+    /* The references the points name must exist (run_ref.sh, or refs.slurm, measures them). */
+    char missing[ENSEMBLE_PATH] = "";
+    if (world->rank == 0)
+        for (int i = 0; i < npoints && !missing[0]; i++) {
+            char ap[ENSEMBLE_PATH], line[ENSEMBLE_PATH];
+            pathf(ap, sizeof ap, "%s/%s/point.args", dir, pdirs[i]);
+            FILE *f = fopen(ap, "r");
+            while (f && fgets(line, sizeof line, f)) {
+                line[strcspn(line, "\n")] = '\0';
+                char ref[2 * ENSEMBLE_PATH + 32];
+                if (strncmp(line, "vesicle.eta_out=", 16))
+                    continue;
+                snprintf(ref, sizeof ref, "%s/%s/%.1000s", dir, pdirs[i], line + 16);
+                if (access(ref, R_OK))
+                    snprintf(missing, sizeof missing, "%.3000s", ref);
+            }
+            if (f)
+                fclose(f);
+        }
+    comm_bcast(world, missing, sizeof missing, 0);
+    if (missing[0])
+        comm_fail_all(world, "the reference %s is not measured yet; run %s/run_ref.sh for each line of "
+                             "%s/refs.tsv first (or set [sweep] reference = false)", missing, dir, dir);
+
+    int members = world->size / (int)k, member = world->rank / (int)k;
+    mpc_comm mc;
+    comm_split(world, member, &mc);
+    char session[128];
+    char host[64] = "?";
+    gethostname(host, sizeof host - 1);
+    snprintf(session, sizeof session, "mpcves ensemble on %s, pid %ld, member %d\n", host,
+             (long)getpid(), member);
+    signal(SIGUSR1, ensemble_stop);
+    signal(SIGTERM, ensemble_stop);
+    if (world->rank == 0)
+        printf("ensemble: %s, %d point%s, %d member%s of %ld rank%s\n", dir, npoints,
+               npoints == 1 ? "" : "s", members, members == 1 ? "" : "s", k, k == 1 ? "" : "s");
+    fflush(stdout);
+
+    double *rows = mpc_calloc((size_t)(npoints > 0 ? npoints : 1) * NROW, sizeof *rows);
+    int *mine = mpc_calloc((size_t)(npoints > 0 ? npoints : 1), sizeof *mine);
+    int next = 0, failed = 0;
+    for (;;) {
+        int i = -1;
+        if (mc.rank == 0 && !ensemble_signal)
+            i = claim_next(dir, pdirs, npoints, &next, session);
+        comm_bcast(&mc, &i, sizeof i, 0);
+        if (i < 0)
+            break;
+        mine[i] = 1;
+        double row[NROW];
+        for (int c = 0; c < NROW; c++)
+            row[c] = NAN;
+        char why[2 * MPC_SCENE_ERRLEN];
+        if (mc.rank == 0) {
+            printf("member %d: point %d (%s) started\n", member, i, pdirs[i]);
+            fflush(stdout);
+        }
+        int st = run_point(&mc, dir, pdirs[i], member, row, why, sizeof why);
+        failed |= st == ST_FAILED;
+        if (mc.rank == 0) {
+            memcpy(rows + (size_t)i * NROW, row, sizeof row);
+            if (st == ST_FAILED)
+                printf("member %d: point %d (%s) failed: %s\n", member, i, pdirs[i], why);
+            else
+                printf("member %d: point %d (%s) %s at step %.0f (%.1f s)\n", member, i, pdirs[i],
+                       st == ST_DONE ? "finished" : "stopped with a checkpoint", row[R_STEPS],
+                       row[R_SECONDS]);
+            fflush(stdout);
+        }
+    }
+
+    /* Rows of points run elsewhere, and on the members' other ranks, are zero (ST_NOT_RUN); NaN
+     * (a value the point lacks) would spoil the sum, so it travels as a flag of its own. */
+    double *nan = mpc_calloc((size_t)(npoints > 0 ? npoints : 1) * NROW, sizeof *nan);
+    for (size_t c = 0; c < (size_t)npoints * NROW; c++)
+        if (isnan(rows[c])) {
+            nan[c] = 1;
+            rows[c] = 0;
+        }
+    comm_sum_double(world, rows, npoints * NROW);
+    comm_sum_double(world, nan, npoints * NROW);
+    for (size_t c = 0; c < (size_t)npoints * NROW; c++)
+        if (nan[c])
+            rows[c] = NAN;
+    int any_failed = comm_any(world, failed);
+    if (world->rank == 0)
+        print_summary(dir, pdirs, npoints, rows, members, (int)k);
+    comm_barrier(world);
+    if (mc.rank == 0) /* a later ensemble retries what failed or stopped here */
+        for (int i = 0; i < npoints; i++)
+            if (mine[i]) {
+                char claim[ENSEMBLE_PATH];
+                pathf(claim, sizeof claim, "%s/%s/%s", dir, pdirs[i], SWEEP_CLAIM);
+                unlink(claim);
+            }
+    free(nan);
+    free(rows);
+    free(mine);
+    free(pdirs);
+    free(lines);
+    free(table);
+    return any_failed ? 1 : 0;
+}

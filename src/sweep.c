@@ -1,0 +1,1065 @@
+/* sweep.c — sweep files and the directories `mpcves sweep` writes (see sweep.h, docs/sweeps.md).
+ *
+ * The sweep file is INI, read by the small strict parser below in the manner of the scene parser
+ * (scene.c): lines end in LF, CRLF or CR; '#' or ';' at the start or after whitespace starts a
+ * comment; every bad line is refused with FILE:LINE and the fix. [sweep] holds the run settings
+ * of every point, [vary] the axes: `key = v1, v2, ...` for one scene key, or
+ * `key1 key2 = a1 a2, b1 b2, ...` for keys that change together (one axis). The points are the
+ * Cartesian product of the axes in file order, the last axis fastest, then the replicas (seeds
+ * 1..N) fastest of all.
+ *
+ * Every point is parsed here with the real scene parser, so that a point the scene refuses is
+ * named when the sweep is written (it is still written: the runners report it as failed and go
+ * on), and so that the references follow the effective solvent of each point (dt may follow from
+ * solvent.mach and the vesicle keys): one reference run per distinct (n, kT, dt, channel,
+ * collision rule). A point keeps its directory across rewrites of the sweep: its run is kept when
+ * the scene and the overrides that are not run control (run.steps, run.target_error,
+ * run.min_steps, run.max_hours, run.checkpoint_every) are unchanged; when only the run control
+ * changed, its "done" marker is dropped so that the next leg continues from the checkpoint with
+ * the new settings; a directory with a run of other physics is refused, never overwritten.
+ *
+ * The files are written by one process, so this module needs no MPI.
+ */
+#include "sweep.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <limits.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "error.h"
+#include "scene.h"
+
+#define SWEEP_MAX_AXES 32
+#define SWEEP_MAX_LINKED 8
+#define SWEEP_MAX_POINTS 100000
+#define SWEEP_PATH 4096
+
+typedef struct {
+    int nkeys, nvalues, line;
+    char *key[SWEEP_MAX_LINKED];
+    char **value; /* nvalues rows of nkeys */
+} sweep_axis;
+
+enum { SK_BASE, SK_RANKS, SK_TIME, SK_TARGET, SK_MIN_STEPS, SK_REPLICAS, SK_REFERENCE, SK_CKPT, SK_COUNT };
+static const char *const SWEEP_KEYS[SK_COUNT] = {"base",     "ranks",      "time_limit",
+                                                 "target_error", "min_steps", "replicas",
+                                                 "reference", "checkpoint_every"};
+static const char SWEEP_KEY_LIST[] =
+    "base, ranks, time_limit, target_error, min_steps, replicas, reference, checkpoint_every";
+
+typedef struct {
+    const char *path;
+    char base[SWEEP_PATH];
+    int ranks, replicas, reference;
+    double time_limit;     /* hours per job; 0: no limit */
+    char target_error[512];
+    long min_steps, checkpoint_every;
+    int line[SK_COUNT];    /* line that gave each [sweep] key, 0: default */
+    int naxes;
+    sweep_axis axis[SWEEP_MAX_AXES];
+    char *err;
+    size_t errlen;
+    int failed;
+} sweep_spec;
+
+/* One point: its overrides (the axes' and the seed), then the run settings of the sweep. */
+typedef struct {
+    int nvary;       /* overrides from [vary] and the replica seed */
+    char **over;     /* nvary + run settings (+ the reference) */
+    int nover;
+    int ok;          /* the scene accepts the overrides */
+    int ref;         /* reference index, -1 for none */
+    char why[MPC_SCENE_ERRLEN];
+} sweep_point;
+
+static void sweep_fail(sweep_spec *sp, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void sweep_fail(sweep_spec *sp, const char *fmt, ...)
+{
+    if (sp->failed)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(sp->err, sp->errlen, fmt, ap);
+    va_end(ap);
+    sp->failed = 1;
+}
+
+static char *sweep_strdup(const char *s)
+{
+    size_t n = strlen(s) + 1;
+    return memcpy(mpc_malloc(n), s, n);
+}
+
+/* A growing text. */
+typedef struct {
+    char *s;
+    size_t len, cap;
+} sweep_text;
+
+static void text_add(sweep_text *t, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void text_add(sweep_text *t, const char *fmt, ...)
+{
+    for (;;) {
+        va_list ap;
+        va_start(ap, fmt);
+        size_t room = t->cap - t->len;
+        int n = vsnprintf(t->s ? t->s + t->len : NULL, t->s ? room : 0, fmt, ap);
+        va_end(ap);
+        if (n < 0)
+            MPC_DIE("vsnprintf failed");
+        if (t->s && (size_t)n < room) {
+            t->len += (size_t)n;
+            return;
+        }
+        t->cap = 2 * (t->len + (size_t)n + 64);
+        t->s = mpc_realloc(t->s, t->cap);
+    }
+}
+
+/* The whole file (NUL-terminated; *len its length), or NULL with errno set. */
+static char *read_file(const char *path, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    sweep_text t = {0};
+    text_add(&t, "%s", "");
+    char buf[65536];
+    size_t n;
+    while ((n = fread(buf, 1, sizeof buf, f)) > 0) {
+        if (t.len + n + 1 > t.cap) {
+            t.cap = 2 * (t.len + n + 1);
+            t.s = mpc_realloc(t.s, t.cap);
+        }
+        memcpy(t.s + t.len, buf, n);
+        t.len += n;
+        t.s[t.len] = '\0';
+    }
+    int bad = ferror(f);
+    fclose(f);
+    if (bad) {
+        free(t.s);
+        errno = EIO;
+        return NULL;
+    }
+    if (len)
+        *len = t.len;
+    return t.s;
+}
+
+static int write_file(const char *path, const char *data, size_t len, int executable, char *err,
+                      size_t errlen)
+{
+    FILE *f = fopen(path, "wb");
+    if (!f || fwrite(data, 1, len, f) != len || fclose(f)) {
+        snprintf(err, errlen, "cannot write %s: %s; check that the directory is writable", path,
+                 strerror(errno));
+        return -1;
+    }
+    if (executable && chmod(path, 0755)) {
+        snprintf(err, errlen, "cannot make %s executable: %s", path, strerror(errno));
+        return -1;
+    }
+    return 0;
+}
+
+static int exists(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0;
+}
+
+static int make_dir(const char *path, char *err, size_t errlen)
+{
+    if (mkdir(path, 0777) == 0 || errno == EEXIST) {
+        struct stat st;
+        if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
+            return 0;
+        snprintf(err, errlen, "%s exists and is not a directory; choose another -o DIR", path);
+        return -1;
+    }
+    snprintf(err, errlen, "cannot create directory %s: %s; create its parent or choose another -o DIR",
+             path, strerror(errno));
+    return -1;
+}
+
+/* A path from fmt into out; -1 when it does not fit. */
+static int pathf(char *out, size_t len, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static int pathf(char *out, size_t len, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    int n = vsnprintf(out, len, fmt, ap);
+    va_end(ap);
+    return n < 0 || (size_t)n >= len ? -1 : 0;
+}
+
+/* path joined: a/b (fails when too long). */
+static int join(char *out, size_t len, const char *a, const char *b)
+{
+    return pathf(out, len, "%s/%s", a, b);
+}
+
+static void strip(char *s)
+{
+    for (char *p = s; *p; p++)
+        if ((*p == '#' || *p == ';') && (p == s || isspace((unsigned char)p[-1]))) {
+            *p = '\0';
+            break;
+        }
+    size_t n = strlen(s);
+    while (n && isspace((unsigned char)s[n - 1]))
+        s[--n] = '\0';
+    size_t lead = strspn(s, " \t");
+    memmove(s, s + lead, strlen(s + lead) + 1);
+}
+
+static int parse_long(const char *s, long min, long max, long *out)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end); /* exponent form allowed (1e6), as for scene integers */
+    if (end == s || *end || errno || !isfinite(v) || v != floor(v) || v < (double)min ||
+        v > (double)max)
+        return -1;
+    *out = (long)v;
+    return 0;
+}
+
+static int parse_real(const char *s, double min, double max, double *out)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (end == s || *end || errno || !isfinite(v) || v < min || v > max)
+        return -1;
+    *out = v;
+    return 0;
+}
+
+static void set_sweep_key(sweep_spec *sp, const char *key, const char *value, int line)
+{
+    const char *p = sp->path;
+    int k = 0;
+    while (k < SK_COUNT && strcmp(SWEEP_KEYS[k], key))
+        k++;
+    if (k == SK_COUNT) {
+        sweep_fail(sp, "%s:%d: unknown key '%.60s' in [sweep]; the keys of [sweep] are: %s", p, line,
+                   key, SWEEP_KEY_LIST);
+        return;
+    }
+    if (sp->line[k]) {
+        sweep_fail(sp, "%s:%d: key '%s' appears twice in [sweep] (first at line %d); keep one", p, line,
+                   key, sp->line[k]);
+        return;
+    }
+    sp->line[k] = line;
+    if (!*value) {
+        sweep_fail(sp, "%s:%d: [sweep] %s has no value; write '%s = ...'", p, line, key, key);
+        return;
+    }
+    long l = 0;
+    switch (k) {
+    case SK_BASE:
+        if (value[0] == '/' || !strchr(sp->path, '/')) {
+            if (pathf(sp->base, sizeof sp->base, "%s", value))
+                sweep_fail(sp, "%s:%d: [sweep] base is too long", p, line);
+        } else {
+            const char *slash = strrchr(sp->path, '/');
+            if (pathf(sp->base, sizeof sp->base, "%.*s/%s", (int)(slash - sp->path), sp->path, value))
+                sweep_fail(sp, "%s:%d: [sweep] base is too long", p, line);
+        }
+        break;
+    case SK_RANKS:
+        if (parse_long(value, 1, 1 << 20, &l))
+            sweep_fail(sp, "%s:%d: [sweep] ranks = '%.60s' is not a whole number of ranks in [1, %d]; "
+                           "e.g. ranks = 8", p, line, value, 1 << 20);
+        sp->ranks = (int)l;
+        break;
+    case SK_TIME:
+        if (parse_real(value, 0, 1e5, &sp->time_limit))
+            sweep_fail(sp, "%s:%d: [sweep] time_limit = '%.60s' is not a number of hours in [0, 1e5] "
+                           "(0: no limit); e.g. time_limit = 24", p, line, value);
+        break;
+    case SK_TARGET:
+        if (snprintf(sp->target_error, sizeof sp->target_error, "%s", value) >=
+            (int)sizeof sp->target_error)
+            sweep_fail(sp, "%s:%d: [sweep] target_error is longer than %zu characters", p, line,
+                       sizeof sp->target_error - 1);
+        break;
+    case SK_MIN_STEPS:
+    case SK_CKPT:
+        if (parse_long(value, 0, 1000000000000000L, &l))
+            sweep_fail(sp, "%s:%d: [sweep] %s = '%.60s' is not a whole number of steps >= 0", p, line,
+                       key, value);
+        *(k == SK_CKPT ? &sp->checkpoint_every : &sp->min_steps) = l;
+        break;
+    case SK_REPLICAS:
+        if (parse_long(value, 1, 10000, &l))
+            sweep_fail(sp, "%s:%d: [sweep] replicas = '%.60s' is not a whole number in [1, 10000] (runs "
+                           "of each point with seeds 1..N)", p, line, value);
+        sp->replicas = (int)l;
+        break;
+    case SK_REFERENCE:
+        if (!strcmp(value, "true"))
+            sp->reference = 1;
+        else if (!strcmp(value, "false"))
+            sp->reference = 0;
+        else
+            sweep_fail(sp, "%s:%d: [sweep] reference = '%.60s' is not true or false", p, line, value);
+        break;
+    }
+}
+
+/* `k1 [k2 ...] = entry, entry, ...`: one axis. */
+static void add_axis(sweep_spec *sp, char *keys, char *values, int line)
+{
+    const char *p = sp->path;
+    if (sp->naxes == SWEEP_MAX_AXES) {
+        sweep_fail(sp, "%s:%d: more than %d [vary] lines; join keys that change together", p, line,
+                   SWEEP_MAX_AXES);
+        return;
+    }
+    sweep_axis *ax = &sp->axis[sp->naxes];
+    memset(ax, 0, sizeof *ax);
+    ax->line = line;
+    for (char *tok = strtok(keys, " \t"); tok; tok = strtok(NULL, " \t")) {
+        if (ax->nkeys == SWEEP_MAX_LINKED) {
+            sweep_fail(sp, "%s:%d: more than %d keys on one [vary] line", p, line, SWEEP_MAX_LINKED);
+            return;
+        }
+        ax->key[ax->nkeys++] = sweep_strdup(tok);
+    }
+    sp->naxes++; /* owned from here on, freed with the spec */
+    if (!*values) {
+        sweep_fail(sp, "%s:%d: [vary] %s has no values; write e.g. '%s = 1, 2, 3'", p, line,
+                   ax->key[0], ax->key[0]);
+        return;
+    }
+    int entries = 1;
+    for (const char *c = values; *c; c++)
+        entries += *c == ',';
+    ax->value = mpc_calloc((size_t)entries * (size_t)ax->nkeys, sizeof *ax->value);
+    char *save = values;
+    for (int e = 0; e < entries; e++) {
+        char *comma = strchr(save, ',');
+        if (comma)
+            *comma = '\0';
+        char *entry = save;
+        save = comma ? comma + 1 : save + strlen(save);
+        strip(entry);
+        if (!*entry) {
+            sweep_fail(sp, "%s:%d: [vary] %s: value %d of the list is empty (two commas, or one at "
+                           "an end?)", p, line, ax->key[0], e + 1);
+            return;
+        }
+        int got = 0;
+        char *tokens = entry;
+        for (char *tok = strtok(tokens, " \t"); tok; tok = strtok(NULL, " \t")) {
+            if (got < ax->nkeys)
+                ax->value[e * ax->nkeys + got] = sweep_strdup(tok);
+            got++;
+        }
+        if (got != ax->nkeys) {
+            if (ax->nkeys == 1)
+                sweep_fail(sp, "%s:%d: [vary] %s: value %d has spaces in it; separate the values with "
+                               "commas", p, line, ax->key[0], e + 1);
+            else
+                sweep_fail(sp, "%s:%d: [vary] value %d gives %d value%s for the %d keys of the line "
+                               "(one each, separated by spaces; the entries by commas)", p, line, e + 1,
+                           got, got == 1 ? "" : "s", ax->nkeys);
+            return;
+        }
+        ax->nvalues++;
+    }
+}
+
+static void parse_sweep(sweep_spec *sp, char *text, size_t len)
+{
+    const char *p = sp->path;
+    char section[16] = "";
+    char *s = text, *end = text + len;
+    if (len >= 3 && !memcmp(s, "\xEF\xBB\xBF", 3))
+        s += 3;
+    for (int n = 1; s < end && !sp->failed; n++) {
+        char *e = s;
+        while (e < end && *e != '\n' && *e != '\r')
+            e++;
+        char *next = e + (e < end && *e == '\r' && e + 1 < end && e[1] == '\n' ? 2 : 1);
+        for (char *q = s; q < e; q++)
+            if (((unsigned char)*q < 0x20 && *q != '\t') || *q == 0x7F) {
+                sweep_fail(sp, "%s:%d: control character 0x%02X at column %d; the sweep file must be "
+                               "plain text", p, n, (unsigned char)*q, (int)(q - s) + 1);
+                return;
+            }
+        *e = '\0';
+        strip(s);
+        if (!*s) {
+            s = next;
+            continue;
+        }
+        if (s[0] == '[') {
+            char *close = strchr(s, ']');
+            if (!close || close[1]) {
+                sweep_fail(sp, "%s:%d: '%.60s' is not a section header; write [sweep] or [vary] on a "
+                               "line of its own", p, n, s);
+                return;
+            }
+            *close = '\0';
+            char *name = s + 1;
+            strip(name);
+            if (strcmp(name, "sweep") && strcmp(name, "vary")) {
+                sweep_fail(sp, "%s:%d: unknown section [%.60s]; a sweep file has [sweep] and [vary]",
+                           p, n, name);
+                return;
+            }
+            snprintf(section, sizeof section, "%s", name);
+            s = next;
+            continue;
+        }
+        char *eq = strchr(s, '=');
+        if (!eq) {
+            sweep_fail(sp, "%s:%d: '%.60s' is not a 'key = value' line, a [section] header or a "
+                           "comment (# or ;)", p, n, s);
+            return;
+        }
+        *eq = '\0';
+        char *key = s, *value = eq + 1;
+        strip(key);
+        strip(value);
+        if (!*key)
+            sweep_fail(sp, "%s:%d: '= %.60s' has no key; write 'key = value'", p, n, value);
+        else if (!*section)
+            sweep_fail(sp, "%s:%d: key '%.60s' comes before any [section] header; put it under [sweep] "
+                           "or [vary]", p, n, key);
+        else if (!strcmp(section, "sweep"))
+            set_sweep_key(sp, key, value, n);
+        else
+            add_axis(sp, key, value, n);
+        s = next;
+    }
+}
+
+static void free_spec(sweep_spec *sp)
+{
+    for (int a = 0; a < sp->naxes; a++) {
+        sweep_axis *ax = &sp->axis[a];
+        for (int k = 0; k < ax->nkeys; k++)
+            free(ax->key[k]);
+        for (int v = 0; ax->value && v < ax->nvalues * ax->nkeys; v++)
+            free(ax->value[v]);
+        free(ax->value);
+    }
+}
+
+/* The keys a scene has, "section.key\n" each, for checking the [vary] keys. */
+static void collect_key(void *user, const char *section, const char *key, const char *value,
+                        const char *unit, const char *meaning)
+{
+    text_add(user, "%s.%s\n", section, key);
+}
+
+static int key_known(const char *list, const char *key)
+{
+    size_t n = strlen(key);
+    for (const char *l = list; (l = strstr(l, key)); l++)
+        if ((l == list || l[-1] == '\n') && l[n] == '\n')
+            return 1;
+    return 0;
+}
+
+/* The [vary] keys: scene keys, not twice, none that the sweep sets itself. */
+static void check_axes(sweep_spec *sp, const mpc_scene *base)
+{
+    sweep_text keys = {0};
+    scene_visit(base, collect_key, &keys);
+    static const struct {
+        const char *key;
+        int sweep_key; /* -1: always the sweep's */
+    } OWN[] = {{"run.output", -1},          {"run.checkpoint", -1},
+               {"run.seed", SK_REPLICAS},   {"run.max_hours", SK_TIME},
+               {"run.target_error", SK_TARGET}, {"run.min_steps", SK_MIN_STEPS},
+               {"run.checkpoint_every", SK_CKPT}};
+    for (int a = 0; a < sp->naxes && !sp->failed; a++)
+        for (int k = 0; k < sp->axis[a].nkeys && !sp->failed; k++) {
+            const char *key = sp->axis[a].key[k];
+            int line = sp->axis[a].line;
+            if (!key_known(keys.s, key)) {
+                sweep_fail(sp, "%s:%d: [vary] '%.60s' is not a scene key; write section.key as in "
+                               "`mpcves keys` (e.g. vesicle.viscosity_contrast)", sp->path, line, key);
+                break;
+            }
+            for (size_t o = 0; o < sizeof OWN / sizeof OWN[0]; o++)
+                if (!strcmp(key, OWN[o].key) &&
+                    (OWN[o].sweep_key < 0 || sp->line[OWN[o].sweep_key])) {
+                    if (OWN[o].sweep_key < 0)
+                        sweep_fail(sp, "%s:%d: [vary] %s is set by the sweep for every point (each "
+                                       "point writes its own); remove it", sp->path, line, key);
+                    else
+                        sweep_fail(sp, "%s:%d: [vary] %s is also set by [sweep] %s; keep one", sp->path,
+                                   line, key, SWEEP_KEYS[OWN[o].sweep_key]);
+                }
+            for (int b = 0; b <= a && !sp->failed; b++)
+                for (int j = 0; j < (b == a ? k : sp->axis[b].nkeys); j++)
+                    if (!strcmp(sp->axis[b].key[j], key))
+                        sweep_fail(sp, "%s:%d: [vary] %s is varied twice (line %d too); keep one",
+                                   sp->path, line, key, sp->axis[b].line);
+        }
+    free(keys.s);
+}
+
+/* The solvent a reference run measures: what eta_out depends on, with the effective dt. */
+static void solvent_signature(const mpc_scene *sc, char *buf, size_t len)
+{
+    int n = snprintf(buf, len, "n=%.15g kT=%.15g dt=%.15g box=%dx%d collision=%d grid_shift=%d",
+                     sc->density, sc->kT, sc->dt, sc->cells_x, sc->cells_y, sc->collision,
+                     sc->grid_shift);
+    if (sc->collision == MPC_SRD && n > 0 && (size_t)n < len)
+        snprintf(buf + n, len - (size_t)n, " srd_angle=%.15g srd_thermostat=%d", sc->srd_angle,
+                 sc->srd_thermostat);
+}
+
+/* Run control: may change between the legs of a point without making it another run. */
+static int run_control(const char *line)
+{
+    static const char *const keys[] = {"run.steps=", "run.target_error=", "run.min_steps=",
+                                       "run.max_hours=", "run.checkpoint_every="};
+    for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++)
+        if (!strncmp(line, keys[k], strlen(keys[k])))
+            return 1;
+    return 0;
+}
+
+/* The first line of a (one override a line) that b lacks, ignoring run control; NULL if none. */
+static const char *first_missing(const char *a, const char *b, char *buf, size_t len)
+{
+    for (const char *l = a; *l;) {
+        size_t n = strcspn(l, "\n");
+        snprintf(buf, len, "%.*s", (int)n, l);
+        l += n + (l[n] == '\n');
+        if (!*buf || run_control(buf))
+            continue;
+        int found = 0;
+        for (const char *m = b; *m && !found;) {
+            size_t k = strcspn(m, "\n");
+            found = k == strlen(buf) && !strncmp(m, buf, k);
+            m += k + (m[k] == '\n');
+        }
+        if (!found)
+            return buf;
+    }
+    return NULL;
+}
+
+static void format_hms(double hours, char *buf, size_t len)
+{
+    long minutes = (long)ceil(hours * 60 - 1e-9);
+    snprintf(buf, len, "%ld:%02ld:00", minutes / 60, minutes % 60);
+}
+
+/* The SLURM scripts and the plain runner (docs/sweeps.md describes them). */
+static int write_scripts(const char *dir, const sweep_spec *sp, int npoints, int nrefs,
+                         const char *mpcves, char *err, size_t errlen)
+{
+    char path[SWEEP_PATH], hms[32] = "";
+    if (sp->time_limit > 0)
+        format_hms(sp->time_limit, hms, sizeof hms);
+    sweep_text t = {0};
+
+    text_add(&t, "#!/usr/bin/env bash\n"
+                 "# run_point.sh ID [LAUNCHER...]: runs point ID of points.tsv in its directory with\n"
+                 "# LAUNCHER (srun; mpirun -n 8; nothing for one process): its first leg, or the next one from\n"
+                 "# its checkpoint. Exit status: 0 finished (marker 'done'), 75 stopped with a checkpoint to\n"
+                 "# continue from (a signal or run.max_hours), other: failed (marker 'failed' says why).\n"
+                 "# Written by mpcves sweep.\n"
+                 "set -u\n"
+                 "here=$(cd \"$(dirname \"${BASH_SOURCE[0]}\")\" && pwd)\n"
+                 "MPCVES=${MPCVES:-%s}\n", mpcves);
+    text_add(&t, "%s",
+             "if [ $# -lt 1 ]; then echo \"usage: $0 ID [LAUNCHER...]\" >&2; exit 2; fi\n"
+             "id=$1\n"
+             "shift\n"
+             "dir=$(awk -F'\\t' -v id=\"$id\" 'NR > 1 && $1 == id { print $2 }' \"$here/points.tsv\")\n"
+             "if [ -z \"$dir\" ]; then echo \"run_point.sh: no point $id in $here/points.tsv\" >&2; exit 2; fi\n"
+             "cd \"$here/$dir\" || exit 2\n"
+             "if [ -f " SWEEP_DONE " ]; then echo \"point $id ($dir): finished before\"; exit 0; fi\n"
+             "sets=()\n"
+             "while IFS= read -r line; do [ -n \"$line\" ] && sets+=(--set \"$line\"); done < point.args\n"
+             "for ref in $(sed -n 's/^vesicle\\.eta_out=//p' point.args); do\n"
+             "    if [ ! -f \"$ref\" ]; then\n"
+             "        echo \"its reference $ref is missing; run run_ref.sh first\" > " SWEEP_FAILED "\n"
+             "        echo \"point $id ($dir): its reference $ref is missing; run $here/run_ref.sh first\" >&2\n"
+             "        exit 2\n"
+             "    fi\n"
+             "done\n"
+             "restart=()\n"
+             "[ -f out.ckpt.h5 ] && restart=(--restart out.ckpt.h5)\n"
+             "first=1\n"
+             "[ -f run.log ] && first=$(($(wc -l < run.log) + 1))\n"
+             "rm -f " SWEEP_FAILED "\n"
+             "\"$@\" \"$MPCVES\" run scene.ini \"${sets[@]}\" ${restart[@]+\"${restart[@]}\"} >> run.log 2>&1\n"
+             "rc=$?\n"
+             "if [ $rc -ne 0 ]; then\n"
+             "    echo \"exit status $rc; see $dir/run.log\" > " SWEEP_FAILED "\n"
+             "    echo \"point $id ($dir): failed with exit status $rc (see $here/$dir/run.log)\" >&2\n"
+             "    exit $rc\n"
+             "fi\n"
+             "if tail -n +\"$first\" run.log | grep -q '^" SWEEP_STOPPED_LINE "'; then\n"
+             "    echo \"point $id ($dir): stopped with a checkpoint; run it again to continue\"\n"
+             "    exit 75\n"
+             "fi\n"
+             "date '+finished %F %T' > " SWEEP_DONE "\n"
+             "echo \"point $id ($dir): finished\"\n");
+    if (join(path, sizeof path, dir, "run_point.sh") || write_file(path, t.s, t.len, 1, err, errlen))
+        goto fail;
+
+    t.len = 0;
+    text_add(&t, "#!/usr/bin/env bash\n"
+                 "# run_ref.sh ID [LAUNCHER...]: the reference run ID of refs.tsv (mpcves reference: eta_out of\n"
+                 "# the points' solvent), in refs/. Exit status 0 when refs/rNN.h5 is written. Written by\n"
+                 "# mpcves sweep.\n"
+                 "set -u\n"
+                 "here=$(cd \"$(dirname \"${BASH_SOURCE[0]}\")\" && pwd)\n"
+                 "MPCVES=${MPCVES:-%s}\n", mpcves);
+    text_add(&t, "%s",
+             "if [ $# -lt 1 ]; then echo \"usage: $0 ID [LAUNCHER...]\" >&2; exit 2; fi\n"
+             "id=$1\n"
+             "shift\n"
+             "file=$(awk -F'\\t' -v id=\"$id\" 'NR > 1 && $1 == id { print $2 }' \"$here/refs.tsv\")\n"
+             "if [ -z \"$file\" ]; then echo \"run_ref.sh: no reference $id in $here/refs.tsv\" >&2; exit 2; fi\n"
+             "cd \"$here/refs\" || exit 2\n"
+             "stem=${file%.h5}\n"
+             "if [ -f \"$stem.done\" ]; then echo \"reference $id ($file): measured before\"; exit 0; fi\n"
+             "sets=()\n"
+             "while IFS= read -r line; do [ -n \"$line\" ] && sets+=(--set \"$line\"); done < \"$stem.args\"\n"
+             "\"$@\" \"$MPCVES\" reference ../scene.ini ${sets[@]+\"${sets[@]}\"} -o \"$file\" >> \"$stem.log\" 2>&1\n"
+             "rc=$?\n"
+             "# 3: --max-steps ended it above its target error; the file holds the error reached, which\n"
+             "# enters the points' error bars\n"
+             "if [ $rc -eq 3 ]; then echo \"reference $id ($file): above its target error (see refs/$stem.log)\"; rc=0; fi\n"
+             "if [ $rc -ne 0 ]; then echo \"reference $id ($file): failed with exit status $rc (see $here/refs/$stem.log)\" >&2; exit $rc; fi\n"
+             "date '+measured %F %T' > \"$stem.done\"\n"
+             "echo \"reference $id ($file): measured\"\n");
+    if (join(path, sizeof path, dir, "run_ref.sh") || write_file(path, t.s, t.len, 1, err, errlen))
+        goto fail;
+
+    /* the job array and the references' array: the same resources per task */
+    for (int refs = 0; refs < 2; refs++) {
+        int n = refs ? nrefs : npoints;
+        if (refs && !nrefs)
+            break;
+        t.len = 0;
+        text_add(&t, "#!/bin/bash\n");
+        text_add(&t, "#SBATCH --job-name=%s\n", refs ? "mpcves-refs" : "mpcves-sweep");
+        text_add(&t, "#SBATCH --array=0-%d\n", n - 1);
+        text_add(&t, "#SBATCH --ntasks=%d\n", sp->ranks);
+        if (hms[0])
+            text_add(&t, "#SBATCH --time=%s\n", hms);
+        text_add(&t, "#SBATCH --signal=USR1@300\n#SBATCH --requeue\n#SBATCH --open-mode=append\n"
+                     "#SBATCH --output=logs/%s-%%A_%%a.out\n", refs ? "ref" : "point");
+        if (refs)
+            text_add(&t, "# One task per reference run of refs.tsv (submit.sh submits it before the "
+                         "points).\n");
+        else
+            text_add(&t, "# One task per point of points.tsv (submit.sh makes it wait for the references). "
+                         "A task\n# whose run stops with a checkpoint (SIGUSR1 300 s before --time, or "
+                         "run.max_hours) requeues\n# itself and continues from the checkpoint; a finished "
+                         "point ends at once.\n");
+        text_add(&t, "%s",
+                 "# MPCVES_LAUNCH (default srun) starts the ranks, MPCVES the program. Written by mpcves sweep.\n"
+                 "set -u\n"
+                 "here=${SLURM_SUBMIT_DIR:-$(cd \"$(dirname \"$0\")\" && pwd)}\n"
+                 "id=${SLURM_ARRAY_TASK_ID:?this is a job array script: submit it with submit.sh or sbatch}\n");
+        if (refs) {
+            text_add(&t, "%s", "\"$here/run_ref.sh\" \"$id\" ${MPCVES_LAUNCH:-srun}\n");
+        } else {
+            text_add(&t, "%s",
+                     "\"$here/run_point.sh\" \"$id\" ${MPCVES_LAUNCH:-srun}\n"
+                     "rc=$?\n"
+                     "if [ $rc -eq 75 ]; then\n"
+                     "    scontrol requeue \"${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}\"\n"
+                     "    exit 0\n"
+                     "fi\n"
+                     "exit $rc\n");
+        }
+        if (join(path, sizeof path, dir, refs ? "refs.slurm" : "slurm.sh") ||
+            write_file(path, t.s, t.len, 1, err, errlen))
+            goto fail;
+    }
+
+    t.len = 0;
+    text_add(&t, "%s",
+             "#!/usr/bin/env bash\n"
+             "# Submits the sweep to SLURM: the reference runs not measured yet (refs.slurm), then the job\n"
+             "# array of the points (slurm.sh), which waits until every reference has succeeded. Written by\n"
+             "# mpcves sweep.\n"
+             "set -eu\n"
+             "cd \"$(dirname \"$0\")\"\n"
+             "mkdir -p logs\n"
+             "dependency=()\n");
+    if (nrefs)
+        text_add(&t, "%s",
+                 "if ls refs/*.args > /dev/null 2>&1; then\n"
+                 "    missing=0\n"
+                 "    for a in refs/*.args; do [ -f \"${a%.args}.done\" ] || missing=1; done\n"
+                 "    if [ $missing -eq 1 ]; then\n"
+                 "        refjob=$(sbatch --parsable refs.slurm)\n"
+                 "        refjob=${refjob%%;*}\n"
+                 "        echo \"references: job $refjob\"\n"
+                 "        dependency=(--dependency=afterok:$refjob)\n"
+                 "    fi\n"
+                 "fi\n");
+    text_add(&t, "%s", "sbatch ${dependency[@]+\"${dependency[@]}\"} slurm.sh\n");
+    if (join(path, sizeof path, dir, "submit.sh") || write_file(path, t.s, t.len, 1, err, errlen))
+        goto fail;
+
+    t.len = 0;
+    text_add(&t, "#!/usr/bin/env bash\n"
+                 "# Runs the whole sweep on this machine: the references, then every point not finished yet,\n"
+                 "# each on RANKS ranks started with MPIRUN (defaults: %d, mpirun). Run it again to continue\n"
+                 "# the points that stopped. Written by mpcves sweep.\n"
+                 "set -u\n"
+                 "here=$(cd \"$(dirname \"${BASH_SOURCE[0]}\")\" && pwd)\n"
+                 "RANKS=${RANKS:-%d}\n", sp->ranks, sp->ranks);
+    text_add(&t, "%s",
+             "MPIRUN=${MPIRUN:-mpirun}\n"
+             "finished=0 stopped=0 failed=0\n"
+             "for id in $(awk -F'\\t' 'NR > 1 { print $1 }' \"$here/refs.tsv\"); do\n"
+             "    \"$here/run_ref.sh\" \"$id\" $MPIRUN -n \"$RANKS\" || failed=$((failed + 1))\n"
+             "done\n"
+             "for id in $(awk -F'\\t' 'NR > 1 { print $1 }' \"$here/points.tsv\"); do\n"
+             "    \"$here/run_point.sh\" \"$id\" $MPIRUN -n \"$RANKS\"\n"
+             "    case $? in\n"
+             "    0) finished=$((finished + 1)) ;;\n"
+             "    75) stopped=$((stopped + 1)) ;;\n"
+             "    *) failed=$((failed + 1)) ;;\n"
+             "    esac\n"
+             "done\n"
+             "echo \"run_all.sh: $finished points finished, $stopped stopped (run again to continue), $failed failed\"\n"
+             "[ $failed -eq 0 ]\n");
+    if (join(path, sizeof path, dir, "run_all.sh") || write_file(path, t.s, t.len, 1, err, errlen))
+        goto fail;
+    free(t.s);
+    return 0;
+fail:
+    if (!err[0])
+        snprintf(err, errlen, "%s: path too long", dir);
+    free(t.s);
+    return -1;
+}
+
+static void add_override(sweep_point *pt, int cap, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static void add_override(sweep_point *pt, int cap, const char *fmt, ...)
+{
+    if (pt->nover >= cap)
+        MPC_DIE("too many overrides for a point (a bug)");
+    va_list ap;
+    va_start(ap, fmt);
+    int n = vsnprintf(NULL, 0, fmt, ap);
+    va_end(ap);
+    char *s = mpc_malloc((size_t)n + 1);
+    va_start(ap, fmt);
+    vsnprintf(s, (size_t)n + 1, fmt, ap);
+    va_end(ap);
+    pt->over[pt->nover++] = s;
+}
+
+void sweep_default_dir(const char *sweep_path, char *dir, size_t len)
+{
+    const char *name = strrchr(sweep_path, '/');
+    name = name ? name + 1 : sweep_path;
+    size_t n = strlen(name);
+    if (n > 6 && !strcmp(name + n - 6, ".sweep"))
+        n -= 6;
+    snprintf(dir, len, "%.*s", (int)n, name);
+}
+
+void sweep_program_path(const char *argv0, char *buf, size_t len)
+{
+    char real[PATH_MAX];
+    if (realpath("/proc/self/exe", real) || realpath(argv0, real))
+        snprintf(buf, len, "%s", real);
+    else
+        snprintf(buf, len, "%s", argv0);
+}
+
+int sweep_write(const char *sweep_path, const char *dir, const char *mpcves, char *err, size_t errlen)
+{
+    sweep_spec sp = {.path = sweep_path, .ranks = 1, .replicas = 1, .reference = 1, .err = err,
+                     .errlen = errlen};
+    snprintf(sp.target_error, sizeof sp.target_error, "none");
+    err[0] = '\0';
+    size_t len;
+    char *text = read_file(sweep_path, &len), *base_text = NULL;
+    if (!text) {
+        snprintf(err, errlen, "cannot read sweep file %s: %s; give the path of a .sweep file (see "
+                              "input/)", sweep_path, strerror(errno));
+        return -1;
+    }
+    if (memchr(text, '\0', len))
+        sweep_fail(&sp, "%s: holds a NUL byte; the sweep file must be plain text", sweep_path);
+    else
+        parse_sweep(&sp, text, len);
+    if (!sp.failed && !sp.line[SK_BASE])
+        sweep_fail(&sp, "%s: required key 'base' is missing from [sweep]; add 'base = SCENE.ini' (a "
+                        "path relative to the sweep file)", sweep_path);
+    size_t base_len = 0;
+    mpc_scene sc;
+    char why[MPC_SCENE_ERRLEN];
+    if (!sp.failed) {
+        base_text = read_file(sp.base, &base_len);
+        if (!base_text)
+            sweep_fail(&sp, "%s:%d: [sweep] base = %s cannot be read: %s", sweep_path, sp.line[SK_BASE],
+                       sp.base, strerror(errno));
+        else if (scene_parse_text(sp.base, base_text, base_len, 0, NULL, &sc, why, sizeof why))
+            sweep_fail(&sp, "%s:%d: [sweep] base: %s", sweep_path, sp.line[SK_BASE], why);
+    }
+    if (!sp.failed)
+        check_axes(&sp, &sc);
+
+    long npoints = sp.replicas;
+    for (int a = 0; a < sp.naxes && !sp.failed; a++) {
+        npoints *= sp.axis[a].nvalues;
+        if (npoints > SWEEP_MAX_POINTS)
+            sweep_fail(&sp, "%s:%d: the sweep has more than %d points; split it", sweep_path,
+                       sp.axis[a].line, SWEEP_MAX_POINTS);
+    }
+    sweep_point *pts = NULL;
+    int nrefs = 0, width = 4;
+    char (*sigs)[256] = NULL;
+    if (sp.failed)
+        goto done;
+    while (npoints > 1 && pow(10, width) < (double)npoints)
+        width++;
+
+    /* The points, each checked by the scene parser (without the reference, which it reads from a
+     * file); the references by effective solvent. */
+    pts = mpc_calloc((size_t)npoints, sizeof *pts);
+    sigs = mpc_calloc((size_t)npoints, sizeof *sigs);
+    int cap = 8;
+    for (int a = 0; a < sp.naxes; a++)
+        cap += sp.axis[a].nkeys;
+    for (long i = 0; i < npoints; i++) {
+        sweep_point *pt = &pts[i];
+        pt->over = mpc_calloc((size_t)cap, sizeof *pt->over);
+        long rest = i / sp.replicas;
+        int choice[SWEEP_MAX_AXES];
+        for (int a = sp.naxes - 1; a >= 0; a--) {
+            choice[a] = (int)(rest % sp.axis[a].nvalues);
+            rest /= sp.axis[a].nvalues;
+        }
+        for (int a = 0; a < sp.naxes; a++)
+            for (int k = 0; k < sp.axis[a].nkeys; k++)
+                add_override(pt, cap, "%s=%s", sp.axis[a].key[k],
+                             sp.axis[a].value[choice[a] * sp.axis[a].nkeys + k]);
+        if (sp.replicas > 1)
+            add_override(pt, cap, "run.seed=%ld", i % sp.replicas + 1);
+        pt->nvary = pt->nover;
+        add_override(pt, cap, "run.output=out.h5");
+        add_override(pt, cap, "run.checkpoint=out.ckpt.h5");
+        if (sp.line[SK_TARGET])
+            add_override(pt, cap, "run.target_error=%s", sp.target_error);
+        if (sp.line[SK_MIN_STEPS])
+            add_override(pt, cap, "run.min_steps=%ld", sp.min_steps);
+        if (sp.line[SK_CKPT])
+            add_override(pt, cap, "run.checkpoint_every=%ld", sp.checkpoint_every);
+        if (sp.time_limit > 0) /* before SLURM's limit: the start and the checkpoint need time */
+            add_override(pt, cap, "run.max_hours=%.6g",
+                         sp.time_limit - fmin(0.25 * sp.time_limit, 1.0 / 6.0));
+        mpc_scene psc;
+        pt->ok = !scene_parse_text(sp.base, base_text, base_len, pt->nover, pt->over, &psc, pt->why,
+                                   sizeof pt->why);
+        pt->ref = -1;
+        if (pt->ok && sp.reference && psc.has_vesicle) {
+            solvent_signature(&psc, sigs[nrefs], sizeof sigs[nrefs]);
+            int r = 0;
+            while (r < nrefs && strcmp(sigs[r], sigs[nrefs]))
+                r++;
+            if (r == nrefs)
+                nrefs++;
+            pt->ref = r;
+            add_override(pt, cap, "vesicle.eta_out=../refs/r%02d.h5", r);
+        }
+    }
+
+    /* Before anything is written: no point directory may hold a run of other settings. */
+    char path[SWEEP_PATH], pdir[64], line[1024];
+    for (long i = 0; i < npoints && !sp.failed; i++) {
+        pathf(pdir, sizeof pdir, "p%0*ld", width, i);
+        char args_path[SWEEP_PATH], scene_path[SWEEP_PATH], out_path[SWEEP_PATH], ck_path[SWEEP_PATH];
+        if (join(path, sizeof path, dir, pdir) || join(args_path, sizeof args_path, path, "point.args") ||
+            join(scene_path, sizeof scene_path, path, "scene.ini") ||
+            join(out_path, sizeof out_path, path, "out.h5") ||
+            join(ck_path, sizeof ck_path, path, "out.ckpt.h5")) {
+            sweep_fail(&sp, "%s: path too long", dir);
+            break;
+        }
+        if (!exists(out_path) && !exists(ck_path))
+            continue;
+        char *old = read_file(args_path, NULL), *old_scene = read_file(scene_path, NULL);
+        sweep_text now = {0};
+        for (int k = 0; k < pts[i].nover; k++)
+            text_add(&now, "%s\n", pts[i].over[k]);
+        const char *diff = NULL;
+        if (!old)
+            diff = "(no point.args)";
+        else if (!old_scene || strcmp(old_scene, base_text))
+            diff = "(its scene.ini is not the base scene)";
+        else if (!(diff = first_missing(now.s, old, line, sizeof line)))
+            diff = first_missing(old, now.s, line, sizeof line);
+        if (diff)
+            sweep_fail(&sp, "%s holds a run of other settings than point %ld of %s (%s); write the "
+                            "sweep to a new directory, or remove %s", path, i, sweep_path, diff, path);
+        free(old);
+        free(old_scene);
+        free(now.s);
+    }
+    if (sp.failed)
+        goto done;
+
+    /* The directory. */
+    if (make_dir(dir, err, errlen))
+        goto failed;
+    sweep_text t = {0};
+    int kept = 0, reset = 0;
+    if (join(path, sizeof path, dir, "scene.ini") || write_file(path, base_text, base_len, 0, err, errlen))
+        goto write_failed;
+    if (join(path, sizeof path, dir, "source.sweep") || write_file(path, text, len, 0, err, errlen))
+        goto write_failed;
+    if (join(path, sizeof path, dir, "logs") || make_dir(path, err, errlen))
+        goto write_failed;
+    if (join(path, sizeof path, dir, "refs") || make_dir(path, err, errlen))
+        goto write_failed;
+    text_add(&t, "id\tdirectory\toverrides\n");
+    for (long i = 0; i < npoints; i++) {
+        text_add(&t, "%ld\tp%0*ld\t", i, width, i);
+        for (int k = 0; k < pts[i].nvary; k++)
+            text_add(&t, "%s%s", k ? " " : "", pts[i].over[k]);
+        text_add(&t, "\n");
+    }
+    if (join(path, sizeof path, dir, "points.tsv") || write_file(path, t.s, t.len, 0, err, errlen))
+        goto write_failed;
+    t.len = 0;
+    text_add(&t, "id\tfile\toverrides\n");
+    for (int r = 0; r < nrefs; r++) {
+        long first = 0;
+        while (pts[first].ref != r)
+            first++;
+        text_add(&t, "%d\tr%02d.h5\t", r, r);
+        sweep_text args = {0};
+        text_add(&args, "%s", "");
+        for (int k = 0; k < pts[first].nvary; k++) {
+            text_add(&t, "%s%s", k ? " " : "", pts[first].over[k]);
+            text_add(&args, "%s\n", pts[first].over[k]);
+        }
+        text_add(&t, "\n");
+        char name[32];
+        snprintf(name, sizeof name, "refs/r%02d.args", r);
+        int bad = join(path, sizeof path, dir, name) || write_file(path, args.s, args.len, 0, err, errlen);
+        free(args.s);
+        if (bad)
+            goto write_failed;
+    }
+    if (join(path, sizeof path, dir, "refs.tsv") || write_file(path, t.s, t.len, 0, err, errlen))
+        goto write_failed;
+    for (long i = 0; i < npoints; i++) {
+        char pd[SWEEP_PATH], f[SWEEP_PATH];
+        pathf(pdir, sizeof pdir, "p%0*ld", width, i);
+        if (join(pd, sizeof pd, dir, pdir) || make_dir(pd, err, errlen))
+            goto write_failed;
+        t.len = 0;
+        for (int k = 0; k < pts[i].nover; k++)
+            text_add(&t, "%s\n", pts[i].over[k]);
+        char *old = join(f, sizeof f, pd, "point.args") ? NULL : read_file(f, NULL);
+        if (write_file(f, t.s, t.len, 0, err, errlen))
+            goto write_failed;
+        join(f, sizeof f, pd, SWEEP_DONE);
+        if (exists(f)) {
+            if (old && strcmp(old, t.s)) { /* run control changed: the next leg continues */
+                unlink(f);
+                reset++;
+            } else {
+                kept++;
+            }
+        }
+        free(old);
+        join(f, sizeof f, pd, SWEEP_FAILED);
+        unlink(f);
+        join(f, sizeof f, pd, SWEEP_CLAIM);
+        unlink(f);
+        if (join(f, sizeof f, pd, "scene.ini") || write_file(f, base_text, base_len, 0, err, errlen))
+            goto write_failed;
+    }
+    if (write_scripts(dir, &sp, (int)npoints, nrefs, mpcves, err, errlen))
+        goto write_failed;
+
+    printf("wrote %s: %ld point%s, %d reference run%s", dir, npoints, npoints == 1 ? "" : "s", nrefs,
+           nrefs == 1 ? "" : "s");
+    if (kept)
+        printf("; %d point%s finished before, kept", kept, kept == 1 ? "" : "s");
+    if (reset)
+        printf("; %d finished before with other run control, to continue", reset);
+    printf("\n");
+    for (long i = 0; i < npoints; i++)
+        if (!pts[i].ok)
+            printf("warning: point %ld (p%0*ld) will fail: %s\n", i, width, i, pts[i].why);
+    printf("run it with %s/run_all.sh (this machine), %s/submit.sh (SLURM), or\n"
+           "  mpirun -n N %s ensemble %s --ranks-per-member K\n", dir, dir, mpcves, dir);
+    free(t.s);
+    goto done;
+write_failed:
+    free(t.s);
+failed:
+    sp.failed = 1;
+done:
+    for (long i = 0; pts && i < npoints; i++) {
+        for (int k = 0; k < pts[i].nover; k++)
+            free(pts[i].over[k]);
+        free(pts[i].over);
+    }
+    free(pts);
+    free(sigs);
+    free(base_text);
+    free(text);
+    free_spec(&sp);
+    return sp.failed ? -1 : 0;
+}
+
+int sweep_command(const mpc_comm *world, int argc, char **argv)
+{
+    const char *path = NULL, *dir = NULL;
+    for (int i = 2; i < argc; i++) {
+        if (!strcmp(argv[i], "-o")) {
+            if (i + 1 == argc)
+                comm_fail_all(world, "-o needs a directory, e.g. -o runs/grid");
+            dir = argv[++i];
+        } else if (argv[i][0] == '-' || path) {
+            comm_fail_all(world, "unexpected argument '%s'; usage: mpcves sweep SWEEP [-o DIR]", argv[i]);
+        } else {
+            path = argv[i];
+        }
+    }
+    if (!path)
+        comm_fail_all(world, "no sweep file given; usage: mpcves sweep SWEEP [-o DIR] (see input/*.sweep)");
+    char def[SWEEP_PATH], err[2 * MPC_SCENE_ERRLEN] = "", prog[SWEEP_PATH];
+    if (!dir) {
+        sweep_default_dir(path, def, sizeof def);
+        dir = def;
+    }
+    int rc = 0;
+    if (world->rank == 0) {
+        sweep_program_path(argv[0], prog, sizeof prog);
+        rc = sweep_write(path, dir, prog, err, sizeof err);
+    }
+    comm_bcast(world, &rc, sizeof rc, 0);
+    if (rc)
+        comm_fail_all(world, "%s", err);
+    return 0;
+}
