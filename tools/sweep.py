@@ -14,10 +14,23 @@ A file that cannot be read (e.g. not yet written) is reported and left out; chec
 (*.ckpt.h5, which a glob such as runs/*.h5 also matches) are skipped.
 
 example:  tools/sweep.py runs/lambda_*.h5 -o plots/
+
+With one argument that is a sweep directory (written by `mpcves sweep`, it holds points.tsv): one
+CSV row per point (DIR/sweep.csv), finished or not, with its status, overrides, the simulated time
+in tau_c, the core-hours (ranks x the loop's wall time of every leg, from the point's run.log) and
+every mean with its block error (eta, both eta_I estimators, Theta, A, sqrt(Lambda_M),
+sqrt(Lambda_m), y_cm, and the rms fluctuations sigma_Theta, sigma_A, sigma_M, sigma_m, sigma_cm,
+whose errors come from the block error of the squared deviations); and the analogues of figures 2,
+4, 6, 7, 8 and 10 of the paper against lambda (one panel per S*, one line per kappa/(kT R0)), with
+the Keller-Skalak tank-treading-to-tumbling lambda_c of each S* as a dashed line, computed here
+from the ellipse of that reduced area.
+
+example:  tools/sweep.py runs/grid            # DIR/sweep.csv, DIR/fig02_eta_I.png, ...
 """
 
 import csv
 import os
+import re
 import sys
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
@@ -178,11 +191,286 @@ def plot(rows, png):
     plt.close(fig)
 
 
+# ----------------------------------------------------------------------------------------------
+# Sweep directories (mpcves sweep)
+
+def keller_skalak_lambda_c(s_star):
+    """lambda_c = 2a/(a - b) of the ellipse of semi-axes a > b whose reduced area is s_star:
+    S* = 4 pi^2 a b / L0^2 with L0 its perimeter (DESIGN.md; 3.66 at S* = 0.80, 6.44 at 0.95).
+    With L0 = 2 pi, a b = S*; a follows from perimeter(a, S*/a) = 2 pi by bisection, the perimeter
+    from the trapezoid rule on the periodic integrand (exact to round-off at 512 nodes)."""
+    if not 0 < s_star < 1:
+        return float("inf")
+    t = np.linspace(0.0, 2 * np.pi, 512, endpoint=False)
+    sin2, cos2 = np.sin(t) ** 2, np.cos(t) ** 2
+
+    def perimeter(a):
+        b = s_star / a
+        return 2 * np.pi * np.sqrt(a * a * sin2 + b * b * cos2).mean()
+
+    lo, hi = np.sqrt(s_star), np.pi / 2  # a circle (too short), a needle of length pi (4a = 2 pi)
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if perimeter(mid) < 2 * np.pi else (lo, mid)
+    a = 0.5 * (lo + hi)
+    b = s_star / a
+    return 2 * a / (a - b)
+
+
+# CSV columns of a sweep directory: the point, then mean and error of each quantity.
+DIR_HEAD = ["id", "directory", "status", "overrides", "viscosity_contrast", "bending",
+            "reduced_area", "dt", "seed", "ranks", "steps", "samples", "tau_c",
+            "tau_c_simulated", "tau_c_kept", "core_hours", "eta_out", "eta_out_from_formula"]
+DIR_QUANT = ["eta", "eta_I", "eta_I_stresslet", "theta", "sigma_theta", "A", "sigma_A",
+             "sqrt_lambda_M", "sigma_M", "sqrt_lambda_m", "sigma_m", "y_cm", "sigma_cm",
+             "sigma_cm_over_R0", "temperature", "membrane_kT"]
+DIR_COLUMNS = DIR_HEAD + [c for q in DIR_QUANT for c in (q, q + "_err")]
+
+
+def rms_err(v):
+    """(rms deviation, its error) of v: the error from the block error of the squared
+    deviations, d(sigma) = d(sigma^2) / (2 sigma)."""
+    v = np.asarray(v, float)
+    v = v[np.isfinite(v)]
+    if len(v) < 2:
+        return float("nan"), float("nan")
+    d2 = (v - v.mean()) ** 2
+    m2, e2, _ = m.mean_err(d2)
+    sd = np.sqrt(m2)
+    return sd, (e2 / (2 * sd) if sd > 0 else float("nan"))
+
+
+def log_core_hours(path):
+    """Core-hours of the legs in a run.log: ranks (banner) x the loop's seconds (timer line)."""
+    try:
+        with open(path, errors="replace") as fh:
+            text = fh.read()
+    except OSError:
+        return float("nan"), 0
+    ranks, total, legs = None, 0.0, 0
+    for line in text.splitlines():
+        b = re.match(r"mpcves \S+: .* on (\d+) ranks?,", line)
+        if b:
+            ranks = int(b.group(1))
+        u = re.match(r"\S+ particle updates in ([0-9.eE+-]+) s", line)
+        if u and ranks:
+            total += ranks * float(u.group(1))
+            legs += 1
+    return (total / 3600.0 if legs else float("nan")), legs
+
+
+def point_row(d, pid, pdir, overrides, discard):
+    r = {c: np.nan for c in DIR_COLUMNS}
+    r.update(id=int(pid), directory=pdir, overrides=overrides)
+    pd = os.path.join(d, pdir)
+    ov = dict(o.split("=", 1) for o in overrides.split() if "=" in o)
+    for key, col in (("vesicle.viscosity_contrast", "viscosity_contrast"),
+                     ("vesicle.bending", "bending"), ("vesicle.reduced_area", "reduced_area"),
+                     ("run.seed", "seed")):
+        try:
+            r[col] = float(ov[key])
+        except (KeyError, ValueError):
+            pass
+    out = os.path.join(pd, "out.h5")
+    if os.path.exists(os.path.join(pd, "done")):
+        r["status"] = "finished"
+    elif os.path.exists(os.path.join(pd, "failed")):
+        with open(os.path.join(pd, "failed"), errors="replace") as fh:
+            r["status"] = "failed: " + fh.readline().strip()
+    elif os.path.exists(out):
+        r["status"] = "unfinished"
+    else:
+        r["status"] = "not run"
+    r["core_hours"], _ = log_core_hours(os.path.join(pd, "run.log"))
+    if not os.path.exists(out) or r["status"].startswith("failed"):
+        return r
+    try:
+        run = m.Run(out, discard)
+    except SystemExit as e:
+        r["status"] += " (output unreadable: %s)" % e
+        return r
+    with run:
+        r["dt"] = run.dt
+        r["seed"] = int(run.pnum("run", "seed", 0))
+        r["ranks"] = run.pnum("derived", "ranks")
+        r["steps"] = run.steps
+        s = run.series("temperature")
+        r["samples"] = int(s.kept.sum())
+        if len(s):
+            r["steps"] = int(s.step[-1])
+        r["temperature"], r["temperature_err"], _ = m.mean_err(s.kept_value())
+        if run.has("viscosity"):
+            r["eta"], r["eta_err"], _ = m.mean_err(run.series("viscosity").kept_value())
+        if not run.has_vesicle:
+            return r
+        for key in ("viscosity_contrast", "bending", "reduced_area"):
+            r[key] = run.pnum("vesicle", key)
+        r["tau_c"] = run.tau_c
+        r["eta_out"] = run.pnum("derived", "eta_out")
+        r["eta_out_from_formula"] = run.pnum("derived", "eta_out_from_formula")
+        R0 = run.pnum("vesicle", "radius")
+        for q, name, col in (("eta_I", "eta_intrinsic", None),
+                             ("eta_I_stresslet", "eta_intrinsic_stresslet", None),
+                             ("theta", "inclination", None), ("A", "asphericity", None),
+                             ("y_cm", "center_of_mass", 1),
+                             ("membrane_kT", "membrane_temperature", None)):
+            if not run.has(name):
+                continue
+            v = run.series(name, col).kept_value()
+            r[q], r[q + "_err"], _ = m.mean_err(v)
+            if q in ("theta", "A", "y_cm"):
+                sd = {"theta": "sigma_theta", "A": "sigma_A", "y_cm": "sigma_cm"}[q]
+                r[sd], r[sd + "_err"] = rms_err(v)
+        r["sigma_cm_over_R0"] = r["sigma_cm"] / R0
+        r["sigma_cm_over_R0_err"] = r["sigma_cm_err"] / R0
+        g = run.series("gyration_eigenvalues")
+        for k, q, sd in ((0, "sqrt_lambda_M", "sigma_M"), (1, "sqrt_lambda_m", "sigma_m")):
+            v = np.sqrt(np.clip(g.kept_value()[:, k], 0, None))
+            r[q], r[q + "_err"], _ = m.mean_err(v)
+            r[sd], r[sd + "_err"] = rms_err(v)
+        t = run.series("inclination").time
+        if len(t) and run.tau_c > 0:
+            r["tau_c_simulated"] = t[-1] / run.tau_c
+            r["tau_c_kept"] = (t[-1] - run.discard_step() * run.dt) / run.tau_c
+    return r
+
+
+def read_points(d):
+    with open(os.path.join(d, "points.tsv"), newline="") as fh:
+        rows = list(csv.reader(fh, delimiter="\t"))
+    if not rows or rows[0][:2] != ["id", "directory"]:
+        raise SystemExit("sweep.py: %s/points.tsv is not a table of mpcves sweep" % d)
+    return [(r[0], r[1], r[2] if len(r) > 2 else "") for r in rows[1:] if r]
+
+
+# (quantity, ylabel, error-bar column or None) per figure; the second entry an open-symbol series
+FIGURES = [
+    ("fig02_eta_I", [("eta_I_stresslet", "stresslet"), ("eta_I", "wall stress")],
+     r"$\langle\eta_I\rangle$", "paper fig. 2: intrinsic viscosity"),
+    ("fig04_theta", [("theta", r"$\langle\Theta\rangle$"), ("sigma_theta", r"$\sigma_\Theta$")],
+     r"$\langle\Theta\rangle$, $\sigma_\Theta$  [rad]", "paper fig. 4: inclination"),
+    ("fig06_asphericity", [("A", r"$\langle A\rangle$")], r"$\langle A\rangle$",
+     "paper fig. 6: asphericity"),
+    ("fig07_eigenvalues", [("sqrt_lambda_M", r"$\langle\sqrt{\Lambda_M}\rangle$"),
+                           ("sqrt_lambda_m", r"$\langle\sqrt{\Lambda_m}\rangle$")],
+     r"$\langle\sqrt{\Lambda}\rangle$  [a]", "paper fig. 7: gyration eigenvalues"),
+    ("fig08_sigma_eigenvalues", [("sigma_M", r"$\sigma_M$"), ("sigma_m", r"$\sigma_m$")],
+     r"$\sigma_M$, $\sigma_m$  [a]", "paper fig. 8: rms of the eigenvalues"),
+    ("fig10_sigma_cm", [("sigma_cm_over_R0", r"$\sigma_{cm}/R_0$")], r"$\sigma_{cm}/R_0$",
+     "paper fig. 10: rms of y_cm"),
+]
+
+
+def plot_dir(rows, outdir):
+    """The figures; returns the paths written."""
+    ves = [r for r in rows if np.isfinite(r["viscosity_contrast"]) and np.isfinite(r["theta"])]
+    if not ves:
+        return []
+    plt = m.setup_matplotlib()
+    s_values = sorted({r["reduced_area"] for r in ves})
+    kappas = sorted({r["bending"] for r in ves})
+    lam_c = {s: keller_skalak_lambda_c(s) for s in s_values}
+    written = []
+    for name, series, ylabel, title in FIGURES:
+        one_panel = name == "fig07_eigenvalues"  # the paper draws both S* in one panel there
+        panels = [None] if one_panel else s_values
+        fig, axes = plt.subplots(1, len(panels), figsize=(5.0 * len(panels), 4.2), squeeze=False)
+        for pi, s_star in enumerate(panels):
+            ax = axes[0][pi]
+            for gi, (sv, kappa) in enumerate((sv, k) for sv in s_values for k in kappas):
+                if s_star is not None and sv != s_star:
+                    continue
+                rs = [r for r in ves if r["reduced_area"] == sv and r["bending"] == kappa]
+                if not rs:
+                    continue
+                lams = sorted({r["viscosity_contrast"] for r in rs})
+                color = "C%d" % (kappas.index(kappa) + (len(kappas) * s_values.index(sv)
+                                                        if one_panel else 0))
+                for si, (q, qlabel) in enumerate(series):
+                    pts = [combine([r[q] for r in rs if r["viscosity_contrast"] == lam],
+                                   [r[q + "_err"] for r in rs if r["viscosity_contrast"] == lam])
+                           for lam in lams]
+                    label = r"$\kappa^*$ = %g" % kappa + (", $S^*$ = %g" % sv if one_panel else "")
+                    if len(series) > 1:
+                        label += ", " + qlabel
+                    ax.errorbar(lams, [p[0] for p in pts], [p[1] for p in pts],
+                                fmt="o-" if si == 0 else "s--", ms=4, capsize=3, color=color,
+                                mfc=color if si == 0 else "none", label=label)
+                if name == "fig10_sigma_cm":  # the paper's TT-regime finding, sqrt(kT R0/kappa)
+                    ax.axhline(np.sqrt(1.0 / kappa), color=color, lw=0.8, ls=":")
+            for sv in (s_values if one_panel else [s_star]):
+                if np.isfinite(lam_c[sv]):
+                    ax.axvline(lam_c[sv], color="k", lw=0.9,
+                               ls="--" if not one_panel or sv == s_values[0] else "-",
+                               label=r"Keller-Skalak $\lambda_c$ = %.2f ($S^*$ = %g)"
+                               % (lam_c[sv], sv))
+            ax.set_xlabel(r"viscosity contrast $\lambda$")
+            ax.set_ylabel(ylabel)
+            if not one_panel:
+                ax.set_title("$S^*$ = %g" % s_star, fontsize=10)
+            ax.legend(loc="best")
+        fig.suptitle(title + " (means after discard, block errors%s)"
+                     % ("; dotted: $\\sqrt{k_BT R_0/\\kappa}$" if name == "fig10_sigma_cm" else ""),
+                     fontsize=10)
+        fig.tight_layout()
+        path = os.path.join(outdir, name + ".png")
+        fig.savefig(path)
+        plt.close(fig)
+        written.append(path)
+    return written
+
+
+def main_dir(d, args):
+    points = read_points(d)
+    rows = [point_row(d, pid, pdir, ov, args.discard) for pid, pdir, ov in points]
+    outdir = args.outdir or d
+    os.makedirs(outdir, exist_ok=True)
+    csv_path = args.csv or os.path.join(outdir, (args.prefix or "") + "sweep.csv")
+    with open(csv_path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(DIR_COLUMNS)
+        for r in rows:
+            w.writerow([r[c] if isinstance(r[c], str) else
+                        ("" if not np.isfinite(r[c]) else "%.10g" % r[c]) for c in DIR_COLUMNS])
+    hdr = "%-5s %-9s %-11s %7s %7s %5s %8s %7s %7s %16s %16s %16s %16s" % (
+        "point", "directory", "status", "lambda", "kappa*", "S*", "steps", "tau_c", "core-h",
+        "eta_I (stressl.)", "eta_I (wall)", "Theta [rad]", "A")
+    print(hdr)
+    print("-" * len(hdr))
+    for r in rows:
+        print("%-5d %-9s %-11s %7s %7s %5s %8s %7s %7s %16s %16s %16s %16s" % (
+            r["id"], r["directory"], r["status"].split(":")[0][:11], cell(r["viscosity_contrast"]),
+            cell(r["bending"]), cell(r["reduced_area"]), cell(r["steps"]),
+            "-" if not np.isfinite(r["tau_c_simulated"]) else "%.3g" % r["tau_c_simulated"],
+            "-" if not np.isfinite(r["core_hours"]) else "%.3g" % r["core_hours"],
+            cell(r["eta_I_stresslet"], r["eta_I_stresslet_err"]), cell(r["eta_I"], r["eta_I_err"]),
+            cell(r["theta"], r["theta_err"]), cell(r["A"], r["A_err"])))
+    for r in rows:
+        if r["status"].startswith("failed"):
+            print("point %d (%s) %s" % (r["id"], r["directory"], r["status"]))
+    s_values = sorted({r["reduced_area"] for r in rows if np.isfinite(r["reduced_area"])})
+    for s_star in s_values:
+        print("Keller-Skalak lambda_c(S* = %g) = %.3f" % (s_star, keller_skalak_lambda_c(s_star)))
+    hours = [r["core_hours"] for r in rows if np.isfinite(r["core_hours"])]
+    print()
+    print("%d point%s, %d finished; %.3g core-hours so far" % (
+        len(rows), "s" if len(rows) != 1 else "",
+        sum(1 for r in rows if r["status"] == "finished"), sum(hours)))
+    print("wrote %s" % csv_path)
+    for path in plot_dir(rows, outdir):
+        print("wrote %s" % path)
+
+
 def main():
     p = m.parser(__doc__, multi=True)
     p.add_argument("--csv", default=None, metavar="PATH",
                    help="CSV output (default: OUTDIR/[prefix]sweep.csv)")
     args = p.parse_args()
+    if len(args.files) == 1 and os.path.isdir(args.files[0]):
+        if not os.path.exists(os.path.join(args.files[0], "points.tsv")):
+            raise SystemExit("sweep.py: %s is a directory without points.tsv; give a sweep directory "
+                             "(mpcves sweep SWEEP -o DIR) or output files" % args.files[0])
+        return main_dir(args.files[0], args)
     rows, failed = [], 0
     ckpt = [f for f in args.files if f.endswith(".ckpt.h5")]
     if ckpt:
