@@ -60,3 +60,7 @@ add_test(NAME target COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/target.sh $<TARGET
 set_tests_properties(target PROPERTIES TIMEOUT 600 PROCESSORS 2 LABELS shell)
 add_test(NAME plan COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plan.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR})
 set_tests_properties(plan PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS shell)
+# Sweeps and ensembles (issue 12): a tiny sweep run as an ensemble of 2 one-rank members, the job
+# array scripts with fake launchers, the sweep file's errors.
+add_test(NAME sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR})
+set_tests_properties(sweep PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS shell)

@@ -1,0 +1,242 @@
+#!/usr/bin/env bash
+# Sweeps and ensembles (issue 12). A tiny sweep of the vesicle demo (2000 steps; lambda = 1, 2 and
+# a bad override, lambda = -1) run end to end on 2 ranks as an ensemble of 2 one-rank members: the
+# point directories, the outputs, the failing point reported without stopping the others, one
+# summary table, a rerun that keeps the finished points, a sweep of other physics refused on the same
+# directory, and the aggregate table of tools/sweep.py (skipped without numpy/h5py/matplotlib). Then
+# the scripts of a sweep with references, replicas and a linked axis, run with a fake srun, mpirun,
+# scontrol and sbatch on PATH that only echo: bash -n, the point a task id picks, the reference
+# check, the requeue of a stopped task and its restart, the submission order, the plain runner. Last,
+# the sweep file's one-line errors. Usage: sweep.sh MPCVES MPIEXEC SRC
+set -u
+mpcves=$1 mpiexec=$2 src=$3
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+export HDF5_USE_FILE_LOCKING=FALSE
+work=$(mktemp -d); trap 'rm -rf "$work"' EXIT; cd "$work" || exit 1
+export MPLCONFIGDIR=$work/mpl
+fails=0
+ok() { echo "ok:   $*"; }
+bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
+show() { sed 's/^/    /' "$@" | head -40; }
+
+cp "$src/input/vesicle_demo.ini" demo.ini
+cat > tiny.sweep <<'EOF'
+; the vesicle demo, short: two lambdas and one the scene refuses
+[sweep]
+base = demo.ini
+ranks = 1
+time_limit = 1
+reference = false
+[vary]
+run.steps run.sample_every = 2000 50   ; one axis of two keys
+vesicle.viscosity_contrast = 1, 2, -1
+EOF
+
+# --- the directory ---
+"$mpcves" sweep tiny.sweep -o grid > sweep.txt 2>&1
+rc=$?
+if [ $rc -eq 0 ] && [ "$(grep -c '^warning: point 2 (p0002) will fail: --set vesicle.viscosity_contrast: .*-1 is out of range' sweep.txt)" = 1 ] &&
+   [ "$(wc -l < grid/points.tsv)" = 4 ] &&
+   grep -qx "1	p0001	run.steps=2000 run.sample_every=50 vesicle.viscosity_contrast=2" grid/points.tsv &&
+   cmp -s grid/p0001/scene.ini demo.ini && grep -qx 'run.max_hours=0.833333' grid/p0001/point.args &&
+   grep -qx 'run.output=out.h5' grid/p0001/point.args && ! grep -q eta_out grid/p0001/point.args &&
+   [ "$(wc -l < grid/refs.tsv)" = 1 ] && [ ! -e grid/refs.slurm ]; then
+    ok "sweep wrote 3 points (one flagged), no references"
+else
+    bad "sweep directory (rc $rc)"; show sweep.txt grid/points.tsv grid/p0001/point.args
+fi
+
+# --- the ensemble: 2 members of 1 rank ---
+timeout 300 "$mpiexec" -n 2 "$mpcves" ensemble grid --ranks-per-member 1 > ens.txt 2> ens.err
+rc=$?
+table_ok=1
+for row in "0 p0000 finished" "1 p0001 finished" "2 p0002 failed"; do
+    set -- $row
+    grep -Eq "^$1 +$2 +$3 " ens.txt || table_ok=0
+done
+if [ $rc -ne 0 ] && [ $table_ok = 1 ] &&
+   grep -q "3 points, 2 finished, 0 stopped (run again to continue), 1 failed, 0 not run" ens.txt &&
+   [ "$(grep -c '^point 2 (p0002) failed: --set vesicle.viscosity_contrast' ens.txt)" = 1 ] &&
+   [ -s grid/p0000/out.h5 ] && [ -f grid/p0000/done ] && [ -f grid/p0001/done ] &&
+   [ -f grid/p0002/failed ] && [ ! -f grid/p0002/done ] && ! ls grid/p*/claim > /dev/null 2>&1 &&
+   grep -q "lambda = 2 (m_in)" grid/p0001/run.log && grep -q "^self-check" grid/p0001/run.log; then
+    ok "ensemble: two points finished in their directories, the bad one reported, claims released"
+else
+    bad "ensemble (rc $rc)"; show ens.txt ens.err grid/p0001/run.log
+fi
+
+# --- a rerun keeps the finished points ---
+lines=$(wc -l < grid/p0000/run.log)
+"$mpcves" sweep tiny.sweep -o grid > sweep2.txt 2>&1
+timeout 300 "$mpiexec" -n 2 "$mpcves" ensemble grid --ranks-per-member 1 > ens2.txt 2> ens2.err
+if grep -q "2 points finished before, kept" sweep2.txt && grep -Eq "^0 +p0000 +finished before" ens2.txt &&
+   grep -Eq "^1 +p0001 +finished before" ens2.txt && grep -Eq "^2 +p0002 +failed" ens2.txt &&
+   [ "$(wc -l < grid/p0000/run.log)" = "$lines" ] && [ -f grid/p0000/done ]; then
+    ok "rerun of sweep and ensemble kept the finished points"
+else
+    bad "rerun"; show sweep2.txt ens2.txt ens2.err
+fi
+sed 's/= 1, 2, -1/= 3, 2, -1/' tiny.sweep > other.sweep
+"$mpcves" sweep other.sweep -o grid > other.txt 2>&1
+rc=$?
+if [ $rc -ne 0 ] && [ "$(grep -c "holds a run of other settings than point 0 of other.sweep (vesicle.viscosity_contrast=3)" other.txt)" = 1 ] &&
+   grep -qx vesicle.viscosity_contrast=1 grid/p0000/point.args && [ -f grid/p0000/done ]; then
+    ok "a sweep of other physics is refused on the same directory, nothing changed"
+else
+    bad "other physics (rc $rc)"; show other.txt
+fi
+
+# --- the aggregate table ---
+if /usr/bin/python3 -c 'import numpy, h5py, matplotlib' > /dev/null 2>&1; then
+    "$src/tools/sweep.py" grid > agg.txt 2>&1
+    rc=$?
+    csv_ok=$(/usr/bin/python3 - grid/sweep.csv <<'EOF'
+import csv, math, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+good = [r for r in rows if r["status"] == "finished"]
+print(int(len(rows) == 3 and [r["directory"] for r in rows] == ["p0000", "p0001", "p0002"]
+          and [float(r["viscosity_contrast"]) for r in good] == [1.0, 2.0]
+          and all(math.isfinite(float(r[c])) for r in good for c in
+                  ("eta_I_stresslet", "eta_I_stresslet_err", "eta_I", "theta", "sigma_theta", "A",
+                   "sqrt_lambda_M", "sigma_m", "sigma_cm", "tau_c_simulated", "core_hours"))
+          and all(int(r["steps"]) == 2000 for r in good)
+          and rows[2]["status"].startswith("failed: --set vesicle.viscosity_contrast")
+          and rows[2]["eta_I"] == ""))
+EOF
+)
+    if [ $rc -eq 0 ] && [ "$csv_ok" = 1 ] && grep -q "Keller-Skalak lambda_c(S\* = 0.8) = 3.656" agg.txt &&
+       for f in fig02_eta_I fig04_theta fig06_asphericity fig07_eigenvalues fig08_sigma_eigenvalues fig10_sigma_cm; do
+           [ -s "grid/$f.png" ] || exit 1; done; then
+        ok "tools/sweep.py DIR: 3 rows (2 with every mean, the failed one empty), lambda_c 3.656 (DESIGN.md: 3.66), 6 figures"
+    else
+        bad "tools/sweep.py DIR (rc $rc, rows $csv_ok)"; show agg.txt
+    fi
+else
+    echo "skipped: tools/sweep.py DIR (/usr/bin/python3 lacks numpy, h5py or matplotlib)"
+fi
+
+# --- the scripts, with fake launchers ---
+mkdir fake
+cat > fake/srun <<'EOF'
+#!/usr/bin/env bash
+# echoes its arguments; creates the file after -o (a reference); FAKE_STOP: prints the line of a stopped run
+echo "FAKE $(basename "$0") $*"
+prev=
+for a in "$@"; do [ "$prev" = -o ] && : > "$a"; prev=$a; done
+[ -n "${FAKE_STOP:-}" ] && echo "stopped at step 10 of 20 (SIGUSR1); checkpoint out.ckpt.h5; continue with: ..."
+exit 0
+EOF
+cp fake/srun fake/mpirun
+printf '#!/usr/bin/env bash\necho "$*" >> %s/scontrol.txt\n' "$work" > fake/scontrol
+printf '#!/usr/bin/env bash\necho "$*" >> %s/sbatch.txt\n[ "$1" = --parsable ] && echo "4242;cluster"\nexit 0\n' "$work" > fake/sbatch
+chmod +x fake/*
+cat > scripts.sweep <<'EOF'
+[sweep]
+base = demo.ini
+ranks = 4
+time_limit = 2.5
+replicas = 2
+target_error = eta_intrinsic_stresslet:0.1, inclination:0.01
+min_steps = 1000
+[vary]
+vesicle.reduced_area = 0.8, 0.9
+vesicle.bending solvent.dt = 6.58 0.015, 10 0.01
+EOF
+"$mpcves" sweep scripts.sweep -o arr > arr.txt 2>&1
+rc=$?
+syntax=1
+for f in arr/*.sh arr/refs.slurm; do bash -n "$f" || syntax=0; done
+if [ $rc -eq 0 ] && ! grep -q warning arr.txt && [ $syntax = 1 ] && grep -q "8 points, 2 reference runs" arr.txt &&
+   grep -qx '#SBATCH --array=0-7' arr/slurm.sh && grep -qx '#SBATCH --ntasks=4' arr/slurm.sh &&
+   grep -qx '#SBATCH --time=2:30:00' arr/slurm.sh && grep -qx '#SBATCH --signal=USR1@300' arr/slurm.sh &&
+   grep -qx '#SBATCH --requeue' arr/slurm.sh && grep -qx '#SBATCH --array=0-1' arr/refs.slurm &&
+   grep -qx 'run.max_hours=2.33333' arr/p0005/point.args &&
+   grep -qx 'run.target_error=eta_intrinsic_stresslet:0.1, inclination:0.01' arr/p0005/point.args &&
+   grep -qx 'vesicle.eta_out=../refs/r00.h5' arr/p0005/point.args &&
+   grep -qx 'vesicle.eta_out=../refs/r01.h5' arr/p0006/point.args &&
+   grep -qx 'solvent.dt=0.01' arr/refs/r01.args; then
+    ok "job-array scripts pass bash -n; 8 points, 2 references (one per dt), limits and targets in point.args"
+else
+    bad "job-array sweep (rc $rc, syntax $syntax)"; show arr.txt arr/slurm.sh arr/p0005/point.args
+fi
+# references follow the effective dt: solvent.mach derives it from kappa, not from lambda
+printf '[sweep]\nbase = demo.ini\n[vary]\nsolvent.mach = 0.15\nvesicle.bending = 6.58, 10\nvesicle.viscosity_contrast = 1, 2\n' > mach.sweep
+"$mpcves" sweep mach.sweep -o mach > mach.txt 2>&1
+if grep -q "4 points, 2 reference runs" mach.txt && ! grep -q warning mach.txt &&
+   [ "$(cat mach/p000[23]/point.args | grep -c 'vesicle.eta_out=../refs/r01.h5')" = 2 ] &&
+   grep -qx 'vesicle.eta_out=../refs/r00.h5' mach/p0001/point.args; then
+    ok "solvent.mach: one reference per kappa (dt differs), shared across lambda"
+else
+    bad "references with solvent.mach"; show mach.txt mach/refs.tsv
+fi
+(
+    export PATH=$work/fake:$PATH SLURM_ARRAY_JOB_ID=99
+    cd /  # slurm.sh finds its directory from SLURM_SUBMIT_DIR or its own path
+    SLURM_ARRAY_TASK_ID=5 bash "$work/arr/slurm.sh" > "$work/task5a.txt" 2>&1; echo "rc $?" >> "$work/task5a.txt"
+    SLURM_ARRAY_TASK_ID=0 bash "$work/arr/refs.slurm" > "$work/ref0.txt" 2>&1
+    SLURM_ARRAY_TASK_ID=5 bash "$work/arr/slurm.sh" > "$work/task5.txt" 2>&1
+    SLURM_ARRAY_TASK_ID=1 bash "$work/arr/refs.slurm" >> "$work/ref0.txt" 2>&1
+    SLURM_ARRAY_TASK_ID=6 FAKE_STOP=1 bash "$work/arr/slurm.sh" > "$work/task6.txt" 2>&1
+    : > "$work/arr/p0006/out.ckpt.h5"
+    SLURM_ARRAY_TASK_ID=6 bash "$work/arr/slurm.sh" >> "$work/task6.txt" 2>&1
+)
+want="FAKE srun $mpcves run scene.ini --set vesicle.reduced_area=0.9 --set vesicle.bending=6.58 --set solvent.dt=0.015 --set run.seed=2 --set run.output=out.h5"
+if grep -q "rc 2" task5a.txt && grep -q "its reference ../refs/r00.h5 is missing" task5a.txt &&
+   grep -q "FAKE srun $mpcves reference ../scene.ini --set vesicle.reduced_area=0.8 --set vesicle.bending=6.58 --set solvent.dt=0.015 --set run.seed=1 -o r00.h5" arr/refs/r00.log &&
+   [ -f arr/refs/r00.done ] && grep -qF -- "$want" arr/p0005/run.log && grep -q -- "--set vesicle.eta_out=../refs/r00.h5$" arr/p0005/run.log &&
+   [ -f arr/p0005/done ] && [ ! -f arr/p0005/failed ]; then
+    ok "task 5 picks point 5 (S* 0.9, kappa 6.58, seed 2), waits for its reference, then runs and finishes"
+else
+    bad "task 5"; show task5a.txt task5.txt arr/p0005/run.log arr/refs/r00.log
+fi
+if grep -qx "requeue 99_6" scontrol.txt && [ "$(wc -l < scontrol.txt)" = 1 ] &&
+   [ "$(grep -c -- "--restart out.ckpt.h5" arr/p0006/run.log)" = 1 ] &&
+   tail -1 arr/p0006/run.log | grep -q -- "--restart out.ckpt.h5$" && [ -f arr/p0006/done ]; then
+    ok "a stopped task requeues itself, and continues from its checkpoint"
+else
+    bad "requeue"; show task6.txt scontrol.txt arr/p0006/run.log
+fi
+rm -f arr/refs/r01.done
+(cd arr && PATH=$work/fake:$PATH ./submit.sh > "$work/submit.txt" 2>&1)
+if [ "$(sed -n 1p sbatch.txt)" = "--parsable refs.slurm" ] &&
+   [ "$(sed -n 2p sbatch.txt)" = "--dependency=afterok:4242 slurm.sh" ]; then
+    ok "submit.sh: references first, the array after them (afterok)"
+else
+    bad "submit.sh"; show submit.txt sbatch.txt
+fi
+PATH=$work/fake:$PATH arr/run_all.sh > all.txt 2>&1
+rc=$?
+if [ $rc -eq 0 ] && grep -q "run_all.sh: 8 points finished, 0 stopped (run again to continue), 0 failed" all.txt &&
+   grep -q "FAKE mpirun -n 4 $mpcves run scene.ini --set vesicle.reduced_area=0.8" arr/p0000/run.log &&
+   [ "$(grep -c "FAKE" arr/p0005/run.log)" = 1 ]; then
+    ok "run_all.sh runs the references and the unfinished points, skips the finished ones"
+else
+    bad "run_all.sh (rc $rc)"; show all.txt
+fi
+
+# --- the sweep file's errors: one line each, naming file, line and fix ---
+check_error() { # FILE-TEXT EXPECTED
+    printf '%s\n' "$1" > bad.sweep
+    "$mpcves" sweep bad.sweep -o badgrid > bad.txt 2>&1
+    local rc=$?
+    if [ $rc -ne 0 ] && [ "$(wc -l < bad.txt)" = 1 ] && grep -qF -- "$2" bad.txt && [ ! -e badgrid ]; then
+        ok "refused: $2"
+    else
+        bad "bad sweep (rc $rc), expected: $2"; show bad.txt
+    fi
+}
+check_error $'[sweep]\nbase = demo.ini\nrank = 2' \
+    "bad.sweep:3: unknown key 'rank' in [sweep]; the keys of [sweep] are: base, ranks,"
+check_error $'[sweep]\nbase = demo.ini\n[vary]\nvesicle.viscosity = 1, 2' \
+    "bad.sweep:4: [vary] 'vesicle.viscosity' is not a scene key"
+check_error $'[sweep]\nbase = demo.ini\n[vary]\nvesicle.bending solvent.dt = 6.58 0.015, 10' \
+    "bad.sweep:4: [vary] value 2 gives 1 value for the 2 keys of the line"
+check_error $'[sweep]\nbase = demo.ini\nreplicas = 2\n[vary]\nrun.seed = 1, 2' \
+    "bad.sweep:5: [vary] run.seed is also set by [sweep] replicas; keep one"
+check_error $'[sweep]\nbase = demo.ini\n[vary]\nvesicle.bending = 6.58,, 10' \
+    "bad.sweep:4: [vary] vesicle.bending: value 2 of the list is empty"
+check_error $'[vary]\nvesicle.bending = 1' \
+    "bad.sweep: required key 'base' is missing from [sweep]"
+
+[ $fails -eq 0 ] && echo "sweep: all passed" || echo "sweep: $fails failed"
+[ $fails -eq 0 ]
