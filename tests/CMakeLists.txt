@@ -79,3 +79,7 @@ set_tests_properties(fullfs PROPERTIES TIMEOUT 600 PROCESSORS 2 LABELS shell SKI
 # ... signals to the ranks and to mpirun
 add_test(NAME signals COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/signals.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE})
 set_tests_properties(signals PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS shell)
+# Sweeps and ensembles (issue 12): a tiny sweep run as an ensemble of 2 one-rank members, the job
+# array scripts with fake launchers, the sweep file's errors.
+add_test(NAME sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR})
+set_tests_properties(sweep PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS shell)
