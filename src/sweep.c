@@ -460,8 +460,8 @@ static void free_spec(sweep_spec *sp)
 }
 
 /* The keys a scene has, "section.key\n" each, for checking the [vary] keys. */
-static void collect_key(void *user, const char *section, const char *key, const char *value,
-                        const char *unit, const char *meaning)
+static void collect_key(void *user, const char *section, const char *key, scene_kind kind,
+                        const char *value, const char *unit, const char *meaning)
 {
     text_add(user, "%s.%s\n", section, key);
 }
