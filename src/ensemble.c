@@ -35,6 +35,7 @@
 #include "observables.h"
 #include "scene.h"
 #include "setup.h"
+#include "reference.h"
 #include "sim.h"
 #include "sweep.h"
 
@@ -213,6 +214,8 @@ static int run_point(const mpc_comm *m, const char *dir, const char *pdir, int m
     }
     nover = split_lines(args, &over);
     if (scene_parse_text(scene_path, text, (size_t)tlen, nover, over, &sc, why, whylen) ||
+        (sc.eta_out_file[0] &&
+         reference_resolve(m, scene_path, text, nover, over, &sc, why, whylen)) ||
         precheck(&sc, m->size, why, whylen))
         goto out;
 

@@ -366,8 +366,8 @@ static void read_reference(const char *file, ref_values *rv)
 
 static int differ(double a, double b) { return !(fabs(a - b) <= 1e-12 * fmax(fabs(a), fabs(b))); }
 
-void reference_apply(const mpc_comm *comm, const char *path, const char *text, int noverrides,
-                     char *const *overrides, mpc_scene *sc)
+int reference_resolve(const mpc_comm *comm, const char *path, const char *text, int noverrides,
+                      char *const *overrides, mpc_scene *sc, char *why, size_t len)
 {
     ref_values rv;
     memset(&rv, 0, sizeof rv);
@@ -376,9 +376,11 @@ void reference_apply(const mpc_comm *comm, const char *path, const char *text, i
     if (comm->rank == 0)
         read_reference(file, &rv);
     comm_bcast(comm, &rv, sizeof rv, 0);
-    if (rv.why[0])
-        comm_fail_all(comm, "%s: [vesicle] eta_out = %s: %s; give auto, a number, or a file that "
-                            "`mpcves reference %s -o REF.h5` wrote", path, file, rv.why, path);
+    if (rv.why[0]) {
+        snprintf(why, len, "%s: [vesicle] eta_out = %s: %s; give auto, a number, or a file that "
+                           "`mpcves reference %s -o REF.h5` wrote", path, file, rv.why, path);
+        return -1;
+    }
     /* the keys that set the solvent's viscosity, the scene's effective values against the file's */
     char coll[16], what[160] = "";
     key_text(sc, "solvent", "collision", coll, sizeof coll);
@@ -405,12 +407,25 @@ void reference_apply(const mpc_comm *comm, const char *path, const char *text, i
     else if (rv.grid_shift != sc->grid_shift)
         snprintf(what, sizeof what, "solvent.grid_shift = %s, the scene has %s",
                  bool_text((int)rv.grid_shift), bool_text(sc->grid_shift));
-    if (what[0])
-        comm_fail_all(comm, "%s: [vesicle] eta_out = %s was measured with %s; measure the scene's "
-                            "own with: mpcves reference %s -o REF.h5", path, file, what, path);
+    if (what[0]) {
+        snprintf(why, len, "%s: [vesicle] eta_out = %s was measured with %s; measure the scene's "
+                           "own with: mpcves reference %s -o REF.h5", path, file, what, path);
+        return -1;
+    }
     mpc_eta_reference ref = {rv.eta, rv.err};
     char err[MPC_SCENE_ERRLEN];
     if (scene_parse_reference(path, text, strlen(text), noverrides, overrides, &ref, sc, err,
-                              sizeof err))
-        comm_fail_all(comm, "%s (with eta_out = %.6g from %s)", err, rv.eta, file);
+                              sizeof err)) {
+        snprintf(why, len, "%s (with eta_out = %.6g from %s)", err, rv.eta, file);
+        return -1;
+    }
+    return 0;
+}
+
+void reference_apply(const mpc_comm *comm, const char *path, const char *text, int noverrides,
+                     char *const *overrides, mpc_scene *sc)
+{
+    char why[2 * MPC_SCENE_ERRLEN];
+    if (reference_resolve(comm, path, text, noverrides, overrides, sc, why, sizeof why))
+        comm_fail_all(comm, "%s", why);
 }

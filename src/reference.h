@@ -28,5 +28,8 @@ int reference_command(const mpc_comm *comm, int argc, char **argv, reference_rea
  * file's eta_out and error, so that gamma_dot, v_wall, tau_c ... follow from them. */
 void reference_apply(const mpc_comm *comm, const char *path, const char *text, int noverrides,
                      char *const *overrides, mpc_scene *sc);
+/* The same, returning -1 with the line in why instead of stopping (the ensemble's points). */
+int reference_resolve(const mpc_comm *comm, const char *path, const char *text, int noverrides,
+                      char *const *overrides, mpc_scene *sc, char *why, size_t len);
 
 #endif
