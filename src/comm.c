@@ -106,6 +106,73 @@ void comm_recv_doubles(const mpc_comm *c, double *buf, int n, int from)
     MPI_Recv(buf, n, MPI_DOUBLE, from, TAG_BEADS, c->comm, MPI_STATUS_IGNORE);
 }
 
+/* Counts and displacements of a variable-length collective as MPI's ints. */
+static void piece_layout(const mpc_comm *c, const long long *n, int *counts, int *displs)
+{
+    long long at = 0;
+    for (int r = 0; r < c->size; r++) {
+        if (n[r] > 0x7fffffff || at + n[r] > 0x7fffffff)
+            MPC_DIE("a gather or scatter of more than 2^31 doubles (a bug)");
+        counts[r] = (int)n[r];
+        displs[r] = (int)at;
+        at += n[r];
+    }
+}
+
+static void grow_doubles(double **buf, size_t *cap, size_t need)
+{
+    if (need <= *cap && *buf)
+        return;
+    *cap = need + need / 2 + 64;
+    *buf = mpc_realloc(*buf, *cap * sizeof **buf);
+}
+
+size_t comm_gather_doubles(const mpc_comm *c, const double *send, size_t n, int root, double **recv,
+                           size_t *cap)
+{
+    const int size = c->size, at_root = c->rank == root;
+    long long mine = (long long)n, *all = at_root ? mpc_malloc((size_t)size * sizeof *all) : NULL;
+    MPI_Gather(&mine, 1, MPI_LONG_LONG, all, 1, MPI_LONG_LONG, root, c->comm);
+    int *counts = NULL, *displs = NULL;
+    size_t total = 0;
+    if (at_root) {
+        counts = mpc_malloc((size_t)size * sizeof *counts);
+        displs = mpc_malloc((size_t)size * sizeof *displs);
+        piece_layout(c, all, counts, displs);
+        total = (size_t)displs[size - 1] + (size_t)counts[size - 1];
+        grow_doubles(recv, cap, total);
+    }
+    MPI_Gatherv(send, (int)n, MPI_DOUBLE, at_root ? *recv : NULL, counts, displs, MPI_DOUBLE, root,
+                c->comm);
+    free(all);
+    free(counts);
+    free(displs);
+    return total;
+}
+
+size_t comm_scatter_doubles(const mpc_comm *c, const double *send, const size_t *counts, int root,
+                            double **recv, size_t *cap)
+{
+    const int size = c->size, at_root = c->rank == root;
+    long long *all = NULL, mine = 0;
+    int *cnt = NULL, *displs = NULL;
+    if (at_root) {
+        all = mpc_malloc((size_t)size * sizeof *all);
+        cnt = mpc_malloc((size_t)size * sizeof *cnt);
+        displs = mpc_malloc((size_t)size * sizeof *displs);
+        for (int r = 0; r < size; r++)
+            all[r] = (long long)counts[r];
+        piece_layout(c, all, cnt, displs);
+    }
+    MPI_Scatter(all, 1, MPI_LONG_LONG, &mine, 1, MPI_LONG_LONG, root, c->comm);
+    grow_doubles(recv, cap, (size_t)mine);
+    MPI_Scatterv(send, cnt, displs, MPI_DOUBLE, *recv, (int)mine, MPI_DOUBLE, root, c->comm);
+    free(all);
+    free(cnt);
+    free(displs);
+    return (size_t)mine;
+}
+
 void comm_neighbour_counts(const mpc_comm *c, mpc_exchange_kind kind, int left, int right,
                            const long long out[2], long long in[2])
 {

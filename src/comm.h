@@ -53,6 +53,17 @@ void comm_barrier(const mpc_comm *c);
 void comm_send_doubles(const mpc_comm *c, const double *buf, int n, int to);
 void comm_recv_doubles(const mpc_comm *c, double *buf, int n, int from);
 
+/* Variable-length gather to and scatter from one rank (the vesicle's near particles, sent to its
+ * owner and back). Gather: every rank sends n doubles; on root the pieces arrive in rank order in
+ * *recv (grown as needed, capacity in *cap doubles) and the total is returned (0 elsewhere).
+ * Scatter: on root, send holds counts[r] doubles for each rank r in rank order (send and counts
+ * are read on root only); every rank receives its piece into *recv (grown as needed) and gets its
+ * length back. */
+size_t comm_gather_doubles(const mpc_comm *c, const double *send, size_t n, int root, double **recv,
+                           size_t *cap);
+size_t comm_scatter_doubles(const mpc_comm *c, const double *send, const size_t *counts, int root,
+                            double **recv, size_t *cap);
+
 /* Neighbour exchange. Direction 0 goes to the left neighbour (and arrives from the right one),
  * direction 1 to the right. First two counts of the caller's choosing (particles, say) ... */
 void comm_neighbour_counts(const mpc_comm *c, mpc_exchange_kind kind, int left, int right,

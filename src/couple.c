@@ -97,6 +97,31 @@ int bead_grid_nearest(const mpc_bead_grid *g, const mpc_membrane *m, double x, d
     return best;
 }
 
+int bead_grid_any_within(const mpc_bead_grid *g, const mpc_membrane *m, double x, double y, double r)
+{
+    /* the image nearest the box's centre */
+    double xc = g->x0 + 0.5 * g->nx * g->h;
+    x += g->lx * round((xc - x) / g->lx);
+    int ix0 = (int)floor((x - r - g->x0) / g->h), ix1 = (int)floor((x + r - g->x0) / g->h);
+    int iy0 = (int)floor((y - r - g->y0) / g->h), iy1 = (int)floor((y + r - g->y0) / g->h);
+    ix0 = ix0 < 0 ? 0 : ix0;
+    iy0 = iy0 < 0 ? 0 : iy0;
+    ix1 = ix1 >= g->nx ? g->nx - 1 : ix1;
+    iy1 = iy1 >= g->ny ? g->ny - 1 : iy1;
+    const double r2 = r * r;
+    for (int ix = ix0; ix <= ix1; ix++)
+        for (int iy = iy0; iy <= iy1; iy++) {
+            size_t b = (size_t)ix * g->ny + iy;
+            for (int k = g->start[b]; k < g->start[b + 1]; k++) {
+                int j = g->order[k];
+                double dx = m->x[j] - x, dy = m->y[j] - y;
+                if (dx * dx + dy * dy < r2)
+                    return 1;
+            }
+        }
+    return 0;
+}
+
 void couple_three_body(const double m[3], const double x[3], const double y[3], double vx[3],
                        double vy[3])
 {

@@ -65,6 +65,9 @@ double bead_grid_image(const mpc_bead_grid *g, double x);
 int bead_grid_nearest(const mpc_bead_grid *g, const mpc_membrane *m, double x, double y,
                       const double *v);
 
+/* Whether a bead lies within r of (x, y) (x any image; r may exceed the box margin and the bins). */
+int bead_grid_any_within(const mpc_bead_grid *g, const mpc_membrane *m, double x, double y, double r);
+
 /* The bond nearest to a point: j -> k = j + 1 (mod n), the projection parameter t on the line
  * (unclamped), the signed distance d to the line (> 0 outside a counter-clockwise ring), the
  * outward normal and the squared distance to the segment. */

@@ -71,6 +71,7 @@ typedef struct {
     double eta_out_error; /* error bar of a scene-given eta_out */
     int beads, substeps, modes, accept_limits, skip_collision;
     int coupling; /* mpc_coupling (couple.h): 0 paper, 1 normal */
+    int coupling_checks; /* K: overlap checks per collision step (normal coupling) */
 
     mpc_derived derived;
     char path[512]; /* file the scene came from, for messages */

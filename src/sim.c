@@ -66,7 +66,11 @@ static void open_output(mpc_sim *s, const char *scene_text, int nover, char *con
 int sim_stages(const mpc_scene *sc, int *ids)
 {
     int n = 0;
-    if (sc->has_vesicle) {
+    /* The paper's coupling: membrane, beads to every rank, then the scattering chain. The normal
+     * coupling runs the membrane inside the couple stage (checks between its substeps) and hands
+     * the beads on after it. */
+    const int paper = sc->has_vesicle && sc->coupling == MPC_COUPLING_PAPER;
+    if (paper) {
         ids[n++] = TIMER_MEMBRANE;
         ids[n++] = TIMER_HANDOFF;
     }
@@ -74,6 +78,8 @@ int sim_stages(const mpc_scene *sc, int *ids)
     ids[n++] = TIMER_MIGRATE;
     if (sc->has_vesicle)
         ids[n++] = TIMER_COUPLE;
+    if (sc->has_vesicle && !paper)
+        ids[n++] = TIMER_HANDOFF;
     ids[n++] = TIMER_BIN;
     ids[n++] = TIMER_COLLIDE;
     ids[n++] = TIMER_OBSERVE;
@@ -139,6 +145,9 @@ mpc_sim *sim_create(const mpc_comm *comm, const mpc_scene *sc, const char *scene
  * rank with one line naming it and the step, before it can corrupt the migration or the cells. */
 static void stage_stream(mpc_sim *s)
 {
+    /* the normal coupling streams the particles near the membrane on its owner */
+    if (s->sc.has_vesicle && s->sc.coupling == MPC_COUPLING_NORMAL)
+        vesicle_pick(&s->ves, &s->sol);
     mpc_stream_fault fault;
     long bad = stream_solvent_checked(&s->sol, &s->geo, s->sc.dt, &s->win.dp, &fault);
     char msg[600] = "";
@@ -149,6 +158,12 @@ static void stage_stream(mpc_sim *s)
 
 static void stage_couple(mpc_sim *s)
 {
+    if (s->sc.coupling == MPC_COUPLING_NORMAL) {
+        vesicle_couple(&s->ves, &s->sol, &s->dom, s->shift[0], &s->geo, &s->win.dp, &s->skip,
+                       &s->skip_capacity, s->step + 1);
+        s->skip_now = s->sc.skip_collision ? s->skip : NULL;
+        return;
+    }
     if (s->sol.n > s->skip_capacity) {
         s->skip_capacity = s->sol.n + s->sol.n / 4 + 64;
         s->skip = mpc_realloc(s->skip, s->skip_capacity);

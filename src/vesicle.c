@@ -5,7 +5,16 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cells.h"
 #include "error.h"
+
+/* A picked particle: x, y, vx, vy, species; on the way back also its collision-skip flag. */
+#define PICK_FIELDS 5
+#define BACK_FIELDS 6
+/* The pick allows each bead to move this many times its largest speed at the start of the step
+ * times dt: the fastest bead speeds up little within a step, and a kick from a particle shows as a
+ * miss in the check of docs/model.md (none in any test scene). */
+#define PICK_BEAD_SPEEDS 3.0
 
 void vesicle_init(mpc_vesicle *v, const mpc_scene *sc, const mpc_comm *comm, gsl_rng *owner_rng,
                   double (*flow)(const mpc_scene *, double))
@@ -31,6 +40,11 @@ void vesicle_init(mpc_vesicle *v, const mpc_scene *sc, const mpc_comm *comm, gsl
     v->ly = sc->walls_enabled ? sc->cells_y : 0;
     v->dt = sc->dt;
     v->coupling = sc->coupling;
+    v->checks = sc->coupling_checks;
+    if (v->coupling == MPC_COUPLING_NORMAL) {
+        v->back_counts = mpc_calloc((size_t)comm->size, sizeof *v->back_counts);
+        solvent_init(&v->near, 0);
+    }
     v->share = mpc_malloc(4 * (size_t)n * sizeof(double));
     v->dp = mpc_calloc(2 * (size_t)n, sizeof(double));
     if (v->rank == v->owner) {
@@ -57,6 +71,14 @@ void vesicle_destroy(mpc_vesicle *v)
     free(v->share);
     free(v->dp);
     free(v->meets);
+    free(v->pick);
+    free(v->gathered);
+    free(v->back);
+    free(v->ret);
+    free(v->back_counts);
+    free(v->near_skip);
+    if (v->coupling == MPC_COUPLING_NORMAL)
+        solvent_destroy(&v->near);
     memset(v, 0, sizeof *v);
 }
 
@@ -147,6 +169,154 @@ size_t vesicle_scatter(mpc_vesicle *v, mpc_solvent *s, unsigned char *skip, int 
         comm_recv_doubles(v->comm, m->vx, n, last);
         comm_recv_doubles(v->comm, m->vy, n, last);
     }
+    v->events += (long long)events;
+    return events;
+}
+
+void vesicle_pick(mpc_vesicle *v, mpc_solvent *s)
+{
+    const mpc_membrane *m = &v->mem;
+    const mpc_bead_grid *g = &v->grid;
+    double vb2 = 0, l2 = 0;
+    for (int j = 0; j < m->n; j++) {
+        int k = j + 1 < m->n ? j + 1 : 0;
+        double dx = m->x[k] - m->x[j], dy = m->y[k] - m->y[j];
+        vb2 = fmax(vb2, m->vx[j] * m->vx[j] + m->vy[j] * m->vy[j]);
+        l2 = fmax(l2, dx * dx + dy * dy);
+    }
+    /* A point within the reach of a bond lies within reach + l/2 of one of its beads; the beads
+     * move at most PICK_BEAD_SPEEDS max|v_bead| dt, the particle |v| dt. */
+    const double dt = v->dt;
+    const double base = COUPLE_RETURN_REACH * v->rv + 0.5 * sqrt(l2) + PICK_BEAD_SPEEDS * sqrt(vb2) * dt;
+    const double ylo = g->y0, yhi = g->y0 + g->ny * g->h;
+    v->npick = 0;
+    for (size_t i = s->n; i-- > 0;) {
+        double y = s->y[i], vx = s->vx[i], vy = s->vy[i];
+        double wide = base + (fabs(vx) + fabs(vy)) * dt; /* >= base + |v| dt */
+        if (y < ylo - wide || y > yhi + wide)
+            continue; /* most particles: above or below the membrane */
+        if (!bead_grid_any_within(g, m, s->x[i], y, base + hypot(vx, vy) * dt))
+            continue;
+        size_t need = (v->npick + 1) * PICK_FIELDS;
+        if (need > v->pick_cap) {
+            v->pick_cap = 2 * need + 64 * PICK_FIELDS;
+            v->pick = mpc_realloc(v->pick, v->pick_cap * sizeof *v->pick);
+        }
+        double *p = v->pick + v->npick * PICK_FIELDS;
+        p[0] = s->x[i];
+        p[1] = y;
+        p[2] = vx;
+        p[3] = vy;
+        p[4] = s->species[i];
+        v->npick++;
+        solvent_remove(s, i);
+    }
+    v->picked += (long long)v->npick;
+}
+
+/* The owner's part of vesicle_couple: n_sub substeps with K checks on the gathered particles
+ * (v->near); returns the events, the streaming faults in *fault. */
+static size_t owner_checks(mpc_vesicle *v, const mpc_geometry *geo, mpc_wall_momentum *wall,
+                           mpc_stream_fault *fault)
+{
+    mpc_membrane *m = &v->mem;
+    mpc_solvent *near = &v->near;
+    const int n = m->n, K = v->checks;
+    if (near->n > v->near_skip_cap) {
+        v->near_skip_cap = near->n + near->n / 2 + 64;
+        v->near_skip = mpc_realloc(v->near_skip, v->near_skip_cap);
+    }
+    memset(v->near_skip, 0, near->n);
+    memset(v->dp, 0, 2 * (size_t)n * sizeof(double));
+    /* The return hop may go to any column: the particle is sent to that column's rank anyway. */
+    mpc_couple_bounds bd = {.dt = v->dt, .lx = v->lx, .ly = v->ly, .sx = 0, .col0 = 0, .ncols = 0};
+    size_t events = 0;
+    long bad = 0;
+    *fault = (mpc_stream_fault){0};
+    for (int q = 0; q < K; q++) {
+        /* substeps q n_sub / K ... (q + 1) n_sub / K: equal parts when K divides n_sub */
+        int sub = (int)((long)(q + 1) * v->nsub / K - (long)q * v->nsub / K);
+        membrane_verlet(m, v->dtp, sub, geo, wall);
+        mpc_stream_fault f;
+        if (stream_solvent_checked(near, geo, sub * v->dtp, wall, &f) && !bad++)
+            *fault = f;
+        bead_grid_build_margin(&v->grid, m, v->rv, COUPLE_RETURN_REACH * v->rv, v->lx);
+        events += couple_scatter_normal(near, m, &v->grid, &bd, v->dp, v->dp + n, v->near_skip,
+                                        &v->counts);
+    }
+    fault->count = bad;
+    return events;
+}
+
+size_t vesicle_couple(mpc_vesicle *v, mpc_solvent *s, const mpc_domain *d, double sx,
+                      const mpc_geometry *geo, mpc_wall_momentum *wall, unsigned char **skip,
+                      size_t *skip_cap, long step)
+{
+    const int owner = v->rank == v->owner, size = v->comm->size;
+    size_t total = comm_gather_doubles(v->comm, v->pick, v->npick * PICK_FIELDS, v->owner,
+                                       &v->gathered, &v->gathered_cap);
+    size_t events = 0;
+    mpc_stream_fault fault = {0};
+    char msg[600] = "";
+    if (owner) {
+        mpc_solvent *near = &v->near;
+        memcpy(near->mass, s->mass, sizeof near->mass);
+        size_t np = total / PICK_FIELDS;
+        near->n = 0;
+        solvent_reserve(near, np);
+        for (size_t k = 0; k < np; k++) {
+            const double *p = v->gathered + k * PICK_FIELDS;
+            solvent_append(near, p[0], p[1], p[2], p[3], (int)p[4]);
+        }
+        events = owner_checks(v, geo, wall, &fault);
+        if (fault.count)
+            stream_fault_describe(&fault, step, msg, sizeof msg);
+        /* Pack by destination: the rank that owns each particle's shifted column. */
+        int *dest = mpc_malloc((np ? np : 1) * sizeof *dest);
+        memset(v->back_counts, 0, (size_t)size * sizeof *v->back_counts);
+        for (size_t k = 0; k < np; k++) {
+            dest[k] = fault.count ? 0 : domain_owner(d, cells_column(near->x[k], sx, v->lx));
+            v->back_counts[dest[k]] += BACK_FIELDS;
+        }
+        size_t *at = mpc_malloc((size_t)size * sizeof *at), sum = 0;
+        for (int r = 0; r < size; r++) {
+            at[r] = sum;
+            sum += v->back_counts[r];
+        }
+        if (sum > v->back_cap) {
+            v->back_cap = sum + sum / 2 + 64 * BACK_FIELDS;
+            v->back = mpc_realloc(v->back, v->back_cap * sizeof *v->back);
+        }
+        for (size_t k = 0; k < np; k++) {
+            double *p = v->back + at[dest[k]];
+            at[dest[k]] += BACK_FIELDS;
+            p[0] = near->x[k];
+            p[1] = near->y[k];
+            p[2] = near->vx[k];
+            p[3] = near->vy[k];
+            p[4] = near->species[k];
+            p[5] = v->near_skip[k];
+        }
+        free(at);
+        free(dest);
+    }
+    comm_check_all(v->comm, fault.count > 0, msg);
+    size_t back = comm_scatter_doubles(v->comm, v->back, v->back_counts, v->owner, &v->ret,
+                                       &v->ret_cap) / BACK_FIELDS;
+    size_t n0 = s->n;
+    solvent_reserve(s, n0 + back);
+    for (size_t k = 0; k < back; k++) {
+        const double *p = v->ret + k * BACK_FIELDS;
+        solvent_append(s, p[0], p[1], p[2], p[3], (int)p[4]);
+    }
+    if (s->n > *skip_cap) {
+        *skip_cap = s->n + s->n / 4 + 64;
+        *skip = mpc_realloc(*skip, *skip_cap);
+    }
+    memset(*skip, 0, n0);
+    for (size_t k = 0; k < back; k++)
+        (*skip)[n0 + k] = v->ret[k * BACK_FIELDS + 5] != 0;
+    v->npick = 0;
     v->events += (long long)events;
     return events;
 }

@@ -1,13 +1,22 @@
-/* vesicle.h — the vesicle in a parallel run: one rank (the owner, rank 0) integrates the membrane;
- * every rank scatters its own solvent particles off the beads. Messages go through comm.h.
+/* vesicle.h — the vesicle in a parallel run: one rank (the owner, rank 0) integrates the membrane.
+ * Messages go through comm.h.
  *
- * Per collision step: the owner runs n_sub Verlet substeps (vesicle_md); the bead positions and
- * velocities are broadcast (vesicle_share, one buffer of 4 N_p doubles); then the ranks whose slab
- * meets the vesicle scatter their particles one after the other, in rank order, each handing the
- * updated bead velocities to the next and the last to the owner (vesicle_scatter). So the result is
- * that of one rank scattering every particle in turn: momentum and energy are exact. (Summing
- * independent per-rank momentum changes instead lets a bead hit from both sides of a slab edge
- * overshoot, and that runs away.) Only the 1-3 ranks the vesicle spans take part in the chain.
+ * The paper's coupling (vesicle.coupling = paper), per collision step: the owner runs n_sub Verlet
+ * substeps (vesicle_md); the bead positions and velocities are broadcast (vesicle_share, one buffer
+ * of 4 N_p doubles); then the ranks whose slab meets the vesicle scatter their particles one after
+ * the other, in rank order, each handing the updated bead velocities to the next and the last to
+ * the owner (vesicle_scatter). So the result is that of one rank scattering every particle in turn:
+ * momentum and energy are exact. (Summing independent per-rank momentum changes instead lets a
+ * bead hit from both sides of a slab edge overshoot, and that runs away.)
+ *
+ * The normal coupling checks at the moment of contact: before streaming, every rank takes out the
+ * particles that can come within reach of the membrane during the step (vesicle_pick); after the
+ * migration they go to the owner, which splits the step into K = vesicle.coupling_checks parts and
+ * for each runs its share of the Verlet substeps, streams the particles by the same time (walls
+ * included) and applies the normal coupling to them; each particle then goes to the rank that owns
+ * its shifted column, with its collision-skip flag (vesicle_couple). Then the beads are broadcast.
+ * The owner alone touches the beads, so no chain is needed and how many ranks the vesicle spans
+ * does not enter.
  */
 #ifndef MPC_VESICLE_H
 #define MPC_VESICLE_H
@@ -16,6 +25,7 @@
 
 #include "comm.h"
 #include "couple.h"
+#include "domain.h"
 #include "membrane.h"
 #include "modes.h"
 #include "scene.h"
@@ -36,6 +46,17 @@ typedef struct {
     int coupling;     /* mpc_coupling */
     double dt, ly;
     mpc_couple_counts counts; /* normal coupling: wrong-side particles on this rank since the start */
+    /* Normal coupling: */
+    int checks;                   /* K */
+    double *pick;                 /* this rank's picked particles, PICK_FIELDS doubles each */
+    size_t npick, pick_cap;
+    double *gathered, *back, *ret; /* on the owner: all picked, then packed by destination; returned */
+    size_t gathered_cap, back_cap, ret_cap;
+    size_t *back_counts;          /* size: doubles for each rank */
+    mpc_solvent near;             /* on the owner: the picked particles during the step */
+    unsigned char *near_skip;
+    size_t near_skip_cap;
+    long long picked;             /* particles picked on this rank since the start */
 } mpc_vesicle;
 
 /* Collective. Lays the ellipse (identically on every rank) and draws the bead velocities on the
@@ -54,6 +75,20 @@ void vesicle_share(mpc_vesicle *v);
  * rank's columns). Returns this rank's number of events. */
 size_t vesicle_scatter(mpc_vesicle *v, mpc_solvent *s, unsigned char *skip, int col0, int ncols,
                        double sx);
+
+/* Normal coupling. Local: moves to v->pick the particles of s that can come within
+ * COUPLE_RETURN_REACH r_v of a bond during the step (judged from this rank's copy of the beads at
+ * the start of the step, their speeds and the particle's own |v| dt); call before streaming. */
+void vesicle_pick(mpc_vesicle *v, mpc_solvent *s);
+/* Normal coupling. Collective, after the migration with grid shift sx: the picked particles go to
+ * the owner, which runs the membrane's n_sub substeps with K checks in between (wall momentum of
+ * beads and particles added to *wall); each particle is appended to s on the rank that owns its
+ * shifted column under domain d. *skip (capacity *skip_cap) is grown to s->n and set: 1 for a
+ * returned particle that scattered or was sent back, 0 for the rest. step names the step in a
+ * fault message. Returns the owner's number of events (0 elsewhere). */
+size_t vesicle_couple(mpc_vesicle *v, mpc_solvent *s, const mpc_domain *d, double sx,
+                      const mpc_geometry *geo, mpc_wall_momentum *wall, unsigned char **skip,
+                      size_t *skip_cap, long step);
 
 /* Local, using this rank's copy of the beads: */
 int vesicle_inside(const mpc_vesicle *v, double x, double y); /* geometric inside of the ring */
