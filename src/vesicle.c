@@ -278,15 +278,20 @@ size_t vesicle_couple(mpc_vesicle *v, mpc_solvent *s, const mpc_domain *d, doubl
             dest[k] = fault.count ? 0 : domain_owner(d, cells_column(near->x[k], sx, v->lx));
             v->back_counts[dest[k]] += BACK_FIELDS;
         }
+        /* Each rank's piece starts with one double: whether the owner's streaming failed, so that
+         * the good case needs no extra reduction. */
         size_t *at = mpc_malloc((size_t)size * sizeof *at), sum = 0;
         for (int r = 0; r < size; r++) {
-            at[r] = sum;
+            v->back_counts[r]++;
+            at[r] = sum + 1;
             sum += v->back_counts[r];
         }
         if (sum > v->back_cap) {
             v->back_cap = sum + sum / 2 + 64 * BACK_FIELDS;
             v->back = mpc_realloc(v->back, v->back_cap * sizeof *v->back);
         }
+        for (int r = 0; r < size; r++)
+            v->back[at[r] - 1] = fault.count > 0;
         for (size_t k = 0; k < np; k++) {
             double *p = v->back + at[dest[k]];
             at[dest[k]] += BACK_FIELDS;
@@ -300,13 +305,15 @@ size_t vesicle_couple(mpc_vesicle *v, mpc_solvent *s, const mpc_domain *d, doubl
         free(at);
         free(dest);
     }
-    comm_check_all(v->comm, fault.count > 0, msg);
-    size_t back = comm_scatter_doubles(v->comm, v->back, v->back_counts, v->owner, &v->ret,
-                                       &v->ret_cap) / BACK_FIELDS;
+    size_t got = comm_scatter_doubles(v->comm, v->back, v->back_counts, v->owner, &v->ret,
+                                      &v->ret_cap);
+    if (v->ret[0] != 0)
+        comm_check_all(v->comm, fault.count > 0, msg); /* every rank, then exits */
+    size_t back = (got - 1) / BACK_FIELDS;
     size_t n0 = s->n;
     solvent_reserve(s, n0 + back);
     for (size_t k = 0; k < back; k++) {
-        const double *p = v->ret + k * BACK_FIELDS;
+        const double *p = v->ret + 1 + k * BACK_FIELDS;
         solvent_append(s, p[0], p[1], p[2], p[3], (int)p[4]);
     }
     if (s->n > *skip_cap) {
@@ -315,7 +322,7 @@ size_t vesicle_couple(mpc_vesicle *v, mpc_solvent *s, const mpc_domain *d, doubl
     }
     memset(*skip, 0, n0);
     for (size_t k = 0; k < back; k++)
-        (*skip)[n0 + k] = v->ret[k * BACK_FIELDS + 5] != 0;
+        (*skip)[n0 + k] = v->ret[1 + k * BACK_FIELDS + 5] != 0;
     v->npick = 0;
     v->events += (long long)events;
     return events;
