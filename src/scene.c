@@ -164,7 +164,7 @@ static const key_spec KEYS[] = {
      "(lets particles through between beads); normal, whenever it is within r_v of its nearest bond "
      "and heads through it (relative to the bond), particles found across sent back",
      OFF(coupling)},
-    {"vesicle", "coupling_checks", K_INT, "8", 1, 1e6, 0, 0, NULL, "-",
+    {"vesicle", "coupling_checks", K_INT, "16", 1, 1e6, 0, 0, NULL, "-",
      "K, normal coupling: overlap checks per collision step, interleaved with the Verlet substeps "
      "(at most substeps; the paper's coupling checks once)",
      OFF(coupling_checks)},

@@ -479,6 +479,44 @@ START_TEST(normal_trigger_catches_the_chord_leak)
 }
 END_TEST
 
+/* The pick's radius search against brute force over the beads and their periodic images, for
+ * radii from well inside one bin to several bins (beyond the grid's margin), points inside,
+ * beside and far from the box, and a ring unwrapped two periods away. */
+START_TEST(radius_search_matches_brute_force)
+{
+    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(r, 11);
+    mpc_membrane m;
+    irregular_ring(&m, r, 60);
+    const double lx = 16, rv = m.r0;
+    for (int i = 0; i < m.n; i++)
+        m.x[i] += 2 * lx; /* unwrapped far from the lab frame */
+    mpc_bead_grid g = {0};
+    bead_grid_build_margin(&g, &m, rv, COUPLE_RETURN_REACH * rv, lx);
+    long hits = 0, misses = 0;
+    for (int t = 0; t < 20000; t++) {
+        double x = lx * gsl_rng_uniform(r), y = 7 * gsl_rng_uniform(r) - 0.5;
+        double rad = rv * (0.2 + 6 * gsl_rng_uniform(r));
+        int brute = 0;
+        for (int i = 0; i < m.n && !brute; i++)
+            for (int k = -3; k <= 3; k++) {
+                double dx = m.x[i] - (x + k * lx), dy = m.y[i] - y;
+                if (dx * dx + dy * dy < rad * rad)
+                    brute = 1;
+            }
+        int got = bead_grid_any_within(&g, &m, x, y, rad);
+        ck_assert_msg(got == brute, "(%.4f, %.4f), r = %.4f: grid %d, brute force %d", x, y, rad, got,
+                      brute);
+        hits += got;
+        misses += !got;
+    }
+    ck_assert(hits > 1000 && misses > 1000); /* both answers exercised */
+    bead_grid_destroy(&g);
+    membrane_destroy(&m);
+    gsl_rng_free(r);
+}
+END_TEST
+
 START_TEST(modes_recover_a_known_shape)
 {
     const int n = 128;
@@ -545,6 +583,7 @@ int main(void)
     tcase_add_test(tc, three_body_map_reverses_normal_velocity);
     tcase_add_test(tc, normal_coupling_conserves_and_sends_back);
     tcase_add_test(tc, normal_trigger_catches_the_chord_leak);
+    tcase_add_test(tc, radius_search_matches_brute_force);
     tcase_add_test(tc, modes_recover_a_known_shape);
     tcase_add_test(tc, ellipse_and_shape_observables);
     suite_add_tcase(s, tc);

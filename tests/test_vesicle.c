@@ -4,6 +4,9 @@
 #include <math.h>
 #include <mpi.h>
 #include <stdio.h>
+#include <stdlib.h>
+
+#include "comm.h"
 
 #include "mpitest.h"
 #include "scenes.h"
@@ -16,20 +19,22 @@ static int rank0(void)
     return r == 0;
 }
 
-/* A small, stiff, nearly circular ring at rest in the MPC solvent, with the paper's coupling (rough
- * disks, scattered particles skip the collision). kappa/(kT R0) = 65.8 keeps the shape in the linear
- * regime; n = 5 and dt = 0.02 make tau_c 52 steps, so the run spans ~2000 tau_c. The soft area term
- * leaves a small tension, fitted. The membrane's own equipartition is checked exactly in
- * test_membrane (canonical sampling); here the coupling to the solvent sets the temperature. */
+/* A small, stiff, nearly circular ring at rest in the MPC solvent, with the default coupling
+ * (normal, K = 16 checks per step; scattered particles skip the collision). kappa/(kT R0) = 65.8
+ * keeps the shape in the linear regime; n = 5 and dt = 0.02 make tau_c 52 steps, so the run spans
+ * ~2000 tau_c. The soft area term leaves a small tension, fitted. The membrane's own equipartition
+ * is checked exactly in test_membrane (canonical sampling); here the coupling to the solvent sets
+ * the temperature. n_sub = 32 so that the 16 checks come every 2 substeps. */
 static const char EQUILIBRIUM[] =
     "[box]\ncells_x = 20\ncells_y = 20\n[solvent]\ndt = 0.02\ndensity = 5\n"
     "[vesicle]\nradius = 3\nbeads = 96\nreduced_area = 0.99\nbending = 65.8\n"
-    "reduced_shear_rate = 0\nsubsteps = 27\n"
+    "reduced_shear_rate = 0\nsubsteps = 32\n"
     "[run]\nsteps = 120000\nsample_every = 500\nprofile_every = 10\noutput = none\n";
 
 START_TEST(equilibrium_spectrum_in_solvent)
 {
     mpc_scene sc = test_scene(EQUILIBRIUM, NULL);
+    ck_assert_int_eq(sc.coupling_checks, 16); /* the default */
     mpc_sim *sim = sim_create((mpc_comm[]){comm_of(MPI_COMM_WORLD)}, &sc, EQUILIBRIUM, 0, NULL, 0, NULL);
     mpc_results r;
     sim_run(sim, &r);
@@ -58,27 +63,45 @@ START_TEST(equilibrium_spectrum_in_solvent)
         if (rank0())
             printf("  n = %2d: <a_n^2> = %.4e +- %.1e, theory %.4e (%+.1f%%)\n", q, mean[q], err[q], th,
                    100 * (mean[q] / th - 1));
-        /* 10 % as the issue asks, except the two shortest waves: the coupling runs the beads hot
-         * (bead kT ~1.13 here, see README "Known limitations") and that shows first at short
-         * wavelengths, measured +7..+12 % for n = 9, 10 across decompositions; held to 15 %. */
-        double tol = q <= 8 ? 0.10 : 0.15;
-        /* the run must resolve its tolerance: a deviation of tol is at least 2 error bars (the
-         * long n = 2 mode has 4-5 % error bars after these 120000 steps) */
-        ck_assert_msg(err[q] < tol / 2 * th, "n = %d: error bar %.1f%% too large", q,
+        /* the run must resolve its tolerance: a 10 % deviation is at least 2 error bars (the
+         * long n = 2 mode measured 4.6 % error bars after these 120000 steps on one build) */
+        ck_assert_msg(err[q] < 0.05 * th, "n = %d: error bar %.1f%% too large", q,
                       100 * err[q] / th);
-        ck_assert_msg(fabs(mean[q] / th - 1) < tol, "n = %d: %.1f%% off theory", q,
+        ck_assert_msg(fabs(mean[q] / th - 1) < 0.10, "n = %d: %.1f%% off theory", q,
                       100 * (mean[q] / th - 1));
     }
     double ks = sc.bond_stiffness * sc.kT / (sc.derived.r0 * sc.derived.r0);
     if (rank0())
-        printf("  bond variance %.3f kT/k_s; bead kinetic temperature %.4f kT; leaks %lld\n",
+        printf("  bond variance %.4f kT/k_s; bead kinetic temperature %.4f kT; leaks %lld\n",
                r.bond_variance * ks / sc.kT, r.membrane_kT / sc.kT, r.leaks_max);
-    /* The coupling runs the beads ~13% hot at this l/r_v (see README): bound it. */
-    ck_assert(fabs(r.bond_variance * ks / sc.kT - 1) < 0.15);
-    ck_assert(fabs(r.membrane_kT / sc.kT - 1) < 0.15);
+    /* 2 %: the run's blocking error of the bead temperature is 0.008 kT at this length (summary
+     * line "membrane kT"), of the bond variance 1.3 %; measured 1.005 kT and 1.006 kT/k_s. The
+     * paper's coupling (K = 1) gives 1.15 and the normal one with K = 1, 4, 8: 1.11, 1.05, 1.04
+     * (docs/model.md), each out of these bounds. */
+    ck_assert(fabs(r.bond_variance * ks / sc.kT - 1) < 0.02);
+    ck_assert(fabs(r.membrane_kT / sc.kT - 1) < 0.02);
     ck_assert(r.leaks_max == 0);
     ck_assert(r.particles_end == r.particles_start);
+    ck_assert(r.momentum_residual < 1e-10);
     sim_destroy(&sim);
+}
+END_TEST
+
+/* The same ring with the paper's coupling reproduces the documented heating (beads 1.15 kT, see
+ * docs/limitations.md): more than 8 % hot, 5 error bars (0.014 kT at this length) from the bound. */
+START_TEST(paper_coupling_runs_hot)
+{
+    char *over[] = {"vesicle.coupling=paper", "run.steps=30000", NULL};
+    mpc_scene sc = test_scene(EQUILIBRIUM, over);
+    mpc_sim *sim = sim_create((mpc_comm[]){comm_of(MPI_COMM_WORLD)}, &sc, EQUILIBRIUM, 0, NULL, 0, NULL);
+    mpc_results r;
+    sim_run(sim, &r);
+    sim_destroy(&sim);
+    if (rank0())
+        printf("paper coupling at rest, %ld steps: bead kinetic temperature %.4f kT\n", sc.steps,
+               r.membrane_kT / sc.kT);
+    ck_assert(r.membrane_kT / sc.kT > 1.08);
+    ck_assert(r.momentum_residual < 1e-10);
 }
 END_TEST
 
@@ -220,16 +243,54 @@ START_TEST(leaky_scene_holds_with_the_normal_coupling)
 }
 END_TEST
 
+/* The owner's gather and scatter of variable-length pieces (the near particles' trip): rank r
+ * sends r + 1 values (none from a rank with r % 3 == 2, like a rank far from the vesicle), the
+ * root gets them in rank order; the root sends rank r 2 r + 1 values back. */
+START_TEST(gather_and_scatter_round_trip)
+{
+    mpc_comm c = comm_of(MPI_COMM_WORLD);
+    const int root = c.size - 1;
+    size_t n = c.rank % 3 == 2 ? 0 : (size_t)c.rank + 1, cap = 0, rcap = 0;
+    double mine[64], *all = NULL, *got = NULL;
+    for (size_t k = 0; k < n; k++)
+        mine[k] = 100 * c.rank + (double)k;
+    size_t total = comm_gather_doubles(&c, mine, n, root, &all, &cap);
+    size_t counts[64] = {0};
+    double out[4096];
+    if (c.rank == root) {
+        size_t at = 0;
+        for (int r = 0; r < c.size; r++)
+            for (size_t k = 0; k < (r % 3 == 2 ? 0 : (size_t)r + 1); k++, at++)
+                ck_assert(all[at] == 100 * r + (double)k);
+        ck_assert_uint_eq(total, at);
+        at = 0;
+        for (int r = 0; r < c.size; r++) {
+            counts[r] = 2 * (size_t)r + 1;
+            for (size_t k = 0; k < counts[r]; k++)
+                out[at++] = -1000.0 * r - (double)k;
+        }
+    } else
+        ck_assert_uint_eq(total, 0);
+    size_t back = comm_scatter_doubles(&c, out, counts, root, &got, &rcap);
+    ck_assert_uint_eq(back, 2 * (size_t)c.rank + 1);
+    for (size_t k = 0; k < back; k++)
+        ck_assert(got[k] == -1000.0 * c.rank - (double)k);
+    free(all);
+    free(got);
+}
+END_TEST
+
 int main(int argc, char **argv)
 {
     MPI_Init(&argc, &argv);
     Suite *s = suite_create("vesicle");
     /* one case each, so that CK_RUN_CASE=hard (for example) runs one alone */
-    const char *names[] = {"spectrum", "paper", "ranks", "hard", "leaky"};
-    const TTest *tests[] = {equilibrium_spectrum_in_solvent, paper_case_holds_area_length_and_membrane,
+    const char *names[] = {"spectrum", "heating", "paper", "ranks", "hard", "leaky", "gather"};
+    const TTest *tests[] = {equilibrium_spectrum_in_solvent, paper_coupling_runs_hot,
+                            paper_case_holds_area_length_and_membrane,
                             one_and_two_ranks_agree_with_a_vesicle, hard_cases_stay_stable,
-                            leaky_scene_holds_with_the_normal_coupling};
-    for (int k = 0; k < 5; k++) {
+                            leaky_scene_holds_with_the_normal_coupling, gather_and_scatter_round_trip};
+    for (int k = 0; k < 7; k++) {
         TCase *tc = tcase_create(names[k]);
         tcase_set_timeout(tc, 900);
         tcase_add_test(tc, tests[k]);
