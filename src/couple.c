@@ -97,6 +97,30 @@ int bead_grid_nearest(const mpc_bead_grid *g, const mpc_membrane *m, double x, d
     return best;
 }
 
+long bead_grid_bin(const mpc_bead_grid *g, double x, double y)
+{
+    double fx = (bead_grid_image(g, x) - g->x0) / g->h, fy = (y - g->y0) / g->h;
+    if (!(fx >= 0 && fy >= 0 && fx < g->nx && fy < g->ny))
+        return -1;
+    return (long)fx * g->ny + (long)fy;
+}
+
+void bead_grid_mark(const mpc_bead_grid *g, const mpc_membrane *m, double r, unsigned char *mask)
+{
+    memset(mask, 0, (size_t)g->nx * (size_t)g->ny);
+    for (int j = 0; j < m->n; j++) {
+        /* the bins that meet the square of side 2 r around the bead */
+        int ix0 = (int)floor((m->x[j] - r - g->x0) / g->h), ix1 = (int)floor((m->x[j] + r - g->x0) / g->h);
+        int iy0 = (int)floor((m->y[j] - r - g->y0) / g->h), iy1 = (int)floor((m->y[j] + r - g->y0) / g->h);
+        ix0 = ix0 < 0 ? 0 : ix0;
+        iy0 = iy0 < 0 ? 0 : iy0;
+        ix1 = ix1 >= g->nx ? g->nx - 1 : ix1;
+        iy1 = iy1 >= g->ny ? g->ny - 1 : iy1;
+        for (int ix = ix0; ix <= ix1; ix++)
+            memset(mask + (size_t)ix * g->ny + iy0, 1, (size_t)(iy1 - iy0 + 1));
+    }
+}
+
 int bead_grid_any_within(const mpc_bead_grid *g, const mpc_membrane *m, double x, double y, double r)
 {
     /* the image nearest the box's centre */

@@ -65,6 +65,11 @@ double bead_grid_image(const mpc_bead_grid *g, double x);
 int bead_grid_nearest(const mpc_bead_grid *g, const mpc_membrane *m, double x, double y,
                       const double *v);
 
+/* Bin of (x, y) (x any image) in g, or -1 outside the box. */
+long bead_grid_bin(const mpc_bead_grid *g, double x, double y);
+/* Sets mask[b] (nx ny entries) to 1 for every bin that may hold a point within r of a bead, 0 for
+ * the others. */
+void bead_grid_mark(const mpc_bead_grid *g, const mpc_membrane *m, double r, unsigned char *mask);
 /* Whether a bead lies within r of (x, y) (x any image; r may exceed the box margin and the bins). */
 int bead_grid_any_within(const mpc_bead_grid *g, const mpc_membrane *m, double x, double y, double r);
 

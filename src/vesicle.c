@@ -44,6 +44,8 @@ void vesicle_init(mpc_vesicle *v, const mpc_scene *sc, const mpc_comm *comm, gsl
     if (v->coupling == MPC_COUPLING_NORMAL) {
         v->back_counts = mpc_calloc((size_t)comm->size, sizeof *v->back_counts);
         solvent_init(&v->near, 0);
+        double mlight = sc->viscosity_contrast < 1 ? sc->viscosity_contrast : 1.0;
+        v->vcap = 4 * sqrt(sc->kT / mlight) + fabs(sc->wall_velocity);
     }
     v->share = mpc_malloc(4 * (size_t)n * sizeof(double));
     v->dp = mpc_calloc(2 * (size_t)n, sizeof(double));
@@ -77,8 +79,11 @@ void vesicle_destroy(mpc_vesicle *v)
     free(v->ret);
     free(v->back_counts);
     free(v->near_skip);
-    if (v->coupling == MPC_COUPLING_NORMAL)
+    free(v->pick_mask);
+    if (v->coupling == MPC_COUPLING_NORMAL) {
         solvent_destroy(&v->near);
+        bead_grid_destroy(&v->pick_grid);
+    }
     memset(v, 0, sizeof *v);
 }
 
@@ -176,7 +181,6 @@ size_t vesicle_scatter(mpc_vesicle *v, mpc_solvent *s, unsigned char *skip, int 
 void vesicle_pick(mpc_vesicle *v, mpc_solvent *s)
 {
     const mpc_membrane *m = &v->mem;
-    const mpc_bead_grid *g = &v->grid;
     double vb2 = 0, l2 = 0;
     for (int j = 0; j < m->n; j++) {
         int k = j + 1 < m->n ? j + 1 : 0;
@@ -188,13 +192,28 @@ void vesicle_pick(mpc_vesicle *v, mpc_solvent *s)
      * move at most PICK_BEAD_SPEEDS max|v_bead| dt, the particle |v| dt. */
     const double dt = v->dt;
     const double base = COUPLE_RETURN_REACH * v->rv + 0.5 * sqrt(l2) + PICK_BEAD_SPEEDS * sqrt(vb2) * dt;
+    /* Bins a particle with |vx| + |vy| <= vcap cannot reach from are skipped in O(1): most of
+     * those in the box, inside the ring or beside it. */
+    const double slow = base + v->vcap * dt;
+    mpc_bead_grid *g = &v->pick_grid;
+    bead_grid_build_margin(g, m, v->rv, slow, v->lx);
+    size_t nbins = (size_t)g->nx * (size_t)g->ny;
+    if (nbins > v->pick_mask_cap) {
+        v->pick_mask_cap = nbins + nbins / 4;
+        v->pick_mask = mpc_realloc(v->pick_mask, v->pick_mask_cap);
+    }
+    bead_grid_mark(g, m, slow, v->pick_mask);
     const double ylo = g->y0, yhi = g->y0 + g->ny * g->h;
     v->npick = 0;
     for (size_t i = s->n; i-- > 0;) {
         double y = s->y[i], vx = s->vx[i], vy = s->vy[i];
-        double wide = base + (fabs(vx) + fabs(vy)) * dt; /* >= base + |v| dt */
-        if (y < ylo - wide || y > yhi + wide)
-            continue; /* most particles: above or below the membrane */
+        if (fabs(vx) + fabs(vy) <= v->vcap) { /* >= |v| */
+            if (y < ylo || y >= yhi)
+                continue; /* most particles: above or below the membrane */
+            long b = bead_grid_bin(g, s->x[i], y);
+            if (b < 0 || !v->pick_mask[b])
+                continue;
+        }
         if (!bead_grid_any_within(g, m, s->x[i], y, base + hypot(vx, vy) * dt))
             continue;
         size_t need = (v->npick + 1) * PICK_FIELDS;

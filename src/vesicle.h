@@ -53,6 +53,10 @@ typedef struct {
     double *gathered, *back, *ret; /* on the owner: all picked, then packed by destination; returned */
     size_t gathered_cap, back_cap, ret_cap;
     size_t *back_counts;          /* size: doubles for each rank */
+    mpc_bead_grid pick_grid;      /* the beads at the start of the step, for the pick */
+    unsigned char *pick_mask;     /* its bins that a particle slower than vcap may reach from */
+    size_t pick_mask_cap;
+    double vcap;                  /* 4 thermal speeds of the lighter fluid plus the wall speed */
     mpc_solvent near;             /* on the owner: the picked particles during the step */
     unsigned char *near_skip;
     size_t near_skip_cap;
