@@ -481,7 +481,7 @@ END_TEST
 
 /* The pick's radius search against brute force over the beads and their periodic images, for
  * radii from well inside one bin to several bins (beyond the grid's margin), points inside,
- * beside and far from the box, and a ring unwrapped two periods away. */
+ * beside and far from the box, and a ring unwrapped two periods away; and its mask of bins. */
 START_TEST(radius_search_matches_brute_force)
 {
     gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
@@ -511,6 +511,27 @@ START_TEST(radius_search_matches_brute_force)
         misses += !got;
     }
     ck_assert(hits > 1000 && misses > 1000); /* both answers exercised */
+    /* The pick's mask: a point within r of a bead lies in the box, in a marked bin. */
+    const double rm = 2.5 * rv;
+    bead_grid_build_margin(&g, &m, rv, rm, lx);
+    size_t nb = (size_t)g.nx * (size_t)g.ny, marked = 0;
+    unsigned char *mask = malloc(nb);
+    bead_grid_mark(&g, &m, rm, mask);
+    for (size_t b = 0; b < nb; b++)
+        marked += mask[b];
+    ck_assert(marked > nb / 10 && marked < nb - nb / 10); /* a band, not the whole box */
+    long inside = 0, skipped = 0;
+    for (int t = 0; t < 20000; t++) {
+        double x = lx * gsl_rng_uniform(r), y = 7 * gsl_rng_uniform(r) - 0.5;
+        long b = bead_grid_bin(&g, x, y);
+        int near = bead_grid_any_within(&g, &m, x, y, rm);
+        ck_assert_msg(!near || (b >= 0 && mask[b]), "(%.4f, %.4f) within %.3f of a bead, bin %ld "
+                      "not marked", x, y, rm, b);
+        inside += near;
+        skipped += b >= 0 && !mask[b];
+    }
+    ck_assert_msg(inside > 1000 && skipped > 300, "%ld near, %ld skipped", inside, skipped);
+    free(mask);
     bead_grid_destroy(&g);
     membrane_destroy(&m);
     gsl_rng_free(r);
