@@ -23,7 +23,6 @@ static volatile sig_atomic_t stop_signal = 0;
 
 void sim_request_stop(int signal_number) { stop_signal = signal_number; }
 
-/* The limit keeps a margin of 5 % (at most a minute) for the checkpoint. */
 static void control_free_reserve(void);
 
 /* After an HDF5 write failed on some rank: every rank stops with one line (ckpt_fault_exit). */
@@ -42,7 +41,8 @@ static void control_fault_stop(mpc_sim *s)
     ckpt_fault_exit(&s->comm, s->rank == 0 ? control_release_locks : NULL);
 }
 
-/* why: the signal, CONTROL_TIME_LIMIT or CONTROL_TARGETS_MET. */
+/* why: the signal, CONTROL_TIME_LIMIT or CONTROL_TARGETS_MET. The limit keeps a margin of 5 % (at
+ * most a minute) for the checkpoint. */
 int control_must_stop(mpc_sim *s, int *why)
 {
     int flags[4] = {stop_signal, 0, 0, h5io_failed()};

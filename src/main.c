@@ -23,8 +23,8 @@
 
 #include "checkpoint.h"
 #include "comm.h"
-#include "h5io.h"
 #include "error.h"
+#include "h5io.h"
 #include "observables.h"
 #include "plan.h"
 #include "reference.h"
