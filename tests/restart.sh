@@ -48,7 +48,9 @@ if [ -z "$h5diff" ] || [ ! -x "$h5diff" ]; then
     echo "skipped: bitwise comparison of the restart (h5diff not installed)"
 elif "$h5diff" full.h5 half.h5 /observables /observables && "$h5diff" full.h5 half.h5 /particles /particles &&
    "$h5diff" full.fields.h5 half.fields.h5 /fields /fields; then ok; else bad "restart is not bitwise identical"; fi
-if diff <(grep -E "eta_I|<A>|viscosity \(wall" full.txt) <(grep -E "eta_I|<A>|viscosity \(wall" half2.txt) > /dev/null; then ok; else bad "summaries differ"; fi
+# the means and errors must agree; the core-hours quoted beside them come from each leg's own speed
+means() { grep -E "eta_I|<A>|viscosity \(wall" "$1" | sed 's/~[0-9.e+-]* core-hours//g'; }
+if diff <(means full.txt) <(means half2.txt) > /dev/null; then ok; else bad "summaries differ"; diff <(means full.txt) <(means half2.txt) | head -6; fi
 # h5diff can tell two runs apart (so the check above can fail)
 if [ -z "$h5diff" ] || [ ! -x "$h5diff" ]; then
     echo "skipped: h5diff telling two seeds apart (h5diff not installed)"
