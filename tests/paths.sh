@@ -32,12 +32,14 @@ sample_every = 20
 output = s.h5
 INI
 run() { timeout 120 "$mpiexec" -n 2 "$mpcves" run s.ini "$@"; }
-# a long first run, in the background; waits until it has started stepping (its banner is out)
+# a long first run, in the background; waits until it has started stepping (its banner is out);
+# first_finished stops it with SIGUSR1 to mpiexec (Open MPI forwards it to the ranks)
 start_long() { # OUT ARGS...
     local out=$1; shift
-    run --set run.steps=200000 --set run.max_hours=0.004 "$@" > "$out" 2>&1 &
+    # mpiexec itself in the background (not under timeout, which does not pass SIGUSR1 on)
+    "$mpiexec" -n 2 "$mpcves" run s.ini --set run.steps=2000000 --set run.progress_interval=1 "$@" > "$out" 2>&1 &
     long=$!
-    for _ in $(seq 100); do grep -q "^mpcves " "$out" 2> /dev/null && return; sleep 0.2; done
+    for _ in $(seq 100); do grep -q "^step " "$out" 2> /dev/null && return; sleep 0.2; done
 }
 # the second run: refused with rc 1, exactly one line on stderr, matching PATTERN
 second_refused() { # NAME PATTERN ARGS...
@@ -48,8 +50,9 @@ second_refused() { # NAME PATTERN ARGS...
         bad "$name: rc $rc, stderr:"; cat err2.txt; fi
 }
 first_finished() { # NAME OUT H5
+    kill -USR1 $long
     wait $long; local rc=$?
-    if [ $rc -eq 0 ] && grep -q "(run.max_hours)" "$2"; then ok; else bad "$1: first run rc $rc"; cat "$2"; fi
+    if [ $rc -eq 0 ] && grep -q "^stopped at step .* (SIGUSR1)" "$2"; then ok; else bad "$1: first run rc $rc"; grep -v "^step" "$2"; fi
     if [ -z "$h5dump" ] || [ ! -x "$h5dump" ]; then
         echo "skipped: h5dump of $3 (h5dump not installed)"
     elif "$h5dump" -d /observables/temperature/step "$3" > /dev/null 2>&1; then ok; else bad "$1: $3 unreadable"; fi
