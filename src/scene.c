@@ -719,6 +719,12 @@ static void derive_vesicle(parse_state *ps, mpc_scene *sc)
     if (4 * R0 >= sc->cells_x)
         FAIL_RETURN(ps, "%s: [box] cells_x = %d is too short for a vesicle of radius %g; use at least "
                         "%d", p, sc->cells_x, R0, (int)ceil(4 * R0) + 1);
+    if (sc->derived.omega_dtp >= 2)
+        FAIL_RETURN(ps, "%s: the membrane integrator is unstable: %s mode omega = %.4g, omega dt_p = "
+                        "%.3g >= 2; raise [vesicle] substeps to at least %d",
+                    p, sc->derived.omega_mode, sc->derived.omega_max, sc->derived.omega_dtp,
+                    (int)ceil(sc->derived.omega_max * sc->dt / 0.3));
+    /* after the integrator's stability: raising substeps, as that message asks, may settle this too */
     if (sc->coupling == MPC_COUPLING_NORMAL && sc->coupling_checks > sc->substeps)
         FAIL_RETURN(ps, "%s: [vesicle] coupling_checks = %d exceeds substeps = %d (each check follows "
                         "at least one Verlet substep); use coupling_checks <= %d or more substeps",
@@ -728,11 +734,6 @@ static void derive_vesicle(parse_state *ps, mpc_scene *sc)
         FAIL_RETURN(ps, "%s: [vesicle] coupling_checks = %d needs coupling = normal (the paper's "
                         "coupling checks once per step); remove the key or set coupling = normal",
                     p, sc->coupling_checks);
-    if (sc->derived.omega_dtp >= 2)
-        FAIL_RETURN(ps, "%s: the membrane integrator is unstable: %s mode omega = %.4g, omega dt_p = "
-                        "%.3g >= 2; raise [vesicle] substeps to at least %d",
-                    p, sc->derived.omega_mode, sc->derived.omega_max, sc->derived.omega_dtp,
-                    (int)ceil(sc->derived.omega_max * sc->dt / 0.3));
     if (sc->accept_limits)
         return;
     if (sc->derived.reynolds > 0.15)
