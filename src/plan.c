@@ -5,8 +5,10 @@
  *     t_step = (N_s c_solvent + N_p n_sub c_bead + N_p c_couple) / N,
  * c_solvent the solvent stages' cost per particle and step (stream, migrate, bin, collide,
  * observe, output; measured on the bench's ranks, so it includes their communication), c_bead
- * the membrane's cost per bead and substep, c_couple the scattering per bead and step (both
- * measured on one rank, where no stage waits for another rank). The owner's narrower slab (domain.c) spreads the serial membrane over the ranks; where
+ * the membrane's cost per bead and substep (measured with the paper's coupling, whose membrane
+ * stage is the Verlet substeps alone), c_couple the rest of the coupling per bead and step (the
+ * default coupling's pick, streaming and K checks: its couple stage less the substeps), both on
+ * one rank, where no stage waits for another rank. The owner's narrower slab (domain.c) spreads the serial membrane over the ranks; where
  * the owner's membrane alone exceeds a rank's share, the prediction is optimistic and plan says so.
  *
  * Error models (T the run's length after run.discard):
@@ -53,6 +55,10 @@ static const char BENCH_VESICLE[] =
     "[box]\ncells_x = 32\ncells_y = 16\n[solvent]\ndensity = 10\ndt = 0.015\n[vesicle]\n"
     "radius = 3\nbeads = 96\nsubsteps = 16\narea_stiffness = 0.05\n[run]\nsteps = 1500\n"
     "sample_every = 100\noutput = none\n";
+static const char BENCH_VESICLE_PAPER[] =
+    "[box]\ncells_x = 32\ncells_y = 16\n[solvent]\ndensity = 10\ndt = 0.015\n[vesicle]\n"
+    "radius = 3\nbeads = 96\nsubsteps = 16\narea_stiffness = 0.05\ncoupling = paper\n[run]\n"
+    "steps = 1500\nsample_every = 100\noutput = none\n";
 
 static mpc_results bench_one(const mpc_comm *c, const char *name, const char *text)
 {
@@ -81,18 +87,21 @@ int plan_bench(const mpc_comm *c, const char *path)
 {
     double t0 = comm_time();
     mpc_results sol = bench_one(c, "bench: solvent", BENCH_SOLVENT);
-    mpc_results ves;
+    mpc_results ves, paper;
     if (c->rank == 0) {
         mpc_comm self = comm_self();
+        paper = bench_one(&self, "bench: vesicle, paper coupling", BENCH_VESICLE_PAPER);
         ves = bench_one(&self, "bench: vesicle", BENCH_VESICLE);
     }
+    comm_bcast(c, &paper, sizeof paper, 0);
     comm_bcast(c, &ves, sizeof ves, 0);
     /* per core: a rank holds particles_start / size particles */
     double per_rank = (double)sol.particles_start / c->size;
     calibration cal = {.ranks = c->size};
     cal.solvent_ns = 1e9 * solvent_seconds(&sol) / (per_rank * (double)sol.step);
-    cal.bead_ns = 1e9 * ves.stage_seconds[TIMER_MEMBRANE] / (96.0 * 16.0 * ves.step);
-    cal.couple_ns = 1e9 * ves.stage_seconds[TIMER_COUPLE] / (96.0 * ves.step);
+    cal.bead_ns = 1e9 * paper.stage_seconds[TIMER_MEMBRANE] / (96.0 * 16.0 * paper.step);
+    double couple = ves.stage_seconds[TIMER_COUPLE] + ves.stage_seconds[TIMER_MEMBRANE];
+    cal.couple_ns = fmax(0.0, 1e9 * couple / (96.0 * ves.step) - 16.0 * cal.bead_ns);
     if (c->rank)
         return 0;
     time_t now = time(NULL);

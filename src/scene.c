@@ -179,7 +179,8 @@ static const key_spec KEYS[] = {
      OFF(coupling)},
     {"vesicle", "coupling_checks", K_INT, "16", 1, 1e6, 0, 0, NULL, "-",
      "K, normal coupling: overlap checks per collision step, interleaved with the Verlet substeps "
-     "(at most substeps; the paper's coupling checks once)",
+     "(at most substeps; left at its default, it is lowered to substeps when there are fewer; the "
+     "paper's coupling checks once)",
      OFF(coupling_checks)},
     {"vesicle", "accept_limits", K_BOOL, "false", 0, 0, 0, 0, NULL, "-",
      "run even if Re > 0.15, Ma > 0.25 or omega dt_p > 0.5 (never past omega dt_p >= 2)",
@@ -757,6 +758,11 @@ static void derive_vesicle(parse_state *ps, mpc_scene *sc)
                         "%.3g >= 2; raise [vesicle] substeps to at least %d",
                     p, sc->derived.omega_mode, sc->derived.omega_max, sc->derived.omega_dtp,
                     (int)ceil(sc->derived.omega_max * sc->dt / 0.3));
+    /* after the integrator's stability: raising substeps, as that message asks, may settle this too */
+    /* the default K needs as many substeps: a scene with fewer that does not name K gets one
+     * check per substep */
+    if (!given(ps, "vesicle", "coupling_checks") && sc->coupling_checks > sc->substeps)
+        sc->coupling_checks = sc->substeps;
     if (sc->coupling == MPC_COUPLING_NORMAL && sc->coupling_checks > sc->substeps)
         FAIL_RETURN(ps, "%s: [vesicle] coupling_checks = %d exceeds substeps = %d (each check follows "
                         "at least one Verlet substep); use coupling_checks <= %d or more substeps",
