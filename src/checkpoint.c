@@ -1,4 +1,8 @@
-/* checkpoint.c — checkpoint files and sections (see checkpoint.h), on the MPI-IO driver. */
+/* checkpoint.c — checkpoint files and sections (see checkpoint.h), on the MPI-IO driver.
+ *
+ * Why it is over 400 lines: the three dataset layouts each need a writer and a checked reader, and
+ * every block carries its CRC-32.
+ */
 #include "checkpoint.h"
 
 #include <hdf5.h>

@@ -1,6 +1,11 @@
 /* control.c — run control: signals, the wall-clock limit, and when checkpoints are written and
  * read. SIGUSR1 / SIGTERM (SLURM: --signal=USR1@120, or scancel) finish the step, write a
- * checkpoint and exit 0; run.max_hours does the same before the job's time is up. */
+ * checkpoint and exit 0; run.max_hours does the same before the job's time is up.
+ *
+ * Why it is over 400 lines: it holds everything that decides whether a run may start and when it
+ * stops (the files' pre-flight checks and locks, signals, limits, targets, faults, checkpoint
+ * cadence); the pre-flight checks could move to a file of their own.
+ */
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>

@@ -17,6 +17,9 @@
  * comm_fail_all, which ends the job. SIGUSR1 or SIGTERM stops every member's run with a
  * checkpoint and no new point is claimed. At the end, world rank 0 prints one table of every
  * point: what this ensemble did, or the state the directory says it is in.
+ *
+ * Why it is over 400 lines: the member split, the claim files, the per-point run with its log and
+ * the summary table are one job's control flow.
  */
 #include <errno.h>
 #include <fcntl.h>

@@ -1,3 +1,8 @@
+/* h5io.c — the HDF5 helpers of h5io.h.
+ *
+ * Why it is over 400 lines: one place for every HDF5 call pattern the three HDF5 modules share
+ * (attributes, series, collective blocks, write-fault recording), as issue 7 asked.
+ */
 #include "h5io.h"
 
 #include <errno.h>

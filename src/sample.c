@@ -5,6 +5,10 @@
  * to rank 0, which turns them into the registry's values (observables.h), so that nothing measured
  * is thrown away and observing costs a few additions per step. The vesicle's shape is measured on
  * rank 0, its owner.
+ *
+ * Why it is over 400 lines: the observables' physics, their window sums in checkpoints and the
+ * end-of-run results read the same window state; the checkpoint sections could move beside
+ * state.c.
  */
 #include <math.h>
 #include <string.h>

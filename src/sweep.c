@@ -19,6 +19,11 @@
  * the new settings; a directory with a run of other physics is refused, never overwritten.
  *
  * The files are written by one process, so this module needs no MPI.
+ *
+ * Why it is over 1000 lines: the sweep file's strict parser, the points' Cartesian product with
+ * linked axes, the references by effective solvent, and the writers of the point directories and
+ * of three job scripts; splitting the parser and the script writers into files of their own is the
+ * next clean-up.
  */
 #include "sweep.h"
 
