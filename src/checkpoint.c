@@ -148,12 +148,7 @@ void ckpt_fault_exit(const mpc_comm *c, void (*cleanup)(void))
     if (c->rank == speaker) {
         if (kind == 2) {
             char dir[600];
-            snprintf(dir, sizeof dir, "%s", file);
-            char *slash = strrchr(dir, '/');
-            if (slash)
-                *(slash == dir ? slash + 1 : slash) = '\0';
-            else
-                snprintf(dir, sizeof dir, ".");
+            h5io_directory(file, dir, sizeof dir);
             snprintf(line, sizeof line, "no space left on %s writing %s; %s", dir, file, last);
         } else {
             snprintf(line, sizeof line, "cannot write %s (%s); %s", file, what, last);

@@ -206,15 +206,8 @@ static void control_identify(control_file *f, const char *key, const char *path)
         f->ino = st.st_ino;
     }
     char dir[1024], real[PATH_MAX];
-    snprintf(dir, sizeof dir, "%s", path);
-    char *slash = strrchr(dir, '/');
-    const char *base = slash ? slash + 1 : path;
-    if (slash == dir)
-        snprintf(dir, sizeof dir, "/");
-    else if (slash)
-        *slash = '\0';
-    else
-        snprintf(dir, sizeof dir, ".");
+    h5io_directory(path, dir, sizeof dir);
+    const char *base = h5io_base_name(path);
     f->dir_ok = realpath(dir, real) != NULL;
     if (f->exists && realpath(path, f->canon))
         return;

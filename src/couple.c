@@ -177,6 +177,28 @@ void couple_three_body(const double m[3], const double x[3], const double y[3], 
     }
 }
 
+/* One event: the three-body map on particle i (at the imaged position px, py) and beads j, k; the
+ * beads' momentum change is added to (dpx, dpy) and the particle flagged to skip the collision. */
+static void scatter_event(mpc_solvent *s, mpc_membrane *m, size_t i, double px, double py, int j,
+                          int k, double *dpx, double *dpy, unsigned char *skip)
+{
+    double mass[3] = {s->mass[s->species[i]], m->mass, m->mass};
+    double x[3] = {px, m->x[j], m->x[k]}, y[3] = {py, m->y[j], m->y[k]};
+    double vx[3] = {s->vx[i], m->vx[j], m->vx[k]}, vy[3] = {s->vy[i], m->vy[j], m->vy[k]};
+    couple_three_body(mass, x, y, vx, vy);
+    dpx[j] += m->mass * (vx[1] - m->vx[j]);
+    dpy[j] += m->mass * (vy[1] - m->vy[j]);
+    dpx[k] += m->mass * (vx[2] - m->vx[k]);
+    dpy[k] += m->mass * (vy[2] - m->vy[k]);
+    s->vx[i] = vx[0];
+    s->vy[i] = vy[0];
+    m->vx[j] = vx[1];
+    m->vy[j] = vy[1];
+    m->vx[k] = vx[2];
+    m->vy[k] = vy[2];
+    skip[i] = 1;
+}
+
 size_t couple_scatter(mpc_solvent *s, mpc_membrane *m, const mpc_bead_grid *g, double *dpx,
                       double *dpy, unsigned char *skip)
 {
@@ -195,21 +217,7 @@ size_t couple_scatter(mpc_solvent *s, mpc_membrane *m, const mpc_bead_grid *g, d
         int a = j ? j - 1 : n - 1, b = j + 1 < n ? j + 1 : 0;
         double da = hypot(m->x[a] - px, m->y[a] - py), db = hypot(m->x[b] - px, m->y[b] - py);
         int k = da < db ? a : b;
-        double mass[3] = {s->mass[s->species[i]], m->mass, m->mass};
-        double x[3] = {px, m->x[j], m->x[k]}, y[3] = {py, m->y[j], m->y[k]};
-        double vx[3] = {s->vx[i], m->vx[j], m->vx[k]}, vy[3] = {s->vy[i], m->vy[j], m->vy[k]};
-        couple_three_body(mass, x, y, vx, vy);
-        dpx[j] += m->mass * (vx[1] - m->vx[j]);
-        dpy[j] += m->mass * (vy[1] - m->vy[j]);
-        dpx[k] += m->mass * (vx[2] - m->vx[k]);
-        dpy[k] += m->mass * (vy[2] - m->vy[k]);
-        s->vx[i] = vx[0];
-        s->vy[i] = vy[0];
-        m->vx[j] = vx[1];
-        m->vy[j] = vy[1];
-        m->vx[k] = vx[2];
-        m->vy[k] = vy[2];
-        skip[i] = 1;
+        scatter_event(s, m, i, px, py, j, k, dpx, dpy, skip);
         events++;
     }
     return events;
@@ -311,22 +319,7 @@ size_t couple_scatter_normal(mpc_solvent *s, mpc_membrane *m, const mpc_bead_gri
         double vsy = (1 - h.t) * m->vy[j] + h.t * m->vy[k];
         double un = (s->vx[i] - vsx) * h.nx + (s->vy[i] - vsy) * h.ny;
         if (sigma * un < 0) {
-            double mass[3] = {s->mass[s->species[i]], m->mass, m->mass};
-            double x[3] = {px, m->x[j], m->x[k]}, y[3] = {py, m->y[j], m->y[k]};
-            double vx[3] = {s->vx[i], m->vx[j], m->vx[k]};
-            double vy[3] = {s->vy[i], m->vy[j], m->vy[k]};
-            couple_three_body(mass, x, y, vx, vy);
-            dpx[j] += m->mass * (vx[1] - m->vx[j]);
-            dpy[j] += m->mass * (vy[1] - m->vy[j]);
-            dpx[k] += m->mass * (vx[2] - m->vx[k]);
-            dpy[k] += m->mass * (vy[2] - m->vy[k]);
-            s->vx[i] = vx[0];
-            s->vy[i] = vy[0];
-            m->vx[j] = vx[1];
-            m->vy[j] = vy[1];
-            m->vx[k] = vx[2];
-            m->vy[k] = vy[2];
-            skip[i] = 1;
+            scatter_event(s, m, i, px, py, j, k, dpx, dpy, skip);
             events++;
         }
         if (wrong) {

@@ -14,11 +14,6 @@ static const char *const NAMES[FIELDS_MAX] = {"density",       "velocity_x",    
 
 const char *fields_name(int k) { return NAMES[k]; }
 
-static const char *base(const char *path)
-{
-    const char *s = strrchr(path, '/');
-    return s ? s + 1 : path;
-}
 
 /* What the XDMF readers need once: the cell corners and the polygon's node list. Collective. */
 static void xdmf_static(mpc_fields *f)
@@ -119,7 +114,7 @@ void fields_open(mpc_fields *f, const mpc_comm *comm, const mpc_scene *sc, const
                       append ? "reopen" : "create", path);
     if (!append) {
         h5md_header(f->file);
-        h5io_attr_string(f->file, "observables_file", base(sc->output));
+        h5io_attr_string(f->file, "observables_file", h5io_base_name(sc->output));
     }
     hid_t g = h5io_group(f->file, "fields");
     f->step = series(f, g, "step", H5T_NATIVE_LLONG, 0, NULL, append_rows);

@@ -34,12 +34,7 @@ static herr_t h5io_stack_no_space(unsigned n, const H5E_error2_t *e, void *found
 static int h5io_directory_full(const char *path)
 {
     char dir[512];
-    snprintf(dir, sizeof dir, "%s", path);
-    char *slash = strrchr(dir, '/');
-    if (slash)
-        *(slash == dir ? slash + 1 : slash) = '\0';
-    else
-        snprintf(dir, sizeof dir, ".");
+    h5io_directory(path, dir, sizeof dir);
     struct statvfs st;
     return statvfs(dir, &st) == 0 && (double)st.f_bavail * (double)st.f_frsize < 262144.0;
 }
@@ -509,4 +504,20 @@ void h5io_sibling(const char *output, const char *suffix, char *buf, size_t len)
     if (n > 3 && !strcmp(output + n - 3, ".h5"))
         n -= 3;
     snprintf(buf, len, "%.*s%s", (int)n, output, suffix);
+}
+
+const char *h5io_base_name(const char *path)
+{
+    const char *s = strrchr(path, '/');
+    return s ? s + 1 : path;
+}
+
+void h5io_directory(const char *path, char *buf, size_t len)
+{
+    snprintf(buf, len, "%s", path);
+    char *slash = strrchr(buf, '/');
+    if (slash)
+        *(slash == buf ? slash + 1 : slash) = '\0';
+    else
+        snprintf(buf, len, ".");
 }

@@ -99,5 +99,9 @@ int h5io_dataset_length(hid_t loc, const char *name, hsize_t *n);
 /* A file named after the output: its name without a trailing ".h5", then suffix
  * ("run.h5" + ".fields.h5" -> "run.fields.h5", "run" + ".ckpt.h5" -> "run.ckpt.h5"). */
 void h5io_sibling(const char *output, const char *suffix, char *buf, size_t len);
+/* The file name of path without its directory ("dir/run.h5" -> "run.h5"). */
+const char *h5io_base_name(const char *path);
+/* The directory of path into buf ("dir/run.h5" -> "dir", "/run.h5" -> "/", "run.h5" -> "."). */
+void h5io_directory(const char *path, char *buf, size_t len);
 
 #endif

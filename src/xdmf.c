@@ -6,11 +6,6 @@
 #include "fields.h"
 #include "h5io.h"
 
-static const char *base(const char *path)
-{
-    const char *s = strrchr(path, '/');
-    return s ? s + 1 : path;
-}
 
 void xdmf_write(const mpc_scene *sc, const char *fields_file, long slices, int names)
 {
@@ -20,7 +15,7 @@ void xdmf_write(const mpc_scene *sc, const char *fields_file, long slices, int n
     FILE *f = fopen(tmp, "w");
     if (!f)
         return; /* the sidecar is a convenience; the data are in the HDF5 files */
-    const char *h5 = base(fields_file); /* the sidecar lies next to it */
+    const char *h5 = h5io_base_name(fields_file); /* the sidecar lies next to it */
     int lx = sc->cells_x, ly = sc->cells_y, nb = sc->beads;
     fprintf(f, "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
                "  <Grid Name=\"mpcves\" GridType=\"Collection\" CollectionType=\"Temporal\">\n");
