@@ -52,18 +52,20 @@ typedef struct {
     char **value; /* nvalues rows of nkeys */
 } sweep_axis;
 
-enum { SK_BASE, SK_RANKS, SK_TIME, SK_TARGET, SK_MIN_STEPS, SK_REPLICAS, SK_REFERENCE, SK_CKPT, SK_COUNT };
+enum { SK_BASE, SK_RANKS, SK_TIME, SK_TARGET, SK_MIN_STEPS, SK_REPLICAS, SK_REFERENCE, SK_CKPT,
+       SK_REF_ERROR, SK_COUNT };
 static const char *const SWEEP_KEYS[SK_COUNT] = {"base",     "ranks",      "time_limit",
                                                  "target_error", "min_steps", "replicas",
-                                                 "reference", "checkpoint_every"};
-static const char SWEEP_KEY_LIST[] =
-    "base, ranks, time_limit, target_error, min_steps, replicas, reference, checkpoint_every";
+                                                 "reference", "checkpoint_every", "reference_error"};
+static const char SWEEP_KEY_LIST[] = "base, ranks, time_limit, target_error, min_steps, replicas, "
+                                     "reference, checkpoint_every, reference_error";
 
 typedef struct {
     const char *path;
     char base[SWEEP_PATH];
     int ranks, replicas, reference;
     double time_limit;     /* hours per job; 0: no limit */
+    double reference_error; /* relative target of the reference runs; 0: mpcves reference's own */
     char target_error[512];
     long min_steps, checkpoint_every;
     int line[SK_COUNT];    /* line that gave each [sweep] key, 0: default */
@@ -311,6 +313,11 @@ static void set_sweep_key(sweep_spec *sp, const char *key, const char *value, in
             sweep_fail(sp, "%s:%d: [sweep] replicas = '%.60s' is not a whole number in [1, 10000] (runs "
                            "of each point with seeds 1..N)", p, line, value);
         sp->replicas = (int)l;
+        break;
+    case SK_REF_ERROR:
+        if (parse_real(value, 1e-6, 0.5, &sp->reference_error))
+            sweep_fail(sp, "%s:%d: [sweep] reference_error = '%.60s' is not a relative error in "
+                           "[1e-6, 0.5]; e.g. reference_error = 0.003 (0.3 %%)", p, line, value);
         break;
     case SK_REFERENCE:
         if (!strcmp(value, "true"))
@@ -643,7 +650,10 @@ static int write_scripts(const char *dir, const sweep_spec *sp, int npoints, int
              "stem=${file%.h5}\n"
              "if [ -f \"$stem.done\" ]; then echo \"reference $id ($file): measured before\"; exit 0; fi\n"
              "sets=()\n"
-             "while IFS= read -r line; do [ -n \"$line\" ] && sets+=(--set \"$line\"); done < \"$stem.args\"\n"
+             "while IFS= read -r line; do [ -n \"$line\" ] && sets+=(--set \"$line\"); done < \"$stem.args\"\n");
+    if (sp->reference_error > 0) /* [sweep] reference_error */
+        text_add(&t, "sets+=(--target-error %g)\n", sp->reference_error);
+    text_add(&t, "%s",
              "\"$@\" \"$MPCVES\" reference ../scene.ini ${sets[@]+\"${sets[@]}\"} -o \"$file\" >> \"$stem.log\" 2>&1\n"
              "rc=$?\n"
              "# 3: --max-steps ended it above its target error; the file holds the error reached, which\n"

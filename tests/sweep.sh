@@ -138,6 +138,7 @@ time_limit = 2.5
 replicas = 2
 target_error = eta_intrinsic_stresslet:0.1, inclination:0.01
 min_steps = 1000
+reference_error = 0.004
 [vary]
 vesicle.reduced_area = 0.8, 0.9
 vesicle.bending solvent.dt = 6.58 0.015, 10 0.01
@@ -182,10 +183,10 @@ fi
 )
 want="FAKE srun $mpcves run scene.ini --set vesicle.reduced_area=0.9 --set vesicle.bending=6.58 --set solvent.dt=0.015 --set run.seed=2 --set run.output=out.h5"
 if grep -q "rc 2" task5a.txt && grep -q "its reference ../refs/r00.h5 is missing" task5a.txt &&
-   grep -q "FAKE srun $mpcves reference ../scene.ini --set vesicle.reduced_area=0.8 --set vesicle.bending=6.58 --set solvent.dt=0.015 --set run.seed=1 -o r00.h5" arr/refs/r00.log &&
+   grep -q "FAKE srun $mpcves reference ../scene.ini --set vesicle.reduced_area=0.8 --set vesicle.bending=6.58 --set solvent.dt=0.015 --set run.seed=1 --target-error 0.004 -o r00.h5" arr/refs/r00.log &&
    [ -f arr/refs/r00.done ] && grep -qF -- "$want" arr/p0005/run.log && grep -q -- "--set vesicle.eta_out=../refs/r00.h5$" arr/p0005/run.log &&
    [ -f arr/p0005/done ] && [ ! -f arr/p0005/failed ]; then
-    ok "task 5 picks point 5 (S* 0.9, kappa 6.58, seed 2), waits for its reference, then runs and finishes"
+    ok "task 5 picks point 5 (S* 0.9, kappa 6.58, seed 2), waits for its reference (run to reference_error), then runs and finishes"
 else
     bad "task 5"; show task5a.txt task5.txt arr/p0005/run.log arr/refs/r00.log
 fi
