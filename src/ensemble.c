@@ -216,22 +216,22 @@ static int run_point(const mpc_comm *m, const char *dir, const char *pdir, int m
         goto out;
     }
     nover = split_lines(args, &over);
-    if (scene_parse_text(scene_path, text, (size_t)tlen, nover, over, &sc, why, whylen) ||
-        (sc.eta_out_file[0] &&
-         reference_resolve(m, scene_path, text, nover, over, &sc, why, whylen)) ||
-        precheck(&sc, m->size, why, whylen))
-        goto out;
-
     int restart = m->rank == 0 && file_exists(dir, pdir, "out.ckpt.h5");
     comm_bcast(m, &restart, sizeof restart, 0);
+    /* the point runs in its directory, and its relative paths (vesicle.eta_out = ../refs/rNN.h5,
+     * run.output) are read there, as run_point.sh reads them */
     char cwd[ENSEMBLE_PATH];
     int moved = getcwd(cwd, sizeof cwd) && !chdir(pd);
     if (comm_any(m, !moved)) {
         snprintf(why, whylen, "cannot enter %.1000s: %s", pd, strerror(errno));
-        if (moved && chdir(cwd))
-            MPC_DIE("cannot return to %s", cwd);
-        goto out;
+        goto back;
     }
+    if (scene_parse_text(scene_path, text, (size_t)tlen, nover, over, &sc, why, whylen) ||
+        (sc.eta_out_file[0] &&
+         reference_resolve(m, scene_path, text, nover, over, &sc, why, whylen)) ||
+        precheck(&sc, m->size, why, whylen))
+        goto back;
+
     int saved = -1;
     long offset = 0;
     if (m->rank == 0) { /* the run's own lines go to its log */
@@ -255,8 +255,6 @@ static int run_point(const mpc_comm *m, const char *dir, const char *pdir, int m
         close(saved);
         stopped = log_says_stopped("run.log", offset);
     }
-    if (chdir(cwd))
-        MPC_DIE("cannot return to %s", cwd);
     int selfcheck = res.particles_start == res.particles_end && res.momentum_residual < 1e-8;
     status = !selfcheck ? ST_FAILED : stopped ? ST_STOPPED : ST_DONE;
     if (!selfcheck)
@@ -274,6 +272,9 @@ static int run_point(const mpc_comm *m, const char *dir, const char *pdir, int m
         row[R_MEANS + 2 * k] = means[k][0];
         row[R_MEANS + 2 * k + 1] = means[k][1];
     }
+back:
+    if (moved && chdir(cwd))
+        MPC_DIE("cannot return to %s", cwd);
 out:
     row[R_STATUS] = status;
     row[R_MEMBER] = member;

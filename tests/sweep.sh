@@ -86,6 +86,26 @@ else
     bad "other physics (rc $rc)"; show other.txt
 fi
 
+# --- an ensemble whose points take a measured reference (a relative vesicle.eta_out path) ---
+cat > refd.sweep <<'EOF'
+[sweep]
+base = demo.ini
+reference = true
+reference_error = 0.3
+[vary]
+run.steps run.sample_every = 1000 50
+EOF
+"$mpcves" sweep refd.sweep -o refd > refd.txt 2>&1
+MPCVES=$mpcves refd/run_ref.sh 0 >> refd.txt 2>&1
+timeout 300 "$mpiexec" -n 2 "$mpcves" ensemble refd --ranks-per-member 1 > ensr.txt 2> ensr.err
+rc=$?
+if [ $rc -eq 0 ] && [ -f refd/refs/r00.done ] && grep -Eq "^0 +p0000 +finished " ensr.txt &&
+   grep -q "reference ../refs/r00.h5" refd/p0000/run.log; then
+    ok "ensemble: a point reads its reference ../refs/r00.h5 from its own directory"
+else
+    bad "ensemble with a reference (rc $rc)"; show refd.txt ensr.txt ensr.err refd/refs/r00.log
+fi
+
 # --- the aggregate table ---
 if /usr/bin/python3 -c 'import numpy, h5py, matplotlib' > /dev/null 2>&1; then
     "$src/tools/sweep.py" grid > agg.txt 2>&1
