@@ -775,11 +775,11 @@ static void derive_vesicle(parse_state *ps, mpc_scene *sc)
     if (sc->accept_limits)
         return;
     if (sc->derived.reynolds > 0.15)
-        FAIL_RETURN(ps, "%s: Re = %.3g exceeds the paper's limit 0.15; lower the shear (vesicle."
+        FAIL_RETURN(ps, "%s: Re = %.4g exceeds the paper's limit 0.15; lower the shear (vesicle."
                         "reduced_shear_rate), raise the viscosity (smaller solvent.dt), or set "
                         "[vesicle] accept_limits = true", p, sc->derived.reynolds);
     if (sc->derived.mach > MPC_MAX_MACH)
-        FAIL_RETURN(ps, "%s: Ma = %.3g exceeds the paper's limit %g; use a smaller solvent.dt (or "
+        FAIL_RETURN(ps, "%s: Ma = %.4g exceeds the paper's limit %g; use a smaller solvent.dt (or "
                         "solvent.mach), or set [vesicle] accept_limits = true", p, sc->derived.mach,
                     MPC_MAX_MACH);
     if (sc->derived.omega_dtp > 0.5)
