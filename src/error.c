@@ -5,6 +5,7 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 void mpc_die_at(const char *file, int line, const char *fmt, ...)
 {
@@ -24,6 +25,12 @@ void *mpc_malloc(size_t bytes)
     if (!p)
         MPC_DIE("out of memory allocating %zu bytes", bytes);
     return p;
+}
+
+char *mpc_strdup(const char *s)
+{
+    size_t n = strlen(s) + 1;
+    return memcpy(mpc_malloc(n), s, n);
 }
 
 void *mpc_realloc(void *p, size_t bytes)

@@ -24,5 +24,7 @@ void mpc_abort_job(void) __attribute__((noreturn));
 void *mpc_malloc(size_t bytes);
 void *mpc_realloc(void *p, size_t bytes);
 void *mpc_calloc(size_t n, size_t size);
+/* A copy of the string s in memory from mpc_malloc. */
+char *mpc_strdup(const char *s);
 
 #endif

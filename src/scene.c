@@ -214,12 +214,6 @@ static void fail(parse_state *ps, const char *fmt, ...)
     ps->failed = 1;
 }
 
-static char *copy_text(const char *t)
-{
-    size_t n = strlen(t) + 1;
-    return memcpy(mpc_malloc(n), t, n);
-}
-
 #define FAIL_RETURN(...)                                                                           \
     do {                                                                                           \
         fail(__VA_ARGS__);                                                                         \
@@ -350,7 +344,7 @@ static void set_value(parse_state *ps, const char *section, const char *name, co
         return;
     }
     free(ps->value[k]);
-    ps->value[k] = copy_text(value);
+    ps->value[k] = mpc_strdup(value);
     strip(ps->value[k]);
     ps->line[k] = ps->cur_line;
     snprintf(ps->origin[k], sizeof ps->origin[k], "%s", origin);
@@ -978,7 +972,7 @@ int scene_parse_reference(const char *path, const char *text, size_t len, int no
                      KEYS[k].meaning);
                 break;
             }
-            ps.value[k] = copy_text(KEYS[k].def);
+            ps.value[k] = mpc_strdup(KEYS[k].def);
             snprintf(ps.origin[k], sizeof ps.origin[k], "%s (default)", path);
         }
         convert(&ps, k, sc);

@@ -98,12 +98,6 @@ static void sweep_fail(sweep_spec *sp, const char *fmt, ...)
     sp->failed = 1;
 }
 
-static char *sweep_strdup(const char *s)
-{
-    size_t n = strlen(s) + 1;
-    return memcpy(mpc_malloc(n), s, n);
-}
-
 /* A growing text. */
 typedef struct {
     char *s;
@@ -347,7 +341,7 @@ static void add_axis(sweep_spec *sp, char *keys, char *values, int line)
             sweep_fail(sp, "%s:%d: more than %d keys on one [vary] line", p, line, SWEEP_MAX_LINKED);
             return;
         }
-        ax->key[ax->nkeys++] = sweep_strdup(tok);
+        ax->key[ax->nkeys++] = mpc_strdup(tok);
     }
     sp->naxes++; /* owned from here on, freed with the spec */
     if (!*values) {
@@ -376,7 +370,7 @@ static void add_axis(sweep_spec *sp, char *keys, char *values, int line)
         char *tokens = entry;
         for (char *tok = strtok(tokens, " \t"); tok; tok = strtok(NULL, " \t")) {
             if (got < ax->nkeys)
-                ax->value[e * ax->nkeys + got] = sweep_strdup(tok);
+                ax->value[e * ax->nkeys + got] = mpc_strdup(tok);
             got++;
         }
         if (got != ax->nkeys) {
