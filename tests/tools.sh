@@ -146,8 +146,35 @@ else
     pass
 fi
 
+# accuracy.py: the figure at the path given and a row per T for both estimators, timed from the
+# run's own stdout; without a log it stops with one line naming what to give; no vesicle, one line.
+if "${launch[@]}" "$tools/accuracy.py" ves.h5 --log ves.run.txt --target 0.1 \
+    -o "$work/acc/accuracy.png" > accuracy.txt 2>&1 && [ -s "$work/acc/accuracy.png" ] \
+    && grep -q '^  stresslet  ' accuracy.txt && grep -q '^  wall stress  ' accuracy.txt \
+    && grep -q 'core-s per step from ves.run.txt (1 leg' accuracy.txt && ! grep -q Traceback accuracy.txt
+then
+    pass
+else
+    fail "accuracy.py on the vesicle run" accuracy.txt
+fi
+if "${launch[@]}" "$tools/accuracy.py" ves.h5 -o "$work/acc/none.png" > accuracy-nolog.txt 2>&1; then
+    fail "accuracy.py ran without a log" accuracy-nolog.txt
+elif grep -q Traceback accuracy-nolog.txt || ! grep -q 'no timing' accuracy-nolog.txt; then
+    fail "accuracy.py without a log: no clear message" accuracy-nolog.txt
+else
+    pass
+fi
+if "${launch[@]}" "$tools/accuracy.py" sol.h5 --log sol.run.txt -o "$work/acc/sol.png" \
+    > accuracy-sol.txt 2>&1; then
+    fail "accuracy.py accepted a file without a vesicle" accuracy-sol.txt
+elif grep -q Traceback accuracy-sol.txt || ! grep -q 'has no vesicle' accuracy-sol.txt; then
+    fail "accuracy.py on a file without a vesicle: no clear message" accuracy-sol.txt
+else
+    pass
+fi
+
 # Every tool answers --help.
-for t in timeseries blocking shape profile sweep fields; do
+for t in timeseries blocking shape profile sweep fields accuracy; do
     if "${launch[@]}" "$tools/$t.py" --help > help.txt 2>&1 && grep -q usage help.txt; then
         pass
     else
