@@ -142,7 +142,7 @@ def main():
     p.add_argument("--target", type=float, action="append", default=[], metavar="E",
                    help="print the core-hours each estimator needs for the error E (repeatable)")
     p.add_argument("--title", default=None, help="the figure's title")
-    a = p.parse_args()
+    a = p.parse_intermixed_args()  # FILE --log LOG FILE --log LOG ...
     if a.log and len(a.log) != len(a.files):
         raise SystemExit("accuracy.py: %d --log for %d inputs; give one per input, in order"
                          % (len(a.log), len(a.files)))
