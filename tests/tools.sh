@@ -157,6 +157,16 @@ then
 else
     fail "accuracy.py on the vesicle run" accuracy.txt
 fi
+# A log of two legs (a restarted run, as a sweep point's run.log) counts both, at the same rate.
+cat ves.run.txt ves.run.txt > two-legs.txt
+rate() { sed -n 's/.* \([0-9.e+-]*\) core-s per step from .*/\1/p' "$1" | head -n 1; }
+if "${launch[@]}" "$tools/accuracy.py" ves.h5 --log two-legs.txt -o "$work/acc/two.png" \
+    > accuracy-two.txt 2>&1 && grep -q 'from two-legs.txt (2 legs' accuracy-two.txt \
+    && [ -n "$(rate accuracy.txt)" ] && [ "$(rate accuracy.txt)" = "$(rate accuracy-two.txt)" ]; then
+    pass
+else
+    fail "accuracy.py on a two-leg log: not 2 legs at the one-leg rate" accuracy-two.txt
+fi
 if "${launch[@]}" "$tools/accuracy.py" ves.h5 -o "$work/acc/none.png" > accuracy-nolog.txt 2>&1; then
     fail "accuracy.py ran without a log" accuracy-nolog.txt
 elif grep -q Traceback accuracy-nolog.txt || ! grep -q 'no timing' accuracy-nolog.txt; then

@@ -7,10 +7,11 @@ samples, up to all of them) the block error of the mean of each estimator over t
 eta_intrinsic (the wall stress) and eta_intrinsic_stresslet (the membrane's stresslet) -- with the
 rule of the C summary (src/stats.c: the largest standard error over the blocking levels with at
 least 8 blocks).  T is converted to core-hours with the run's own timing: ranks x the loop's wall
-time per step, summed over every leg of the run's log (the banner's rank and particle counts and
-the "N particle updates in S s" line of each leg; a leg still running has no such line and is not
-counted), so a point's cost is (core-seconds per step) x (steps in its first T kept samples); the
-discarded start is not included (its cost is printed).
+time per step, summed over every leg of the run's log (each leg's "N particle updates in S s"
+line, its timer table's rank count and the solvent particle count; a leg still running has no
+such line and is not counted; the 3 digits of those lines make the rate good to 0.5 %), so a
+point's cost is (core-seconds per step) x (steps in its first T kept samples); the discarded
+start is not included (its cost is printed).
 
 The log is found as --log FILE (once per input, in order), else run.log beside OUT.h5 (what
 `mpcves sweep` and `mpcves ensemble` write), else OUT.log (OUT.h5's stem); --core-seconds-per-step
@@ -44,31 +45,32 @@ MIN_SAMPLES = 16  # the first T: two blocking levels of 8 blocks
 
 def log_timing(path):
     """(core-seconds per step, legs, steps timed) from a run log, or None when it holds no
-    finished leg.  Per leg: ranks and solvent particles from the banner, steps = particle
-    updates / particles, core-seconds = ranks x the loop's seconds."""
+    finished leg.  Per leg: steps = particle updates / solvent particles (the banner's count, or
+    the self-check's with --quiet), core-seconds = ranks (the timer table's header) x the loop's
+    seconds."""
     try:
         with open(path, errors="replace") as fh:
             text = fh.read()
     except OSError:
         return None
-    ranks = particles = None
-    core_s = steps = 0.0
-    legs = 0
+    particles = None
+    legs = []  # [updates, seconds, particles, ranks]
     for line in text.splitlines():
-        b = re.match(r"mpcves \S+: .* on (\d+) ranks?,", line)
-        if b:
-            ranks = int(b.group(1))
-        p = re.match(r"\s+box \d+ x \d+ cells, .*?(\d+) particles", line)
+        p = (re.match(r"\s+box \d+ x \d+ cells, .*?(\d+) particles", line)
+             or re.match(r"self-check: particles (\d+) ->", line))
         if p:
             particles = int(p.group(1))
         u = re.match(r"([0-9.eE+-]+) particle updates in ([0-9.eE+-]+) s", line)
-        if u and ranks and particles:
-            core_s += ranks * float(u.group(2))
-            steps += float(u.group(1)) / particles
-            legs += 1
+        if u and particles:
+            legs.append([float(u.group(1)), float(u.group(2)), particles, None])
+        t = re.match(r"timers \((\d+) ranks?\)", line)
+        if t and legs and legs[-1][3] is None:
+            legs[-1][3] = int(t.group(1))
+    legs = [leg for leg in legs if leg[3]]
+    steps = sum(u / n for u, _, n, _ in legs)
     if not legs or steps <= 0:
         return None
-    return core_s / steps, legs, steps
+    return sum(r * sec for _, sec, _, r in legs) / steps, len(legs), steps
 
 
 def find_timing(out, log_arg, per_step):
@@ -82,8 +84,8 @@ def find_timing(out, log_arg, per_step):
         t = log_timing(c)
         if t:
             return t[0], "%s (%d leg%s, %.0f steps)" % (c, t[1], "s" * (t[1] != 1), t[2])
-    raise SystemExit("accuracy.py: %s: no timing: none of %s holds a finished leg's banner and "
-                     "'particle updates in ... s' line; save the run's stdout there (or give "
+    raise SystemExit("accuracy.py: %s: no timing: none of %s holds a finished leg's "
+                     "'particle updates in ... s' line and timer table; save the run's stdout there (or give "
                      "--log FILE or --core-seconds-per-step X)" % (out, ", ".join(candidates)))
 
 
