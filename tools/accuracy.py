@@ -9,7 +9,8 @@ rule of the C summary (src/stats.c: the largest standard error over the blocking
 least 8 blocks).  T is converted to core-hours with the run's own timing: ranks x the loop's wall
 time per step, summed over every leg of the run's log (each leg's "N particle updates in S s"
 line, its timer table's rank count and the solvent particle count; a leg still running has no
-such line and is not counted; the 3 digits of those lines make the rate good to 0.5 %), so a
+such line, and its last progress line's mean rate is used instead; the 3 digits of those lines
+make the rate good to 0.5 %), so a
 point's cost is (core-seconds per step) x (steps in its first T kept samples); the discarded
 start is not included (its cost is printed).
 
@@ -44,33 +45,49 @@ MIN_SAMPLES = 16  # the first T: two blocking levels of 8 blocks
 
 
 def log_timing(path):
-    """(core-seconds per step, legs, steps timed) from a run log, or None when it holds no
-    finished leg.  Per leg: steps = particle updates / solvent particles (the banner's count, or
+    """(core-seconds per step, description, steps timed) from a run log, or None when it holds no
+    timing.  A finished leg: steps = particle updates / solvent particles (the banner's count, or
     the self-check's with --quiet), core-seconds = ranks (the timer table's header) x the loop's
-    seconds."""
+    seconds.  A leg still running (a banner and progress lines after the last finished leg): its
+    last progress line's step and mean rate (updates/s over all ranks) with the banner's ranks."""
     try:
         with open(path, errors="replace") as fh:
             text = fh.read()
     except OSError:
         return None
-    particles = None
+    particles = ranks = progress = None
     legs = []  # [updates, seconds, particles, ranks]
     for line in text.splitlines():
+        b = re.match(r"mpcves \S+: .* on (\d+) ranks?,", line)
+        if b:
+            ranks, progress = int(b.group(1)), None
         p = (re.match(r"\s+box \d+ x \d+ cells, .*?(\d+) particles", line)
              or re.match(r"self-check: particles (\d+) ->", line))
         if p:
             particles = int(p.group(1))
+        g = re.match(r"step (\d+)/\d+ .* ([0-9.eE+-]+) updates/s", line)
+        if g:
+            progress = (int(g.group(1)), float(g.group(2)))
         u = re.match(r"([0-9.eE+-]+) particle updates in ([0-9.eE+-]+) s", line)
         if u and particles:
             legs.append([float(u.group(1)), float(u.group(2)), particles, None])
+            progress = None
         t = re.match(r"timers \((\d+) ranks?\)", line)
         if t and legs and legs[-1][3] is None:
             legs[-1][3] = int(t.group(1))
     legs = [leg for leg in legs if leg[3]]
     steps = sum(u / n for u, _, n, _ in legs)
-    if not legs or steps <= 0:
+    core_s = sum(r * sec for _, sec, _, r in legs)
+    what = "%d leg%s" % (len(legs), "s" * (len(legs) != 1))
+    if progress and ranks and particles and progress[1] > 0:
+        run_steps = max(progress[0] - steps, 0.0)  # this leg's, if the legs ran back to back
+        core_s += ranks * particles * run_steps / progress[1]
+        steps += run_steps
+        what = what + " and the running one's" if legs else "the running leg's"
+        what += " progress lines"
+    if steps <= 0:
         return None
-    return sum(r * sec for _, sec, _, r in legs) / steps, len(legs), steps
+    return core_s / steps, what, steps
 
 
 def find_timing(out, log_arg, per_step):
@@ -83,10 +100,11 @@ def find_timing(out, log_arg, per_step):
     for c in candidates:
         t = log_timing(c)
         if t:
-            return t[0], "%s (%d leg%s, %.0f steps)" % (c, t[1], "s" * (t[1] != 1), t[2])
+            return t[0], "%s (%s, %.0f steps)" % (c, t[1], t[2])
     raise SystemExit("accuracy.py: %s: no timing: none of %s holds a finished leg's "
-                     "'particle updates in ... s' line and timer table; save the run's stdout there (or give "
-                     "--log FILE or --core-seconds-per-step X)" % (out, ", ".join(candidates)))
+                     "'particle updates in ... s' line and timer table or a progress line; save "
+                     "the run's stdout there (or give --log FILE or --core-seconds-per-step X)"
+                     % (out, ", ".join(candidates)))
 
 
 def prefixes(n):
