@@ -174,6 +174,15 @@ elif grep -q Traceback accuracy-nolog.txt || ! grep -q 'no timing' accuracy-nolo
 else
     pass
 fi
+# Of several inputs, an unusable one is skipped with its line and the others drawn.
+if "${launch[@]}" "$tools/accuracy.py" sol.h5 ves.h5 --log sol.run.txt --log ves.run.txt \
+    -o "$work/acc/skip.png" > accuracy-skip.txt 2>&1 && [ -s "$work/acc/skip.png" ] \
+    && grep -q '^skipped: .*sol.h5 has no vesicle' accuracy-skip.txt \
+    && grep -q '^ves.h5: lambda = 1' accuracy-skip.txt; then
+    pass
+else
+    fail "accuracy.py with one unusable input of two" accuracy-skip.txt
+fi
 if "${launch[@]}" "$tools/accuracy.py" sol.h5 --log sol.run.txt -o "$work/acc/sol.png" \
     > accuracy-sol.txt 2>&1; then
     fail "accuracy.py accepted a file without a vesicle" accuracy-sol.txt

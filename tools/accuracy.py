@@ -16,7 +16,9 @@ start is not included (its cost is printed).
 
 The log is found as --log FILE (once per input, in order), else run.log beside OUT.h5 (what
 `mpcves sweep` and `mpcves ensemble` write), else OUT.log (OUT.h5's stem); --core-seconds-per-step
-X overrides all of them.  A run without timing stops with one line saying what to give.
+X overrides all of them.  A run without timing stops with one line saying what to give; of several
+inputs, one that cannot be used (not written yet, too few samples, no timing) is skipped with that
+line.
 
 The figure (the path given by -o, a .png) is log-log: the error against core-hours, one colour per
 run, the stresslet as circles, the wall stress as squares, each with its 1/sqrt(T) line through
@@ -166,8 +168,16 @@ def main():
     if a.log and len(a.log) != len(a.files):
         raise SystemExit("accuracy.py: %d --log for %d inputs; give one per input, in order"
                          % (len(a.log), len(a.files)))
-    runs = [analyse(f, a.log[i] if a.log else None, a.core_seconds_per_step, a.discard)
-            for i, f in enumerate(a.files)]
+    runs = []
+    for i, f in enumerate(a.files):
+        try:
+            runs.append(analyse(f, a.log[i] if a.log else None, a.core_seconds_per_step, a.discard))
+        except (SystemExit, KeyError) as e:  # an unusable point of a sweep (not started, too short)
+            if len(a.files) == 1:
+                raise
+            print("skipped: %s" % (e.args[0] if e.args else e), file=sys.stderr)
+    if not runs:
+        raise SystemExit("accuracy.py: none of the %d inputs could be used" % len(a.files))
 
     for r in runs:
         print("%s: lambda = %g, %d rank(s), %.4g core-s per step from %s; the discarded start "
