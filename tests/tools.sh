@@ -201,5 +201,12 @@ for t in timeseries blocking shape profile sweep fields accuracy; do
     fi
 done
 
+# tools/study (the accuracy-cost study: minutes of runs, not run here) answers --help.
+if "${launch[@]}" "$tools/study" --help > help.txt 2>&1 && grep -q usage help.txt; then
+    pass
+else
+    fail "study --help" help.txt
+fi
+
 echo "tools: $passes passed, $fails failed"
 [ "$fails" -eq 0 ]
