@@ -146,14 +146,67 @@ else
     pass
 fi
 
+# accuracy.py: the figure at the path given and a row per T for both estimators, timed from the
+# run's own stdout; without a log it stops with one line naming what to give; no vesicle, one line.
+if "${launch[@]}" "$tools/accuracy.py" ves.h5 --log ves.run.txt --target 0.1 \
+    -o "$work/acc/accuracy.png" > accuracy.txt 2>&1 && [ -s "$work/acc/accuracy.png" ] \
+    && grep -q '^  stresslet  ' accuracy.txt && grep -q '^  wall stress  ' accuracy.txt \
+    && grep -q 'core-s per step from ves.run.txt (1 leg' accuracy.txt && ! grep -q Traceback accuracy.txt
+then
+    pass
+else
+    fail "accuracy.py on the vesicle run" accuracy.txt
+fi
+# A log of two legs (a restarted run, as a sweep point's run.log) counts both, at the same rate.
+cat ves.run.txt ves.run.txt > two-legs.txt
+rate() { sed -n 's/.* \([0-9.e+-]*\) core-s per step from .*/\1/p' "$1" | head -n 1; }
+if "${launch[@]}" "$tools/accuracy.py" ves.h5 --log two-legs.txt -o "$work/acc/two.png" \
+    > accuracy-two.txt 2>&1 && grep -q 'from two-legs.txt (2 legs' accuracy-two.txt \
+    && [ -n "$(rate accuracy.txt)" ] && [ "$(rate accuracy.txt)" = "$(rate accuracy-two.txt)" ]; then
+    pass
+else
+    fail "accuracy.py on a two-leg log: not 2 legs at the one-leg rate" accuracy-two.txt
+fi
+if "${launch[@]}" "$tools/accuracy.py" ves.h5 -o "$work/acc/none.png" > accuracy-nolog.txt 2>&1; then
+    fail "accuracy.py ran without a log" accuracy-nolog.txt
+elif grep -q Traceback accuracy-nolog.txt || ! grep -q 'no timing' accuracy-nolog.txt; then
+    fail "accuracy.py without a log: no clear message" accuracy-nolog.txt
+else
+    pass
+fi
+# Of several inputs, an unusable one is skipped with its line and the others drawn.
+if "${launch[@]}" "$tools/accuracy.py" sol.h5 ves.h5 --log sol.run.txt --log ves.run.txt \
+    -o "$work/acc/skip.png" > accuracy-skip.txt 2>&1 && [ -s "$work/acc/skip.png" ] \
+    && grep -q '^skipped: .*sol.h5 has no vesicle' accuracy-skip.txt \
+    && grep -q '^ves.h5: lambda = 1' accuracy-skip.txt; then
+    pass
+else
+    fail "accuracy.py with one unusable input of two" accuracy-skip.txt
+fi
+if "${launch[@]}" "$tools/accuracy.py" sol.h5 --log sol.run.txt -o "$work/acc/sol.png" \
+    > accuracy-sol.txt 2>&1; then
+    fail "accuracy.py accepted a file without a vesicle" accuracy-sol.txt
+elif grep -q Traceback accuracy-sol.txt || ! grep -q 'has no vesicle' accuracy-sol.txt; then
+    fail "accuracy.py on a file without a vesicle: no clear message" accuracy-sol.txt
+else
+    pass
+fi
+
 # Every tool answers --help.
-for t in timeseries blocking shape profile sweep fields; do
+for t in timeseries blocking shape profile sweep fields accuracy; do
     if "${launch[@]}" "$tools/$t.py" --help > help.txt 2>&1 && grep -q usage help.txt; then
         pass
     else
         fail "$t.py --help" help.txt
     fi
 done
+
+# tools/study (the accuracy-cost study: minutes of runs, not run here) answers --help.
+if "${launch[@]}" "$tools/study" --help > help.txt 2>&1 && grep -q usage help.txt; then
+    pass
+else
+    fail "study --help" help.txt
+fi
 
 echo "tools: $passes passed, $fails failed"
 [ "$fails" -eq 0 ]
