@@ -11,9 +11,11 @@
  * one rank, where no stage waits for another rank. The owner's narrower slab (domain.c) spreads the serial membrane over the ranks; where
  * the owner's membrane alone exceeds a rank's share, the prediction is optimistic and plan says so.
  *
+ * c_solvent is measured for each collision rule (the SRD collision costs less than half of AT+a's).
+ *
  * Error models (T the run's length after run.discard):
- *   eta:      the Green-Kubo bound of a T-long mean of the wall stress of the channel (area V),
- *             Var = 2 eta kT / (V T), divided by the shear rate;
+ *   eta:      WALL_NOISE times the Green-Kubo bound of a T-long mean of the wall stress of the
+ *             channel (area V), Var = 2 eta kT / (V T), divided by the shear rate;
  *   eta_I (wall stress): that error over eta_out phi;
  *   eta_I (stresslet), Theta, A: err = rate / sqrt(T / tau_c), the rates measured on shipped
  *             scenes (RATES below names the run each comes from).
@@ -42,15 +44,30 @@ static const struct {
     {"asphericity", "input/paper_S0.80_k6.58.ini, 45.2 tau_c: 0.0008", 0.0008 * 6.723},
 };
 
+/* The measured block error of the wall-stress eta over its Green-Kubo bound: 1.4-1.9 in the
+ * study's 10- and 16-cell channels (docs/accuracy.md, e), 2.3 in the paper channel's 45 tau_c run;
+ * the wall stress also carries the slow modes of the walls' momentum exchange. */
+#define WALL_NOISE 2.0
+
+/* The collision rules in mpc_collision_rule order: the bench scene's key and the calibration's. */
+static const struct {
+    const char *rule, *key;
+} RULES[] = {{"at+a", "solvent_ns_per_particle_step"},
+             {"at-a", "solvent_ns_per_particle_step_at-a"},
+             {"srd", "solvent_ns_per_particle_step_srd"}};
+#define NRULES (int)(sizeof RULES / sizeof RULES[0])
+
 typedef struct {
-    double solvent_ns, bead_ns, couple_ns; /* per particle step, bead substep, bead step */
+    double solvent_ns[NRULES];   /* per particle step, for each collision rule (0: not measured) */
+    double bead_ns, couple_ns;   /* per bead substep, per bead step */
     int ranks;
     char when[64], host[64];
 } calibration;
 
+/* the paper channel; %s: the collision rule */
 static const char BENCH_SOLVENT[] =
-    "[box]\ncells_x = 144\ncells_y = 44\n[solvent]\ndensity = 10\ndt = 0.016\n[walls]\n"
-    "velocity = 0.3\n[run]\nsteps = 600\nsample_every = 100\noutput = none\n";
+    "[box]\ncells_x = 144\ncells_y = 44\n[solvent]\ndensity = 10\ndt = 0.016\ncollision = %s\n"
+    "[walls]\nvelocity = 0.3\n[run]\nsteps = 600\nsample_every = 100\noutput = none\n";
 static const char BENCH_VESICLE[] =
     "[box]\ncells_x = 32\ncells_y = 16\n[solvent]\ndensity = 10\ndt = 0.015\n[vesicle]\n"
     "radius = 3\nbeads = 96\nsubsteps = 16\narea_stiffness = 0.05\n[run]\nsteps = 1500\n"
@@ -86,7 +103,16 @@ static double solvent_seconds(const mpc_results *r)
 int plan_bench(const mpc_comm *c, const char *path)
 {
     double t0 = comm_time();
-    mpc_results sol = bench_one(c, "bench: solvent", BENCH_SOLVENT);
+    calibration cal = {.ranks = c->size};
+    for (int k = 0; k < NRULES; k++) {
+        char text[sizeof BENCH_SOLVENT + 16], name[64];
+        snprintf(text, sizeof text, BENCH_SOLVENT, RULES[k].rule);
+        snprintf(name, sizeof name, "bench: solvent, %s", RULES[k].rule);
+        mpc_results sol = bench_one(c, name, text);
+        /* per core: a rank holds particles_start / size particles */
+        double per_rank = (double)sol.particles_start / c->size;
+        cal.solvent_ns[k] = 1e9 * solvent_seconds(&sol) / (per_rank * (double)sol.step);
+    }
     mpc_results ves, paper;
     if (c->rank == 0) {
         mpc_comm self = comm_self();
@@ -95,10 +121,6 @@ int plan_bench(const mpc_comm *c, const char *path)
     }
     comm_bcast(c, &paper, sizeof paper, 0);
     comm_bcast(c, &ves, sizeof ves, 0);
-    /* per core: a rank holds particles_start / size particles */
-    double per_rank = (double)sol.particles_start / c->size;
-    calibration cal = {.ranks = c->size};
-    cal.solvent_ns = 1e9 * solvent_seconds(&sol) / (per_rank * (double)sol.step);
     cal.bead_ns = 1e9 * paper.stage_seconds[TIMER_MEMBRANE] / (96.0 * 16.0 * paper.step);
     double couple = ves.stage_seconds[TIMER_COUPLE] + ves.stage_seconds[TIMER_MEMBRANE];
     cal.couple_ns = fmax(0.0, 1e9 * couple / (96.0 * ves.step) - 16.0 * cal.bead_ns);
@@ -117,13 +139,15 @@ int plan_bench(const mpc_comm *c, const char *path)
     fprintf(f, "# mpcves calibration (calibrate on an idle node: the costs are wall-clock times)\n");
     fprintf(f, "# written by mpcves bench on %s, %s, %d rank%s (%.0f s)\n",
             cal.host, cal.when, c->size, c->size > 1 ? "s" : "", comm_time() - t0);
-    fprintf(f, "solvent_ns_per_particle_step = %.6g\nmembrane_ns_per_bead_substep = %.6g\n"
-               "couple_ns_per_bead_step = %.6g\nranks = %d\nwhen = %s\nhost = %s\n",
-            cal.solvent_ns, cal.bead_ns, cal.couple_ns, cal.ranks, cal.when, cal.host);
+    for (int k = 0; k < NRULES; k++)
+        fprintf(f, "%s = %.6g\n", RULES[k].key, cal.solvent_ns[k]);
+    fprintf(f, "membrane_ns_per_bead_substep = %.6g\ncouple_ns_per_bead_step = %.6g\nranks = %d\n"
+               "when = %s\nhost = %s\n", cal.bead_ns, cal.couple_ns, cal.ranks, cal.when, cal.host);
     fclose(f);
-    printf("calibration written to %s: solvent %.4g ns per particle step, membrane %.4g ns per "
-           "bead substep, couple %.4g ns per bead step (%d rank%s)\n",
-           path, cal.solvent_ns, cal.bead_ns, cal.couple_ns, c->size, c->size > 1 ? "s" : "");
+    printf("calibration written to %s: solvent %.4g ns per particle step (at-a %.4g, srd %.4g), "
+           "membrane %.4g ns per bead substep, couple %.4g ns per bead step (%d rank%s)\n",
+           path, cal.solvent_ns[0], cal.solvent_ns[1], cal.solvent_ns[2], cal.bead_ns,
+           cal.couple_ns, c->size, c->size > 1 ? "s" : "");
     return 0;
 }
 
@@ -142,9 +166,15 @@ static int read_calibration(const char *path, calibration *cal)
             continue;
         *eq = '\0';
         const char *v = eq + 3;
-        if (!strcmp(line, "solvent_ns_per_particle_step"))
-            found += sscanf(v, "%lf", &cal->solvent_ns) == 1;
-        else if (!strcmp(line, "membrane_ns_per_bead_substep"))
+        int rule = -1;
+        for (int k = 0; k < NRULES; k++)
+            if (!strcmp(line, RULES[k].key))
+                rule = k;
+        if (rule >= 0) {
+            if (sscanf(v, "%lf", &cal->solvent_ns[rule]) != 1)
+                cal->solvent_ns[rule] = 0;
+            found += rule == 0;
+        } else if (!strcmp(line, "membrane_ns_per_bead_substep"))
             found += sscanf(v, "%lf", &cal->bead_ns) == 1;
         else if (!strcmp(line, "couple_ns_per_bead_step"))
             found += sscanf(v, "%lf", &cal->couple_ns) == 1;
@@ -156,7 +186,7 @@ static int read_calibration(const char *path, calibration *cal)
             snprintf(cal->host, sizeof cal->host, "%s", v);
     }
     fclose(f);
-    return found == 4 && cal->solvent_ns > 0 ? 0 : -1;
+    return found == 4 && cal->solvent_ns[0] > 0 ? 0 : -1;
 }
 
 static double rate_of(const char *name)
@@ -233,10 +263,14 @@ int plan_print(const mpc_comm *c, const mpc_scene *sc, int ranks, int ntargets,
     }
     double beads = sc->has_vesicle ? sc->beads : 0, substeps = sc->has_vesicle ? sc->substeps : 0;
     double owner = 1e-9 * beads * (substeps * cal.bead_ns + cal.couple_ns);
-    double tstep = (1e-9 * particles * cal.solvent_ns) / ranks + owner / ranks;
-    printf("  cost model from %s (%s, %s, %d rank%s): %.4g ns per particle step, %.4g ns per bead "
-           "substep\n", calibration_path, cal.host, cal.when, cal.ranks, cal.ranks > 1 ? "s" : "",
-           cal.solvent_ns, cal.bead_ns);
+    int rule = sc->collision >= 0 && sc->collision < NRULES ? sc->collision : 0;
+    double solvent_ns = cal.solvent_ns[rule] > 0 ? cal.solvent_ns[rule] : cal.solvent_ns[0];
+    double tstep = (1e-9 * particles * solvent_ns) / ranks + owner / ranks;
+    printf("  cost model from %s (%s, %s, %d rank%s): %.4g ns per particle step (%s%s), %.4g ns "
+           "per bead substep\n", calibration_path, cal.host, cal.when, cal.ranks,
+           cal.ranks > 1 ? "s" : "", solvent_ns, RULES[rule].rule,
+           cal.solvent_ns[rule] > 0 ? "" : ": not in the calibration, at+a's cost; rerun bench",
+           cal.bead_ns);
     if (ranks > 1 && owner > tstep)
         printf("  note: the owner's membrane alone (%.3g ms per step) exceeds a rank's share; the "
                "times below are optimistic: use fewer ranks\n", 1e3 * owner);
@@ -252,8 +286,8 @@ int plan_print(const mpc_comm *c, const mpc_scene *sc, int ranks, int ntargets,
            sc->has_vesicle ? "" : "");
     if (d->gamma_dot != 0) {
         double eta = sc->has_vesicle ? d->eta_out : d->eta_formula;
-        double err_eta = sqrt(2 * eta * sc->kT / (area * T)) / fabs(d->gamma_dot);
-        predict("eta (Green-Kubo bound)", "viscosity", err_eta, T, tstep, sc->dt, ranks, ntargets,
+        double err_eta = WALL_NOISE * sqrt(2 * eta * sc->kT / (area * T)) / fabs(d->gamma_dot);
+        predict("eta (2 x Green-Kubo bound)", "viscosity", err_eta, T, tstep, sc->dt, ranks, ntargets,
                 targets);
         if (sc->has_vesicle)
             predict("<eta_I> (wall stress)", "eta_intrinsic", err_eta / (d->eta_out * d->phi), T,

@@ -62,5 +62,17 @@ if grep -q "predicted: 2.33 ms per step" out.txt && grep -q "target +- 0.01: abo
 else
     bad "calibrated plan"; cat out.txt | head -20
 fi
+# the collision rule's own solvent cost; a calibration without it falls back to at+a's, and says so
+printf 'solvent_ns_per_particle_step_srd = 20\n' >> cal.ini
+timeout 60 "$mpcves" plan "$src/input/demo.ini" --calibration cal.ini > srd0.txt 2>&1
+timeout 60 "$mpcves" plan "$src/input/demo.ini" --set solvent.collision=srd --calibration cal.ini > srd.txt 2>&1
+grep -v srd cal.ini > cal_old.ini
+timeout 60 "$mpcves" plan "$src/input/demo.ini" --set solvent.collision=srd --calibration cal_old.ini > srd_old.txt 2>&1
+if grep -q "60 ns per particle step (at+a)" srd0.txt && grep -q "20 ns per particle step (srd)" srd.txt &&
+   grep -q "60 ns per particle step (srd: not in the calibration, at+a's cost; rerun bench)" srd_old.txt; then
+    ok "the solvent cost of the scene's collision rule (srd 20 ns against at+a 60 ns)"
+else
+    bad "per-rule solvent cost"; cat srd0.txt srd.txt srd_old.txt | grep cost
+fi
 [ $fails -eq 0 ] && echo "plan: all passed" || echo "plan: $fails failed"
 [ $fails -eq 0 ]
