@@ -5,11 +5,11 @@
  * however the membrane fluctuates. What a real bug does: a wrong sign of a whole term or of the
  * contour orientation leaves <S_xy> = 0 here (each term is odd under the reflection; those bugs are
  * caught under shear, tests/eta_agreement.sh), but any leak of an even quantity into S_xy gives a
- * systematic offset: a diagonal component (x F_x or y F_y: the ring's tension virial, -Sum r.F/2
- * ~ +40 here; m v_x^2: -(N_p - 1) kT = -95), a non-symmetric index mix-up, positions taken about
- * the box origin while a force with a net sum enters, or the kinetic term taken in the lab frame
- * with a drifting ring. Checked once by hand: with y F_y in place of y F_x in src/stresslet.c this
- * test gives <S_xy> = OFFSET_MEASURED (about 25 error bars) and fails.
+ * systematic offset: a diagonal component (x F_x or y F_y: a quarter of the ring's tension virial
+ * -Sum r.F, about +12 here; m v_x^2: -(N_p - 1) kT = -95), a non-symmetric index mix-up, positions
+ * taken about the box origin while a force with a net sum enters, or the kinetic term taken in the
+ * lab frame with a drifting ring. Checked once by hand: with y F_y in place of y F_x in
+ * src/stresslet.c this test gives <S_xy> = 11.8 +- 2.4 (+4.9 error bars) and fails.
  *
  * The scene is the channel of tests/eta_agreement.sh (14 x 10, dt = 0.008) with its ring (R0 = 3,
  * 96 beads) nearly circular (S* = 0.99) at lambda = 4, so that the contour term is in (weight
