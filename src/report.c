@@ -133,15 +133,18 @@ void report_summary(const mpc_sim *s, const mpc_results *r)
                r->eta_poiseuille, r->eta_poiseuille_err, c, sc->derived.eta_formula,
                100 * (r->eta_poiseuille / sc->derived.eta_formula - 1));
     }
-    if (sc->has_vesicle) {
+    if (sc->has_vesicle && sc->derived.gamma_dot == 0)
+        printf("  <eta_I>: not defined without shear (both estimators divide by the shear rate)\n");
+    if (sc->has_vesicle && sc->derived.gamma_dot != 0) {
         eta_intrinsic_line("wall stress", r->eta_intrinsic, r->eta_intrinsic_err,
                            obs_stat(&s->obs, OBS_ETA_INTRINSIC, 0).err, &cost);
         eta_intrinsic_line("stresslet", r->eta_intrinsic_s, r->eta_intrinsic_s_err,
                            obs_stat(&s->obs, OBS_ETA_INTRINSIC_STRESSLET, 0).err, &cost);
+    }
+    if (sc->has_vesicle)
         printf("  vesicle: eta_out %.5g from the %s; bond variance kT/k_s = %.3g; %lld scattering "
                "events\n", sc->derived.eta_out, eta_out_source(sc),
                sc->kT * sc->derived.r0 * sc->derived.r0 / sc->bond_stiffness, r->scatter_events);
-    }
     printf("self-check: particles %lld -> %lld (%s); momentum balance residual %.2e sqrt(N kT) (%s)",
            r->particles_start, r->particles_end,
            r->particles_start == r->particles_end ? "ok" : "LOST", r->momentum_residual,

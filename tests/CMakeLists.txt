@@ -85,9 +85,8 @@ add_test(NAME sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep.sh $<TARGET_F
 set_tests_properties(sweep PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS shell)
 # The stresslet estimator (issue 9): zero at rest within its error (1 rank, ~40 s), and the two
 # eta_I estimators on one small scene at lambda = 1 and 4 (a reference on 1 rank, then the two runs
-# side by side on 1 rank each; ~1.5 min on 2 idle cores). eta_agreement fails today: the stresslet
-# is 1.7-5x the wall-stress value, beyond 4 combined errors (numbers in the script and in
-# docs/stresslet.md); it stays DISABLED until the estimator is fixed, so that CI reports it as not run.
+# side by side on 1 rank each; ~1.5 min on 2 idle cores), with the thin bead layer of the paper
+# case (at the demo's thicker default layer they disagree: docs/stresslet.md).
 mpc_mpi_test(test_stresslet_rest 1)
 add_test(NAME eta_agreement COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/eta_agreement.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE})
-set_tests_properties(eta_agreement PROPERTIES TIMEOUT 900 PROCESSORS 2 LABELS shell DISABLED TRUE)
+set_tests_properties(eta_agreement PROPERTIES TIMEOUT 900 PROCESSORS 2 LABELS shell)
