@@ -10,6 +10,13 @@ void bead_grid_destroy(mpc_bead_grid *g)
 {
     free(g->start);
     free(g->order);
+    free(g->bin);
+    free(g->ex);
+    free(g->ey);
+    free(g->l2);
+    free(g->nx_);
+    free(g->ny_);
+    free(g->seen);
     memset(g, 0, sizeof *g);
 }
 
@@ -21,12 +28,14 @@ void bead_grid_build(mpc_bead_grid *g, const mpc_membrane *m, double rv, double 
 void bead_grid_build_margin(mpc_bead_grid *g, const mpc_membrane *m, double rv, double margin,
                             double lx)
 {
+    /* plain comparisons: fmin/fmax are library calls at -O3 (the beads are finite) */
     double xmin = m->x[0], xmax = xmin, ymin = m->y[0], ymax = ymin;
     for (int i = 1; i < m->n; i++) {
-        xmin = fmin(xmin, m->x[i]);
-        xmax = fmax(xmax, m->x[i]);
-        ymin = fmin(ymin, m->y[i]);
-        ymax = fmax(ymax, m->y[i]);
+        double x = m->x[i], y = m->y[i];
+        xmin = x < xmin ? x : xmin;
+        xmax = x > xmax ? x : xmax;
+        ymin = y < ymin ? y : ymin;
+        ymax = y > ymax ? y : ymax;
     }
     g->rv = rv;
     g->lx = lx;
@@ -40,24 +49,42 @@ void bead_grid_build_margin(mpc_bead_grid *g, const mpc_membrane *m, double rv, 
         g->bins_capacity = nbins + 1 + nbins / 4;
         g->start = mpc_realloc(g->start, g->bins_capacity * sizeof *g->start);
     }
-    if (m->n > g->beads_capacity) {
-        g->beads_capacity = m->n;
-        g->order = mpc_realloc(g->order, (size_t)m->n * sizeof *g->order);
+    const int n = m->n;
+    if (n > g->beads_capacity) {
+        g->beads_capacity = n;
+        g->order = mpc_realloc(g->order, (size_t)n * sizeof *g->order);
+        g->bin = mpc_realloc(g->bin, (size_t)n * sizeof *g->bin);
+        double **arrays[] = {&g->ex, &g->ey, &g->l2, &g->nx_, &g->ny_};
+        for (size_t k = 0; k < sizeof arrays / sizeof arrays[0]; k++)
+            *arrays[k] = mpc_realloc(*arrays[k], (size_t)n * sizeof(double));
+        g->seen = mpc_realloc(g->seen, (size_t)n * sizeof *g->seen);
+        memset(g->seen, 0, (size_t)n * sizeof *g->seen);
+        g->stamp = 0;
     }
     memset(g->start, 0, (nbins + 1) * sizeof *g->start);
-    for (int i = 0; i < m->n; i++) {
+    for (int i = 0; i < n; i++) {
         int bx = (int)((m->x[i] - g->x0) / g->h), by = (int)((m->y[i] - g->y0) / g->h);
-        g->start[(size_t)bx * g->ny + by + 1]++;
+        g->bin[i] = bx * g->ny + by;
+        g->start[g->bin[i] + 1]++;
     }
     for (size_t b = 0; b < nbins; b++)
         g->start[b + 1] += g->start[b];
-    for (int i = 0; i < m->n; i++) {
-        int bx = (int)((m->x[i] - g->x0) / g->h), by = (int)((m->y[i] - g->y0) / g->h);
-        g->order[g->start[(size_t)bx * g->ny + by]++] = i;
-    }
+    for (int i = 0; i < n; i++)
+        g->order[g->start[g->bin[i]]++] = i;
     for (size_t b = nbins; b > 0; b--)
         g->start[b] = g->start[b - 1];
     g->start[0] = 0;
+    /* the bonds: the same expressions try_bond used per query, once per build */
+    for (int b = 0; b < n; b++) {
+        int c = b + 1 < n ? b + 1 : 0;
+        double ex = m->x[c] - m->x[b], ey = m->y[c] - m->y[b], l2 = ex * ex + ey * ey;
+        double l = sqrt(l2);
+        g->ex[b] = ex;
+        g->ey[b] = ey;
+        g->l2[b] = l2;
+        g->nx_[b] = ey / l; /* outward for a counter-clockwise ring */
+        g->ny_[b] = -ex / l;
+    }
 }
 
 double bead_grid_image(const mpc_bead_grid *g, double x)
@@ -225,12 +252,14 @@ size_t couple_scatter(mpc_solvent *s, mpc_membrane *m, const mpc_bead_grid *g, d
 
 /* Bond b -> b + 1 (mod n) against the point (x, y): fills h if it is nearer than h->dist2 (or as
  * near, through the same vertex, with the point further off the bond's line). */
-static void try_bond(const mpc_membrane *m, int b, double x, double y, mpc_bond_hit *h)
+static inline void try_bond(const mpc_bead_grid *g, const mpc_membrane *m, int b, double x,
+                            double y, mpc_bond_hit *h)
 {
-    int c = b + 1 < m->n ? b + 1 : 0;
-    double ex = m->x[c] - m->x[b], ey = m->y[c] - m->y[b], l2 = ex * ex + ey * ey;
+    double l2 = g->l2[b];
     if (!(l2 > 0))
         return;
+    int c = b + 1 < m->n ? b + 1 : 0;
+    double ex = g->ex[b], ey = g->ey[b];
     double px = x - m->x[b], py = y - m->y[b];
     double t = (px * ex + py * ey) / l2, d2;
     if (t <= 0)
@@ -242,7 +271,9 @@ static void try_bond(const mpc_membrane *m, int b, double x, double y, mpc_bond_
         double cross = px * ey - py * ex; /* = l * (signed distance to the line) */
         d2 = cross * cross / l2;
     }
-    double l = sqrt(l2), nx = ey / l, ny = -ex / l; /* outward for a counter-clockwise ring */
+    if (d2 > h->dist2)
+        return;
+    double nx = g->nx_[b], ny = g->ny_[b];
     double d = px * nx + py * ny;
     if (d2 < h->dist2 || (h->j >= 0 && d2 == h->dist2 && fabs(d) > fabs(h->d))) {
         h->j = b;
@@ -255,7 +286,7 @@ static void try_bond(const mpc_membrane *m, int b, double x, double y, mpc_bond_
     }
 }
 
-int bead_grid_nearest_bond(const mpc_bead_grid *g, const mpc_membrane *m, double x, double y,
+int bead_grid_nearest_bond(mpc_bead_grid *g, const mpc_membrane *m, double x, double y,
                            double reach, mpc_bond_hit *h)
 {
     h->j = -1;
@@ -263,6 +294,14 @@ int bead_grid_nearest_bond(const mpc_bead_grid *g, const mpc_membrane *m, double
     double fx = (x - g->x0) / g->h, fy = (y - g->y0) / g->h;
     if (fx < 0 || fy < 0 || fx >= g->nx || fy >= g->ny)
         return -1;
+    /* A bond met again (from its other bead) cannot change the result: only a strictly better
+     * bond replaces the best, so each bond is tried once, at its first meeting, as before. */
+    if (++g->stamp == 0) {
+        memset(g->seen, 0, (size_t)g->beads_capacity * sizeof *g->seen);
+        g->stamp = 1;
+    }
+    const unsigned stamp = g->stamp;
+    unsigned *seen = g->seen;
     int bx = (int)fx, by = (int)fy, n = m->n;
     for (int ix = bx - 1; ix <= bx + 1; ix++) {
         if (ix < 0 || ix >= g->nx)
@@ -272,9 +311,15 @@ int bead_grid_nearest_bond(const mpc_bead_grid *g, const mpc_membrane *m, double
                 continue;
             size_t b = (size_t)ix * g->ny + iy;
             for (int q = g->start[b]; q < g->start[b + 1]; q++) {
-                int j = g->order[q];
-                try_bond(m, j ? j - 1 : n - 1, x, y, h);
-                try_bond(m, j, x, y, h);
+                int j = g->order[q], a = j ? j - 1 : n - 1;
+                if (seen[a] != stamp) {
+                    seen[a] = stamp;
+                    try_bond(g, m, a, x, y, h);
+                }
+                if (seen[j] != stamp) {
+                    seen[j] = stamp;
+                    try_bond(g, m, j, x, y, h);
+                }
             }
         }
     }
@@ -295,7 +340,7 @@ static int may_move_to(const mpc_couple_bounds *bd, double x, double y)
     return col >= bd->col0 && col < bd->col0 + bd->ncols;
 }
 
-size_t couple_scatter_normal(mpc_solvent *s, mpc_membrane *m, const mpc_bead_grid *g,
+size_t couple_scatter_normal(mpc_solvent *s, mpc_membrane *m, mpc_bead_grid *g,
                              const mpc_couple_bounds *bd, double *dpx, double *dpy,
                              unsigned char *skip, mpc_couple_counts *counts)
 {

@@ -37,6 +37,12 @@ typedef struct {
     double x0, y0, h; /* lower-left corner of the box and bin side */
     int nx, ny;
     int *start, *order; /* beads by bin (counting sort) */
+    int *bin;           /* scratch: bin of each bead */
+    /* Bond b -> b + 1 (mod n) as the build saw it: edge (ex, ey), its squared length and outward
+     * unit normal, so that the nearest-bond search does no square root; seen[b] == stamp marks the
+     * bonds one search has tried. */
+    double *ex, *ey, *l2, *nx_, *ny_;
+    unsigned *seen, stamp;
     size_t bins_capacity;
     int beads_capacity;
     double rv, lx;
@@ -81,8 +87,9 @@ typedef struct {
     double t, d, nx, ny, dist2;
 } mpc_bond_hit;
 /* Nearest bond within reach (<= 2 r_v minus half the longest bond) of (x, y) (x imaged), or -1. At
- * a vertex (both bonds equally near) the bond whose line the point is further from. */
-int bead_grid_nearest_bond(const mpc_bead_grid *g, const mpc_membrane *m, double x, double y,
+ * a vertex (both bonds equally near) the bond whose line the point is further from. Uses the bond
+ * geometry of the last build (the bead positions must not have moved since). */
+int bead_grid_nearest_bond(mpc_bead_grid *g, const mpc_membrane *m, double x, double y,
                            double reach, mpc_bond_hit *h);
 
 /* The three-body rule on masses m, positions (x, y), velocities (vx, vy) updated in place. */
@@ -109,7 +116,7 @@ typedef struct {
 } mpc_couple_counts;
 
 /* The normal coupling (see above), otherwise as couple_scatter; counts (may be NULL) are added to. */
-size_t couple_scatter_normal(mpc_solvent *s, mpc_membrane *m, const mpc_bead_grid *g,
+size_t couple_scatter_normal(mpc_solvent *s, mpc_membrane *m, mpc_bead_grid *g,
                              const mpc_couple_bounds *bd, double *dpx, double *dpy,
                              unsigned char *skip, mpc_couple_counts *counts);
 
