@@ -38,6 +38,20 @@ void cells_destroy(mpc_cells *c);
 size_t cells_bin(mpc_cells *c, mpc_solvent *s, const mpc_geometry *geo, double sx, double sy,
                  const unsigned char *skip);
 
+/* In two parts, so that a rank can collide most of its cells while the vesicle's owner still works
+ * on the particles near the membrane. cells_bin_deferred bins as cells_bin (no skip) but leaves out,
+ * with the particles outside, those in the cells marked in defer (ncells entries): they follow from
+ * start[ncells] on, and the marked cells are empty. After the collision of the others and with
+ * particles appended to s, cells_bin_tail bins the particles from index first (= start[ncells] of
+ * the first part) into their cells; skip (may be NULL) is indexed from first; every cell not marked
+ * is then empty. Returns the number outside this rank's columns; *misplaced counts the binned
+ * particles that fell into a cell not marked in defer (already collided: 0 unless the marking was
+ * wrong). order[] then holds indices only for the particles from first on. */
+size_t cells_bin_deferred(mpc_cells *c, mpc_solvent *s, const mpc_geometry *geo, double sx,
+                          double sy, const unsigned char *defer);
+size_t cells_bin_tail(mpc_cells *c, mpc_solvent *s, const mpc_geometry *geo, size_t first,
+                      const unsigned char *skip, const unsigned char *defer, size_t *misplaced);
+
 /* Offsets in [0, 1) (to round-off) inside cell `cell` of its n particles at lab positions x, y (the
  * solvent's arrays from start[cell] on, after cells_bin), written to rx, ry. */
 static inline void cells_offsets(const mpc_cells *c, size_t cell, int n, const double *x,

@@ -14,6 +14,7 @@ enum {
     TAG_COUNTS = 0,                        /* + 2 kind + direction */
     TAG_DATA = TAG_COUNTS + 2 * COMM_KIND_COUNT,
     TAG_BEADS = TAG_DATA + 2 * COMM_KIND_COUNT,
+    TAG_HANDOFF,
 };
 
 mpc_comm comm_world(void) { return comm_of(MPI_COMM_WORLD); }
@@ -64,6 +65,11 @@ long long comm_sum_ll_root(const mpc_comm *c, long long v)
 void comm_max_int(const mpc_comm *c, int *values, int n)
 {
     MPI_Allreduce(MPI_IN_PLACE, values, n, MPI_INT, MPI_MAX, c->comm);
+}
+
+void comm_max_double(const mpc_comm *c, double *values, int n)
+{
+    MPI_Allreduce(MPI_IN_PLACE, values, n, MPI_DOUBLE, MPI_MAX, c->comm);
 }
 
 int comm_any(const mpc_comm *c, int flag)
@@ -190,6 +196,50 @@ size_t comm_scatter_doubles(const mpc_comm *c, const double *send, const size_t 
     free(cnt);
     free(displs);
     return (size_t)mine;
+}
+
+void comm_handoff_post(const mpc_comm *c, mpc_handoff *h, const double *send, const size_t *counts)
+{
+    comm_handoff_complete(h);
+    if (c->size - 1 > h->cap) {
+        h->cap = c->size - 1;
+        h->req = mpc_realloc(h->req, (size_t)h->cap * sizeof *h->req);
+    }
+    size_t at = 0;
+    for (int r = 0; r < c->size; r++) {
+        if (r != c->rank) {
+            if (counts[r] > 0x7fffffff)
+                MPC_DIE("a hand-off message of more than 2^31 doubles");
+            MPI_Isend(send + at, (int)counts[r], MPI_DOUBLE, r, TAG_HANDOFF, c->comm, &h->req[h->n++]);
+        }
+        at += counts[r];
+    }
+}
+
+void comm_handoff_complete(mpc_handoff *h)
+{
+    if (h->n)
+        MPI_Waitall(h->n, h->req, MPI_STATUSES_IGNORE);
+    h->n = 0;
+}
+
+size_t comm_handoff_recv(const mpc_comm *c, int root, double **recv, size_t *cap)
+{
+    MPI_Status st;
+    int n = 0;
+    MPI_Probe(root, TAG_HANDOFF, c->comm, &st);
+    MPI_Get_count(&st, MPI_DOUBLE, &n);
+    grow_doubles(recv, cap, (size_t)n);
+    MPI_Recv(*recv, n, MPI_DOUBLE, root, TAG_HANDOFF, c->comm, MPI_STATUS_IGNORE);
+    return (size_t)n;
+}
+
+void comm_handoff_destroy(mpc_handoff *h)
+{
+    comm_handoff_complete(h);
+    free(h->req);
+    h->req = NULL;
+    h->cap = 0;
 }
 
 void comm_neighbour_counts(const mpc_comm *c, mpc_exchange_kind kind, int left, int right,

@@ -42,6 +42,7 @@ void comm_sum_double_root(const mpc_comm *c, const double *in, double *out, int 
 long long comm_sum_ll(const mpc_comm *c, long long v);
 long long comm_sum_ll_root(const mpc_comm *c, long long v); /* meaningful on rank 0 */
 void comm_max_int(const mpc_comm *c, int *values, int n);               /* in place */
+void comm_max_double(const mpc_comm *c, double *values, int n);         /* in place */
 int comm_any(const mpc_comm *c, int flag);                               /* logical or */
 /* min, max and sum of values[0..n) over ranks, on rank 0. */
 void comm_min_max_sum_root(const mpc_comm *c, const double *values, int n, double *mn, double *mx,
@@ -68,6 +69,21 @@ size_t comm_gather_doubles(const mpc_comm *c, const double *send, size_t n, int 
                            size_t *cap);
 size_t comm_scatter_doubles(const mpc_comm *c, const double *send, const size_t *counts, int root,
                             double **recv, size_t *cap);
+
+/* The owner's hand-off without a wait on its side: the root posts one message per other rank and
+ * goes on; each other rank, when it is ready, takes its piece whatever its length. Post (root, not
+ * collective): piece r of send (counts[r] doubles, in rank order; the root's own is not sent) to
+ * rank r; send must stay untouched until complete. Complete (root): waits for the posted sends.
+ * Receive (not the root): blocks for the piece from root, into *recv (grown as needed), and
+ * returns its length. Every post must be matched by one receive on each other rank. */
+typedef struct {
+    MPI_Request *req;
+    int n, cap;
+} mpc_handoff;
+void comm_handoff_post(const mpc_comm *c, mpc_handoff *h, const double *send, const size_t *counts);
+void comm_handoff_complete(mpc_handoff *h);
+size_t comm_handoff_recv(const mpc_comm *c, int root, double **recv, size_t *cap);
+void comm_handoff_destroy(mpc_handoff *h); /* completes what is still posted, then frees */
 
 /* Neighbour exchange. Direction 0 goes to the left neighbour (and arrives from the right one),
  * direction 1 to the right. First two counts of the caller's choosing (particles, say) ... */

@@ -91,10 +91,14 @@ int sim_stages(const mpc_scene *sc, int *ids)
     ids[n++] = TIMER_MIGRATE;
     if (sc->has_vesicle)
         ids[n++] = TIMER_COUPLE;
-    if (sc->has_vesicle && !paper)
-        ids[n++] = TIMER_HANDOFF;
     ids[n++] = TIMER_BIN;
     ids[n++] = TIMER_COLLIDE;
+    if (sc->has_vesicle && !paper) {
+        /* the other ranks collide the cells far from the membrane while the owner works, then
+         * take the beads and the returned particles and collide the rest */
+        ids[n++] = TIMER_HANDOFF;
+        ids[n++] = TIMER_NEAR;
+    }
     ids[n++] = TIMER_OBSERVE;
     if (sc->fields_every > 0 && strcmp(sc->output, "none"))
         ids[n++] = TIMER_FIELDS;
@@ -158,6 +162,9 @@ mpc_sim *sim_create(const mpc_comm *comm, const mpc_scene *sc, const char *scene
             fields_open(&s->fields, &s->comm, sc, &s->dom, s->fields_file, -1);
     }
     s->nstages = sim_stages(sc, s->stages);
+    s->defer_cells = sc->has_vesicle && sc->coupling == MPC_COUPLING_NORMAL && s->rank != s->ves.owner;
+    if (s->defer_cells)
+        s->defer = mpc_malloc(s->cells.ncells);
     if (restart)
         control_restart(s, restart);
     open_output(s, scene_text, noverrides, overrides, restart != NULL);
@@ -186,7 +193,8 @@ static void stage_couple(mpc_sim *s)
     if (s->sc.coupling == MPC_COUPLING_NORMAL) {
         vesicle_couple(&s->ves, &s->sol, &s->dom, s->shift[0], &s->geo, &s->win.dp, &s->skip,
                        &s->skip_capacity, s->step + 1);
-        s->skip_now = s->sc.skip_collision ? s->skip : NULL;
+        /* the other ranks hold no returned particle yet */
+        s->skip_now = s->sc.skip_collision && !s->defer_cells ? s->skip : NULL;
         return;
     }
     if (s->sol.n > s->skip_capacity) {
@@ -232,7 +240,12 @@ static void run_stage(mpc_sim *s, mpc_timer_id id)
     const mpc_scene *sc = &s->sc;
     switch (id) {
     case TIMER_MEMBRANE: vesicle_md(&s->ves, &s->geo, &s->win.dp); break;
-    case TIMER_HANDOFF: vesicle_share(&s->ves); break;
+    case TIMER_HANDOFF:
+        if (sc->coupling == MPC_COUPLING_NORMAL)
+            vesicle_rejoin(&s->ves, &s->sol, &s->skip, &s->skip_capacity);
+        else
+            vesicle_share(&s->ves);
+        break;
     case TIMER_STREAM: stage_stream(s); break;
     case TIMER_MIGRATE:
         s->shift[0] = s->shift[1] = 0;
@@ -244,10 +257,36 @@ static void run_stage(mpc_sim *s, mpc_timer_id id)
         break;
     case TIMER_COUPLE: stage_couple(s); break;
     case TIMER_BIN: {
-        size_t outside = cells_bin(&s->cells, &s->sol, &s->geo, s->shift[0], s->shift[1],
-                                   s->skip_now);
+        size_t outside;
+        if (s->defer_cells) {
+            /* Without the skip a scattered particle joins the collision too, and its flight has no
+             * bound: every cell waits. */
+            if (sc->skip_collision)
+                vesicle_defer_mask(&s->ves, &s->cells, s->shift[0], s->shift[1], sc->wall_velocity,
+                                   s->defer);
+            else
+                memset(s->defer, 1, s->cells.ncells);
+            outside = cells_bin_deferred(&s->cells, &s->sol, &s->geo, s->shift[0], s->shift[1],
+                                         s->defer);
+            s->defer_first = s->cells.start[s->cells.ncells];
+        } else
+            outside = cells_bin(&s->cells, &s->sol, &s->geo, s->shift[0], s->shift[1], s->skip_now);
         if (outside)
             MPC_DIE("%zu particles outside this rank's cells after migration (a bug)", outside);
+        break;
+    }
+    case TIMER_NEAR: {
+        if (!s->defer_cells)
+            break;
+        size_t misplaced = 0, first = s->defer_first;
+        size_t outside = cells_bin_tail(&s->cells, &s->sol, &s->geo, first,
+                                        sc->skip_collision ? s->skip + first : NULL, s->defer,
+                                        &misplaced);
+        if (outside || misplaced)
+            MPC_DIE("%zu returned particles outside this rank's cells, %zu in cells already collided "
+                    "(a bug)", outside, misplaced);
+        collide_solvent(&s->sol, &s->cells, &s->geo, &s->rule, s->rng.local, &s->scratch,
+                        &s->win.dp, s->step % sc->profile_every == 0 ? &s->win.tsum : NULL);
         break;
     }
     case TIMER_COLLIDE:
@@ -342,6 +381,7 @@ void sim_destroy(mpc_sim **sp)
     if (s->sc.has_vesicle)
         vesicle_destroy(&s->ves);
     free(s->skip);
+    free(s->defer);
     domain_destroy(&s->dom);
     solvent_destroy(&s->sol);
     cells_destroy(&s->cells);

@@ -83,6 +83,11 @@ struct mpc_sim {
     mpc_mode_window mw;
     unsigned char *skip;
     size_t skip_capacity;
+    /* Normal coupling, ranks other than the owner: the cells left for after the owner's return,
+     * and where their particles start (cells_bin_deferred). */
+    int defer_cells;
+    unsigned char *defer;
+    size_t defer_first;
 };
 
 /* setup.c (and setup.h) */

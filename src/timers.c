@@ -1,7 +1,7 @@
 #include "timers.h"
 
 const char *const TIMER_NAMES[TIMER_COUNT] = {"membrane", "handoff", "stream",  "migrate",
-                                              "couple",   "bin",     "collide", "observe",
+                                              "couple",   "bin",     "collide", "near",    "observe",
                                               "fields",   "output",  "checkpoint"};
 
 void timers_report(const mpc_timers *t, const mpc_comm *c, const int *ids, int n, double updates,

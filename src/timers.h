@@ -15,6 +15,7 @@ typedef enum {
     TIMER_COUPLE,     /* solvent-bead scattering */
     TIMER_BIN,
     TIMER_COLLIDE,
+    TIMER_NEAR,       /* the cells near the membrane, binned and collided after the owner's return */
     TIMER_OBSERVE,    /* accumulating and sampling the observables */
     TIMER_FIELDS,
     TIMER_OUTPUT,     /* flushing the output, progress lines */

@@ -81,6 +81,7 @@ void vesicle_destroy(mpc_vesicle *v)
     free(v->near_skip);
     free(v->pick_mask);
     if (v->coupling == MPC_COUPLING_NORMAL) {
+        comm_handoff_destroy(&v->handoff);
         solvent_destroy(&v->near);
         bead_grid_destroy(&v->pick_grid);
     }
@@ -203,13 +204,23 @@ void vesicle_pick(mpc_vesicle *v, mpc_solvent *s)
         v->pick_mask = mpc_realloc(v->pick_mask, v->pick_mask_cap);
     }
     bead_grid_mark(g, m, slow, v->pick_mask);
+    v->pick_base = base;
+    v->pick_vmax = 0;
     const double ylo = g->y0, yhi = g->y0 + g->ny * g->h;
+    /* The box's x-range as an offset from its left edge imaged into the lab frame: a particle
+     * clearly beyond it (by more than round-off) is left without the exact imaging. */
+    const double width = g->nx * g->h, bx0 = g->x0 - v->lx * floor(g->x0 / v->lx);
+    const double slack = 1e-9 * v->lx, xcut = width < v->lx - 2 * slack ? width + slack : INFINITY;
     v->npick = 0;
     for (size_t i = s->n; i-- > 0;) {
         double y = s->y[i], vx = s->vx[i], vy = s->vy[i];
         if (fabs(vx) + fabs(vy) <= v->vcap) { /* >= |v| */
             if (y < ylo || y >= yhi)
                 continue; /* most particles: above or below the membrane */
+            double dx = s->x[i] - bx0;
+            dx += dx < 0 ? v->lx : 0;
+            if (dx > xcut && dx < v->lx - slack)
+                continue; /* beside it */
             long b = bead_grid_bin(g, s->x[i], y);
             if (b < 0 || !v->pick_mask[b])
                 continue;
@@ -227,6 +238,7 @@ void vesicle_pick(mpc_vesicle *v, mpc_solvent *s)
         p[2] = vx;
         p[3] = vy;
         p[4] = s->species[i];
+        v->pick_vmax = fmax(v->pick_vmax, hypot(vx, vy));
         v->npick++;
         solvent_remove(s, i);
     }
@@ -267,73 +279,16 @@ static size_t owner_checks(mpc_vesicle *v, const mpc_geometry *geo, mpc_wall_mom
     return events;
 }
 
-size_t vesicle_couple(mpc_vesicle *v, mpc_solvent *s, const mpc_domain *d, double sx,
-                      const mpc_geometry *geo, mpc_wall_momentum *wall, unsigned char **skip,
-                      size_t *skip_cap, long step)
+/* Appends the particles of a returned piece (BACK_FIELDS doubles each) to s and sets *skip (grown to
+ * s->n) to their collision-skip flags, 0 for the particles s held before. */
+static void append_returned(mpc_solvent *s, const double *p, size_t back, unsigned char **skip,
+                            size_t *skip_cap)
 {
-    const int owner = v->rank == v->owner, size = v->comm->size;
-    size_t total = comm_gather_doubles(v->comm, v->pick, v->npick * PICK_FIELDS, v->owner,
-                                       &v->gathered, &v->gathered_cap);
-    size_t events = 0;
-    mpc_stream_fault fault = {0};
-    char msg[600] = "";
-    if (owner) {
-        mpc_solvent *near = &v->near;
-        memcpy(near->mass, s->mass, sizeof near->mass);
-        size_t np = total / PICK_FIELDS;
-        near->n = 0;
-        solvent_reserve(near, np);
-        for (size_t k = 0; k < np; k++) {
-            const double *p = v->gathered + k * PICK_FIELDS;
-            solvent_append(near, p[0], p[1], p[2], p[3], (int)p[4]);
-        }
-        events = owner_checks(v, geo, wall, &fault);
-        if (fault.count)
-            stream_fault_describe(&fault, step, msg, sizeof msg);
-        /* Pack by destination: the rank that owns each particle's shifted column. */
-        int *dest = mpc_malloc((np ? np : 1) * sizeof *dest);
-        memset(v->back_counts, 0, (size_t)size * sizeof *v->back_counts);
-        for (size_t k = 0; k < np; k++) {
-            dest[k] = fault.count ? 0 : domain_owner(d, cells_column(near->x[k], sx, v->lx));
-            v->back_counts[dest[k]] += BACK_FIELDS;
-        }
-        /* Each rank's piece starts with one double: whether the owner's streaming failed, so that
-         * the good case needs no extra reduction. */
-        size_t *at = mpc_malloc((size_t)size * sizeof *at), sum = 0;
-        for (int r = 0; r < size; r++) {
-            v->back_counts[r]++;
-            at[r] = sum + 1;
-            sum += v->back_counts[r];
-        }
-        if (sum > v->back_cap) {
-            v->back_cap = sum + sum / 2 + 64 * BACK_FIELDS;
-            v->back = mpc_realloc(v->back, v->back_cap * sizeof *v->back);
-        }
-        for (int r = 0; r < size; r++)
-            v->back[at[r] - 1] = fault.count > 0;
-        for (size_t k = 0; k < np; k++) {
-            double *p = v->back + at[dest[k]];
-            at[dest[k]] += BACK_FIELDS;
-            p[0] = near->x[k];
-            p[1] = near->y[k];
-            p[2] = near->vx[k];
-            p[3] = near->vy[k];
-            p[4] = near->species[k];
-            p[5] = v->near_skip[k];
-        }
-        free(at);
-        free(dest);
-    }
-    size_t got = comm_scatter_doubles(v->comm, v->back, v->back_counts, v->owner, &v->ret,
-                                      &v->ret_cap);
-    if (v->ret[0] != 0)
-        comm_check_all(v->comm, fault.count > 0, msg); /* every rank, then exits */
-    size_t back = (got - 1) / BACK_FIELDS;
     size_t n0 = s->n;
     solvent_reserve(s, n0 + back);
     for (size_t k = 0; k < back; k++) {
-        const double *p = v->ret + 1 + k * BACK_FIELDS;
-        solvent_append(s, p[0], p[1], p[2], p[3], (int)p[4]);
+        const double *q = p + k * BACK_FIELDS;
+        solvent_append(s, q[0], q[1], q[2], q[3], (int)q[4]);
     }
     if (s->n > *skip_cap) {
         *skip_cap = s->n + s->n / 4 + 64;
@@ -341,10 +296,141 @@ size_t vesicle_couple(mpc_vesicle *v, mpc_solvent *s, const mpc_domain *d, doubl
     }
     memset(*skip, 0, n0);
     for (size_t k = 0; k < back; k++)
-        (*skip)[n0 + k] = v->ret[1 + k * BACK_FIELDS + 5] != 0;
+        (*skip)[n0 + k] = p[k * BACK_FIELDS + 5] != 0;
+}
+
+size_t vesicle_couple(mpc_vesicle *v, mpc_solvent *s, const mpc_domain *d, double sx,
+                      const mpc_geometry *geo, mpc_wall_momentum *wall, unsigned char **skip,
+                      size_t *skip_cap, long step)
+{
+    const int owner = v->rank == v->owner, size = v->comm->size;
+    const size_t nb = 4 * (size_t)v->mem.n;
+    if (size > 1) { /* the others' deferred cells depend on the fastest particle picked anywhere */
+        v->vmax_all = v->pick_vmax;
+        comm_max_double(v->comm, &v->vmax_all, 1);
+    }
+    size_t total = comm_gather_doubles(v->comm, v->pick, v->npick * PICK_FIELDS, v->owner,
+                                       &v->gathered, &v->gathered_cap);
     v->npick = 0;
+    if (!owner)
+        return 0; /* the particles and beads come back in vesicle_rejoin */
+    comm_handoff_complete(&v->handoff); /* the last step's pieces are out: v->back may be reused */
+    mpc_solvent *near = &v->near;
+    memcpy(near->mass, s->mass, sizeof near->mass);
+    size_t np = total / PICK_FIELDS;
+    near->n = 0;
+    solvent_reserve(near, np);
+    for (size_t k = 0; k < np; k++) {
+        const double *p = v->gathered + k * PICK_FIELDS;
+        solvent_append(near, p[0], p[1], p[2], p[3], (int)p[4]);
+    }
+    mpc_stream_fault fault = {0};
+    char msg[600] = "";
+    size_t events = owner_checks(v, geo, wall, &fault);
+    if (fault.count)
+        stream_fault_describe(&fault, step, msg, sizeof msg);
+    /* Pack by destination: the rank that owns each particle's shifted column. Each piece starts
+     * with one double, whether the owner's streaming failed, then (for the other ranks) the beads
+     * x, y, vx, vy: the next step's pick needs them, and one message carries both. */
+    int *dest = mpc_malloc((np ? np : 1) * sizeof *dest);
+    memset(v->back_counts, 0, (size_t)size * sizeof *v->back_counts);
+    for (size_t k = 0; k < np; k++) {
+        dest[k] = fault.count ? v->owner : domain_owner(d, cells_column(near->x[k], sx, v->lx));
+        v->back_counts[dest[k]] += BACK_FIELDS;
+    }
+    size_t *at = mpc_malloc((size_t)size * sizeof *at), sum = 0;
+    for (int r = 0; r < size; r++) {
+        size_t head = 1 + (r == v->owner ? 0 : nb);
+        v->back_counts[r] += head;
+        at[r] = sum + head;
+        sum += v->back_counts[r];
+    }
+    if (sum > v->back_cap) {
+        v->back_cap = sum + sum / 2 + 64 * BACK_FIELDS;
+        v->back = mpc_realloc(v->back, v->back_cap * sizeof *v->back);
+    }
+    const mpc_membrane *m = &v->mem;
+    const size_t n = (size_t)m->n;
+    for (int r = 0, off = 0; r < size; off += (int)v->back_counts[r], r++) {
+        double *p = v->back + off;
+        p[0] = fault.count > 0;
+        if (r != v->owner) {
+            memcpy(p + 1, m->x, n * sizeof(double));
+            memcpy(p + 1 + n, m->y, n * sizeof(double));
+            memcpy(p + 1 + 2 * n, m->vx, n * sizeof(double));
+            memcpy(p + 1 + 3 * n, m->vy, n * sizeof(double));
+        }
+    }
+    const size_t mine = at[v->owner]; /* where the owner's own particles start */
+    for (size_t k = 0; k < np; k++) {
+        double *p = v->back + at[dest[k]];
+        at[dest[k]] += BACK_FIELDS;
+        p[0] = near->x[k];
+        p[1] = near->y[k];
+        p[2] = near->vx[k];
+        p[3] = near->vy[k];
+        p[4] = near->species[k];
+        p[5] = v->near_skip[k];
+    }
+    free(at);
+    free(dest);
+    if (size > 1)
+        comm_handoff_post(v->comm, &v->handoff, v->back, v->back_counts);
+    if (fault.count)
+        comm_check_all(v->comm, 1, msg); /* the others join in vesicle_rejoin, then all exit */
+    append_returned(s, v->back + mine, (v->back_counts[v->owner] - 1) / BACK_FIELDS, skip,
+                    skip_cap);
     v->events += (long long)events;
     return events;
+}
+
+void vesicle_rejoin(mpc_vesicle *v, mpc_solvent *s, unsigned char **skip, size_t *skip_cap)
+{
+    mpc_membrane *m = &v->mem;
+    const size_t n = (size_t)m->n;
+    if (v->rank != v->owner) {
+        size_t got = comm_handoff_recv(v->comm, v->owner, &v->ret, &v->ret_cap);
+        if (v->ret[0] != 0)
+            comm_check_all(v->comm, 0, ""); /* the owner's streaming failed: every rank exits */
+        memcpy(m->x, v->ret + 1, n * sizeof(double));
+        memcpy(m->y, v->ret + 1 + n, n * sizeof(double));
+        memcpy(m->vx, v->ret + 1 + 2 * n, n * sizeof(double));
+        memcpy(m->vy, v->ret + 1 + 3 * n, n * sizeof(double));
+        append_returned(s, v->ret + 1 + 4 * n, (got - 1 - 4 * n) / BACK_FIELDS, skip, skip_cap);
+    }
+    bead_grid_build_margin(&v->grid, m, v->rv, COUPLE_RETURN_REACH * v->rv, v->lx);
+}
+
+void vesicle_defer_mask(const mpc_vesicle *v, const mpc_cells *c, double sx, double sy,
+                        double wall_speed, unsigned char *mask)
+{
+    memset(mask, 0, c->ncells);
+    const mpc_membrane *m = &v->mem;
+    /* A returned particle that joins the collision neither scattered nor was sent back: it flew
+     * freely, at most (|v| + 2 |u_wall|) dt (a wall bounce gives 2 u_wall - v), from a start within
+     * pick_base + |v| dt of a bead as it is now. Margins for the round-off of the cell indices. */
+    double r = v->pick_base + 2 * (v->vmax_all + fabs(wall_speed)) * v->dt;
+    r = r * (1 + 1e-12) + 1e-9;
+    const int lx = (int)c->lx, nrows = c->nrows, rowoff = c->walls ? 1 : 0;
+    for (int j = 0; j < m->n; j++) {
+        double x = m->x[j] - c->lx * floor(m->x[j] / c->lx) + sx, y = m->y[j] + sy;
+        int cx0 = (int)floor(x - r), cx1 = (int)floor(x + r);
+        int ry0 = (int)floor(y - r) + rowoff, ry1 = (int)floor(y + r) + rowoff;
+        for (int cx = cx0; cx <= cx1; cx++) {
+            int col = ((cx % lx) + lx) % lx - c->col0;
+            if (col < 0 || col >= c->ncols)
+                continue;
+            for (int ry = ry0; ry <= ry1; ry++) {
+                int row = ry;
+                if (c->walls) {
+                    if (row < 0 || row >= nrows)
+                        continue;
+                } else
+                    row = ((row % nrows) + nrows) % nrows;
+                mask[(size_t)col * nrows + row] = 1;
+            }
+        }
+    }
 }
 
 int vesicle_inside(const mpc_vesicle *v, double x, double y)

@@ -24,6 +24,7 @@
 #include <gsl/gsl_rng.h>
 
 #include "comm.h"
+#include "cells.h"
 #include "couple.h"
 #include "domain.h"
 #include "membrane.h"
@@ -61,6 +62,9 @@ typedef struct {
     unsigned char *near_skip;
     size_t near_skip_cap;
     long long picked;             /* particles picked on this rank since the start */
+    double pick_base, pick_vmax;  /* this step's pick: radius beyond |v| dt, fastest picked here */
+    double vmax_all;              /* ... the fastest picked on any rank */
+    mpc_handoff handoff;          /* on the owner: the pieces posted to the other ranks */
 } mpc_vesicle;
 
 /* Collective. Lays the ellipse (identically on every rank) and draws the bead velocities on the
@@ -86,13 +90,25 @@ size_t vesicle_scatter(mpc_vesicle *v, mpc_solvent *s, unsigned char *skip, int 
 void vesicle_pick(mpc_vesicle *v, mpc_solvent *s);
 /* Normal coupling. Collective, after the migration with grid shift sx: the picked particles go to
  * the owner, which runs the membrane's n_sub substeps with K checks in between (wall momentum of
- * beads and particles added to *wall); each particle is appended to s on the rank that owns its
- * shifted column under domain d. *skip (capacity *skip_cap) is grown to s->n and set: 1 for a
+ * beads and particles added to *wall), posts to each other rank the beads and the particles now in
+ * its shifted columns under domain d, and appends its own to s; the others return at once, to
+ * collide the cells the returned particles cannot reach (vesicle_defer_mask) and take theirs in
+ * vesicle_rejoin. On the owner *skip (capacity *skip_cap) is grown to s->n and set: 1 for a
  * returned particle that scattered or was sent back, 0 for the rest. step names the step in a
  * fault message. Returns the owner's number of events (0 elsewhere). */
 size_t vesicle_couple(mpc_vesicle *v, mpc_solvent *s, const mpc_domain *d, double sx,
                       const mpc_geometry *geo, mpc_wall_momentum *wall, unsigned char **skip,
                       size_t *skip_cap, long step);
+/* Normal coupling, after vesicle_couple. On the other ranks: waits for the owner's piece, takes the
+ * beads and appends the returned particles to s, *skip set as on the owner above; on every rank the
+ * bead grid is rebuilt for the step's end. */
+void vesicle_rejoin(mpc_vesicle *v, mpc_solvent *s, unsigned char **skip, size_t *skip_cap);
+/* Normal coupling, other ranks than the owner, after vesicle_couple: marks (mask, c->ncells
+ * entries) the cells of c (binned with this step's shift) that a returned particle taking part in
+ * the collision can reach under the grid shift (sx, sy), judged from the beads at the start of the
+ * step and the pick's radius. */
+void vesicle_defer_mask(const mpc_vesicle *v, const mpc_cells *c, double sx, double sy,
+                        double wall_speed, unsigned char *mask);
 
 /* Local, using this rank's copy of the beads: */
 int vesicle_inside(const mpc_vesicle *v, double x, double y); /* geometric inside of the ring */
