@@ -267,6 +267,102 @@ START_TEST(binning_sorts_by_shifted_cell)
 }
 END_TEST
 
+/* Binning in two parts (the cells near a vesicle deferred, then the tail with particles appended,
+ * some skipped) leaves every cell the particles, in the order, of one binning of them all; a tail
+ * particle in a cell not deferred is counted as misplaced. */
+START_TEST(deferred_binning_matches_one_pass)
+{
+    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(r, 5);
+    mpc_geometry geo = {.lx = 8, .ly = 5, .walls = 1};
+    const double sx = 0.37, sy = -0.21;
+    mpc_cells one, two;
+    cells_init(&one, &geo, 2, 4);
+    cells_init(&two, &geo, 2, 4);
+    unsigned char *defer = calloc(one.ncells, 1);
+    for (size_t k = 0; k < one.ncells; k++)
+        defer[k] = gsl_rng_uniform(r) < 0.3;
+    mpc_solvent all, part;
+    solvent_init(&all, 400);
+    solvent_init(&part, 400);
+    const int n0 = 300, extra = 60;
+    unsigned char skip_all[400] = {0}, skip_tail[400] = {0};
+    for (int i = 0; i < n0 + extra; i++) {
+        double x, y;
+        for (;;) { /* in this rank's shifted columns 2..5; the extra ones in deferred cells */
+            double X = 2 + 4 * gsl_rng_uniform(r);
+            y = 5 * gsl_rng_uniform(r);
+            int k = ((int)X - 2) * one.nrows + (int)(y + sy + 1.0);
+            x = fmod(X - sx + 8, 8);
+            if (i < n0 || defer[k])
+                break;
+        }
+        double vx = gsl_rng_uniform(r);
+        solvent_append(&all, x, y, vx, i, 0);
+        if (i < n0)
+            solvent_append(&part, x, y, vx, i, 0);
+        if (i >= n0 && i % 5 == 0)
+            skip_all[i] = 1;
+    }
+    ck_assert_int_eq((int)cells_bin(&one, &all, &geo, sx, sy, skip_all), 0);
+    ck_assert_int_eq((int)cells_bin_deferred(&two, &part, &geo, sx, sy, defer), 0);
+    size_t first = two.start[two.ncells];
+    for (size_t k = 0; k < two.ncells; k++) {
+        size_t n1 = one.start[k + 1] - one.start[k], n2 = two.start[k + 1] - two.start[k];
+        if (defer[k])
+            ck_assert_int_eq((int)n2, 0);
+        else {
+            ck_assert_int_eq((int)n2, (int)n1);
+            for (size_t j = 0; j < n1; j++) {
+                ck_assert(part.vy[two.start[k] + j] == all.vy[one.start[k] + j]);
+                ck_assert(part.vx[two.start[k] + j] == all.vx[one.start[k] + j]);
+            }
+        }
+    }
+    size_t n0p = part.n;
+    for (int i = n0; i < n0 + extra; i++) {
+        size_t j = 0;
+        while (all.vy[j] != i)
+            j++;
+        solvent_append(&part, all.x[j], all.y[j], all.vx[j], all.vy[j], 0);
+    }
+    for (size_t i = n0p; i < part.n; i++)
+        skip_tail[i - first] = (int)part.vy[i] % 5 == 0;
+    size_t misplaced = 7;
+    ck_assert_int_eq((int)cells_bin_tail(&two, &part, &geo, first, skip_tail, defer, &misplaced), 0);
+    ck_assert_int_eq((int)misplaced, 0);
+    for (size_t k = 0; k < two.ncells; k++) {
+        size_t n1 = one.start[k + 1] - one.start[k], n2 = two.start[k + 1] - two.start[k];
+        if (!defer[k])
+            ck_assert_int_eq((int)n2, 0);
+        else {
+            ck_assert_int_eq((int)n2, (int)n1);
+            for (size_t j = 0; j < n1; j++) {
+                ck_assert(part.vy[two.start[k] + j] == all.vy[one.start[k] + j]);
+                ck_assert(part.x[two.start[k] + j] == all.x[one.start[k] + j]);
+                ck_assert(part.vx[two.start[k] + j] == all.vx[one.start[k] + j]);
+            }
+        }
+    }
+    ck_assert_int_eq((int)(two.start[two.ncells + 1] - two.start[two.ncells]), extra / 5);
+    /* a tail particle in a cell collided before */
+    size_t far = 0;
+    while (defer[far])
+        far++;
+    double X = 2 + far / (size_t)one.nrows + 0.5, y = (double)(far % (size_t)one.nrows) - 1 - sy + 0.5;
+    solvent_append(&part, fmod(X - sx + 8, 8), y, 0, 0, 0);
+    skip_tail[part.n - 1 - first] = 0;
+    cells_bin_tail(&two, &part, &geo, first, skip_tail, defer, &misplaced);
+    ck_assert_int_eq((int)misplaced, 1);
+    free(defer);
+    cells_destroy(&one);
+    cells_destroy(&two);
+    solvent_destroy(&all);
+    solvent_destroy(&part);
+    gsl_rng_free(r);
+}
+END_TEST
+
 /* Collision over binned cells with walls: momentum changes only in the cut cells, and exactly by
  * what is reported as the wall's share. */
 START_TEST(wall_collision_momentum_is_accounted)
@@ -372,6 +468,7 @@ int main(void)
     tcase_add_test(tc, bounce_back_reverses_velocity_and_counts_momentum);
     tcase_add_test(tc, streaming_without_walls_is_periodic);
     tcase_add_test(tc, binning_sorts_by_shifted_cell);
+    tcase_add_test(tc, deferred_binning_matches_one_pass);
     tcase_add_test(tc, wall_collision_momentum_is_accounted);
     tcase_add_test(tc, profile_fit_recovers_a_parabola);
     tcase_add_test(tc, block_error_of_independent_samples);

@@ -11,6 +11,7 @@
 #include "membrane.h"
 #include "modes.h"
 #include "mpitest.h"
+#include "vesicle.h"
 
 static void irregular_ring(mpc_membrane *m, gsl_rng *r, int n)
 {
@@ -479,6 +480,54 @@ START_TEST(normal_trigger_catches_the_chord_leak)
 }
 END_TEST
 
+/* The cells a returned particle may reach: every point within pick_base + 2 (v_max + |u_wall|) dt
+ * of a bead (the ring unwrapped two periods away and across the periodic seam) lies in a marked
+ * cell of this rank's columns under the grid shift, and most cells are not marked. */
+START_TEST(defer_mask_covers_the_reach)
+{
+    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(r, 3);
+    const double lx = 30, ly = 12, uw = 0.2;
+    mpc_geometry geo = {.lx = lx, .ly = ly, .walls = 1};
+    mpc_vesicle v = {0};
+    membrane_init(&v.mem, 120);
+    membrane_ellipse(&v.mem, 3.0, 0.8, 0.5 + 2 * lx, 6.0);
+    v.pick_base = 0.25;
+    v.vmax_all = 3.0;
+    v.dt = 0.05;
+    const double reach = v.pick_base + 2 * (v.vmax_all + uw) * v.dt;
+    for (int col0 = 0; col0 < 30; col0 += 25) { /* all columns; then 25..29 only */
+        mpc_cells c;
+        cells_init(&c, &geo, col0, col0 ? 5 : 30);
+        unsigned char *mask = malloc(c.ncells);
+        const double sx = 0.43, sy = -0.31;
+        vesicle_defer_mask(&v, &c, sx, sy, uw, mask);
+        long marked = 0, tried = 0;
+        for (size_t k = 0; k < c.ncells; k++)
+            marked += mask[k];
+        ck_assert(marked > 0 && marked < (long)c.ncells / 2);
+        for (int t = 0; t < 100000; t++) {
+            int j = (int)gsl_rng_uniform_int(r, (unsigned long)v.mem.n);
+            double a = 2 * M_PI * gsl_rng_uniform(r), rho = reach * sqrt(gsl_rng_uniform(r));
+            if (t % 10 == 0)
+                rho = reach * (1 - 1e-9); /* at the edge */
+            double x = fmod(v.mem.x[j] + rho * cos(a), lx), y = v.mem.y[j] + rho * sin(a);
+            double X = wrap_periodic(x + sx, lx);
+            int col = (int)X - col0, row = (int)(y + sy + 1.0);
+            if (col < 0 || col >= c.ncols)
+                continue;
+            tried++;
+            ck_assert_msg(mask[(size_t)col * c.nrows + row], "point %g %g (bead %d) not marked", x, y, j);
+        }
+        ck_assert(tried > 1000);
+        free(mask);
+        cells_destroy(&c);
+    }
+    membrane_destroy(&v.mem);
+    gsl_rng_free(r);
+}
+END_TEST
+
 /* The pick's radius search against brute force over the beads and their periodic images, for
  * radii from well inside one bin to several bins (beyond the grid's margin), points inside,
  * beside and far from the box, and a ring unwrapped two periods away; and its mask of bins. */
@@ -607,6 +656,7 @@ int main(void)
     tcase_add_test(tc, radius_search_matches_brute_force);
     tcase_add_test(tc, modes_recover_a_known_shape);
     tcase_add_test(tc, ellipse_and_shape_observables);
+    tcase_add_test(tc, defer_mask_covers_the_reach);
     suite_add_tcase(s, tc);
     return unittest_run(s);
 }
