@@ -12,11 +12,15 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 # Load balance of the vesicle owner's slab: the C code reads this macro and has no default of its own.
-set(MPCVES_MEMBRANE_COST 0.36 CACHE STRING
+set(MPCVES_MEMBRANE_COST 0.46 CACHE STRING
     "cost of one membrane bead substep in units of one solvent particle update, for the load balance of the vesicle owner's slab")
-if(NOT MPCVES_MEMBRANE_COST MATCHES "^([0-9]+[.]?[0-9]*|[.][0-9]+)([eE][-+]?[0-9]+)?$")
-  message(FATAL_ERROR "MPCVES_MEMBRANE_COST = '${MPCVES_MEMBRANE_COST}' is not a non-negative number")
-endif()
+set(MPCVES_CHECK_COST 1.1 CACHE STRING
+    "cost of one of the normal coupling's checks per bead in units of one solvent particle update, for the same")
+foreach(cost MPCVES_MEMBRANE_COST MPCVES_CHECK_COST)
+  if(NOT ${cost} MATCHES "^([0-9]+[.]?[0-9]*|[.][0-9]+)([eE][-+]?[0-9]+)?$")
+    message(FATAL_ERROR "${cost} = '${${cost}}' is not a non-negative number")
+  endif()
+endforeach()
 
 find_package(MPI REQUIRED COMPONENTS C)
 set(HDF5_PREFER_PARALLEL TRUE)
@@ -49,7 +53,7 @@ list(REMOVE_ITEM MPCCORE_SOURCES ${PROJECT_SOURCE_DIR}/src/main.c)
 add_library(mpccore STATIC ${MPCCORE_SOURCES})
 target_include_directories(mpccore PUBLIC src)
 target_compile_definitions(mpccore PUBLIC _DEFAULT_SOURCE MPCVES_VERSION="${PROJECT_VERSION}"
-  MPCVES_MEMBRANE_COST=${MPCVES_MEMBRANE_COST})
+  MPCVES_MEMBRANE_COST=${MPCVES_MEMBRANE_COST} MPCVES_CHECK_COST=${MPCVES_CHECK_COST})
 target_link_libraries(mpccore PUBLIC MPI::MPI_C mpcves_hdf5 GSL::gsl
   PkgConfig::FFTW3 PkgConfig::INIH m)
 

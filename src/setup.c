@@ -28,14 +28,19 @@ int setup_max_columns_per_step(const mpc_scene *sc)
     return (int)ceil(reach + 1.0);
 }
 
-/* The owner's membrane work in columns of solvent work: N_p n_sub bead substeps against L_y n
- * particle updates per column, a bead substep costing MPCVES_MEMBRANE_COST of a particle update
- * (a CMake option; measured on the paper's case: 21 ns against 59 ns). */
+/* The owner's serial work in columns of solvent work: N_p n_sub bead substeps, each costing
+ * MPCVES_MEMBRANE_COST particle updates, and with the normal coupling K checks, each costing
+ * MPCVES_CHECK_COST particle updates per bead (grid, streaming and search of the near particles,
+ * whose number goes with the contour), against L_y n particle updates per column. CMake options,
+ * measured on the paper's case (docs/speed.md): 23 ns per bead substep and 56 ns per bead and check
+ * against 50 ns per particle update. With the normal coupling the other ranks collide most of
+ * their cells while the owner works, so its whole serial work is to be balanced. */
 double setup_owner_load(const mpc_scene *sc)
 {
     if (!sc->has_vesicle)
         return 0;
-    return MPCVES_MEMBRANE_COST * sc->beads * sc->substeps / (sc->cells_y * sc->density);
+    double checks = sc->coupling == MPC_COUPLING_NORMAL ? MPCVES_CHECK_COST * sc->coupling_checks : 0;
+    return (MPCVES_MEMBRANE_COST * sc->substeps + checks) * sc->beads / (sc->cells_y * sc->density);
 }
 
 void setup_total_momentum(const mpc_sim *s, double p[2])
