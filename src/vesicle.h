@@ -14,7 +14,9 @@
  * migration they go to the owner, which splits the step into K = vesicle.coupling_checks parts and
  * for each runs its share of the Verlet substeps, streams the particles by the same time (walls
  * included) and applies the normal coupling to them; each particle then goes to the rank that owns
- * its shifted column, with its collision-skip flag (vesicle_couple). Then the beads are broadcast.
+ * its shifted column, with its collision-skip flag, in one non-blocking message per rank that also
+ * carries the beads (vesicle_couple); the other ranks collide their cells out of the returned
+ * particles' reach meanwhile (vesicle_defer_mask) and take the message after (vesicle_rejoin).
  * The owner alone touches the beads, so no chain is needed and how many ranks the vesicle spans
  * does not enter.
  */
