@@ -411,7 +411,7 @@ void vesicle_defer_mask(const mpc_vesicle *v, const mpc_cells *c, double sx, dou
      * pick_base + |v| dt of a bead as it is now. Margins for the round-off of the cell indices. */
     double r = v->pick_base + 2 * (v->vmax_all + fabs(wall_speed)) * v->dt;
     r = r * (1 + 1e-12) + 1e-9;
-    const int lx = (int)c->lx, nrows = c->nrows, rowoff = c->walls ? 1 : 0;
+    const int lx = (int)c->lx, nrows = c->nrows, rowoff = 1;
     for (int j = 0; j < m->n; j++) {
         double x = m->x[j] - c->lx * floor(m->x[j] / c->lx) + sx, y = m->y[j] + sy;
         int cx0 = (int)floor(x - r), cx1 = (int)floor(x + r);
@@ -420,15 +420,9 @@ void vesicle_defer_mask(const mpc_vesicle *v, const mpc_cells *c, double sx, dou
             int col = ((cx % lx) + lx) % lx - c->col0;
             if (col < 0 || col >= c->ncols)
                 continue;
-            for (int ry = ry0; ry <= ry1; ry++) {
-                int row = ry;
-                if (c->walls) {
-                    if (row < 0 || row >= nrows)
-                        continue;
-                } else
-                    row = ((row % nrows) + nrows) % nrows;
+            /* rows without wrapping: a vesicle scene has walls (scene.c) */
+            for (int row = ry0 < 0 ? 0 : ry0; row <= ry1 && row < nrows; row++)
                 mask[(size_t)col * nrows + row] = 1;
-            }
         }
     }
 }
