@@ -40,7 +40,9 @@ static const struct {
     double rate;
 } RATES[] = {
     {"eta_intrinsic_stresslet", "input/vesicle_demo.ini, 16.5 tau_c: 0.088", 0.088 * 4.057},
-    {"inclination", "input/paper_S0.80_k6.58.ini, 45.2 tau_c: 0.027 rad", 0.027 * 6.723},
+    /* tank-treading; near and past lambda_c the rate is about 4 times this (input/paper_pe82.sweep:
+     * 0.13 rad after 14.5 tau_c at lambda = 3, 0.16 after 7.9 at lambda = 7) */
+    {"inclination", "input/paper_pe82.sweep, lambda = 1, 14.5 tau_c: 0.0309 rad", 0.0309 * 3.809},
     {"asphericity", "input/paper_S0.80_k6.58.ini, 45.2 tau_c: 0.0008", 0.0008 * 6.723},
 };
 
