@@ -204,7 +204,7 @@ static void stage_couple(mpc_sim *s)
     memset(s->skip, 0, s->sol.n);
     /* After migration: the same physics as before it (positions are unshifted), and the skip
      * flags then need not travel with the particles. */
-    vesicle_scatter(&s->ves, &s->sol, s->skip, s->dom.col0, s->dom.ncols, s->shift[0]);
+    vesicle_scatter(&s->ves, &s->sol, s->skip, s->dom.col0, s->dom.ncols);
     s->skip_now = s->sc.skip_collision ? s->skip : NULL;
 }
 

@@ -79,6 +79,18 @@ int solvent_try_reserve(mpc_solvent *s, size_t n)
     if (!sp)
         return -1;
     s->species = sp;
+    /* the binning's out-of-place arrays: capacity covers them too */
+    double **spare[] = {&s->x2, &s->y2, &s->vx2, &s->vy2};
+    for (int k = 0; k < 4; k++) {
+        double *p = realloc(*spare[k], cap * sizeof(double));
+        if (!p)
+            return -1;
+        *spare[k] = p;
+    }
+    unsigned char *sp2 = realloc(s->species2, cap);
+    if (!sp2)
+        return -1;
+    s->species2 = sp2;
     s->capacity = cap;
     return 0;
 }

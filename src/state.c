@@ -114,6 +114,21 @@ static void load_redistributed(mpc_sim *s, mpc_ckpt *ck, size_t total)
     free(sp);
 }
 
+/* Whether every particle of this rank lies in its slab of columns, widened by one on each side
+ * (periodic in x). */
+static int slab_holds(const mpc_sim *s)
+{
+    const double lx = s->sc.cells_x, start = s->dom.col0 - 1.0, width = s->dom.ncols + 2.0;
+    if (width >= lx)
+        return 1;
+    for (size_t i = 0; i < s->sol.n; i++) {
+        double u = fmod(s->sol.x[i] - start + lx, lx);
+        if (u >= width)
+            return 0;
+    }
+    return 1;
+}
+
 void state_load(mpc_sim *s, mpc_ckpt *ck)
 {
     const int same = ckpt_same_ranks(ck), P = ckpt_ranks(ck);
@@ -154,7 +169,14 @@ void state_load(mpc_sim *s, mpc_ckpt *ck)
             fault = state_particle_fault(&s->sc, sol->x[i], sol->y[i], sol->vx[i], sol->vy[i],
                                          sol->species[i]);
         state_refuse_if(s, ck, fault, NULL);
-    } else {
+    }
+    /* The same number of ranks with another column split (a build with other load-balance
+     * costs, say): a particle then lies outside this rank's slab, widened by the one column a
+     * grid shift can move it, and every rank reloads by column instead. */
+    if (same && comm_any(&s->comm, !slab_holds(s))) {
+        sol->n = 0;
+        load_redistributed(s, ck, (size_t)total);
+    } else if (!same) {
         load_redistributed(s, ck, (size_t)total);
     }
     free(counts);

@@ -9,7 +9,7 @@
 
 typedef enum {
     TIMER_MEMBRANE,   /* the owner's Verlet substeps */
-    TIMER_HANDOFF,    /* bead positions and velocities from the owner to every rank */
+    TIMER_HANDOFF,    /* beads (and, normal coupling, the returned particles) from the owner */
     TIMER_STREAM,
     TIMER_MIGRATE,    /* grid shift and migration to the owner of the shifted column */
     TIMER_COUPLE,     /* solvent-bead scattering */

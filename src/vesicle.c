@@ -68,6 +68,8 @@ void vesicle_init(mpc_vesicle *v, const mpc_scene *sc, const mpc_comm *comm, gsl
 
 void vesicle_destroy(mpc_vesicle *v)
 {
+    if (v->coupling == MPC_COUPLING_NORMAL) /* first: it completes the sends from v->back */
+        comm_handoff_destroy(&v->handoff);
     membrane_destroy(&v->mem);
     bead_grid_destroy(&v->grid);
     free(v->share);
@@ -81,7 +83,6 @@ void vesicle_destroy(mpc_vesicle *v)
     free(v->near_skip);
     free(v->pick_mask);
     if (v->coupling == MPC_COUPLING_NORMAL) {
-        comm_handoff_destroy(&v->handoff);
         solvent_destroy(&v->near);
         bead_grid_destroy(&v->pick_grid);
     }
@@ -132,8 +133,7 @@ static int slab_meets_box(const mpc_vesicle *v, int col0, int ncols)
     return 0;
 }
 
-size_t vesicle_scatter(mpc_vesicle *v, mpc_solvent *s, unsigned char *skip, int col0, int ncols,
-                       double sx)
+size_t vesicle_scatter(mpc_vesicle *v, mpc_solvent *s, unsigned char *skip, int col0, int ncols)
 {
     mpc_membrane *m = &v->mem;
     int size = v->comm->size, n = m->n;
@@ -159,12 +159,7 @@ size_t vesicle_scatter(mpc_vesicle *v, mpc_solvent *s, unsigned char *skip, int 
             comm_recv_doubles(v->comm, m->vy, n, prev);
         }
         memset(v->dp, 0, 2 * (size_t)n * sizeof(double));
-        if (v->coupling == MPC_COUPLING_NORMAL) {
-            mpc_couple_bounds bd = {.dt = v->dt, .lx = v->lx, .ly = v->ly, .sx = sx, .col0 = col0,
-                                    .ncols = ncols};
-            events = couple_scatter_normal(s, m, &v->grid, &bd, v->dp, v->dp + n, skip, &v->counts);
-        } else
-            events = couple_scatter(s, m, &v->grid, v->dp, v->dp + n, skip);
+        events = couple_scatter(s, m, &v->grid, v->dp, v->dp + n, skip);
         int to = next >= 0 ? next : v->owner;
         if (to != v->rank) {
             comm_send_doubles(v->comm, m->vx, n, to);

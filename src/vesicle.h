@@ -79,12 +79,10 @@ void vesicle_destroy(mpc_vesicle *v);
 void vesicle_md(mpc_vesicle *v, const mpc_geometry *geo, mpc_wall_momentum *dp);
 /* Collective: broadcast beads from the owner. */
 void vesicle_share(mpc_vesicle *v);
-/* Collective: scatters the particles of s (this rank holds shifted columns [col0, col0 + ncols));
- * sets skip[i] (length s->n, cleared by the caller) for each scattered particle; leaves the final
- * bead velocities on the owner; sx is this step's grid shift (a particle sent back stays in this
- * rank's columns). Returns this rank's number of events. */
-size_t vesicle_scatter(mpc_vesicle *v, mpc_solvent *s, unsigned char *skip, int col0, int ncols,
-                       double sx);
+/* Collective, the paper's coupling: scatters the particles of s (this rank holds shifted columns
+ * [col0, col0 + ncols)); sets skip[i] (length s->n, cleared by the caller) for each scattered
+ * particle; leaves the final bead velocities on the owner. Returns this rank's number of events. */
+size_t vesicle_scatter(mpc_vesicle *v, mpc_solvent *s, unsigned char *skip, int col0, int ncols);
 
 /* Normal coupling. Local: moves to v->pick the particles of s that can come within
  * COUPLE_RETURN_REACH r_v of a bond during the step (judged from this rank's copy of the beads at
