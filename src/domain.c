@@ -98,8 +98,13 @@ void domain_migrate(mpc_domain *d, mpc_solvent *s, double sx, double lx)
     long far = 0;
     char msg[300] = "";
     const int c0 = d->col0, c1 = d->col0 + d->ncols;
+    /* x in [inner_lo, inner_hi) is certainly in this slab's columns (a margin far above the
+     * rounding of x + sx): most particles are decided by two comparisons */
+    const double inner_lo = c0 - sx + 1e-9, inner_hi = c1 - sx - 1e-9;
 
     for (size_t i = s->n; i-- > 0;) {
+        if (s->x[i] >= inner_lo && s->x[i] < inner_hi)
+            continue;
         int col = cells_column(s->x[i], sx, lx);
         if (col >= c0 && col < c1)
             continue;
