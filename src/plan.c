@@ -1,15 +1,15 @@
 /* plan.c — what a run will cost before it runs: `mpcves bench` measures this machine,
  * `mpcves plan` predicts a scene's time and error bars from that measurement.
  *
- * Cost model (per collision step, on N ranks):
- *     t_step = (N_s c_solvent + N_p n_sub c_bead + N_p c_couple) / N,
+ * Cost model (per collision step, on N ranks): the slowest slab,
+ *     t_step = max_r [ N_s c_solvent cols_r / L_x + (r == 0) N_p (n_sub c_bead + c_couple) ],
  * c_solvent the solvent stages' cost per particle and step (stream, migrate, bin, collide,
  * observe, output; measured on the bench's ranks, so it includes their communication), c_bead
  * the membrane's cost per bead and substep (measured with the paper's coupling, whose membrane
  * stage is the Verlet substeps alone), c_couple the rest of the coupling per bead and step (the
  * default coupling's pick, streaming and K checks: its couple stage less the substeps), both on
- * one rank, where no stage waits for another rank. The owner's narrower slab (domain.c) spreads the serial membrane over the ranks; where
- * the owner's membrane alone exceeds a rank's share, the prediction is optimistic and plan says so.
+ * one rank, where no stage waits for another rank; cols_r the split of domain.c, which narrows
+ * rank 0 (the owner) by the membrane's cost down to a floor.
  *
  * c_solvent is measured for each collision rule (the SRD collision costs less than half of AT+a's).
  *
@@ -242,7 +242,6 @@ int plan_print(const mpc_comm *c, const mpc_scene *sc, int ranks, int ntargets,
     for (int r = 0; r < ranks; r++)
         printf("%s%d", r ? "/" : " ", cols[r + 1] - cols[r]);
     printf(" columns; memory about %.3g MB per rank\n", scene_memory_estimate(sc, ranks) / 1e6);
-    free(cols);
     if (sc->walls_enabled)
         printf("  v_wall = %.5g, shear rate %.5g, Ma = %.4f, eta (formula) = %.5g\n", sc->wall_velocity,
                d->gamma_dot, d->mach, d->eta_formula);
@@ -261,21 +260,30 @@ int plan_print(const mpc_comm *c, const mpc_scene *sc, int ranks, int ntargets,
     if (read_calibration(calibration_path, &cal)) {
         printf("  no calibration in %s: run `mpirun -n %d mpcves bench --calibration %s` (about 30 s) "
                "for the time predictions\n", calibration_path, ranks, calibration_path);
+        free(cols);
         return 0;
     }
     double beads = sc->has_vesicle ? sc->beads : 0, substeps = sc->has_vesicle ? sc->substeps : 0;
     double owner = 1e-9 * beads * (substeps * cal.bead_ns + cal.couple_ns);
     int rule = sc->collision >= 0 && sc->collision < NRULES ? sc->collision : 0;
     double solvent_ns = cal.solvent_ns[rule] > 0 ? cal.solvent_ns[rule] : cal.solvent_ns[0];
-    double tstep = (1e-9 * particles * solvent_ns) / ranks + owner / ranks;
+    /* the slowest slab sets the step: rank 0 holds the vesicle and the columns the split leaves it
+     * (never below the split's floor, so a small box cannot hide the membrane behind the others) */
+    double tstep = 0;
+    for (int r = 0; r < ranks; r++) {
+        double t = 1e-9 * particles * solvent_ns * (cols[r + 1] - cols[r]) / sc->cells_x +
+                   (r == 0 ? owner : 0);
+        tstep = t > tstep ? t : tstep;
+    }
+    free(cols);
     printf("  cost model from %s (%s, %s, %d rank%s): %.4g ns per particle step (%s%s), %.4g ns "
            "per bead substep\n", calibration_path, cal.host, cal.when, cal.ranks,
            cal.ranks > 1 ? "s" : "", solvent_ns, RULES[rule].rule,
            cal.solvent_ns[rule] > 0 ? "" : ": not in the calibration, at+a's cost; rerun bench",
            cal.bead_ns);
-    if (ranks > 1 && owner > tstep)
-        printf("  note: the owner's membrane alone (%.3g ms per step) exceeds a rank's share; the "
-               "times below are optimistic: use fewer ranks\n", 1e3 * owner);
+    if (ranks > 1 && owner > 0.5 * tstep)
+        printf("  note: the owner's membrane (%.3g ms per step) is most of the step; fewer ranks "
+               "per run use the cores better\n", 1e3 * owner);
     double run_s = tstep * sc->steps;
     printf("  predicted: %.3g ms per step, %.3g s per run (%.3g core-hours)", 1e3 * tstep, run_s,
            run_s * ranks / 3600.0);
