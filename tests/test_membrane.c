@@ -69,6 +69,59 @@ END_TEST
 START_TEST(all_forces_are_minus_gradient) { check_forces(300, 50, 4e-4); }
 END_TEST
 
+/* What n_sub buys (docs/accuracy.md, c): the isolated ring of verlet_conserves_energy at several
+ * omega dt_p (omega the fastest mode; the paper case runs 0.130 at n_sub = 64, and n_sub scales as
+ * 1/(omega dt_p)). Verlet's energy error is bounded and second order: the rms of E - E0 over
+ * 20000 substeps falls by 4 when the step halves, with no drift below omega dt_p = 1. */
+START_TEST(verlet_energy_error_against_step)
+{
+    static const double steps[] = {0.05, 0.1, 0.2, 0.5, 1.0};
+    double rms[5];
+    printf("verlet energy error of an isolated ring (96 beads, kT): omega dt_p, rms |E - E0| / K0, "
+           "drift / K0 over 20000 substeps\n");
+    for (int k = 0; k < 5; k++) {
+        gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+        mpc_membrane m;
+        membrane_init(&m, 96);
+        membrane_ellipse(&m, 3.0, 0.9, 10, 10);
+        m.mass = 3;
+        m.kappa_h = 300;
+        m.kappa = 6.58 * 3.0;
+        m.kappa_s = 4e-4;
+        m.s0 = 0.9 * M_PI * 9;
+        for (int i = 0; i < m.n; i++) {
+            m.vx[i] = gsl_ran_gaussian(r, sqrt(1 / m.mass));
+            m.vy[i] = gsl_ran_gaussian(r, sqrt(1 / m.mass));
+        }
+        mpc_geometry geo = {.lx = 100, .ly = 100, .walls = 0};
+        mpc_wall_momentum dp = {{0, 0}, {0, 0}};
+        double omega = 4 * sqrt(m.kappa / (m.mass * pow(m.r0, 3)));
+        double dtp = steps[k] / omega;
+        double e0 = membrane_forces(&m, NULL) + membrane_kinetic(&m), k0 = membrane_kinetic(&m);
+        double sum2 = 0, first = 0, last = 0;
+        const int blocks = 200, per = 100;
+        for (int b = 0; b < blocks; b++) {
+            membrane_verlet(&m, dtp, per, &geo, &dp);
+            double e = membrane_forces(&m, NULL) + membrane_kinetic(&m);
+            sum2 += (e - e0) * (e - e0);
+            if (b < 20)
+                first += e / 20;
+            if (b >= blocks - 20)
+                last += e / 20;
+        }
+        rms[k] = sqrt(sum2 / blocks) / k0;
+        printf("  %.2f  %.3e  %.3e\n", steps[k], rms[k], fabs(last - first) / k0);
+        if (steps[k] < 1)
+            ck_assert(fabs(last - first) / k0 < 0.2 * rms[k]); /* measured: at most 0.05 */
+        membrane_destroy(&m);
+        gsl_rng_free(r);
+    }
+    /* second order: halving the step divides the error by about 4 */
+    ck_assert(rms[1] / rms[0] > 3 && rms[1] / rms[0] < 5.3);
+    ck_assert(rms[2] / rms[1] > 3 && rms[2] / rms[1] < 5.3);
+}
+END_TEST
+
 /* Isolated ring with thermal velocities: total energy under Verlet stays bounded, no drift, over
  * hundreds of periods of the fastest mode. */
 START_TEST(verlet_conserves_energy)
@@ -647,6 +700,7 @@ int main(void)
     tcase_add_test(tc, area_force_is_minus_gradient);
     tcase_add_test(tc, all_forces_are_minus_gradient);
     tcase_add_test(tc, verlet_conserves_energy);
+    tcase_add_test(tc, verlet_energy_error_against_step);
     tcase_add_test(tc, canonical_ring_spectrum_follows_theory);
     tcase_add_test(tc, three_body_scattering_conserves_exactly);
     tcase_add_test(tc, scatter_finds_approaching_particles);
