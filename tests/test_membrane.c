@@ -69,6 +69,27 @@ END_TEST
 START_TEST(all_forces_are_minus_gradient) { check_forces(300, 50, 4e-4); }
 END_TEST
 
+/* The isolated ring of the Verlet tests: 96 beads on an S* = 0.9 ellipse of R0 = 3, kappa/(kT R0) =
+ * 6.58, kappa_h = 300, velocities at kT (a fixed seed). Returns the fastest mode's frequency,
+ * bending's 4 sqrt(kappa / (m r0^3)). */
+static double isolated_ring(mpc_membrane *m)
+{
+    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    membrane_init(m, 96);
+    membrane_ellipse(m, 3.0, 0.9, 10, 10);
+    m->mass = 3;
+    m->kappa_h = 300;
+    m->kappa = 6.58 * 3.0;
+    m->kappa_s = 4e-4;
+    m->s0 = 0.9 * M_PI * 9;
+    for (int i = 0; i < m->n; i++) {
+        m->vx[i] = gsl_ran_gaussian(r, sqrt(1 / m->mass));
+        m->vy[i] = gsl_ran_gaussian(r, sqrt(1 / m->mass));
+    }
+    gsl_rng_free(r);
+    return 4 * sqrt(m->kappa / (m->mass * pow(m->r0, 3)));
+}
+
 /* What n_sub buys (docs/accuracy.md, c): the isolated ring of verlet_conserves_energy at several
  * omega dt_p (omega the fastest mode; the paper case runs 0.130 at n_sub = 64, and n_sub scales as
  * 1/(omega dt_p)). Verlet's energy error is bounded and second order: the rms of E - E0 over
@@ -80,22 +101,10 @@ START_TEST(verlet_energy_error_against_step)
     printf("verlet energy error of an isolated ring (96 beads, kT): omega dt_p, rms |E - E0| / K0, "
            "drift / K0 over 20000 substeps\n");
     for (int k = 0; k < 5; k++) {
-        gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
         mpc_membrane m;
-        membrane_init(&m, 96);
-        membrane_ellipse(&m, 3.0, 0.9, 10, 10);
-        m.mass = 3;
-        m.kappa_h = 300;
-        m.kappa = 6.58 * 3.0;
-        m.kappa_s = 4e-4;
-        m.s0 = 0.9 * M_PI * 9;
-        for (int i = 0; i < m.n; i++) {
-            m.vx[i] = gsl_ran_gaussian(r, sqrt(1 / m.mass));
-            m.vy[i] = gsl_ran_gaussian(r, sqrt(1 / m.mass));
-        }
+        double omega = isolated_ring(&m);
         mpc_geometry geo = {.lx = 100, .ly = 100, .walls = 0};
         mpc_wall_momentum dp = {{0, 0}, {0, 0}};
-        double omega = 4 * sqrt(m.kappa / (m.mass * pow(m.r0, 3)));
         double dtp = steps[k] / omega;
         double e0 = membrane_forces(&m, NULL) + membrane_kinetic(&m), k0 = membrane_kinetic(&m);
         double sum2 = 0, first = 0, last = 0;
@@ -114,7 +123,6 @@ START_TEST(verlet_energy_error_against_step)
         if (steps[k] < 1)
             ck_assert(fabs(last - first) / k0 < 0.2 * rms[k]); /* measured: at most 0.05 */
         membrane_destroy(&m);
-        gsl_rng_free(r);
     }
     /* second order: halving the step divides the error by about 4 */
     ck_assert(rms[1] / rms[0] > 3 && rms[1] / rms[0] < 5.3);
@@ -126,24 +134,11 @@ END_TEST
  * hundreds of periods of the fastest mode. */
 START_TEST(verlet_conserves_energy)
 {
-    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
     mpc_membrane m;
-    membrane_init(&m, 96);
-    membrane_ellipse(&m, 3.0, 0.9, 10, 10);
-    m.mass = 3;
-    m.kappa_h = 300;
-    m.kappa = 6.58 * 3.0;
-    m.kappa_s = 4e-4;
-    m.s0 = 0.9 * M_PI * 9;
-    for (int i = 0; i < m.n; i++) {
-        m.vx[i] = gsl_ran_gaussian(r, sqrt(1 / m.mass));
-        m.vy[i] = gsl_ran_gaussian(r, sqrt(1 / m.mass));
-    }
+    double omega = isolated_ring(&m);
     mpc_geometry geo = {.lx = 100, .ly = 100, .walls = 0};
     mpc_wall_momentum dp = {{0, 0}, {0, 0}};
-    /* fastest mode: bending 4 sqrt(kappa / (m r0^3)); dtp gives omega dtp = 0.2 */
-    double omega = 4 * sqrt(m.kappa / (m.mass * pow(m.r0, 3)));
-    double dtp = 0.2 / omega;
+    double dtp = 0.2 / omega; /* omega dtp = 0.2 */
     double e0 = membrane_forces(&m, NULL) + membrane_kinetic(&m), k0 = membrane_kinetic(&m);
     double first = 0, last = 0, dev = 0;
     const int blocks = 200, per = 100;
@@ -162,7 +157,6 @@ START_TEST(verlet_conserves_energy)
     ck_assert(dev < 5e-3 * k0);
     ck_assert(fabs(last - first) < 1e-3 * k0);
     membrane_destroy(&m);
-    gsl_rng_free(r);
 }
 END_TEST
 
