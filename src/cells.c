@@ -37,6 +37,34 @@ static void reserve(mpc_cells *c, size_t n)
     c->capacity = cap;
 }
 
+/* From the counts in c->start (cell k's in start[k + 1], start[0] = first), the particles
+ * [first, s->n) into the spare arrays in cell order, with a running cursor per cell (start[k] is
+ * advanced, then restored: start[k] is then cell k's first particle). */
+static void scatter_to_cells(mpc_cells *c, mpc_solvent *s, size_t first)
+{
+    size_t *start = c->start;
+    const int *restrict cellof = c->cell;
+    for (size_t k = 0; k <= c->ncells; k++)
+        start[k + 1] += start[k];
+    const double *restrict x = s->x, *restrict y = s->y, *restrict vx = s->vx, *restrict vy = s->vy;
+    const unsigned char *restrict sp = s->species;
+    double *restrict x2 = s->x2, *restrict y2 = s->y2, *restrict vx2 = s->vx2, *restrict vy2 = s->vy2;
+    unsigned char *restrict sp2 = s->species2;
+    size_t *restrict order = c->order;
+    for (size_t i = first; i < s->n; i++) {
+        size_t j = start[cellof[i]]++;
+        order[j] = i;
+        x2[j] = x[i];
+        y2[j] = y[i];
+        vx2[j] = vx[i];
+        vy2[j] = vy[i];
+        sp2[j] = sp[i];
+    }
+    for (size_t k = c->ncells + 1; k > 0; k--)
+        start[k] = start[k - 1];
+    start[0] = first;
+}
+
 static size_t bin_all(mpc_cells *c, mpc_solvent *s, const mpc_geometry *geo, double sx,
                       double sy, const unsigned char *skip, const unsigned char *defer)
 {
@@ -67,27 +95,7 @@ static size_t bin_all(mpc_cells *c, mpc_solvent *s, const mpc_geometry *geo, dou
         cellof[i] = cell;
         start[cell + 1]++;
     }
-    for (size_t k = 0; k <= c->ncells; k++)
-        start[k + 1] += start[k];
-    /* Scatter into the spare arrays with a running cursor per cell (start[k] is advanced, then
-     * restored). */
-    const double *restrict x = s->x, *restrict y = s->y, *restrict vx = s->vx, *restrict vy = s->vy;
-    const unsigned char *restrict sp = s->species;
-    double *restrict x2 = s->x2, *restrict y2 = s->y2, *restrict vx2 = s->vx2, *restrict vy2 = s->vy2;
-    unsigned char *restrict sp2 = s->species2;
-    size_t *restrict order = c->order;
-    for (size_t i = 0; i < n; i++) {
-        size_t j = start[cellof[i]]++;
-        order[j] = i;
-        x2[j] = x[i];
-        y2[j] = y[i];
-        vx2[j] = vx[i];
-        vy2[j] = vy[i];
-        sp2[j] = sp[i];
-    }
-    for (size_t k = c->ncells + 1; k > 0; k--)
-        start[k] = start[k - 1];
-    start[0] = 0;
+    scatter_to_cells(c, s, 0);
     solvent_swap_spare(s);
     return outside;
 }
@@ -132,32 +140,14 @@ size_t cells_bin_tail(mpc_cells *c, mpc_solvent *s, const mpc_geometry *geo, siz
         cellof[i] = cell;
         start[cell + 1]++;
     }
-    for (size_t k = 0; k <= c->ncells; k++)
-        start[k + 1] += start[k];
-    const double *restrict x = s->x, *restrict y = s->y, *restrict vx = s->vx, *restrict vy = s->vy;
-    const unsigned char *restrict sp = s->species;
-    double *restrict x2 = s->x2, *restrict y2 = s->y2, *restrict vx2 = s->vx2, *restrict vy2 = s->vy2;
-    unsigned char *restrict sp2 = s->species2;
-    size_t *restrict order = c->order;
-    for (size_t i = first; i < n; i++) {
-        size_t j = start[cellof[i]]++;
-        order[j] = i;
-        x2[j] = x[i];
-        y2[j] = y[i];
-        vx2[j] = vx[i];
-        vy2[j] = vy[i];
-        sp2[j] = sp[i];
-    }
-    for (size_t k = c->ncells + 1; k > 0; k--)
-        start[k] = start[k - 1];
-    start[0] = first;
+    scatter_to_cells(c, s, first);
     /* back into place: only the tail moved */
     size_t m = n - first;
-    memcpy(s->x + first, x2 + first, m * sizeof *x2);
-    memcpy(s->y + first, y2 + first, m * sizeof *y2);
-    memcpy(s->vx + first, vx2 + first, m * sizeof *vx2);
-    memcpy(s->vy + first, vy2 + first, m * sizeof *vy2);
-    memcpy(s->species + first, sp2 + first, m * sizeof *sp2);
+    memcpy(s->x + first, s->x2 + first, m * sizeof *s->x2);
+    memcpy(s->y + first, s->y2 + first, m * sizeof *s->y2);
+    memcpy(s->vx + first, s->vx2 + first, m * sizeof *s->vx2);
+    memcpy(s->vy + first, s->vy2 + first, m * sizeof *s->vy2);
+    memcpy(s->species + first, s->species2 + first, m * sizeof *s->species2);
     *misplaced = wrong;
     return outside;
 }
