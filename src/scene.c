@@ -303,7 +303,7 @@ static const char *shown(const char *v, char *buf, size_t len)
     return buf;
 }
 
-static void strip(char *s)
+void scene_strip_line(char *s)
 {
     /* inline comment: '#' or ';' after whitespace (or at the start) */
     for (char *p = s; *p; p++)
@@ -345,7 +345,7 @@ static void set_value(parse_state *ps, const char *section, const char *name, co
     }
     free(ps->value[k]);
     ps->value[k] = mpc_strdup(value);
-    strip(ps->value[k]);
+    scene_strip_line(ps->value[k]);
     ps->line[k] = ps->cur_line;
     snprintf(ps->origin[k], sizeof ps->origin[k], "%s", origin);
 }
@@ -373,7 +373,7 @@ static void parse_line(parse_state *ps, const char *b, const char *e, int n, cha
     char *t = mpc_malloc(len + 1), shortv[80];
     memcpy(t, b, len);
     t[len] = '\0';
-    strip(t);
+    scene_strip_line(t);
     if (!*t) {
         free(t);
         return;
@@ -394,7 +394,7 @@ static void parse_line(parse_state *ps, const char *b, const char *e, int n, cha
         else {
             *close = '\0';
             char *name = t + 1;
-            strip(name);
+            scene_strip_line(name);
             char hint[80];
             suggest("", name, 0, hint, sizeof hint);
             if (!*name)
@@ -421,7 +421,7 @@ static void parse_line(parse_state *ps, const char *b, const char *e, int n, cha
     }
     *eq = '\0';
     char *key = t, *value = eq + 1;
-    strip(key);
+    scene_strip_line(key);
     value += strspn(value, " \t");
     if (!*key)
         fail(ps, "%s: '= %s' has no key; write 'key = value'", origin, shown(value, shortv, sizeof shortv));
@@ -536,6 +536,11 @@ static int parse_integer(const char *s, double *out)
         return -1; /* beyond 2^53 every double is integral: the range check refuses it */
     *out = d == 0 ? 0.0 : d; /* -0 is 0 */
     return 0;
+}
+
+int scene_parse_number(const char *s, int integer, double *out)
+{
+    return integer ? parse_integer(s, out) : parse_real(s, out);
 }
 
 static void convert(parse_state *ps, int k, mpc_scene *sc)

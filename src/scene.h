@@ -177,6 +177,12 @@ int scene_fingerprint(const mpc_scene *scene, char *buf, size_t len);
 /* The formula viscosity of the scene's collision rule at time step dt for particles of mass m. */
 double scene_formula_viscosity(const mpc_scene *sc, double dt, double m);
 
+/* The scene file's syntax, for the other INI readers (sweep files): a line with its inline
+ * comment ('#' or ';' after whitespace) and surrounding blanks removed, in place; a number as a
+ * scene value reads it (integer: also in exponent form when integral). 0 on success. */
+void scene_strip_line(char *s);
+int scene_parse_number(const char *s, int integer, double *out);
+
 /* Prints the key table (markdown) for the README and `mpcves keys`. */
 void scene_print_keys(FILE *out);
 

@@ -208,27 +208,11 @@ static int join(char *out, size_t len, const char *a, const char *b)
     return pathf(out, len, "%s/%s", a, b);
 }
 
-static void strip(char *s)
-{
-    for (char *p = s; *p; p++)
-        if ((*p == '#' || *p == ';') && (p == s || isspace((unsigned char)p[-1]))) {
-            *p = '\0';
-            break;
-        }
-    size_t n = strlen(s);
-    while (n && isspace((unsigned char)s[n - 1]))
-        s[--n] = '\0';
-    size_t lead = strspn(s, " \t");
-    memmove(s, s + lead, strlen(s + lead) + 1);
-}
-
+/* A [sweep] number in [min, max], in the scene's syntax. */
 static int parse_long(const char *s, long min, long max, long *out)
 {
-    char *end;
-    errno = 0;
-    double v = strtod(s, &end); /* exponent form allowed (1e6), as for scene integers */
-    if (end == s || *end || errno || !isfinite(v) || v != floor(v) || v < (double)min ||
-        v > (double)max)
+    double v;
+    if (scene_parse_number(s, 1, &v) || v < (double)min || v > (double)max)
         return -1;
     *out = (long)v;
     return 0;
@@ -236,10 +220,8 @@ static int parse_long(const char *s, long min, long max, long *out)
 
 static int parse_real(const char *s, double min, double max, double *out)
 {
-    char *end;
-    errno = 0;
-    double v = strtod(s, &end);
-    if (end == s || *end || errno || !isfinite(v) || v < min || v > max)
+    double v;
+    if (scene_parse_number(s, 0, &v) || v < min || v > max)
         return -1;
     *out = v;
     return 0;
@@ -360,7 +342,7 @@ static void add_axis(sweep_spec *sp, char *keys, char *values, int line)
             *comma = '\0';
         char *entry = save;
         save = comma ? comma + 1 : save + strlen(save);
-        strip(entry);
+        scene_strip_line(entry);
         if (!*entry) {
             sweep_fail(sp, "%s:%d: [vary] %s: value %d of the list is empty (two commas, or one at "
                            "an end?)", p, line, ax->key[0], e + 1);
@@ -406,7 +388,7 @@ static void parse_sweep(sweep_spec *sp, char *text, size_t len)
                 return;
             }
         *e = '\0';
-        strip(s);
+        scene_strip_line(s);
         if (!*s) {
             s = next;
             continue;
@@ -420,7 +402,7 @@ static void parse_sweep(sweep_spec *sp, char *text, size_t len)
             }
             *close = '\0';
             char *name = s + 1;
-            strip(name);
+            scene_strip_line(name);
             if (strcmp(name, "sweep") && strcmp(name, "vary")) {
                 sweep_fail(sp, "%s:%d: unknown section [%.60s]; a sweep file has [sweep] and [vary]",
                            p, n, name);
@@ -438,8 +420,8 @@ static void parse_sweep(sweep_spec *sp, char *text, size_t len)
         }
         *eq = '\0';
         char *key = s, *value = eq + 1;
-        strip(key);
-        strip(value);
+        scene_strip_line(key);
+        scene_strip_line(value);
         if (!*key)
             sweep_fail(sp, "%s:%d: '= %.60s' has no key; write 'key = value'", p, n, value);
         else if (!*section)
