@@ -552,6 +552,20 @@ static void format_hms(double hours, char *buf, size_t len)
     snprintf(buf, len, "%ld:%02ld:00", minutes / 60, minutes % 60);
 }
 
+/* The start of run_point.sh and run_ref.sh: the usage comment, the program, and the ID's entry of
+ * TSV (column 2) in $VAR; what names the entries in messages. */
+static void script_head(sweep_text *t, const char *usage, const char *mpcves, const char *script,
+                        const char *what, const char *tsv, const char *var)
+{
+    text_add(t, "#!/usr/bin/env bash\n# %s\n# Written by mpcves sweep.\nset -u\n"
+                "here=$(cd \"$(dirname \"${BASH_SOURCE[0]}\")\" && pwd)\nMPCVES=${MPCVES:-%s}\n"
+                "if [ $# -lt 1 ]; then echo \"usage: $0 ID [LAUNCHER...]\" >&2; exit 2; fi\n"
+                "id=$1\nshift\n"
+                "%s=$(awk -F'\\t' -v id=\"$id\" 'NR > 1 && $1 == id { print $2 }' \"$here/%s\")\n"
+                "if [ -z \"$%s\" ]; then echo \"%s: no %s $id in $here/%s\" >&2; exit 2; fi\n",
+             usage, mpcves, var, tsv, var, script, what, tsv);
+}
+
 /* The SLURM scripts and the plain runner (docs/sweeps.md describes them). */
 static int write_scripts(const char *dir, const sweep_spec *sp, int npoints, int nrefs,
                          const char *mpcves, char *err, size_t errlen)
@@ -561,21 +575,12 @@ static int write_scripts(const char *dir, const sweep_spec *sp, int npoints, int
         format_hms(sp->time_limit, hms, sizeof hms);
     sweep_text t = {0};
 
-    text_add(&t, "#!/usr/bin/env bash\n"
-                 "# run_point.sh ID [LAUNCHER...]: runs point ID of points.tsv in its directory with\n"
-                 "# LAUNCHER (srun; mpirun -n 8; nothing for one process): its first leg, or the next one from\n"
-                 "# its checkpoint. Exit status: 0 finished (marker 'done'), 75 stopped with a checkpoint to\n"
-                 "# continue from (a signal or run.max_hours), other: failed (marker 'failed' says why).\n"
-                 "# Written by mpcves sweep.\n"
-                 "set -u\n"
-                 "here=$(cd \"$(dirname \"${BASH_SOURCE[0]}\")\" && pwd)\n"
-                 "MPCVES=${MPCVES:-%s}\n", mpcves);
+    script_head(&t, "run_point.sh ID [LAUNCHER...]: runs point ID of points.tsv in its directory with\n"
+                    "# LAUNCHER (srun; mpirun -n 8; nothing for one process): its first leg, or the next one from\n"
+                    "# its checkpoint. Exit status: 0 finished (marker 'done'), 75 stopped with a checkpoint to\n"
+                    "# continue from (a signal or run.max_hours), other: failed (marker 'failed' says why).",
+                mpcves, "run_point.sh", "point", "points.tsv", "dir");
     text_add(&t, "%s",
-             "if [ $# -lt 1 ]; then echo \"usage: $0 ID [LAUNCHER...]\" >&2; exit 2; fi\n"
-             "id=$1\n"
-             "shift\n"
-             "dir=$(awk -F'\\t' -v id=\"$id\" 'NR > 1 && $1 == id { print $2 }' \"$here/points.tsv\")\n"
-             "if [ -z \"$dir\" ]; then echo \"run_point.sh: no point $id in $here/points.tsv\" >&2; exit 2; fi\n"
              "cd \"$here/$dir\" || exit 2\n"
              "if [ -f " SWEEP_DONE " ]; then echo \"point $id ($dir): finished before\"; exit 0; fi\n"
              "sets=()\n"
@@ -609,19 +614,10 @@ static int write_scripts(const char *dir, const sweep_spec *sp, int npoints, int
         goto fail;
 
     t.len = 0;
-    text_add(&t, "#!/usr/bin/env bash\n"
-                 "# run_ref.sh ID [LAUNCHER...]: the reference run ID of refs.tsv (mpcves reference: eta_out of\n"
-                 "# the points' solvent), in refs/. Exit status 0 when refs/rNN.h5 is written. Written by\n"
-                 "# mpcves sweep.\n"
-                 "set -u\n"
-                 "here=$(cd \"$(dirname \"${BASH_SOURCE[0]}\")\" && pwd)\n"
-                 "MPCVES=${MPCVES:-%s}\n", mpcves);
+    script_head(&t, "run_ref.sh ID [LAUNCHER...]: the reference run ID of refs.tsv (mpcves reference: eta_out of\n"
+                    "# the points' solvent), in refs/. Exit status 0 when refs/rNN.h5 is written.",
+                mpcves, "run_ref.sh", "reference", "refs.tsv", "file");
     text_add(&t, "%s",
-             "if [ $# -lt 1 ]; then echo \"usage: $0 ID [LAUNCHER...]\" >&2; exit 2; fi\n"
-             "id=$1\n"
-             "shift\n"
-             "file=$(awk -F'\\t' -v id=\"$id\" 'NR > 1 && $1 == id { print $2 }' \"$here/refs.tsv\")\n"
-             "if [ -z \"$file\" ]; then echo \"run_ref.sh: no reference $id in $here/refs.tsv\" >&2; exit 2; fi\n"
              "cd \"$here/refs\" || exit 2\n"
              "stem=${file%.h5}\n"
              "if [ -f \"$stem.done\" ]; then echo \"reference $id ($file): measured before\"; exit 0; fi\n"
