@@ -4,11 +4,7 @@
 # a target gives the run it needs. Usage: plan.sh MPCVES MPIEXEC SRC
 set -u
 mpcves=$1 mpiexec=$2 src=$3
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
-work=$(mktemp -d); trap 'rm -rf "$work"' EXIT; cd "$work"
-fails=0
-ok() { echo "ok:   $*"; }
-bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
+. "$(dirname "$0")/lib.sh"
 
 for scene in "$src"/input/*.ini; do
     name=$(basename "$scene")

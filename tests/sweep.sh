@@ -10,13 +10,8 @@
 # the sweep file's one-line errors. Usage: sweep.sh MPCVES MPIEXEC SRC
 set -u
 mpcves=$1 mpiexec=$2 src=$3
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
-export HDF5_USE_FILE_LOCKING=FALSE
-work=$(mktemp -d); trap 'rm -rf "$work"' EXIT; cd "$work" || exit 1
-export MPLCONFIGDIR=$work/mpl
-fails=0
-ok() { echo "ok:   $*"; }
-bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
+. "$(dirname "$0")/lib.sh"
+export HDF5_USE_FILE_LOCKING=FALSE MPLCONFIGDIR=$work/mpl
 show() { sed 's/^/    /' "$@" | head -40; }
 
 cp "$src/input/vesicle_demo.ini" demo.ini

@@ -4,11 +4,7 @@
 # a name the scene does not keep is refused with one line. Usage: target.sh MPCVES MPIEXEC SRC
 set -u
 mpcves=$1 mpiexec=$2 src=$3
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
-work=$(mktemp -d); trap 'rm -rf "$work"' EXIT; cd "$work"
-fails=0
-ok() { echo "ok:   $*"; }
-bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
+. "$(dirname "$0")/lib.sh"
 # the demo's Couette channel, half as long: eta's block error falls below 0.25 after a few
 # thousand steps and below 0.17 later, both well before the 40000 steps
 common=(--set box.cells_x=32 --set run.steps=40000 --set run.sample_every=20 --set run.profile_every=10 -o t.h5 --quiet)
