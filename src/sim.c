@@ -235,6 +235,13 @@ static void stage_output(mpc_sim *s)
     s->next_progress = now + s->sc.progress_interval;
 }
 
+/* The collision of the binned cells; on profile steps it also sums the temperature profile. */
+static void collide_binned(mpc_sim *s)
+{
+    collide_solvent(&s->sol, &s->cells, &s->geo, &s->rule, s->rng.local, &s->scratch, &s->win.dp,
+                    s->step % s->sc.profile_every == 0 ? &s->win.tsum : NULL);
+}
+
 static void run_stage(mpc_sim *s, mpc_timer_id id)
 {
     const mpc_scene *sc = &s->sc;
@@ -285,14 +292,12 @@ static void run_stage(mpc_sim *s, mpc_timer_id id)
         if (outside || misplaced)
             MPC_DIE("%zu returned particles outside this rank's cells, %zu in cells already collided "
                     "(a bug)", outside, misplaced);
-        collide_solvent(&s->sol, &s->cells, &s->geo, &s->rule, s->rng.local, &s->scratch,
-                        &s->win.dp, s->step % sc->profile_every == 0 ? &s->win.tsum : NULL);
+        collide_binned(s);
         break;
     }
     case TIMER_COLLIDE:
         s->step++; /* the step is complete once its collision is */
-        collide_solvent(&s->sol, &s->cells, &s->geo, &s->rule, s->rng.local, &s->scratch,
-                        &s->win.dp, s->step % sc->profile_every == 0 ? &s->win.tsum : NULL);
+        collide_binned(s);
         break;
     case TIMER_OBSERVE:
         sample_every_step(s);
