@@ -46,6 +46,11 @@ pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(CHECK IMPORTED_TARGET check)
 
 add_compile_options(-Wall -Wextra -Wshadow -Wno-unused-parameter)
+# No errno from sqrt and friends (the code never reads it): without this GCC keeps a branch to the
+# library after each sqrt, and loops with one do not vectorize (membrane_forces: 2x).
+if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  add_compile_options(-fno-math-errno)
+endif()
 
 # Every source but main.c: the tests link the same code as the program.
 file(GLOB MPCCORE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.c)

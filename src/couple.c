@@ -205,7 +205,8 @@ void couple_three_body(const double m[3], const double x[3], const double y[3], 
 }
 
 /* One event: the three-body map on particle i (at the imaged position px, py) and beads j, k; the
- * beads' momentum change is added to (dpx, dpy) and the particle flagged to skip the collision. */
+ * beads' momentum change is added to (dpx, dpy) and, with skip not NULL, the particle flagged to
+ * skip the collision. */
 static void scatter_event(mpc_solvent *s, mpc_membrane *m, size_t i, double px, double py, int j,
                           int k, double *dpx, double *dpy, unsigned char *skip)
 {
@@ -223,7 +224,8 @@ static void scatter_event(mpc_solvent *s, mpc_membrane *m, size_t i, double px, 
     m->vy[j] = vy[1];
     m->vx[k] = vx[2];
     m->vy[k] = vy[2];
-    skip[i] = 1;
+    if (skip)
+        skip[i] = 1;
 }
 
 size_t couple_scatter(mpc_solvent *s, mpc_membrane *m, const mpc_bead_grid *g, double *dpx,
@@ -342,7 +344,7 @@ static int may_move_to(const mpc_couple_bounds *bd, double x, double y)
 
 size_t couple_scatter_normal(mpc_solvent *s, mpc_membrane *m, mpc_bead_grid *g,
                              const mpc_couple_bounds *bd, double *dpx, double *dpy,
-                             unsigned char *skip, mpc_couple_counts *counts)
+                             unsigned char *skip, int skip_scattered, mpc_couple_counts *counts)
 {
     size_t events = 0;
     const double rv = g->rv, reach = COUPLE_RETURN_REACH * rv;
@@ -364,7 +366,7 @@ size_t couple_scatter_normal(mpc_solvent *s, mpc_membrane *m, mpc_bead_grid *g,
         double vsy = (1 - h.t) * m->vy[j] + h.t * m->vy[k];
         double un = (s->vx[i] - vsx) * h.nx + (s->vy[i] - vsy) * h.ny;
         if (sigma * un < 0) {
-            scatter_event(s, m, i, px, py, j, k, dpx, dpy, skip);
+            scatter_event(s, m, i, px, py, j, k, dpx, dpy, skip_scattered ? skip : NULL);
             events++;
         }
         if (wrong) {

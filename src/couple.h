@@ -20,7 +20,9 @@
  *         COUPLE_RETURN_REACH r_v) gets the map if it heads further in, and is then flown on, free,
  *         along its velocity to the mirror distance on its own side (free flight keeps P, L and E;
  *         at most dt and COUPLE_RETURN_HOP r_v, only within this rank's columns and the channel).
- * Scattered and returned particles are flagged so that they skip this step's collision.
+ * Particles sent back are flagged to skip this step's collision (so that it cannot send them across
+ * again at once); scattered ones too, with the paper's coupling (its rule) or where asked
+ * (vesicle.skip_collision; with the normal coupling the skip heats the beads, docs/model.md).
  *
  * Beads are found through a grid of bins of side >= r_v over the membrane's bounding box; a solvent
  * particle outside the box costs one comparison.
@@ -115,9 +117,10 @@ typedef struct {
     long long returned;   /* ... and flown back to their side */
 } mpc_couple_counts;
 
-/* The normal coupling (see above), otherwise as couple_scatter; counts (may be NULL) are added to. */
+/* The normal coupling (see above), otherwise as couple_scatter: skip[i] is set for each particle sent
+ * back, and for each scattered one if skip_scattered; counts (may be NULL) are added to. */
 size_t couple_scatter_normal(mpc_solvent *s, mpc_membrane *m, mpc_bead_grid *g,
                              const mpc_couple_bounds *bd, double *dpx, double *dpy,
-                             unsigned char *skip, mpc_couple_counts *counts);
+                             unsigned char *skip, int skip_scattered, mpc_couple_counts *counts);
 
 #endif

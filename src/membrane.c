@@ -13,6 +13,8 @@ void membrane_init(mpc_membrane *m, int n)
     double **arrays[] = {&m->x, &m->y, &m->vx, &m->vy, &m->fx, &m->fy};
     for (int k = 0; k < 6; k++)
         *arrays[k] = mpc_calloc((size_t)n, sizeof(double));
+    for (int k = 0; k < MEMBRANE_WORK; k++)
+        m->work[k] = mpc_calloc((size_t)n + 2, sizeof(double));
 }
 
 void membrane_destroy(mpc_membrane *m)
@@ -23,6 +25,8 @@ void membrane_destroy(mpc_membrane *m)
     free(m->vy);
     free(m->fx);
     free(m->fy);
+    for (int k = 0; k < MEMBRANE_WORK; k++)
+        free(m->work[k]);
     memset(m, 0, sizeof *m);
 }
 
@@ -76,60 +80,105 @@ void membrane_ellipse(mpc_membrane *m, double radius, double s_star, double x0, 
     m->r0 = l0 / m->n;
 }
 
-double membrane_forces(mpc_membrane *m, mpc_membrane_energy *e)
+/* membrane_forces in three passes over plain arrays (the bonds, the angles, each bead's sum), none
+ * of which writes a neighbour's entry, so that each vectorizes; the arrays are parameters, for
+ * restrict to hold. Bond b runs from bead b to b + 1 (mod n), angle i lies between bonds i - 1 and
+ * i; both are stored at index b + 1 (i + 1) of arrays of n + 2, with the last entry copied before
+ * the first and the first after the last (ghosts), so that no pass wraps around the ring. */
+static inline void ghosts(double *a, int n)
+{
+    a[0] = a[n];
+    a[n + 1] = a[1];
+}
+
+static void bond_pass(int n, double kb, double r0, const double *restrict x,
+                      const double *restrict y, double *restrict ex, double *restrict ey,
+                      double *restrict il, double *restrict fb)
+{
+    for (int b = 0; b < n - 1; b++) {
+        ex[b + 1] = x[b + 1] - x[b];
+        ey[b + 1] = y[b + 1] - y[b];
+    }
+    ex[n] = x[0] - x[n - 1];
+    ey[n] = y[0] - y[n - 1];
+    for (int k = 1; k <= n; k++) {
+        double l = sqrt(ex[k] * ex[k] + ey[k] * ey[k]);
+        il[k] = 1.0 / l;
+        fb[k] = kb * (l - r0); /* pulls the bond's first bead towards its second when stretched */
+    }
+    ghosts(ex, n);
+    ghosts(ey, n);
+    ghosts(il, n);
+    ghosts(fb, n);
+}
+
+/* cos(beta_i) = u_a . u_i (a = i - 1, u the unit bond vectors); its gradients with respect to the
+ * two bond vectors are (u_i - cos u_a) / l_a and (u_a - cos u_i) / l_i. */
+static void angle_pass(int n, double kbend, const double *restrict ex, const double *restrict ey,
+                       const double *restrict il, double *restrict g1x, double *restrict g1y,
+                       double *restrict g2x, double *restrict g2y)
+{
+    for (int k = 1; k <= n; k++) {
+        double uax = ex[k - 1] * il[k - 1], uay = ey[k - 1] * il[k - 1];
+        double uix = ex[k] * il[k], uiy = ey[k] * il[k], c = uax * uix + uay * uiy;
+        double k1 = kbend * il[k - 1], k2 = kbend * il[k];
+        g1x[k] = k1 * (uix - c * uax);
+        g1y[k] = k1 * (uiy - c * uay);
+        g2x[k] = k2 * (uax - c * uix);
+        g2y[k] = k2 * (uay - c * uiy);
+    }
+    ghosts(g1x, n);
+    ghosts(g1y, n);
+    ghosts(g2x, n);
+    ghosts(g2y, n);
+}
+
+/* Bead i (index k = i + 1) starts bond i and ends bond i - 1; it is the middle of angle i, the end
+ * of angle i - 1 and the start of angle i + 1. The area term's y_{i+1} - y_{i-1} is the sum of its
+ * two bonds' ey; g is its coefficient. */
+static void bead_pass(int n, double g, const double *restrict ex, const double *restrict ey,
+                      const double *restrict il, const double *restrict fb,
+                      const double *restrict g1x, const double *restrict g1y,
+                      const double *restrict g2x, const double *restrict g2y, double *restrict fx,
+                      double *restrict fy)
+{
+    for (int k = 1; k <= n; k++) {
+        double ta = fb[k - 1] * il[k - 1], ti = fb[k] * il[k];
+        fx[k - 1] = ti * ex[k] - ta * ex[k - 1] + g1x[k] - g2x[k] + g2x[k - 1] - g1x[k + 1] -
+                    g * (ey[k] + ey[k - 1]);
+        fy[k - 1] = ti * ey[k] - ta * ey[k - 1] + g1y[k] - g2y[k] + g2y[k - 1] - g1y[k + 1] +
+                    g * (ex[k] + ex[k - 1]);
+    }
+}
+
+void membrane_forces(mpc_membrane *m)
 {
     const int n = m->n;
-    const double *restrict x = m->x, *restrict y = m->y;
-    double *restrict fx = m->fx, *restrict fy = m->fy;
+    double *const *w = m->work;
+    const double r0 = m->r0, kb = m->kappa_h / (r0 * r0), kbend = m->kappa / r0;
+    const double g = 0.5 * m->kappa_s / (r0 * r0 * r0 * r0) * (polygon_area(n, m->x, m->y) - m->s0);
+    bond_pass(n, kb, r0, m->x, m->y, w[0], w[1], w[2], w[3]);
+    angle_pass(n, kbend, w[0], w[1], w[2], w[4], w[5], w[6], w[7]);
+    bead_pass(n, g, w[0], w[1], w[2], w[3], w[4], w[5], w[6], w[7], m->fx, m->fy);
+}
+
+/* Written apart from the forces, from the definitions in membrane.h, so that the tests' finite
+ * differences of it check the forces' algebra. */
+double membrane_energy(const mpc_membrane *m)
+{
+    const int n = m->n;
     const double r0 = m->r0, kb = m->kappa_h / (r0 * r0), kbend = m->kappa / r0;
     const double ka = m->kappa_s / (r0 * r0 * r0 * r0);
-    double ebond = 0, ebend = 0, area2 = 0;
-    memset(fx, 0, (size_t)n * sizeof *fx);
-    memset(fy, 0, (size_t)n * sizeof *fy);
-
-    /* One pass over the beads: bond (i-1, i), bending at i, and the area sum. The bond vector into
-     * bead i is carried over from the previous iteration. */
-    double dx = x[0] - x[n - 1], dy = y[0] - y[n - 1];
-    double b = sqrt(dx * dx + dy * dy);
+    double e = 0;
     for (int i = 0; i < n; i++) {
-        int im = i ? i - 1 : n - 1, ip = i + 1 < n ? i + 1 : 0;
-        double ext = b - r0;
-        ebond += 0.5 * kb * ext * ext;
-        double f = -kb * ext / b;
-        fx[i] += f * dx;
-        fy[i] += f * dy;
-        fx[im] -= f * dx;
-        fy[im] -= f * dy;
-        /* bend at i between t1 = r_i - r_im and t2 = r_ip - r_i; F = kbend dcos(beta)/dr */
-        double t2x = x[ip] - x[i], t2y = y[ip] - y[i], b2 = sqrt(t2x * t2x + t2y * t2y);
-        double inv = 1.0 / (b * b2), c = (dx * t2x + dy * t2y) * inv;
-        ebend += kbend * (1.0 - c);
-        double c1 = c / (b * b), c2 = c / (b2 * b2);
-        double g1x = t2x * inv - c1 * dx, g1y = t2y * inv - c1 * dy;
-        double g2x = dx * inv - c2 * t2x, g2y = dy * inv - c2 * t2y;
-        fx[im] -= kbend * g1x;
-        fy[im] -= kbend * g1y;
-        fx[i] += kbend * (g1x - g2x);
-        fy[i] += kbend * (g1y - g2y);
-        fx[ip] += kbend * g2x;
-        fy[ip] += kbend * g2y;
-        area2 += x[i] * y[ip] - x[ip] * y[i];
-        dx = t2x;
-        dy = t2y;
-        b = b2;
+        int a = i ? i - 1 : n - 1, p = i + 1 < n ? i + 1 : 0;
+        double t1x = m->x[i] - m->x[a], t1y = m->y[i] - m->y[a];
+        double t2x = m->x[p] - m->x[i], t2y = m->y[p] - m->y[i];
+        double l1 = hypot(t1x, t1y), l2 = hypot(t2x, t2y);
+        e += 0.5 * kb * (l1 - r0) * (l1 - r0) + kbend * (1 - (t1x * t2x + t1y * t2y) / (l1 * l2));
     }
-    double ds = 0.5 * area2 - m->s0, earea = 0.5 * ka * ds * ds, g = 0.5 * ka * ds;
-    for (int i = 0; i < n; i++) {
-        int im = i ? i - 1 : n - 1, ip = i + 1 < n ? i + 1 : 0;
-        fx[i] -= g * (y[ip] - y[im]);
-        fy[i] -= g * (x[im] - x[ip]);
-    }
-    if (e) {
-        e->bond = ebond;
-        e->bend = ebend;
-        e->area = earea;
-    }
-    return ebond + ebend + earea;
+    double ds = polygon_area(n, m->x, m->y) - m->s0;
+    return e + 0.5 * ka * ds * ds;
 }
 
 /* Moves bead i for time t with bounce-back at the walls (exact crossing time). */
@@ -163,21 +212,50 @@ static void move_bead(mpc_membrane *m, int i, double t, const mpc_geometry *geo,
     m->vy[i] = vy;
 }
 
+/* Moves every bead for time t; the exact bounce-backs only when a bead would cross a wall. */
+static void drift(mpc_membrane *m, double t, const mpc_geometry *geo, mpc_wall_momentum *dp)
+{
+    const int n = m->n;
+    double *restrict x = m->x, *restrict y = m->y;
+    const double *restrict vx = m->vx, *restrict vy = m->vy;
+    int out = 0;
+    if (geo->walls)
+        for (int i = 0; i < n; i++) {
+            double yn = y[i] + vy[i] * t;
+            out |= (yn < 0) | (yn > geo->ly);
+        }
+    if (out) {
+        for (int i = 0; i < n; i++)
+            move_bead(m, i, t, geo, dp);
+        return;
+    }
+    for (int i = 0; i < n; i++) {
+        x[i] += vx[i] * t;
+        y[i] += vy[i] * t;
+    }
+}
+
+static void kick(mpc_membrane *m, double h)
+{
+    const int n = m->n;
+    double *restrict vx = m->vx, *restrict vy = m->vy;
+    const double *restrict fx = m->fx, *restrict fy = m->fy;
+    for (int i = 0; i < n; i++) {
+        vx[i] += h * fx[i];
+        vy[i] += h * fy[i];
+    }
+}
+
 void membrane_verlet(mpc_membrane *m, double dtp, int nsub, const mpc_geometry *geo,
                      mpc_wall_momentum *dp)
 {
+    /* the closing half kick of one substep and the opening one of the next, as one */
     const double h = 0.5 * dtp / m->mass;
+    kick(m, h);
     for (int s = 0; s < nsub; s++) {
-        for (int i = 0; i < m->n; i++) {
-            m->vx[i] += h * m->fx[i];
-            m->vy[i] += h * m->fy[i];
-            move_bead(m, i, dtp, geo, dp);
-        }
-        membrane_forces(m, NULL);
-        for (int i = 0; i < m->n; i++) {
-            m->vx[i] += h * m->fx[i];
-            m->vy[i] += h * m->fy[i];
-        }
+        drift(m, dtp, geo, dp);
+        membrane_forces(m);
+        kick(m, s + 1 < nsub ? 2 * h : h);
     }
 }
 

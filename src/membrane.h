@@ -13,17 +13,17 @@
 
 #include "stream.h"
 
+enum { MEMBRANE_WORK = 8 };
+
 typedef struct {
     int n;
     double *x, *y, *vx, *vy, *fx, *fy;
     double mass;                 /* m_p */
     double r0;                   /* bond rest length L0 / N_p */
     double kappa_h, kappa, kappa_s, s0;
+    double *work[MEMBRANE_WORK]; /* scratch of membrane_forces, n + 2 doubles each */
 } mpc_membrane;
 
-typedef struct {
-    double bond, bend, area;
-} mpc_membrane_energy;
 
 void membrane_init(mpc_membrane *m, int n);
 void membrane_destroy(mpc_membrane *m);
@@ -32,8 +32,10 @@ void membrane_destroy(mpc_membrane *m);
  * x, with contour length l0 and area s_star * pi R0^2, l0 = 2 pi R0, centred at (x0, y0). */
 void membrane_ellipse(mpc_membrane *m, double radius, double s_star, double x0, double y0);
 
-/* Forces into fx, fy; returns the potential energy (and its parts, if e is not NULL). */
-double membrane_forces(mpc_membrane *m, mpc_membrane_energy *e);
+/* Forces into fx, fy. */
+void membrane_forces(mpc_membrane *m);
+/* The potential energy U_bond + U_bend + U_area. */
+double membrane_energy(const mpc_membrane *m);
 
 /* nsub velocity-Verlet substeps of dtp; fx, fy must hold the forces of the current positions (call
  * membrane_forces once before the first step). Beads that cross a wall are bounced back like the

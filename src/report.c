@@ -50,6 +50,11 @@ void report_banner(const mpc_sim *s)
                sc->derived.reynolds, sc->derived.mach, sc->derived.peclet, sc->derived.tau_c, sc->derived.tau_c / sc->dt, sc->derived.phi);
         printf("  membrane: dt_p = dt/%d, fastest mode %s omega = %.4g, omega dt_p = %.3f\n",
                sc->substeps, sc->derived.omega_mode, sc->derived.omega_max, sc->derived.omega_dtp);
+        if (sc->coupling == MPC_COUPLING_PAPER)
+            printf("  coupling: paper (nearest approaching bead, one check per step)");
+        else
+            printf("  coupling: normal (nearest bond, %d checks per step)", sc->coupling_checks);
+        printf(", scattered particles %s the collision\n", sc->skip_collision ? "skip" : "join");
         printf("  run: %.4g tau_c\n", sc->steps * sc->dt / sc->derived.tau_c);
     }
     printf("  stages:");

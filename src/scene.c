@@ -169,8 +169,9 @@ static const key_spec KEYS[] = {
      "highest Fourier mode of the shape spectrum", OFF(modes)},
     {"vesicle", "disk_radius", K_REAL, "1", 0.5, 5, 0, 0, NULL, "r0",
      "r_v, radius of the beads' rough disks (the paper: r_v = r0)", OFF(disk_radius)},
-    {"vesicle", "skip_collision", K_BOOL, "true", 0, 0, 0, 0, NULL, "-",
-     "solvent particles that scattered off a bead skip that step's collision (the paper's rule)",
+    {"vesicle", "skip_collision", K_BOOL, "false", 0, 0, 0, 0, NULL, "-",
+     "solvent particles that scattered off the membrane skip that step's collision (the paper's "
+     "rule: left unset, coupling = paper sets it; with the normal coupling it heats the beads)",
      OFF(skip_collision)},
     {"vesicle", "coupling", K_ENUM, "normal", 0, 0, 0, 0, "paper|normal", "-",
      "when a particle scatters off the membrane: paper, off the nearest bead within r_v it approaches "
@@ -766,6 +767,9 @@ static void derive_vesicle(parse_state *ps, mpc_scene *sc)
         FAIL_RETURN(ps, "%s: [vesicle] coupling_checks = %d exceeds substeps = %d (each check follows "
                         "at least one Verlet substep); use coupling_checks <= %d or more substeps",
                     p, sc->coupling_checks, sc->substeps, sc->substeps);
+    /* the paper's algorithm whole: its coupling skips the collision of scattered particles */
+    if (sc->coupling == MPC_COUPLING_PAPER && !given(ps, "vesicle", "skip_collision"))
+        sc->skip_collision = 1;
     if (sc->coupling == MPC_COUPLING_PAPER && given(ps, "vesicle", "coupling_checks") &&
         sc->coupling_checks != 1)
         FAIL_RETURN(ps, "%s: [vesicle] coupling_checks = %d needs coupling = normal (the paper's "

@@ -193,8 +193,9 @@ static void stage_couple(mpc_sim *s)
     if (s->sc.coupling == MPC_COUPLING_NORMAL) {
         vesicle_couple(&s->ves, &s->sol, &s->dom, s->shift[0], &s->geo, &s->win.dp, &s->skip,
                        &s->skip_capacity, s->step + 1);
-        /* the other ranks hold no returned particle yet */
-        s->skip_now = s->sc.skip_collision && !s->defer_cells ? s->skip : NULL;
+        /* the flags say who skips (those sent back, and the scattered where vesicle.skip_collision
+         * asks); the other ranks hold no returned particle yet */
+        s->skip_now = !s->defer_cells ? s->skip : NULL;
         return;
     }
     if (s->sol.n > s->skip_capacity) {
@@ -266,13 +267,8 @@ static void run_stage(mpc_sim *s, mpc_timer_id id)
     case TIMER_BIN: {
         size_t outside;
         if (s->defer_cells) {
-            /* Without the skip a scattered particle joins the collision too, and its flight has no
-             * bound: every cell waits. */
-            if (sc->skip_collision)
-                vesicle_defer_mask(&s->ves, &s->cells, s->shift[0], s->shift[1], sc->wall_velocity,
-                                   s->defer);
-            else
-                memset(s->defer, 1, s->cells.ncells);
+            vesicle_defer_mask(&s->ves, &s->cells, s->shift[0], s->shift[1], sc->wall_velocity,
+                               s->defer);
             outside = cells_bin_deferred(&s->cells, &s->sol, &s->geo, s->shift[0], s->shift[1],
                                          s->defer);
             s->defer_first = s->cells.start[s->cells.ncells];
@@ -287,7 +283,7 @@ static void run_stage(mpc_sim *s, mpc_timer_id id)
             break;
         size_t misplaced = 0, first = s->defer_first;
         size_t outside = cells_bin_tail(&s->cells, &s->sol, &s->geo, first,
-                                        sc->skip_collision ? s->skip + first : NULL, s->defer,
+                                        s->skip + first, s->defer,
                                         &misplaced);
         if (outside || misplaced)
             MPC_DIE("%zu returned particles outside this rank's cells, %zu in cells already collided "

@@ -41,11 +41,13 @@ void vesicle_init(mpc_vesicle *v, const mpc_scene *sc, const mpc_comm *comm, gsl
     v->dt = sc->dt;
     v->coupling = sc->coupling;
     v->checks = sc->coupling_checks;
+    v->skip_scattered = sc->skip_collision;
     if (v->coupling == MPC_COUPLING_NORMAL) {
         v->back_counts = mpc_calloc((size_t)comm->size, sizeof *v->back_counts);
         solvent_init(&v->near, 0);
         double mlight = sc->viscosity_contrast < 1 ? sc->viscosity_contrast : 1.0;
         v->vcap = 4 * sqrt(sc->kT / mlight) + fabs(sc->wall_velocity);
+        v->event_gain = 2.0 * v->checks * sc->bead_mass / mlight;
     }
     v->share = mpc_malloc(4 * (size_t)n * sizeof(double));
     v->dp = mpc_calloc(2 * (size_t)n, sizeof(double));
@@ -61,7 +63,7 @@ void vesicle_init(mpc_vesicle *v, const mpc_scene *sc, const mpc_comm *comm, gsl
             m->vx[i] += flow(sc, m->y[i]) - mx;
             m->vy[i] -= my;
         }
-        membrane_forces(m, NULL);
+        membrane_forces(m);
     }
     vesicle_share(v);
 }
@@ -200,6 +202,7 @@ void vesicle_pick(mpc_vesicle *v, mpc_solvent *s)
     }
     bead_grid_mark(g, m, slow, v->pick_mask);
     v->pick_base = base;
+    v->pick_vbead = sqrt(vb2);
     v->pick_vmax = 0;
     const double ylo = g->y0, yhi = g->y0 + g->ny * g->h;
     /* The box's x-range as an offset from its left edge imaged into the lab frame: a particle
@@ -268,6 +271,7 @@ static size_t owner_checks(mpc_vesicle *v, const mpc_geometry *geo, mpc_wall_mom
             *fault = f;
         bead_grid_build_margin(&v->grid, m, v->rv, COUPLE_RETURN_REACH * v->rv, v->lx);
         events += couple_scatter_normal(near, m, &v->grid, &bd, v->dp, v->dp + n, v->near_skip,
+                                        v->skip_scattered,
                                         &v->counts);
     }
     fault->count = bad;
@@ -401,10 +405,18 @@ void vesicle_defer_mask(const mpc_vesicle *v, const mpc_cells *c, double sx, dou
 {
     memset(mask, 0, c->ncells);
     const mpc_membrane *m = &v->mem;
-    /* A returned particle that joins the collision neither scattered nor was sent back: it flew
-     * freely, at most (|v| + 2 |u_wall|) dt (a wall bounce gives 2 u_wall - v), from a start within
-     * pick_base + |v| dt of a bead as it is now. Margins for the round-off of the cell indices. */
-    double r = v->pick_base + 2 * (v->vmax_all + fabs(wall_speed)) * v->dt;
+    /* A returned particle that joins the collision was not sent back: it started within pick_base +
+     * |v| dt of a bead as it is now and flew, at most at speed |v| + 2 |u_wall| (a wall bounce gives
+     * 2 u_wall - v), for dt. Where scattered particles join too, each of its at most K events per
+     * step may have added to its m v^2 the kinetic energy of two beads (the map keeps the three's
+     * energy), beads no faster than the pick assumes. Margins for the round-off of the cell
+     * indices. */
+    double speed = v->vmax_all;
+    if (!v->skip_scattered) {
+        double vb = PICK_BEAD_SPEEDS * v->pick_vbead;
+        speed = sqrt(speed * speed + v->event_gain * vb * vb);
+    }
+    double r = v->pick_base + (v->vmax_all + speed + 2 * fabs(wall_speed)) * v->dt;
     r = r * (1 + 1e-12) + 1e-9;
     const int lx = (int)c->lx, nrows = c->nrows, rowoff = 1;
     for (int j = 0; j < m->n; j++) {

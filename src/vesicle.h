@@ -51,6 +51,9 @@ typedef struct {
     mpc_couple_counts counts; /* normal coupling: wrong-side particles on this rank since the start */
     /* Normal coupling: */
     int checks;                   /* K */
+    int skip_scattered;           /* vesicle.skip_collision */
+    double event_gain;            /* 2 K m_p / m_light: what K events may add to a particle's v^2,
+                                     in units of the beads' largest v^2 */
     double *pick;                 /* this rank's picked particles, PICK_FIELDS doubles each */
     size_t npick, pick_cap;
     double *gathered, *back, *ret; /* on the owner: all picked, then packed by destination; returned */
@@ -65,6 +68,7 @@ typedef struct {
     size_t near_skip_cap;
     long long picked;             /* particles picked on this rank since the start */
     double pick_base, pick_vmax;  /* this step's pick: radius beyond |v| dt, fastest picked here */
+    double pick_vbead;            /* ... and the fastest bead at its start */
     double vmax_all;              /* ... the fastest picked on any rank */
     mpc_handoff handoff;          /* on the owner: the pieces posted to the other ranks */
 } mpc_vesicle;

@@ -33,7 +33,7 @@ static void check_forces(double kappa_h, double kappa, double kappa_s)
     m.kappa = kappa;
     m.kappa_s = kappa_s;
     m.s0 = 0.9 * polygon_area(m.n, m.x, m.y);
-    membrane_forces(&m, NULL);
+    membrane_forces(&m);
     double fmax = 0;
     for (int i = 0; i < m.n; i++)
         fmax = fmax > hypot(m.fx[i], m.fy[i]) ? fmax : hypot(m.fx[i], m.fy[i]);
@@ -48,9 +48,9 @@ static void check_forces(double kappa_h, double kappa, double kappa_s)
         for (int c = 0; c < 2; c++) {
             double *q = c ? &m.y[i] : &m.x[i], q0 = *q;
             *q = q0 + h;
-            double ep = membrane_forces(&m, NULL);
+            double ep = membrane_energy(&m);
             *q = q0 - h;
-            double em = membrane_forces(&m, NULL);
+            double em = membrane_energy(&m);
             *q = q0;
             double fd = -(ep - em) / (2 * h), f = c ? fy[i] : fx[i];
             ck_assert_msg(fabs(fd - f) < 1e-6 * fmax, "bead %d comp %d: force %.10g, -dU/dr %.10g", i,
@@ -87,6 +87,7 @@ static double isolated_ring(mpc_membrane *m)
         m->vy[i] = gsl_ran_gaussian(r, sqrt(1 / m->mass));
     }
     gsl_rng_free(r);
+    membrane_forces(m);
     return 4 * sqrt(m->kappa / (m->mass * pow(m->r0, 3)));
 }
 
@@ -106,12 +107,12 @@ START_TEST(verlet_energy_error_against_step)
         mpc_geometry geo = {.lx = 100, .ly = 100, .walls = 0};
         mpc_wall_momentum dp = {{0, 0}, {0, 0}};
         double dtp = steps[k] / omega;
-        double e0 = membrane_forces(&m, NULL) + membrane_kinetic(&m), k0 = membrane_kinetic(&m);
+        double e0 = membrane_energy(&m) + membrane_kinetic(&m), k0 = membrane_kinetic(&m);
         double sum2 = 0, first = 0, last = 0;
         const int blocks = 200, per = 100;
         for (int b = 0; b < blocks; b++) {
             membrane_verlet(&m, dtp, per, &geo, &dp);
-            double e = membrane_forces(&m, NULL) + membrane_kinetic(&m);
+            double e = membrane_energy(&m) + membrane_kinetic(&m);
             sum2 += (e - e0) * (e - e0);
             if (b < 20)
                 first += e / 20;
@@ -139,12 +140,12 @@ START_TEST(verlet_conserves_energy)
     mpc_geometry geo = {.lx = 100, .ly = 100, .walls = 0};
     mpc_wall_momentum dp = {{0, 0}, {0, 0}};
     double dtp = 0.2 / omega; /* omega dtp = 0.2 */
-    double e0 = membrane_forces(&m, NULL) + membrane_kinetic(&m), k0 = membrane_kinetic(&m);
+    double e0 = membrane_energy(&m) + membrane_kinetic(&m), k0 = membrane_kinetic(&m);
     double first = 0, last = 0, dev = 0;
     const int blocks = 200, per = 100;
     for (int b = 0; b < blocks; b++) {
         membrane_verlet(&m, dtp, per, &geo, &dp);
-        double e = membrane_forces(&m, NULL) + membrane_kinetic(&m);
+        double e = membrane_energy(&m) + membrane_kinetic(&m);
         dev = fmax(dev, fabs(e - e0));
         if (b < 20)
             first += e / 20;
@@ -181,7 +182,7 @@ START_TEST(canonical_ring_spectrum_follows_theory)
     mpc_geometry geo = {.lx = 1000, .ly = 1000, .walls = 0};
     mpc_wall_momentum dp = {{0, 0}, {0, 0}};
     double omega = 4 * sqrt(m.kappa / (m.mass * pow(m.r0, 3))), dtp = 0.2 / omega;
-    membrane_forces(&m, NULL);
+    membrane_forces(&m);
     mpc_modes *md = modes_create(n, 12);
     enum { BLOCKS = 40 };
     double a[13], b[13], block[BLOCKS][11] = {{0}}, kin = 0, bond = 0, radius = 0;
@@ -413,7 +414,8 @@ START_TEST(normal_coupling_conserves_and_sends_back)
     unsigned char *skip = calloc(s.n, 1);
     mpc_couple_bounds bd = {.dt = 1.0, .lx = lx, .ly = 0, .sx = 0, .col0 = 0, .ncols = 0};
     mpc_couple_counts counts = {0};
-    size_t events = couple_scatter_normal(&s, &m, &g, &bd, dpx, dpy, skip, &counts);
+    /* scattered particles join the collision (the default), those sent back skip it */
+    size_t events = couple_scatter_normal(&s, &m, &g, &bd, dpx, dpy, skip, 0, &counts);
     totals(&s, &m, NULL, after);
     for (int j = 0; j < m.n; j++) {
         dp[0] += dpx[j];
@@ -428,6 +430,10 @@ START_TEST(normal_coupling_conserves_and_sends_back)
     fflush(stdout);
     ck_assert(events > 500);
     ck_assert(counts.wrong_side > 100 && counts.returned > counts.wrong_side / 2);
+    long flagged = 0;
+    for (size_t i = 0; i < s.n; i++)
+        flagged += skip[i];
+    ck_assert_int_eq(flagged, counts.wrong_side);
     ck_assert_double_eq_tol(after[0], before[0], 1e-11);
     ck_assert_double_eq_tol(after[1], before[1], 1e-11);
     ck_assert_double_eq_tol(after[2], before[2], 1e-10);
@@ -506,7 +512,7 @@ START_TEST(normal_trigger_catches_the_chord_leak)
         double dpx[32] = {0}, dpy[32] = {0};
         unsigned char skip[1] = {0};
         mpc_couple_bounds bd = {.dt = 0.05, .lx = 20.0};
-        size_t ev = mode ? couple_scatter_normal(&s, &mm, &g, &bd, dpx, dpy, skip, NULL)
+        size_t ev = mode ? couple_scatter_normal(&s, &mm, &g, &bd, dpx, dpy, skip, 1, NULL)
                          : couple_scatter(&s, &mm, &g, dpx, dpy, skip);
         double un = s.vx[0] * nx + s.vy[0] * ny - 0.5 * ((mm.vx[0] + mm.vx[1]) * nx + (mm.vy[0] + mm.vy[1]) * ny);
         if (mode == 0) {
@@ -527,10 +533,13 @@ START_TEST(normal_trigger_catches_the_chord_leak)
 }
 END_TEST
 
-/* The cells a returned particle may reach: every point within pick_base + 2 (v_max + |u_wall|) dt
+/* The cells a returned particle may reach: every point within pick_base + (v_max + s + 2 |u_wall|) dt
  * of a bead (the ring unwrapped two periods away and across the periodic seam) lies in a marked
- * cell of this rank's columns under the grid shift, and most cells are not marked. */
-START_TEST(defer_mask_covers_the_reach)
+ * cell of this rank's columns under the grid shift, and most cells are not marked. s, the particle's
+ * speed during the step, is v_max where scattered particles skip the collision; where they join it,
+ * K = 16 events of m_p = 3 beads at 3 times the fastest bead's speed (0.5) may have added
+ * 2 K m_p / m (m = 0.1, the light inner fluid) times that speed squared to v_max^2. */
+static void check_defer_mask(int skip_scattered)
 {
     gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
     gsl_rng_set(r, 3);
@@ -542,7 +551,11 @@ START_TEST(defer_mask_covers_the_reach)
     v.pick_base = 0.25;
     v.vmax_all = 3.0;
     v.dt = 0.05;
-    const double reach = v.pick_base + 2 * (v.vmax_all + uw) * v.dt;
+    v.skip_scattered = skip_scattered;
+    v.pick_vbead = 0.5;
+    v.event_gain = 2 * 16 * 3 / 0.1;
+    double vb = 3 * v.pick_vbead, s = skip_scattered ? v.vmax_all : sqrt(9 + 960 * vb * vb);
+    const double reach = v.pick_base + (v.vmax_all + s + 2 * uw) * v.dt;
     for (int col0 = 0; col0 < 30; col0 += 25) { /* all columns; then 25..29 only */
         mpc_cells c;
         cells_init(&c, &geo, col0, col0 ? 5 : 30);
@@ -552,7 +565,8 @@ START_TEST(defer_mask_covers_the_reach)
         long marked = 0, tried = 0;
         for (size_t k = 0; k < c.ncells; k++)
             marked += mask[k];
-        ck_assert(marked > 0 && marked < (long)c.ncells / 2);
+        /* not every cell: at most half of the whole box; of the 5 columns beside the ring, some */
+        ck_assert(marked > 0 && marked < (long)c.ncells / (col0 ? 1 : 2));
         for (int t = 0; t < 100000; t++) {
             int j = (int)gsl_rng_uniform_int(r, (unsigned long)v.mem.n);
             double a = 2 * M_PI * gsl_rng_uniform(r), rho = reach * sqrt(gsl_rng_uniform(r));
@@ -572,6 +586,12 @@ START_TEST(defer_mask_covers_the_reach)
     }
     membrane_destroy(&v.mem);
     gsl_rng_free(r);
+}
+
+START_TEST(defer_mask_covers_the_reach)
+{
+    check_defer_mask(1);
+    check_defer_mask(0);
 }
 END_TEST
 
