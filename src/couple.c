@@ -17,7 +17,29 @@ void bead_grid_destroy(mpc_bead_grid *g)
     free(g->nx_);
     free(g->ny_);
     free(g->seen);
+    free(g->xb);
+    free(g->yb);
     memset(g, 0, sizeof *g);
+}
+
+/* The bonds' geometry from the beads as they are: the same expressions try_bond used per query,
+ * once per build or follow. Returns the largest squared bond length. */
+static double grid_bonds(mpc_bead_grid *g, const mpc_membrane *m)
+{
+    const int n = m->n;
+    double l2max = 0;
+    for (int b = 0; b < n; b++) {
+        int c = b + 1 < n ? b + 1 : 0;
+        double ex = m->x[c] - m->x[b], ey = m->y[c] - m->y[b], l2 = ex * ex + ey * ey;
+        double l = sqrt(l2);
+        g->ex[b] = ex;
+        g->ey[b] = ey;
+        g->l2[b] = l2;
+        g->nx_[b] = ey / l; /* outward for a counter-clockwise ring */
+        g->ny_[b] = -ex / l;
+        l2max = l2 > l2max ? l2 : l2max;
+    }
+    return l2max;
 }
 
 void bead_grid_build(mpc_bead_grid *g, const mpc_membrane *m, double rv, double lx)
@@ -54,7 +76,7 @@ void bead_grid_build_margin(mpc_bead_grid *g, const mpc_membrane *m, double rv, 
         g->beads_capacity = n;
         g->order = mpc_realloc(g->order, (size_t)n * sizeof *g->order);
         g->bin = mpc_realloc(g->bin, (size_t)n * sizeof *g->bin);
-        double **arrays[] = {&g->ex, &g->ey, &g->l2, &g->nx_, &g->ny_};
+        double **arrays[] = {&g->ex, &g->ey, &g->l2, &g->nx_, &g->ny_, &g->xb, &g->yb};
         for (size_t k = 0; k < sizeof arrays / sizeof arrays[0]; k++)
             *arrays[k] = mpc_realloc(*arrays[k], (size_t)n * sizeof(double));
         g->seen = mpc_realloc(g->seen, (size_t)n * sizeof *g->seen);
@@ -74,17 +96,29 @@ void bead_grid_build_margin(mpc_bead_grid *g, const mpc_membrane *m, double rv, 
     for (size_t b = nbins; b > 0; b--)
         g->start[b] = g->start[b - 1];
     g->start[0] = 0;
-    /* the bonds: the same expressions try_bond used per query, once per build */
-    for (int b = 0; b < n; b++) {
-        int c = b + 1 < n ? b + 1 : 0;
-        double ex = m->x[c] - m->x[b], ey = m->y[c] - m->y[b], l2 = ex * ex + ey * ey;
-        double l = sqrt(l2);
-        g->ex[b] = ex;
-        g->ey[b] = ey;
-        g->l2[b] = l2;
-        g->nx_[b] = ey / l; /* outward for a counter-clockwise ring */
-        g->ny_[b] = -ex / l;
+    memcpy(g->xb, m->x, (size_t)n * sizeof *g->xb);
+    memcpy(g->yb, m->y, (size_t)n * sizeof *g->yb);
+    g->slack = 0;
+    grid_bonds(g, m);
+}
+
+void bead_grid_follow(mpc_bead_grid *g, const mpc_membrane *m, double rv, double reach, double lx)
+{
+    const double slack = BEAD_GRID_SLACK * rv;
+    if (g->nx > 0 && g->slack == slack && g->rv == rv) {
+        double l2max = grid_bonds(g, m), d2max = 0;
+        for (int i = 0; i < m->n; i++) {
+            double dx = m->x[i] - g->xb[i], dy = m->y[i] - g->yb[i], d2 = dx * dx + dy * dy;
+            d2max = d2 > d2max ? d2 : d2max;
+        }
+        double d = sqrt(d2max);
+        /* a bond within reach of a point has an end within sqrt(reach^2 + l^2 / 4) of it, and
+         * the 3 x 3 bins around the point's hold every bead binned within h of it */
+        if (d <= slack && sqrt(reach * reach + 0.25 * l2max) + d <= g->h)
+            return;
     }
+    bead_grid_build_margin(g, m, rv, reach + slack, lx);
+    g->slack = slack;
 }
 
 double bead_grid_image(const mpc_bead_grid *g, double x)

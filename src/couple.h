@@ -45,6 +45,8 @@ typedef struct {
      * bonds one search has tried. */
     double *ex, *ey, *l2, *nx_, *ny_;
     unsigned *seen, stamp;
+    double *xb, *yb; /* the beads as binned */
+    double slack;    /* how far a bead may move from its bin before bead_grid_follow rebuilds */
     size_t bins_capacity;
     int beads_capacity;
     double rv, lx;
@@ -66,6 +68,13 @@ void bead_grid_build(mpc_bead_grid *g, const mpc_membrane *m, double rv, double 
  * coupling). */
 void bead_grid_build_margin(mpc_bead_grid *g, const mpc_membrane *m, double rv, double margin,
                             double lx);
+/* How far (in r_v) bead_grid_follow lets a bead move from where it was binned. */
+#define BEAD_GRID_SLACK 0.25
+/* The grid of bead_grid_build_margin with margin reach + BEAD_GRID_SLACK r_v, rebuilt only when a
+ * bead has moved more than BEAD_GRID_SLACK r_v from its bin, or so far that the nearest-bond search
+ * within reach could miss a bond; otherwise only the bonds' geometry is updated. The searches find
+ * what they would find in a fresh build. */
+void bead_grid_follow(mpc_bead_grid *g, const mpc_membrane *m, double rv, double reach, double lx);
 /* Nearest image of a solvent x for the grid's box. */
 double bead_grid_image(const mpc_bead_grid *g, double x);
 /* Index of the nearest bead within rv of (x, y) (x already imaged), or -1. With (vx, vy) not NULL,
@@ -90,7 +99,7 @@ typedef struct {
 } mpc_bond_hit;
 /* Nearest bond within reach (<= 2 r_v minus half the longest bond) of (x, y) (x imaged), or -1. At
  * a vertex (both bonds equally near) the bond whose line the point is further from. Uses the bond
- * geometry of the last build (the bead positions must not have moved since). */
+ * geometry of the last build or follow (the bead positions must not have moved since). */
 int bead_grid_nearest_bond(mpc_bead_grid *g, const mpc_membrane *m, double x, double y,
                            double reach, mpc_bond_hit *h);
 

@@ -85,13 +85,21 @@ void membrane_ellipse(mpc_membrane *m, double radius, double s_star, double x0, 
  * restrict to hold. Bond b runs from bead b to b + 1 (mod n), angle i lies between bonds i - 1 and
  * i; both are stored at index b + 1 (i + 1) of arrays of n + 2, with the last entry copied before
  * the first and the first after the last (ghosts), so that no pass wraps around the ring. */
+/* On x86-64 the passes also exist as AVX2 copies, chosen at run time; they give the same bits (no
+ * FMA contraction under -std=c11, and every operation is elementwise). */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define SIMD_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define SIMD_CLONES
+#endif
+
 static inline void ghosts(double *a, int n)
 {
     a[0] = a[n];
     a[n + 1] = a[1];
 }
 
-static void bond_pass(int n, double kb, double r0, const double *restrict x,
+SIMD_CLONES static void bond_pass(int n, double kb, double r0, const double *restrict x,
                       const double *restrict y, double *restrict ex, double *restrict ey,
                       double *restrict il, double *restrict fb)
 {
@@ -114,7 +122,7 @@ static void bond_pass(int n, double kb, double r0, const double *restrict x,
 
 /* cos(beta_i) = u_a . u_i (a = i - 1, u the unit bond vectors); its gradients with respect to the
  * two bond vectors are (u_i - cos u_a) / l_a and (u_a - cos u_i) / l_i. */
-static void angle_pass(int n, double kbend, const double *restrict ex, const double *restrict ey,
+SIMD_CLONES static void angle_pass(int n, double kbend, const double *restrict ex, const double *restrict ey,
                        const double *restrict il, double *restrict g1x, double *restrict g1y,
                        double *restrict g2x, double *restrict g2y)
 {
@@ -136,7 +144,7 @@ static void angle_pass(int n, double kbend, const double *restrict ex, const dou
 /* Bead i (index k = i + 1) starts bond i and ends bond i - 1; it is the middle of angle i, the end
  * of angle i - 1 and the start of angle i + 1. The area term's y_{i+1} - y_{i-1} is the sum of its
  * two bonds' ey; g is its coefficient. */
-static void bead_pass(int n, double g, const double *restrict ex, const double *restrict ey,
+SIMD_CLONES static void bead_pass(int n, double g, const double *restrict ex, const double *restrict ey,
                       const double *restrict il, const double *restrict fb,
                       const double *restrict g1x, const double *restrict g1y,
                       const double *restrict g2x, const double *restrict g2y, double *restrict fx,
@@ -213,7 +221,7 @@ static void move_bead(mpc_membrane *m, int i, double t, const mpc_geometry *geo,
 }
 
 /* Moves every bead for time t; the exact bounce-backs only when a bead would cross a wall. */
-static void drift(mpc_membrane *m, double t, const mpc_geometry *geo, mpc_wall_momentum *dp)
+SIMD_CLONES static void drift(mpc_membrane *m, double t, const mpc_geometry *geo, mpc_wall_momentum *dp)
 {
     const int n = m->n;
     double *restrict x = m->x, *restrict y = m->y;
@@ -235,7 +243,7 @@ static void drift(mpc_membrane *m, double t, const mpc_geometry *geo, mpc_wall_m
     }
 }
 
-static void kick(mpc_membrane *m, double h)
+SIMD_CLONES static void kick(mpc_membrane *m, double h)
 {
     const int n = m->n;
     double *restrict vx = m->vx, *restrict vy = m->vy;

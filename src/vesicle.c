@@ -223,7 +223,8 @@ void vesicle_pick(mpc_vesicle *v, mpc_solvent *s)
             if (b < 0 || !v->pick_mask[b])
                 continue;
         }
-        if (!bead_grid_any_within(g, m, s->x[i], y, base + hypot(vx, vy) * dt))
+        double speed = sqrt(vx * vx + vy * vy); /* not hypot: a library call, and |v| is tame */
+        if (!bead_grid_any_within(g, m, s->x[i], y, base + speed * dt))
             continue;
         size_t need = (v->npick + 1) * PICK_FIELDS;
         if (need > v->pick_cap) {
@@ -236,7 +237,7 @@ void vesicle_pick(mpc_vesicle *v, mpc_solvent *s)
         p[2] = vx;
         p[3] = vy;
         p[4] = s->species[i];
-        v->pick_vmax = fmax(v->pick_vmax, hypot(vx, vy));
+        v->pick_vmax = speed > v->pick_vmax ? speed : v->pick_vmax;
         v->npick++;
         solvent_remove(s, i);
     }
@@ -269,10 +270,9 @@ static size_t owner_checks(mpc_vesicle *v, const mpc_geometry *geo, mpc_wall_mom
         mpc_stream_fault f;
         if (stream_solvent_checked(near, geo, sub * v->dtp, wall, &f) && !bad++)
             *fault = f;
-        bead_grid_build_margin(&v->grid, m, v->rv, COUPLE_RETURN_REACH * v->rv, v->lx);
+        bead_grid_follow(&v->grid, m, v->rv, COUPLE_RETURN_REACH * v->rv, v->lx);
         events += couple_scatter_normal(near, m, &v->grid, &bd, v->dp, v->dp + n, v->near_skip,
-                                        v->skip_scattered,
-                                        &v->counts);
+                                        v->skip_scattered, &v->counts);
     }
     fault->count = bad;
     return events;
@@ -397,7 +397,7 @@ void vesicle_rejoin(mpc_vesicle *v, mpc_solvent *s, unsigned char **skip, size_t
         memcpy(m->vy, v->ret + 1 + 3 * n, n * sizeof(double));
         append_returned(s, v->ret + 1 + 4 * n, (got - 1 - 4 * n) / BACK_FIELDS, skip, skip_cap);
     }
-    bead_grid_build_margin(&v->grid, m, v->rv, COUPLE_RETURN_REACH * v->rv, v->lx);
+    bead_grid_follow(&v->grid, m, v->rv, COUPLE_RETURN_REACH * v->rv, v->lx);
 }
 
 void vesicle_defer_mask(const mpc_vesicle *v, const mpc_cells *c, double sx, double sy,

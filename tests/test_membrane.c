@@ -595,6 +595,49 @@ START_TEST(defer_mask_covers_the_reach)
 }
 END_TEST
 
+/* A followed grid (bins kept while the beads move a little) finds the same nearest bond within the
+ * normal coupling's reach as a fresh build, for points all around a ring whose beads take random
+ * steps: small ones (the bins kept) and, every fifth, one past the slack (rebuilt). Fails if the
+ * follow's coverage condition is loosened (e.g. the slack doubled). */
+START_TEST(followed_grid_matches_a_fresh_build)
+{
+    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(r, 5);
+    mpc_membrane m;
+    irregular_ring(&m, r, 60);
+    const double lx = 40, rv = m.r0, reach = COUPLE_RETURN_REACH * rv;
+    mpc_bead_grid followed = {0}, fresh = {0};
+    long compared = 0, found = 0;
+    for (int round = 0; round < 40; round++) {
+        double step = round % 5 == 4 ? 0.4 * rv : 0.05 * rv;
+        for (int i = 0; i < m.n; i++) {
+            m.x[i] += step * (2 * gsl_rng_uniform(r) - 1);
+            m.y[i] += step * (2 * gsl_rng_uniform(r) - 1);
+        }
+        bead_grid_follow(&followed, &m, rv, reach, lx);
+        bead_grid_build_margin(&fresh, &m, rv, reach, lx);
+        for (int t = 0; t < 2000; t++) {
+            int j = (int)gsl_rng_uniform_int(r, (unsigned long)m.n);
+            double a = 2 * M_PI * gsl_rng_uniform(r), d = 2 * rv * gsl_rng_uniform(r);
+            double x = m.x[j] + d * cos(a), y = m.y[j] + d * sin(a);
+            mpc_bond_hit h1, h2;
+            int b1 = bead_grid_nearest_bond(&followed, &m, bead_grid_image(&followed, x), y, reach, &h1);
+            int b2 = bead_grid_nearest_bond(&fresh, &m, bead_grid_image(&fresh, x), y, reach, &h2);
+            ck_assert_int_eq(b1, b2);
+            if (b1 >= 0)
+                ck_assert(h1.dist2 == h2.dist2 && h1.d == h2.d);
+            compared++;
+            found += b1 >= 0;
+        }
+    }
+    ck_assert(found > compared / 4 && found < compared);
+    bead_grid_destroy(&followed);
+    bead_grid_destroy(&fresh);
+    membrane_destroy(&m);
+    gsl_rng_free(r);
+}
+END_TEST
+
 /* The pick's radius search against brute force over the beads and their periodic images, for
  * radii from well inside one bin to several bins (beyond the grid's margin), points inside,
  * beside and far from the box, and a ring unwrapped two periods away; and its mask of bins. */
@@ -722,6 +765,7 @@ int main(void)
     tcase_add_test(tc, normal_coupling_conserves_and_sends_back);
     tcase_add_test(tc, normal_trigger_catches_the_chord_leak);
     tcase_add_test(tc, radius_search_matches_brute_force);
+    tcase_add_test(tc, followed_grid_matches_a_fresh_build);
     tcase_add_test(tc, modes_recover_a_known_shape);
     tcase_add_test(tc, ellipse_and_shape_observables);
     tcase_add_test(tc, defer_mask_covers_the_reach);
