@@ -22,24 +22,40 @@ void bead_grid_destroy(mpc_bead_grid *g)
     memset(g, 0, sizeof *g);
 }
 
+/* Bonds b -> b + 1 for b in [b0, b1) (c = b + 1, or 0 for the last); the arrays as parameters, for
+ * restrict to hold and the loop to vectorize. */
+static void grid_bond_range(double *restrict ex, double *restrict ey, double *restrict l2,
+                            double *restrict nx, double *restrict ny, const double *restrict x,
+                            const double *restrict y, int b0, int b1, int wrap)
+{
+    for (int b = b0; b < b1; b++) {
+        int c = wrap ? 0 : b + 1;
+        ex[b] = x[c] - x[b];
+        ey[b] = y[c] - y[b];
+        l2[b] = ex[b] * ex[b] + ey[b] * ey[b];
+        double l = sqrt(l2[b]);
+        nx[b] = ey[b] / l; /* outward for a counter-clockwise ring */
+        ny[b] = -ex[b] / l;
+    }
+}
+
 /* The bonds' geometry from the beads as they are: the same expressions try_bond used per query,
  * once per build or follow. Returns the largest squared bond length. */
 static double grid_bonds(mpc_bead_grid *g, const mpc_membrane *m)
 {
+    /* the last bond apart so that the loop vectorizes, and the maximum in four partial ones */
     const int n = m->n;
-    double l2max = 0;
-    for (int b = 0; b < n; b++) {
-        int c = b + 1 < n ? b + 1 : 0;
-        double ex = m->x[c] - m->x[b], ey = m->y[c] - m->y[b], l2 = ex * ex + ey * ey;
-        double l = sqrt(l2);
-        g->ex[b] = ex;
-        g->ey[b] = ey;
-        g->l2[b] = l2;
-        g->nx_[b] = ey / l; /* outward for a counter-clockwise ring */
-        g->ny_[b] = -ex / l;
-        l2max = l2 > l2max ? l2 : l2max;
-    }
-    return l2max;
+    grid_bond_range(g->ex, g->ey, g->l2, g->nx_, g->ny_, m->x, m->y, 0, n - 1, 0);
+    grid_bond_range(g->ex, g->ey, g->l2, g->nx_, g->ny_, m->x, m->y, n - 1, n, 1);
+    double top[4] = {0, 0, 0, 0};
+    int b = 0;
+    for (; b + 4 <= n; b += 4)
+        for (int q = 0; q < 4; q++)
+            top[q] = g->l2[b + q] > top[q] ? g->l2[b + q] : top[q];
+    for (; b < n; b++)
+        top[0] = g->l2[b] > top[0] ? g->l2[b] : top[0];
+    double a = top[0] > top[1] ? top[0] : top[1], c = top[2] > top[3] ? top[2] : top[3];
+    return a > c ? a : c;
 }
 
 void bead_grid_build(mpc_bead_grid *g, const mpc_membrane *m, double rv, double lx)
@@ -295,26 +311,22 @@ static inline void try_bond(const mpc_bead_grid *g, const mpc_membrane *m, int b
     if (!(l2 > 0))
         return;
     int c = b + 1 < m->n ? b + 1 : 0;
-    double ex = g->ex[b], ey = g->ey[b];
-    double px = x - m->x[b], py = y - m->y[b];
-    double t = (px * ex + py * ey) / l2, d2;
-    if (t <= 0)
+    double px = x - m->x[b], py = y - m->y[b], nx = g->nx_[b], ny = g->ny_[b];
+    /* the projection's side of each end without a division; t only for a bond kept */
+    double dot = px * g->ex[b] + py * g->ey[b], d = px * nx + py * ny, d2;
+    if (dot <= 0)
         d2 = px * px + py * py;
-    else if (t >= 1) {
+    else if (dot >= l2) {
         double qx = x - m->x[c], qy = y - m->y[c];
         d2 = qx * qx + qy * qy;
-    } else {
-        double cross = px * ey - py * ex; /* = l * (signed distance to the line) */
-        d2 = cross * cross / l2;
-    }
+    } else
+        d2 = d * d;
     if (d2 > h->dist2)
         return;
-    double nx = g->nx_[b], ny = g->ny_[b];
-    double d = px * nx + py * ny;
     if (d2 < h->dist2 || (h->j >= 0 && d2 == h->dist2 && fabs(d) > fabs(h->d))) {
         h->j = b;
         h->k = c;
-        h->t = t;
+        h->t = dot / l2;
         h->d = d;
         h->nx = nx;
         h->ny = ny;

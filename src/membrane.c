@@ -277,12 +277,18 @@ double membrane_kinetic(const mpc_membrane *m)
 
 double polygon_area(int n, const double *x, const double *y)
 {
-    double s = 0;
-    for (int i = 0; i < n; i++) {
+    /* four partial sums: one chain of additions would wait on each (membrane_forces calls this
+     * every substep) */
+    double s[4] = {0, 0, 0, 0};
+    int i = 0;
+    for (; i + 4 < n; i += 4)
+        for (int q = 0; q < 4; q++)
+            s[q] += x[i + q] * y[i + q + 1] - x[i + q + 1] * y[i + q];
+    for (; i < n; i++) {
         int ip = i + 1 < n ? i + 1 : 0;
-        s += x[i] * y[ip] - x[ip] * y[i];
+        s[0] += x[i] * y[ip] - x[ip] * y[i];
     }
-    return 0.5 * s;
+    return 0.5 * ((s[0] + s[1]) + (s[2] + s[3]));
 }
 
 double polygon_length(int n, const double *x, const double *y)
