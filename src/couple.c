@@ -58,6 +58,14 @@ static double grid_bonds(mpc_bead_grid *g, const mpc_membrane *m)
     return a > c ? a : c;
 }
 
+/* A bond within r of a point has a bead within sqrt(r^2 + l^2 / 4) of it, and the 3 x 3 bins
+ * around the point's hold every bead binned within h of it, drift away from where it is now. */
+static double grid_cover(const mpc_bead_grid *g, double drift, double l2max)
+{
+    double c = (g->h - drift) * (g->h - drift) - 0.25 * l2max;
+    return drift < g->h && c > 0 ? sqrt(c) : 0;
+}
+
 void bead_grid_build(mpc_bead_grid *g, const mpc_membrane *m, double rv, double lx)
 {
     bead_grid_build_margin(g, m, rv, rv, lx);
@@ -115,7 +123,7 @@ void bead_grid_build_margin(mpc_bead_grid *g, const mpc_membrane *m, double rv, 
     memcpy(g->xb, m->x, (size_t)n * sizeof *g->xb);
     memcpy(g->yb, m->y, (size_t)n * sizeof *g->yb);
     g->slack = 0;
-    grid_bonds(g, m);
+    g->cover = grid_cover(g, 0, grid_bonds(g, m));
 }
 
 void bead_grid_follow(mpc_bead_grid *g, const mpc_membrane *m, double rv, double reach, double lx)
@@ -128,10 +136,11 @@ void bead_grid_follow(mpc_bead_grid *g, const mpc_membrane *m, double rv, double
             d2max = d2 > d2max ? d2 : d2max;
         }
         double d = sqrt(d2max);
-        /* a bond within reach of a point has an end within sqrt(reach^2 + l^2 / 4) of it, and
-         * the 3 x 3 bins around the point's hold every bead binned within h of it */
-        if (d <= slack && sqrt(reach * reach + 0.25 * l2max) + d <= g->h)
+        double cover = grid_cover(g, d, l2max);
+        if (d <= slack && cover >= reach) {
+            g->cover = cover;
             return;
+        }
     }
     bead_grid_build_margin(g, m, rv, reach + slack, lx);
     g->slack = slack;
@@ -390,19 +399,36 @@ static int may_move_to(const mpc_couple_bounds *bd, double x, double y)
 
 size_t couple_scatter_normal(mpc_solvent *s, mpc_membrane *m, mpc_bead_grid *g,
                              const mpc_couple_bounds *bd, double *dpx, double *dpy,
-                             unsigned char *skip, int skip_scattered, mpc_couple_counts *counts)
+                             unsigned char *skip, int skip_scattered, mpc_couple_ahead *ahead,
+                             mpc_couple_counts *counts)
 {
     size_t events = 0;
     const double rv = g->rv, reach = COUPLE_RETURN_REACH * rv;
+    double far = ahead ? COUPLE_AHEAD_REACH * rv : reach;
+    far = far < g->cover ? far : g->cover;
+    far = far > reach ? far : reach; /* the search is exact to reach (bead_grid_follow) */
     const double y1 = g->y0 + g->ny * g->h;
     for (size_t i = 0; i < s->n; i++) {
+        if (ahead) {
+            /* it and the beads closed at most this much of its room since the last check */
+            double speed = sqrt(s->vx[i] * s->vx[i] + s->vy[i] * s->vy[i]) + 2 * fabs(ahead->wall_speed);
+            double room = ahead->room[i] - speed * ahead->since - ahead->moved;
+            ahead->room[i] = room > 0 ? room : 0;
+            if (room > 0)
+                continue;
+        }
         double py = s->y[i];
         if (py < g->y0 || py >= y1)
             continue;
         double px = bead_grid_image(g, s->x[i]);
         mpc_bond_hit h;
-        if (bead_grid_nearest_bond(g, m, px, py, reach, &h) < 0)
+        /* the nearest bond within far, if within reach, is the nearest within reach */
+        int found = bead_grid_nearest_bond(g, m, px, py, far, &h) >= 0;
+        if (!found || h.dist2 > reach * reach) {
+            if (ahead)
+                ahead->room[i] = (found ? sqrt(h.dist2) : far) - reach;
             continue;
+        }
         int j = h.j, k = h.k;
         double sigma = s->species[i] == 1 ? -1.0 : 1.0;
         int wrong = sigma * h.d < 0;

@@ -47,6 +47,7 @@ typedef struct {
     unsigned *seen, stamp;
     double *xb, *yb; /* the beads as binned */
     double slack;    /* how far a bead may move from its bin before bead_grid_follow rebuilds */
+    double cover;    /* every bond within cover of a point has a bead in the bins searched */
     size_t bins_capacity;
     int beads_capacity;
     double rv, lx;
@@ -60,6 +61,9 @@ typedef enum { MPC_COUPLING_PAPER = 0, MPC_COUPLING_NORMAL = 1 } mpc_coupling;
 #define COUPLE_RETURN_REACH 1.5
 /* The longest free flight (in r_v) that sends a particle back. */
 #define COUPLE_RETURN_HOP 4.0
+/* How far (in r_v) the normal coupling's search looks at most, to learn how much room a particle
+ * beyond reach has (mpc_couple_ahead); never beyond the grid's cover. */
+#define COUPLE_AHEAD_REACH 1.75
 
 void bead_grid_destroy(mpc_bead_grid *g);
 /* Bins the beads of m (positions unwrapped in x; lx the period), the box r_v beyond the beads. */
@@ -126,10 +130,22 @@ typedef struct {
     long long returned;   /* ... and flown back to their side */
 } mpc_couple_counts;
 
+/* Between the checks of one step: room[i] (0 at the first) is how far particle i may still close on
+ * the membrane before it can come within COUPLE_RETURN_REACH r_v of a bond (a search to
+ * COUPLE_AHEAD_REACH r_v, or the grid's cover if less, tells); moved is the farthest a bead went since the last check, since the
+ * time passed, wall_speed the walls' (a bounce adds at most twice it to a particle's speed). A
+ * particle with room left is not searched: it could not have been found. */
+typedef struct {
+    double *room;
+    double moved, since, wall_speed;
+} mpc_couple_ahead;
+
 /* The normal coupling (see above), otherwise as couple_scatter: skip[i] is set for each particle sent
- * back, and for each scattered one if skip_scattered; counts (may be NULL) are added to. */
+ * back, and for each scattered one if skip_scattered; ahead (may be NULL: every particle searched)
+ * is used and updated; counts (may be NULL) are added to. */
 size_t couple_scatter_normal(mpc_solvent *s, mpc_membrane *m, mpc_bead_grid *g,
                              const mpc_couple_bounds *bd, double *dpx, double *dpy,
-                             unsigned char *skip, int skip_scattered, mpc_couple_counts *counts);
+                             unsigned char *skip, int skip_scattered, mpc_couple_ahead *ahead,
+                             mpc_couple_counts *counts);
 
 #endif

@@ -50,6 +50,8 @@ void vesicle_init(mpc_vesicle *v, const mpc_scene *sc, const mpc_comm *comm, gsl
         v->event_gain = 2.0 * v->checks * sc->bead_mass / mlight;
     }
     v->share = mpc_malloc(4 * (size_t)n * sizeof(double));
+    if (v->coupling == MPC_COUPLING_NORMAL)
+        v->bead_prev = mpc_malloc(2 * (size_t)n * sizeof(double));
     v->dp = mpc_calloc(2 * (size_t)n, sizeof(double));
     if (v->rank == v->owner) {
         double sd = sqrt(sc->kT / m->mass), mx = 0, my = 0;
@@ -83,6 +85,8 @@ void vesicle_destroy(mpc_vesicle *v)
     free(v->ret);
     free(v->back_counts);
     free(v->near_skip);
+    free(v->near_room);
+    free(v->bead_prev);
     free(v->pick_mask);
     if (v->coupling == MPC_COUPLING_NORMAL) {
         solvent_destroy(&v->near);
@@ -244,6 +248,19 @@ void vesicle_pick(mpc_vesicle *v, mpc_solvent *s)
     v->picked += (long long)v->npick;
 }
 
+/* The farthest any bead moved from (xp, yp), which are then set to where the beads are. */
+static double farthest_move(int n, const double *x, const double *y, double *xp, double *yp)
+{
+    double d2max = 0;
+    for (int j = 0; j < n; j++) {
+        double dx = x[j] - xp[j], dy = y[j] - yp[j], d2 = dx * dx + dy * dy;
+        d2max = d2 > d2max ? d2 : d2max;
+        xp[j] = x[j];
+        yp[j] = y[j];
+    }
+    return sqrt(d2max);
+}
+
 /* The owner's part of vesicle_couple: n_sub substeps with K checks on the gathered particles
  * (v->near); returns the events, the streaming faults in *fault. */
 static size_t owner_checks(mpc_vesicle *v, const mpc_geometry *geo, mpc_wall_momentum *wall,
@@ -255,8 +272,14 @@ static size_t owner_checks(mpc_vesicle *v, const mpc_geometry *geo, mpc_wall_mom
     if (near->n > v->near_skip_cap) {
         v->near_skip_cap = near->n + near->n / 2 + 64;
         v->near_skip = mpc_realloc(v->near_skip, v->near_skip_cap);
+        v->near_room = mpc_realloc(v->near_room, v->near_skip_cap * sizeof *v->near_room);
     }
     memset(v->near_skip, 0, near->n);
+    memset(v->near_room, 0, near->n * sizeof *v->near_room);
+    mpc_couple_ahead ahead = {.room = v->near_room, .wall_speed = geo->wall_speed};
+    double *xp = v->bead_prev, *yp = v->bead_prev + n;
+    memcpy(xp, m->x, (size_t)n * sizeof *xp);
+    memcpy(yp, m->y, (size_t)n * sizeof *yp);
     memset(v->dp, 0, 2 * (size_t)n * sizeof(double));
     /* The return hop may go to any column: the particle is sent to that column's rank anyway. */
     mpc_couple_bounds bd = {.dt = v->dt, .lx = v->lx, .ly = v->ly, .sx = 0, .col0 = 0, .ncols = 0};
@@ -267,12 +290,14 @@ static size_t owner_checks(mpc_vesicle *v, const mpc_geometry *geo, mpc_wall_mom
         /* substeps q n_sub / K ... (q + 1) n_sub / K: equal parts when K divides n_sub */
         int sub = (int)((long)(q + 1) * v->nsub / K - (long)q * v->nsub / K);
         membrane_verlet(m, v->dtp, sub, geo, wall);
+        ahead.moved = farthest_move(n, m->x, m->y, xp, yp);
+        ahead.since = sub * v->dtp;
         mpc_stream_fault f;
         if (stream_solvent_checked(near, geo, sub * v->dtp, wall, &f) && !bad++)
             *fault = f;
         bead_grid_follow(&v->grid, m, v->rv, COUPLE_RETURN_REACH * v->rv, v->lx);
         events += couple_scatter_normal(near, m, &v->grid, &bd, v->dp, v->dp + n, v->near_skip,
-                                        v->skip_scattered, &v->counts);
+                                        v->skip_scattered, &ahead, &v->counts);
     }
     fault->count = bad;
     return events;

@@ -65,7 +65,9 @@ typedef struct {
     double vcap;                  /* 4 thermal speeds of the lighter fluid plus the wall speed */
     mpc_solvent near;             /* on the owner: the picked particles during the step */
     unsigned char *near_skip;
-    size_t near_skip_cap;
+    double *near_room;            /* their room between checks (mpc_couple_ahead) */
+    size_t near_skip_cap;         /* of both */
+    double *bead_prev;            /* the beads at the last check: x then y */
     long long picked;             /* particles picked on this rank since the start */
     double pick_base, pick_vmax;  /* this step's pick: radius beyond |v| dt, fastest picked here */
     double pick_vbead;            /* ... and the fastest bead at its start */

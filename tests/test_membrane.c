@@ -415,7 +415,7 @@ START_TEST(normal_coupling_conserves_and_sends_back)
     mpc_couple_bounds bd = {.dt = 1.0, .lx = lx, .ly = 0, .sx = 0, .col0 = 0, .ncols = 0};
     mpc_couple_counts counts = {0};
     /* scattered particles join the collision (the default), those sent back skip it */
-    size_t events = couple_scatter_normal(&s, &m, &g, &bd, dpx, dpy, skip, 0, &counts);
+    size_t events = couple_scatter_normal(&s, &m, &g, &bd, dpx, dpy, skip, 0, NULL, &counts);
     totals(&s, &m, NULL, after);
     for (int j = 0; j < m.n; j++) {
         dp[0] += dpx[j];
@@ -512,7 +512,7 @@ START_TEST(normal_trigger_catches_the_chord_leak)
         double dpx[32] = {0}, dpy[32] = {0};
         unsigned char skip[1] = {0};
         mpc_couple_bounds bd = {.dt = 0.05, .lx = 20.0};
-        size_t ev = mode ? couple_scatter_normal(&s, &mm, &g, &bd, dpx, dpy, skip, 1, NULL)
+        size_t ev = mode ? couple_scatter_normal(&s, &mm, &g, &bd, dpx, dpy, skip, 1, NULL, NULL)
                          : couple_scatter(&s, &mm, &g, dpx, dpy, skip);
         double un = s.vx[0] * nx + s.vy[0] * ny - 0.5 * ((mm.vx[0] + mm.vx[1]) * nx + (mm.vy[0] + mm.vy[1]) * ny);
         if (mode == 0) {
@@ -634,6 +634,93 @@ START_TEST(followed_grid_matches_a_fresh_build)
     bead_grid_destroy(&followed);
     bead_grid_destroy(&fresh);
     membrane_destroy(&m);
+    gsl_rng_free(r);
+}
+END_TEST
+
+/* The checks' look-ahead (mpc_couple_ahead) skips only particles that could not have been found: 16
+ * checks on a ring whose beads are kicked and drift and particles that fly in between, with and
+ * without it, give the same events and the same final state, bit for bit, while many particles
+ * further out are not searched. Fails if a particle's room is overstated (e.g. ahead.moved = 0). */
+START_TEST(look_ahead_changes_nothing)
+{
+    enum { NP = 3000, NB = 48 };
+    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(r, 9);
+    mpc_membrane m[2];
+    irregular_ring(&m[0], r, NB);
+    irregular_ring(&m[1], r, NB);
+    const double rv = m[0].r0, lx = 40, dtk = 0.02;
+    mpc_solvent s[2];
+    for (int k = 0; k < 2; k++) {
+        solvent_init(&s[k], NP);
+        s[k].mass[0] = s[k].mass[1] = 1;
+    }
+    for (int j = 0; j < NB; j++) {
+        m[0].vx[j] = gsl_ran_gaussian(r, 0.6);
+        m[0].vy[j] = gsl_ran_gaussian(r, 0.6);
+    }
+    for (int q = 0; q < NP; q++) {
+        int j = (int)gsl_rng_uniform_int(r, NB);
+        double ang = 2 * M_PI * gsl_rng_uniform(r), d = 4 * rv * gsl_rng_uniform(r);
+        double x = m[0].x[j] + d * cos(ang), y = m[0].y[j] + d * sin(ang);
+        int in = polygon_contains(NB, m[0].x, m[0].y, x, y);
+        double vx = gsl_ran_gaussian(r, 0.3), vy = gsl_ran_gaussian(r, 0.3);
+        for (int k = 0; k < 2; k++)
+            solvent_append(&s[k], x, y, vx, vy, in);
+    }
+    for (int j = 0; j < NB; j++) {
+        m[1].x[j] = m[0].x[j];
+        m[1].y[j] = m[0].y[j];
+        m[1].vx[j] = m[0].vx[j];
+        m[1].vy[j] = m[0].vy[j];
+    }
+    static double room[NP];
+    double dpx[2][NB] = {{0}}, dpy[2][NB] = {{0}};
+    static unsigned char skip[2][NP];
+    mpc_bead_grid g[2] = {{0}};
+    mpc_couple_bounds bd = {.dt = 16 * dtk, .lx = lx};
+    mpc_couple_ahead ahead = {.room = room, .since = dtk};
+    long events[2] = {0, 0}, waiting = 0;
+    for (int q = 0; q < 16; q++) {
+        ahead.moved = 0;
+        for (int j = 0; j < NB; j++) {
+            double ax = 4 * gsl_rng_uniform(r) - 2, ay = 4 * gsl_rng_uniform(r) - 2, x0 = m[0].x[j],
+                   y0 = m[0].y[j]; /* kicks that make the beads faster than the particles */
+            for (int k = 0; k < 2; k++) {
+                m[k].vx[j] += ax;
+                m[k].vy[j] += ay;
+                m[k].x[j] += m[k].vx[j] * dtk;
+                m[k].y[j] += m[k].vy[j] * dtk;
+            }
+            ahead.moved = fmax(ahead.moved, hypot(m[0].x[j] - x0, m[0].y[j] - y0));
+        }
+        for (int k = 0; k < 2; k++) {
+            for (size_t i = 0; i < s[k].n; i++) {
+                s[k].x[i] += s[k].vx[i] * dtk;
+                s[k].y[i] += s[k].vy[i] * dtk;
+            }
+            bead_grid_follow(&g[k], &m[k], rv, COUPLE_RETURN_REACH * rv, lx);
+            events[k] += (long)couple_scatter_normal(&s[k], &m[k], &g[k], &bd, dpx[k], dpy[k], skip[k],
+                                                     0, k ? NULL : &ahead, NULL);
+        }
+        for (size_t i = 0; i < NP; i++)
+            waiting += room[i] > 0;
+    }
+    printf("look-ahead: %ld events in 16 checks, %.0f of %d particles not searched per check\n",
+           events[0], waiting / 16.0, NP);
+    ck_assert(events[0] > 100);
+    ck_assert(waiting > 16 * NP / 10);
+    ck_assert_int_eq(events[0], events[1]);
+    for (size_t i = 0; i < NP; i++)
+        ck_assert(s[0].x[i] == s[1].x[i] && s[0].vx[i] == s[1].vx[i] && s[0].vy[i] == s[1].vy[i]);
+    for (int j = 0; j < NB; j++)
+        ck_assert(m[0].vx[j] == m[1].vx[j] && m[0].vy[j] == m[1].vy[j]);
+    for (int k = 0; k < 2; k++) {
+        bead_grid_destroy(&g[k]);
+        solvent_destroy(&s[k]);
+        membrane_destroy(&m[k]);
+    }
     gsl_rng_free(r);
 }
 END_TEST
@@ -766,6 +853,7 @@ int main(void)
     tcase_add_test(tc, normal_trigger_catches_the_chord_leak);
     tcase_add_test(tc, radius_search_matches_brute_force);
     tcase_add_test(tc, followed_grid_matches_a_fresh_build);
+    tcase_add_test(tc, look_ahead_changes_nothing);
     tcase_add_test(tc, modes_recover_a_known_shape);
     tcase_add_test(tc, ellipse_and_shape_observables);
     tcase_add_test(tc, defer_mask_covers_the_reach);
