@@ -12,9 +12,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 # Load balance of the vesicle owner's slab: the C code reads this macro and has no default of its own.
-set(MPCVES_MEMBRANE_COST 0.21 CACHE STRING
+set(MPCVES_MEMBRANE_COST 0.19 CACHE STRING
     "cost of one membrane bead substep in units of one solvent particle update, for the load balance of the vesicle owner's slab")
-set(MPCVES_CHECK_COST 0.89 CACHE STRING
+set(MPCVES_CHECK_COST 0.76 CACHE STRING
     "cost of one of the normal coupling's checks per bead in units of one solvent particle update, for the same")
 foreach(cost MPCVES_MEMBRANE_COST MPCVES_CHECK_COST)
   if(NOT ${cost} MATCHES "^([0-9]+[.]?[0-9]*|[.][0-9]+)([eE][-+]?[0-9]+)?$")
