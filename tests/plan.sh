@@ -52,9 +52,9 @@ host = test
 CAL
 timeout 60 "$mpcves" plan "$src/input/paper_S0.80_k6.58.ini" --ranks 2 --calibration cal.ini \
     --target inclination:0.01 > out.txt 2>&1
-# the slowest slab: the split gives 46/98 columns; rank 0 63360 x 60 ns x 46/144 + 480 x (64 x 20 +
-# 500) ns = 2.068 ms, rank 1 63360 x 60 ns x 98/144 = 2.587 ms per step
-if grep -q "predicted: 2.59 ms per step" out.txt && grep -q "target +- 0.01: about" out.txt; then
+# the slowest slab: the split gives 59/85 columns; rank 0 63360 x 60 ns x 59/144 + 480 x (64 x 20 +
+# 500) ns = 2.412 ms, rank 1 63360 x 60 ns x 85/144 = 2.244 ms per step
+if grep -q "predicted: 2.41 ms per step" out.txt && grep -q "target +- 0.01: about" out.txt; then
     ok "time prediction and target from a calibration"
 else
     bad "calibrated plan"; cat out.txt | head -20

@@ -20,7 +20,7 @@ static int rank0(void)
 }
 
 /* A small, stiff, nearly circular ring at rest in the MPC solvent, with the default coupling
- * (normal, K = 16 checks per step; scattered particles skip the collision). kappa/(kT R0) = 65.8
+ * (normal, K = 16 checks per step; scattered particles take part in the collision). kappa/(kT R0) = 65.8
  * keeps the shape in the linear regime; n = 5 and dt = 0.02 make tau_c 52 steps, so the run spans
  * ~2000 tau_c. The soft area term leaves a small tension, fitted. The membrane's own equipartition
  * is checked exactly in test_membrane (canonical sampling); here the coupling to the solvent sets
@@ -77,12 +77,12 @@ START_TEST(equilibrium_spectrum_in_solvent)
         printf("  bond variance %.4f kT/k_s; bead kinetic temperature %.4f kT; leaks %lld\n",
                r.bond_variance * ks / sc.kT, r.membrane_kT / sc.kT, r.leaks_max);
     /* The run's blocking errors at this length (a bead snapshot every 50 steps): 0.005 kT and
-     * 0.9 % of kT/k_s. Measured (docs/model.md): beads 1.016-1.025 kT at K = 16 (3 seeds) and 1.021
-     * at K = 32 (a residual heating), bond variance 0.993-1.016 in 4 runs. Bounds: the residual plus 3 error bars. The
-     * paper's coupling (1.135 kT, bond variance 1.106) and the normal one at K = 1 and 4 (1.106,
-     * 1.054 kT) fail them. */
-    ck_assert(fabs(r.bond_variance * ks / sc.kT - 1) < 0.03);
-    ck_assert(fabs(r.membrane_kT / sc.kT - 1) < 0.035);
+     * 0.9 % of kT/k_s. Measured (docs/model.md): beads 1.003-1.011 kT, bond variance 1.003-1.012
+     * kT/k_s (1 and 2 ranks, 7 runs). Bounds: issue 8's 2 %, 2 error bars beyond the warmest run.
+     * The paper's coupling (1.135 kT, bond variance 1.106), the normal one at K = 1 and 4 (1.106,
+     * 1.054 kT) fail them; the normal one with the paper's skip (1.016-1.028 kT) sits at them. */
+    ck_assert(fabs(r.bond_variance * ks / sc.kT - 1) < 0.02);
+    ck_assert(fabs(r.membrane_kT / sc.kT - 1) < 0.02);
     ck_assert(r.leaks_max == 0);
     ck_assert(r.particles_end == r.particles_start);
     ck_assert(r.momentum_residual < 1e-10);
@@ -145,7 +145,7 @@ START_TEST(one_and_two_ranks_agree_with_a_vesicle)
     static const char DEMO[] =
         "[box]\ncells_x = 32\ncells_y = 16\n[solvent]\ndt = 0.015\n"
         "[vesicle]\nradius = 3\nbeads = 96\nsubsteps = 16\narea_stiffness = 0.006\n"
-        "[run]\nsteps = 40000\nsample_every = 100\ndiscard = 0.2\noutput = none\n";
+        "[run]\nsteps = 60000\nsample_every = 100\ndiscard = 0.2\noutput = none\n";
     int rank;
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     MPI_Comm self;
@@ -175,7 +175,8 @@ START_TEST(one_and_two_ranks_agree_with_a_vesicle)
     ck_assert(one.particles_end == one.particles_start && two.particles_end == two.particles_start);
     ck_assert_msg(dA < 3 * eA, "asphericity differs by %.1f sigma", dA / eA);
     ck_assert_msg(dT < 3 * eT, "inclination differs by %.1f sigma", dT / eT);
-    ck_assert(eT < 0.05 && eA < 0.02); /* sharp enough to see a real difference */
+    /* sharp enough to see a real difference (measured at this length: 0.032-0.041 on Theta per run) */
+    ck_assert(eT < 0.06 && eA < 0.02);
     ck_assert(fabs(one.membrane_kT - two.membrane_kT) < 0.05);
 }
 END_TEST
