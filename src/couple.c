@@ -425,8 +425,12 @@ size_t couple_scatter_normal(mpc_solvent *s, mpc_membrane *m, mpc_bead_grid *g,
         /* the nearest bond within far, if within reach, is the nearest within reach */
         int found = bead_grid_nearest_bond(g, m, px, py, far, &h) >= 0;
         if (!found || h.dist2 > reach * reach) {
+            /* outside the box a bond may be nearer than far (the beads drift after a build); a
+             * margin for the round-off of the room's sums */
+            int in_box = px >= g->x0 && px < g->x0 + g->nx * g->h;
             if (ahead)
-                ahead->room[i] = (found ? sqrt(h.dist2) : far) - reach;
+                ahead->room[i] = found ? sqrt(h.dist2) - reach - 1e-9 * rv
+                                       : in_box ? far - reach - 1e-9 * rv : 0;
             continue;
         }
         int j = h.j, k = h.k;
@@ -439,6 +443,9 @@ size_t couple_scatter_normal(mpc_solvent *s, mpc_membrane *m, mpc_bead_grid *g,
         double un = (s->vx[i] - vsx) * h.nx + (s->vy[i] - vsy) * h.ny;
         if (sigma * un < 0) {
             scatter_event(s, m, i, px, py, j, k, dpx, dpy, skip_scattered ? skip : NULL);
+            double v2 = s->vx[i] * s->vx[i] + s->vy[i] * s->vy[i];
+            if (bd->join_speed2 > 0 && v2 > bd->join_speed2)
+                skip[i] = 1;
             events++;
         }
         if (wrong) {

@@ -119,10 +119,12 @@ size_t couple_scatter(mpc_solvent *s, mpc_membrane *m, const mpc_bead_grid *g, d
 
 /* Where a particle sent back may go: the channel 0 < y < ly (ly = 0: anywhere) and this rank's
  * shifted columns [col0, col0 + ncols) under the grid shift sx (ncols = 0: any); dt bounds the
- * free flight; lx the period. */
+ * free flight; lx the period. A scattered particle whose v^2 exceeds join_speed2 is flagged to skip
+ * the collision even where scattered particles join it (0 is read as no bound). */
 typedef struct {
     double dt, lx, ly, sx;
     int col0, ncols;
+    double join_speed2;
 } mpc_couple_bounds;
 
 typedef struct {

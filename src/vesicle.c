@@ -248,6 +248,16 @@ void vesicle_pick(mpc_vesicle *v, mpc_solvent *s)
     v->picked += (long long)v->npick;
 }
 
+/* The squared speed a scattered particle that joins the collision stays below: each of its at most
+ * K events per step may add to its m v^2 the kinetic energy of two beads (the map keeps the three's
+ * energy), beads no faster than the pick assumes (PICK_BEAD_SPEEDS times the fastest at the step's
+ * start). The same on every rank: vmax_all and the beads are. */
+static double join_speed2(const mpc_vesicle *v)
+{
+    double vb = PICK_BEAD_SPEEDS * v->pick_vbead;
+    return v->vmax_all * v->vmax_all + v->event_gain * vb * vb;
+}
+
 /* The farthest any bead moved from (xp, yp), which are then set to where the beads are. */
 static double farthest_move(int n, const double *x, const double *y, double *xp, double *yp)
 {
@@ -274,15 +284,22 @@ static size_t owner_checks(mpc_vesicle *v, const mpc_geometry *geo, mpc_wall_mom
         v->near_skip = mpc_realloc(v->near_skip, v->near_skip_cap);
         v->near_room = mpc_realloc(v->near_room, v->near_skip_cap * sizeof *v->near_room);
     }
-    memset(v->near_skip, 0, near->n);
-    memset(v->near_room, 0, near->n * sizeof *v->near_room);
+    if (near->n) {
+        memset(v->near_skip, 0, near->n);
+        memset(v->near_room, 0, near->n * sizeof *v->near_room);
+    }
     mpc_couple_ahead ahead = {.room = v->near_room, .wall_speed = geo->wall_speed};
     double *xp = v->bead_prev, *yp = v->bead_prev + n;
     memcpy(xp, m->x, (size_t)n * sizeof *xp);
     memcpy(yp, m->y, (size_t)n * sizeof *yp);
     memset(v->dp, 0, 2 * (size_t)n * sizeof(double));
     /* The return hop may go to any column: the particle is sent to that column's rank anyway. */
-    mpc_couple_bounds bd = {.dt = v->dt, .lx = v->lx, .ly = v->ly, .sx = 0, .col0 = 0, .ncols = 0};
+    mpc_couple_bounds bd = {.dt = v->dt, .lx = v->lx, .ly = v->ly, .sx = 0, .col0 = 0, .ncols = 0,
+                            .join_speed2 = INFINITY};
+    /* the other ranks' deferred cells cover a scattered particle that joins the collision only up to
+     * this speed (vesicle_defer_mask): a faster one skips it */
+    if (!v->skip_scattered && v->comm->size > 1)
+        bd.join_speed2 = join_speed2(v);
     size_t events = 0;
     long bad = 0;
     *fault = (mpc_stream_fault){0};
@@ -432,15 +449,9 @@ void vesicle_defer_mask(const mpc_vesicle *v, const mpc_cells *c, double sx, dou
     const mpc_membrane *m = &v->mem;
     /* A returned particle that joins the collision was not sent back: it started within pick_base +
      * |v| dt of a bead as it is now and flew, at most at speed |v| + 2 |u_wall| (a wall bounce gives
-     * 2 u_wall - v), for dt. Where scattered particles join too, each of its at most K events per
-     * step may have added to its m v^2 the kinetic energy of two beads (the map keeps the three's
-     * energy), beads no faster than the pick assumes. Margins for the round-off of the cell
-     * indices. */
-    double speed = v->vmax_all;
-    if (!v->skip_scattered) {
-        double vb = PICK_BEAD_SPEEDS * v->pick_vbead;
-        speed = sqrt(speed * speed + v->event_gain * vb * vb);
-    }
+     * 2 u_wall - v), for dt. Where scattered particles join too, their speed is join_speed2's bound
+     * (the owner makes a faster one skip). Margins for the round-off of the cell indices. */
+    double speed = v->skip_scattered ? v->vmax_all : sqrt(join_speed2(v));
     double r = v->pick_base + (v->vmax_all + speed + 2 * fabs(wall_speed)) * v->dt;
     r = r * (1 + 1e-12) + 1e-9;
     const int lx = (int)c->lx, nrows = c->nrows, rowoff = 1;

@@ -77,7 +77,7 @@ START_TEST(equilibrium_spectrum_in_solvent)
         printf("  bond variance %.4f kT/k_s; bead kinetic temperature %.4f kT; leaks %lld\n",
                r.bond_variance * ks / sc.kT, r.membrane_kT / sc.kT, r.leaks_max);
     /* The run's blocking errors at this length (a bead snapshot every 50 steps): 0.005 kT and
-     * 0.9 % of kT/k_s. Measured (docs/model.md): beads 1.003-1.011 kT, bond variance 1.003-1.012
+     * 0.9 % of kT/k_s. Measured (docs/model.md): beads 1.003-1.011 kT, bond variance 1.000-1.016
      * kT/k_s (1 and 2 ranks, 7 runs). Bounds: issue 8's 2 %, 2 error bars beyond the warmest run.
      * The paper's coupling (1.135 kT, bond variance 1.106), the normal one at K = 1 and 4 (1.106,
      * 1.054 kT) fail them; the normal one with the paper's skip (1.016-1.028 kT) sits at them. */
