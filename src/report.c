@@ -146,10 +146,15 @@ void report_summary(const mpc_sim *s, const mpc_results *r)
         eta_intrinsic_line("stresslet", r->eta_intrinsic_s, r->eta_intrinsic_s_err,
                            obs_stat(&s->obs, OBS_ETA_INTRINSIC_STRESSLET, 0).err, &cost);
     }
-    if (sc->has_vesicle)
+    if (sc->has_vesicle) {
         printf("  vesicle: eta_out %.5g from the %s; bond variance kT/k_s = %.3g; %lld scattering "
-               "events\n", sc->derived.eta_out, eta_out_source(sc),
+               "events", sc->derived.eta_out, eta_out_source(sc),
                sc->kT * sc->derived.r0 * sc->derived.r0 / sc->bond_stiffness, r->scatter_events);
+        if (sc->coupling == MPC_COUPLING_NORMAL)
+            printf("; %lld particles found across their bond, %lld flown back", r->found_across,
+                   r->sent_back);
+        printf("\n");
+    }
     printf("self-check: particles %lld -> %lld (%s); momentum balance residual %.2e sqrt(N kT) (%s)",
            r->particles_start, r->particles_end,
            r->particles_start == r->particles_end ? "ok" : "LOST", r->momentum_residual,

@@ -469,6 +469,8 @@ void sample_summarize(mpc_sim *s, mpc_results *res, double seconds)
         fill_results(s, res);
     }
     res->scatter_events = comm_sum_ll_root(&s->comm, sc->has_vesicle ? s->ves.events : 0);
+    res->found_across = comm_sum_ll_root(&s->comm, sc->has_vesicle ? s->ves.counts.wrong_side : 0);
+    res->sent_back = comm_sum_ll_root(&s->comm, sc->has_vesicle ? s->ves.counts.returned : 0);
     comm_bcast(&s->comm, res, sizeof *res, 0);
     for (int id = 0; id < OBS_COUNT; id++)
         if (o->series[id])

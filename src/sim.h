@@ -52,7 +52,9 @@ typedef struct {
     double area_error_max, length_error_max; /* max |S/S0 - 1|, |L/L0 - 1| over samples */
     double membrane_kT, bond_variance;    /* bead kinetic temperature, <(b - r0)^2> */
     long long leaks_max;                  /* largest leak count seen at a sample */
-    long long scatter_events;
+    long long scatter_events;             /* in this leg of the run */
+    long long found_across, sent_back;    /* normal coupling, this leg: particles found on the wrong
+                                             side of their nearest bond, and those flown back */
     double seconds;   /* wall-clock time of the loop */
     long step;        /* step reached */
     int stopped;      /* 1: stopped early by a signal or run.max_hours (a checkpoint was written) */
