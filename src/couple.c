@@ -130,12 +130,7 @@ void bead_grid_follow(mpc_bead_grid *g, const mpc_membrane *m, double rv, double
 {
     const double slack = BEAD_GRID_SLACK * rv;
     if (g->nx > 0 && g->slack == slack && g->rv == rv) {
-        double l2max = grid_bonds(g, m), d2max = 0;
-        for (int i = 0; i < m->n; i++) {
-            double dx = m->x[i] - g->xb[i], dy = m->y[i] - g->yb[i], d2 = dx * dx + dy * dy;
-            d2max = d2 > d2max ? d2 : d2max;
-        }
-        double d = sqrt(d2max);
+        double l2max = grid_bonds(g, m), d = membrane_farthest_from(m, g->xb, g->yb);
         double cover = grid_cover(g, d, l2max);
         if (d <= slack && cover >= reach) {
             g->cover = cover;

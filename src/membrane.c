@@ -267,6 +267,16 @@ void membrane_verlet(mpc_membrane *m, double dtp, int nsub, const mpc_geometry *
     }
 }
 
+double membrane_farthest_from(const mpc_membrane *m, const double *x0, const double *y0)
+{
+    double d2max = 0;
+    for (int i = 0; i < m->n; i++) {
+        double dx = m->x[i] - x0[i], dy = m->y[i] - y0[i], d2 = dx * dx + dy * dy;
+        d2max = d2 > d2max ? d2 : d2max;
+    }
+    return sqrt(d2max);
+}
+
 double membrane_kinetic(const mpc_membrane *m)
 {
     double k = 0;

@@ -44,6 +44,8 @@ void membrane_verlet(mpc_membrane *m, double dtp, int nsub, const mpc_geometry *
                      mpc_wall_momentum *dp);
 
 double membrane_kinetic(const mpc_membrane *m);
+/* The largest distance of a bead from where (x0, y0) say it was. */
+double membrane_farthest_from(const mpc_membrane *m, const double *x0, const double *y0);
 double polygon_area(int n, const double *x, const double *y);
 double polygon_length(int n, const double *x, const double *y);
 /* Whether (px, py) lies inside the polygon (ray casting). */

@@ -258,19 +258,6 @@ static double join_speed2(const mpc_vesicle *v)
     return v->vmax_all * v->vmax_all + v->event_gain * vb * vb;
 }
 
-/* The farthest any bead moved from (xp, yp), which are then set to where the beads are. */
-static double farthest_move(int n, const double *x, const double *y, double *xp, double *yp)
-{
-    double d2max = 0;
-    for (int j = 0; j < n; j++) {
-        double dx = x[j] - xp[j], dy = y[j] - yp[j], d2 = dx * dx + dy * dy;
-        d2max = d2 > d2max ? d2 : d2max;
-        xp[j] = x[j];
-        yp[j] = y[j];
-    }
-    return sqrt(d2max);
-}
-
 /* The owner's part of vesicle_couple: n_sub substeps with K checks on the gathered particles
  * (v->near); returns the events, the streaming faults in *fault. */
 static size_t owner_checks(mpc_vesicle *v, const mpc_geometry *geo, mpc_wall_momentum *wall,
@@ -295,7 +282,7 @@ static size_t owner_checks(mpc_vesicle *v, const mpc_geometry *geo, mpc_wall_mom
     memset(v->dp, 0, 2 * (size_t)n * sizeof(double));
     /* The return hop may go to any column: the particle is sent to that column's rank anyway. */
     mpc_couple_bounds bd = {.dt = v->dt, .lx = v->lx, .ly = v->ly, .sx = 0, .col0 = 0, .ncols = 0,
-                            .join_speed2 = INFINITY};
+                            .join_speed2 = 0};
     /* the other ranks' deferred cells cover a scattered particle that joins the collision only up to
      * this speed (vesicle_defer_mask): a faster one skips it */
     if (!v->skip_scattered && v->comm->size > 1)
@@ -307,7 +294,9 @@ static size_t owner_checks(mpc_vesicle *v, const mpc_geometry *geo, mpc_wall_mom
         /* substeps q n_sub / K ... (q + 1) n_sub / K: equal parts when K divides n_sub */
         int sub = (int)((long)(q + 1) * v->nsub / K - (long)q * v->nsub / K);
         membrane_verlet(m, v->dtp, sub, geo, wall);
-        ahead.moved = farthest_move(n, m->x, m->y, xp, yp);
+        ahead.moved = membrane_farthest_from(m, xp, yp);
+        memcpy(xp, m->x, (size_t)n * sizeof *xp);
+        memcpy(yp, m->y, (size_t)n * sizeof *yp);
         ahead.since = sub * v->dtp;
         mpc_stream_fault f;
         if (stream_solvent_checked(near, geo, sub * v->dtp, wall, &f) && !bad++)
