@@ -57,6 +57,12 @@ file(GLOB MPCCORE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.c)
 list(REMOVE_ITEM MPCCORE_SOURCES ${PROJECT_SOURCE_DIR}/src/main.c)
 add_library(mpccore STATIC ${MPCCORE_SOURCES})
 target_include_directories(mpccore PUBLIC src)
+# The collision's Gaussians (rng_gaussian_pairs): glibc's vector log and cos are declared for the
+# vectorizer only under -ffast-math. This file only; the program is not linked with it (no
+# flush-to-zero).
+if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/rng.c PROPERTIES COMPILE_OPTIONS -ffast-math)
+endif()
 target_compile_definitions(mpccore PUBLIC _DEFAULT_SOURCE MPCVES_VERSION="${PROJECT_VERSION}"
   MPCVES_MEMBRANE_COST=${MPCVES_MEMBRANE_COST} MPCVES_CHECK_COST=${MPCVES_CHECK_COST})
 target_link_libraries(mpccore PUBLIC MPI::MPI_C mpcves_hdf5 GSL::gsl

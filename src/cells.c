@@ -22,17 +22,15 @@ void cells_init(mpc_cells *c, const mpc_geometry *geo, int col0, int ncols)
 void cells_destroy(mpc_cells *c)
 {
     free(c->start);
-    free(c->order);
     free(c->cell);
     memset(c, 0, sizeof *c);
 }
 
 static void reserve(mpc_cells *c, size_t n)
 {
-    if (n <= c->capacity && c->order)
+    if (n <= c->capacity && c->cell)
         return;
     size_t cap = n + n / 4 + 64;
-    c->order = mpc_realloc(c->order, cap * sizeof *c->order);
     c->cell = mpc_realloc(c->cell, cap * sizeof *c->cell);
     c->capacity = cap;
 }
@@ -50,10 +48,8 @@ static void scatter_to_cells(mpc_cells *c, mpc_solvent *s, size_t first)
     const unsigned char *restrict sp = s->species;
     double *restrict x2 = s->x2, *restrict y2 = s->y2, *restrict vx2 = s->vx2, *restrict vy2 = s->vy2;
     unsigned char *restrict sp2 = s->species2;
-    size_t *restrict order = c->order;
     for (size_t i = first; i < s->n; i++) {
         size_t j = start[cellof[i]]++;
-        order[j] = i;
         x2[j] = x[i];
         y2[j] = y[i];
         vx2[j] = vx[i];

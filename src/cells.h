@@ -5,9 +5,9 @@
  * rows, for the cells cut by each wall: row r holds shifted y in [r - 1, r). Binning is an out-of-
  * place counting sort that moves the particles themselves into cell order: afterwards particles
  * start[c] .. start[c+1]-1 of the solvent are those of cell c, and the particles left out (skipped or
- * outside) follow from start[ncells] on. The collision then reads every array contiguously. order[j]
- * is the index particle j had before the sort (for per-particle data kept outside the solvent, e.g.
- * in tests). The particles move only a little between steps, so the sort's writes are nearly
+ * outside) follow from start[ncells] on. The collision then reads every array contiguously. No
+ * permutation is kept (nothing per particle lives outside the solvent's arrays, and the sort is the
+ * costliest pass of the step). The particles move only a little between steps, so the sort's writes are nearly
  * sequential. The offsets of particles inside their cell (for angular momentum: small numbers, no
  * wrap) are computed by cells_offsets for the cells that need them, not stored by the sort.
  */
@@ -25,8 +25,8 @@ typedef struct {
     double sx, sy;
     size_t ncells;
     size_t *start;   /* ncells + 2: the left-out particles are a last bucket */
-    size_t *order;   /* index before the sort of each particle */
-    int *cell;       /* scratch: cell of each particle before the sort */
+    int *cell;       /* cell of each particle before the sort (ncells: left out); the sort is
+                      * stable, so this gives the permutation (tests/test_transport.c) */
     size_t capacity;
 } mpc_cells;
 
@@ -46,7 +46,7 @@ size_t cells_bin(mpc_cells *c, mpc_solvent *s, const mpc_geometry *geo, double s
  * the first part) into their cells; skip (may be NULL) is indexed from first; every cell not marked
  * is then empty. Returns the number outside this rank's columns; *misplaced counts the binned
  * particles that fell into a cell not marked in defer (already collided: 0 unless the marking was
- * wrong). order[] then holds indices only for the particles from first on. */
+ * wrong). */
 size_t cells_bin_deferred(mpc_cells *c, mpc_solvent *s, const mpc_geometry *geo, double sx,
                           double sy, const unsigned char *defer);
 size_t cells_bin_tail(mpc_cells *c, mpc_solvent *s, const mpc_geometry *geo, size_t first,

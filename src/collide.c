@@ -59,7 +59,7 @@ static void collide_srd(int n, double *vx, double *vy, const unsigned char *sp,
 
 void collide_cell(int n, const double *rx, const double *ry, double *vx, double *vy,
                   const unsigned char *sp, const collide_species *t, const mpc_collision *rule,
-                  gsl_rng *r, double *g)
+                  gsl_rng *r, const double *gx, const double *gy)
 {
     if (n < 2)
         return;
@@ -67,9 +67,8 @@ void collide_cell(int n, const double *rx, const double *ry, double *vx, double 
         collide_srd(n, vx, vy, sp, t, rule, r);
         return;
     }
-    rng_gaussians(r, g, 2 * (size_t)n);
     /* Local restrict copies: the stores to vx, vy cannot then alias the tables or the draws. */
-    const double *restrict mass = t->mass, *restrict sd = t->sd, *restrict G = g;
+    const double *restrict mass = t->mass, *restrict sd = t->sd, *restrict GX = gx, *restrict GY = gy;
     const double *restrict X0 = rx, *restrict Y0 = ry;
     double *restrict VX = vx, *restrict VY = vy;
     double M = 0, px = 0, py = 0, prx = 0, pry = 0;
@@ -79,22 +78,22 @@ void collide_cell(int n, const double *rx, const double *ry, double *vx, double 
             M += mi;
             px += mi * VX[i];
             py += mi * VY[i];
-            prx += mi * s * G[2 * i];
-            pry += mi * s * G[2 * i + 1];
+            prx += mi * s * GX[i];
+            pry += mi * s * GY[i];
         }
         /* Velocity each particle keeps besides its own random draw. */
         double im = 1.0 / M, cx = (px - prx) * im, cy = (py - pry) * im;
         for (int i = 0; i < n; i++) {
             double s = sd[sp[i]];
-            VX[i] = cx + s * G[2 * i];
-            VY[i] = cy + s * G[2 * i + 1];
+            VX[i] = cx + s * GX[i];
+            VY[i] = cy + s * GY[i];
         }
         return;
     }
     double sx = 0, sy = 0, lv = 0, lr = 0, irr = 0;
     for (int i = 0; i < n; i++) {
         double mi = mass[sp[i]], s = sd[sp[i]];
-        double wx = s * G[2 * i], wy = s * G[2 * i + 1], x = X0[i], y = Y0[i];
+        double wx = s * GX[i], wy = s * GY[i], x = X0[i], y = Y0[i];
         M += mi;
         px += mi * VX[i];
         py += mi * VY[i];
@@ -114,8 +113,8 @@ void collide_cell(int n, const double *rx, const double *ry, double *vx, double 
     double omega = inertia > 0 ? dl / inertia : 0.0;
     for (int i = 0; i < n; i++) {
         double s = sd[sp[i]];
-        VX[i] = cx + s * G[2 * i] - omega * (Y0[i] - Y);
-        VY[i] = cy + s * G[2 * i + 1] + omega * (X0[i] - X);
+        VX[i] = cx + s * GX[i] - omega * (Y0[i] - Y);
+        VY[i] = cy + s * GY[i] + omega * (X0[i] - X);
     }
 }
 
@@ -127,9 +126,25 @@ static void scratch_reserve(mpc_cell_scratch *w, size_t n)
     double **arrays[] = {&w->rx, &w->ry, &w->vx, &w->vy};
     for (size_t k = 0; k < sizeof arrays / sizeof arrays[0]; k++)
         *arrays[k] = mpc_realloc(*arrays[k], cap * sizeof(double));
-    w->g = mpc_realloc(w->g, 2 * cap * sizeof(double));
+    w->gx = mpc_realloc(w->gx, cap * sizeof(double));
+    w->gy = mpc_realloc(w->gy, cap * sizeof(double));
     w->sp = mpc_realloc(w->sp, cap);
     w->capacity = cap;
+}
+
+/* Fills the pass's n Gaussian pairs from key (rng.h). */
+static void draw_pairs(mpc_cell_scratch *w, uint64_t key, size_t n, const double **x,
+                       const double **y)
+{
+    if (n > w->draw_capacity) {
+        size_t cap = n + n / 4 + 64;
+        w->draw_x = mpc_realloc(w->draw_x, cap * sizeof(double));
+        w->draw_y = mpc_realloc(w->draw_y, cap * sizeof(double));
+        w->draw_capacity = cap;
+    }
+    rng_gaussian_pairs(key, 0, n, w->draw_x, w->draw_y);
+    *x = w->draw_x;
+    *y = w->draw_y;
 }
 
 void cell_scratch_destroy(mpc_cell_scratch *w)
@@ -138,8 +153,11 @@ void cell_scratch_destroy(mpc_cell_scratch *w)
     free(w->ry);
     free(w->vx);
     free(w->vy);
-    free(w->g);
+    free(w->gx);
+    free(w->gy);
     free(w->sp);
+    free(w->draw_x);
+    free(w->draw_y);
     memset(w, 0, sizeof *w);
 }
 
@@ -189,6 +207,11 @@ void collide_solvent(mpc_solvent *s, const mpc_cells *c, const mpc_geometry *geo
     collide_species sp;
     collide_species_init(&sp, s->mass, rule->kT);
     double bx = 0, by = 0, tx = 0, ty = 0, ke = 0, dof = 0;
+    /* the AT rules' draws of every binned particle, by its index from the first cell's */
+    size_t first = c->start[0];
+    const double *draw_x = NULL, *draw_y = NULL;
+    if (!rule->srd)
+        draw_pairs(w, rng_key(r), c->start[c->ncells] - first, &draw_x, &draw_y);
 
     for (size_t cell = 0; cell < c->ncells; cell++) {
         size_t b = c->start[cell], e = c->start[cell + 1];
@@ -206,7 +229,8 @@ void collide_solvent(mpc_solvent *s, const mpc_cells *c, const mpc_geometry *geo
                 cells_offsets(c, cell, nreal, s->x + b, s->y + b, w->rx, w->ry);
             if (wc > 0) /* scratch vx is free outside the cut cells */
                 memcpy(w->vx, vx, (size_t)nreal * sizeof *vx);
-            collide_cell(nreal, w->rx, w->ry, vx, vy, spc, &sp, rule, r, w->g);
+            collide_cell(nreal, w->rx, w->ry, vx, vy, spc, &sp, rule, r,
+                         draw_x ? draw_x + (b - first) : NULL, draw_y ? draw_y + (b - first) : NULL);
             if (wc > 0)
                 strip_part[strip_mixed(nreal, spc) ? STRIP_COLLISION_BOTH : STRIP_COLLISION_ONE] +=
                     wc * stress_strip_cell_virial(nreal, w->ry, 0, w->vx, vx, spc, sp.mass) / strip->dt;
@@ -234,10 +258,18 @@ void collide_solvent(mpc_solvent *s, const mpc_cells *c, const mpc_geometry *geo
             w->sp[j] = spc[j];
             p0x += sp.mass[spc[j]] * vx[j];
             p0y += sp.mass[spc[j]] * vy[j];
+            if (draw_x) {
+                w->gx[j] = draw_x[b - first + (size_t)j];
+                w->gy[j] = draw_y[b - first + (size_t)j];
+            }
         }
         int n = row == bottom ? add_virtual(w, nreal, 0.0, f, -geo->wall_speed, &sp, rule, r)
                               : add_virtual(w, nreal, f, 1.0, geo->wall_speed, &sp, rule, r);
-        collide_cell(n, w->rx, w->ry, w->vx, w->vy, w->sp, &sp, rule, r, w->g);
+        if (draw_x) { /* the virtual particles' draws, from the GSL stream */
+            rng_gaussians(r, w->gx + nreal, (size_t)(n - nreal));
+            rng_gaussians(r, w->gy + nreal, (size_t)(n - nreal));
+        }
+        collide_cell(n, w->rx, w->ry, w->vx, w->vy, w->sp, &sp, rule, r, w->gx, w->gy);
         /* the real particles' virial about the wall, where the virtual ones take their impulse */
         double wc = strip ? strip_cell_weight(c, cell, strip) : 0;
         if (wc > 0)

@@ -60,19 +60,23 @@ typedef struct {
     double thermal_energy, dof;
 } mpc_temperature_sums;
 
-/* Scratch buffers for the cut cells and the random draws, kept between calls. */
+/* Scratch buffers, kept between calls: a cell's offsets and, for the cut cells, its particles and
+ * draws with the virtual ones added (capacity); the pass's Gaussian pairs (draw_capacity). */
 typedef struct {
-    size_t capacity;
-    double *rx, *ry, *vx, *vy, *g;
+    size_t capacity, draw_capacity;
+    double *rx, *ry, *vx, *vy, *gx, *gy;
     unsigned char *sp;
+    double *draw_x, *draw_y;
 } mpc_cell_scratch;
 
 void cell_scratch_destroy(mpc_cell_scratch *w);
 
-/* Collides one cell in place. sp: species of each particle, indexing t. g: scratch of length 2n. */
+/* Collides one cell in place. sp: species of each particle, indexing t. gx, gy: n standard normal
+ * draws each, the AT rules' random velocities in units of sqrt(kT/m) (SRD takes its sign from r
+ * instead and reads neither). */
 void collide_cell(int n, const double *rx, const double *ry, double *vx, double *vy,
                   const unsigned char *sp, const collide_species *t, const mpc_collision *rule,
-                  gsl_rng *r, double *g);
+                  gsl_rng *r, const double *gx, const double *gy);
 
 /* Collides every cell of c (binned from s). Adds the momentum given by the walls to *dp, when t is
  * not NULL the temperature sums to *t, and when strip is not NULL the collision virials of its cells

@@ -11,6 +11,7 @@
 #define MPC_RNG_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include <gsl/gsl_rng.h>
 
@@ -27,5 +28,15 @@ unsigned long rng_stream_seed(unsigned long seed, int rank);
 const char *rng_generator_name(void);
 /* Fills g[0..n) with standard normal draws (GSL ziggurat). */
 void rng_gaussians(gsl_rng *r, double *g, size_t n);
+
+/* The collision's bulk Gaussians. A GSL taus2 draw costs about as much as a ziggurat Gaussian built
+ * on it (docs/speed.md), so the two per particle and step come instead from a counter-based stream:
+ * pair number k of a pass is the Box-Muller transform of the two 32-bit halves of
+ * splitmix64(key + k * golden), with key one 64-bit draw from the rank's GSL stream per pass. The
+ * GSL streams stay the only state (the checkpoint holds them) and pair k depends on nothing but key
+ * and k, so the cells may be collided in any order. |g| < 6.66 (32-bit uniforms). */
+uint64_t rng_key(gsl_rng *r);
+/* gx[i], gy[i] for i in [0, n): the pairs first + i of key's stream. */
+void rng_gaussian_pairs(uint64_t key, size_t first, size_t n, double *gx, double *gy);
 
 #endif

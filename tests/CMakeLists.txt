@@ -24,6 +24,7 @@ function(mpc_mpi_test name ranks)
 endfunction()
 
 mpc_unit_test(test_kernels)
+mpc_unit_test(test_rng)
 mpc_unit_test(test_scene)
 mpc_unit_test(test_transport)
 mpc_unit_test(test_membrane)

@@ -7,6 +7,7 @@
 
 #include "cells.h"
 #include "collide.h"
+#include "rng.h"
 #include "mpitest.h"
 #include "stats.h"
 #include "stream.h"
@@ -16,7 +17,7 @@
 
 typedef struct {
     int n;
-    double rx[MAXN], ry[MAXN], vx[MAXN], vy[MAXN], m[MAXN], g[2 * MAXN];
+    double rx[MAXN], ry[MAXN], vx[MAXN], vy[MAXN], m[MAXN], gx[MAXN], gy[MAXN];
     unsigned char sp[MAXN];
 } cell;
 
@@ -43,7 +44,9 @@ static void random_cell(cell *c, gsl_rng *r, int n, const collide_species *t)
 
 static void collide(cell *c, const collide_species *t, const mpc_collision *rule, gsl_rng *r)
 {
-    collide_cell(c->n, c->rx, c->ry, c->vx, c->vy, c->sp, t, rule, r, c->g);
+    rng_gaussians(r, c->gx, (size_t)c->n);
+    rng_gaussians(r, c->gy, (size_t)c->n);
+    collide_cell(c->n, c->rx, c->ry, c->vx, c->vy, c->sp, t, rule, r, c->gx, c->gy);
 }
 
 static void moments(const cell *c, double p[2], double *l)
@@ -103,9 +106,9 @@ START_TEST(single_particle_cell_is_unchanged)
     gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
     mpc_collision rule = {.angular = 1, .kT = 1.0, .density = 10};
     collide_species t = mixed_species(rule.kT);
-    double rx = 0.3, ry = 0.6, vx = 1.25, vy = -0.5, g[2];
+    double rx = 0.3, ry = 0.6, vx = 1.25, vy = -0.5, gx = 0.7, gy = -1.1;
     unsigned char sp = 1;
-    collide_cell(1, &rx, &ry, &vx, &vy, &sp, &t, &rule, r, g);
+    collide_cell(1, &rx, &ry, &vx, &vy, &sp, &t, &rule, r, &gx, &gy);
     ck_assert(vx == 1.25 && vy == -0.5);
     gsl_rng_free(r);
 }
@@ -238,10 +241,9 @@ START_TEST(binning_sorts_by_shifted_cell)
     ck_assert_int_eq(c.cell[0], 1 * 6 + 0);
     ck_assert_int_eq(c.cell[1], 0 * 6 + 4);
     ck_assert_int_eq(c.cell[2], 2 * 6 + 2);
-    const size_t want[] = {1, 0, 2, 3};
+    const double want[] = {1.9, 2.7, 4.5, 5.8}; /* particles 1, 0, 2, 3 */
     for (int j = 0; j < 4; j++)
-        ck_assert_int_eq((int)c.order[j], (int)want[j]);
-    ck_assert(s.x[0] == 1.9 && s.x[1] == 2.7);
+        ck_assert(s.x[j] == want[j]);
     ck_assert(s.y[3] == 1.0);
     double rx[2], ry[2];
     cells_offsets(&c, 4, 1, s.x, s.y, rx, ry);
@@ -253,7 +255,7 @@ START_TEST(binning_sorts_by_shifted_cell)
     ck_assert_int_eq((int)c.start[4], 0);
     ck_assert_int_eq((int)(c.start[5] - c.start[4]), 1);
     ck_assert_int_eq((int)(c.start[7] - c.start[6]), 1);
-    ck_assert_int_eq((int)c.order[c.start[6]], 0);
+    ck_assert(s.x[c.start[6]] == 2.7);
     ck_assert_int_eq((int)c.start[c.ncells], 3);     /* binned */
     ck_assert_int_eq((int)c.start[c.ncells + 1], 4); /* then the left-out one */
     int bottom, top;

@@ -26,7 +26,7 @@ static mpc_collision srd_rule(double degrees, int thermostat, double kT)
 
 typedef struct {
     int n;
-    double rx[MAXN], ry[MAXN], vx[MAXN], vy[MAXN], g[2 * MAXN];
+    double rx[MAXN], ry[MAXN], vx[MAXN], vy[MAXN];
     unsigned char sp[MAXN];
 } cell;
 
@@ -68,7 +68,7 @@ START_TEST(srd_conserves_momentum_and_energy_exactly)
         random_cell(&c, r, 2 + trial % 20);
         double p0[2], e0, l0, p1[2], e1, l1;
         moments(&c, &t, p0, &e0, &l0);
-        collide_cell(c.n, c.rx, c.ry, c.vx, c.vy, c.sp, &t, &rule, r, c.g);
+        collide_cell(c.n, c.rx, c.ry, c.vx, c.vy, c.sp, &t, &rule, r, NULL, NULL);
         moments(&c, &t, p1, &e1, &l1);
         /* round-off: a few ulps per particle of the largest term */
         ck_assert_double_eq_tol(p1[0], p0[0], 1e-13 * c.n * (1 + fabs(p0[0])));
@@ -91,7 +91,7 @@ START_TEST(srd_rotates_relative_velocity_by_plus_or_minus_alpha)
     int plus = 0;
     for (int trial = 0; trial < 200; trial++) {
         cell c = {.n = 2, .vx = {1.5, -0.5}, .vy = {0.25, 0.75}, .sp = {0, 1}};
-        collide_cell(2, c.rx, c.ry, c.vx, c.vy, c.sp, &t, &rule, r, c.g);
+        collide_cell(2, c.rx, c.ry, c.vx, c.vy, c.sp, &t, &rule, r, NULL, NULL);
         ck_assert_double_eq_tol(c.vx[0] + c.vx[1], 1.0, 1e-15);
         ck_assert_double_eq_tol(c.vy[0] + c.vy[1], 1.0, 1e-15);
         /* relative velocity (2, -0.5) before */
@@ -120,7 +120,7 @@ START_TEST(srd_thermostat_sets_temperature)
         random_cell(&c, r, n);
         double p0[2], e0, l0, p1[2], e1, l1;
         moments(&c, &t, p0, &e0, &l0);
-        collide_cell(n, c.rx, c.ry, c.vx, c.vy, c.sp, &t, &rule, r, c.g);
+        collide_cell(n, c.rx, c.ry, c.vx, c.vy, c.sp, &t, &rule, r, NULL, NULL);
         moments(&c, &t, p1, &e1, &l1);
         ck_assert_double_eq_tol(p1[0], p0[0], 1e-13 * n * (1 + fabs(p0[0])));
         ck_assert_double_eq_tol(p1[1], p0[1], 1e-13 * n * (1 + fabs(p0[1])));

@@ -26,12 +26,17 @@ static void fill(mpc_solvent *s, gsl_rng *r, double n, int lx, int ly)
                        gsl_ran_gaussian(r, 1), 0);
 }
 
-/* Reorders a per-particle array the way the last cells_bin reordered the particles. */
+/* Reorders a per-particle array the way the last cells_bin reordered the particles: the sort is
+ * stable, so particle i went to the next free slot of its cell c->cell[i]. */
 static void follow_sort(const mpc_cells *c, size_t n, double *a, double *tmp)
 {
-    for (size_t j = 0; j < n; j++)
-        tmp[j] = a[c->order[j]];
+    size_t *next = malloc((c->ncells + 1) * sizeof *next);
+    ck_assert(next);
+    memcpy(next, c->start, (c->ncells + 1) * sizeof *next);
+    for (size_t i = 0; i < n; i++)
+        tmp[next[c->cell[i]]++] = a[i];
     memcpy(a, tmp, n * sizeof *a);
+    free(next);
 }
 
 static void check_retention(double n, int angular)
