@@ -862,13 +862,14 @@ static int write_scripts(const char *dir, const sweep_spec *sp, int npoints, int
     t.len = 0;
     text_add(&t, "#!/usr/bin/env bash\n"
                  "# Runs the whole sweep on this machine: the references, then every point not finished yet,\n"
-                 "# each on RANKS ranks started with MPIRUN (defaults: %d, mpirun). Run it again to continue\n"
-                 "# the points that stopped. Written by mpcves sweep.\n"
+                 "# each on RANKS ranks started with MPIRUN (defaults: %d, mpirun --bind-to none). Run it again\n"
+                 "# to continue the points that stopped. Unbound: Open MPI binds a small job to the first cores,\n"
+                 "# so two runners side by side would share them. Written by mpcves sweep.\n"
                  "set -u\n"
                  "here=$(cd \"$(dirname \"${BASH_SOURCE[0]}\")\" && pwd)\n"
                  "RANKS=${RANKS:-%d}\n", sp->ranks, sp->ranks);
     text_add(&t, "%s",
-             "read -r -a mpirun <<< \"${MPIRUN:-mpirun}\"\n"
+             "read -r -a mpirun <<< \"${MPIRUN:-mpirun --bind-to none}\"\n"
              "finished=0 stopped=0 busy=0 failed=0\n"
              "# the lists are read first: mpirun passes its standard input to the ranks\n"
              "mapfile -t refs < <(awk -F'\\t' 'NR > 1 { print $1 }' \"$here/refs.tsv\")\n"

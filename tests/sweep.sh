@@ -231,7 +231,7 @@ fi
 PATH=$work/fake:$PATH arr/run_all.sh > all.txt 2>&1
 rc=$?
 if [ $rc -eq 0 ] && grep -q "run_all.sh: 8 points finished, 0 stopped (run again to continue), 0 run by another runner, 0 failed" all.txt &&
-   grep -q "FAKE mpirun -n 4 $mpcves run scene.ini --set vesicle.reduced_area=0.8" arr/p0000/run.log &&
+   grep -q "FAKE mpirun --bind-to none -n 4 $mpcves run scene.ini --set vesicle.reduced_area=0.8" arr/p0000/run.log &&
    [ "$(grep -c "FAKE" arr/p0005/run.log)" = 1 ]; then
     ok "run_all.sh runs the references and the unfinished points, skips the finished ones"
 else
