@@ -70,6 +70,9 @@ target_link_libraries(mpccore PUBLIC MPI::MPI_C mpcves_hdf5 GSL::gsl
 
 add_executable(mpcves src/main.c)
 target_link_libraries(mpcves PRIVATE mpccore)
+# The floor analysis's bandwidth and generator speed (docs/speed.md; tools/bench --floor).
+add_executable(floor tools/floor.c)
+target_link_libraries(floor PRIVATE mpccore)
 
 # cmake --install build [--prefix DIR]: the program, the analysis tools and the scenes. The Python
 # tools import mpcves_h5.py from their own directory, so they stay together in share/mpcves/tools
