@@ -20,12 +20,16 @@ CSV row per point (DIR/sweep.csv), finished or not, with its status, overrides, 
 in tau_c, the core-hours (ranks x the loop's wall time of every leg, from the point's run.log) and
 every mean with its block error (eta, both eta_I estimators, Theta, A, sqrt(Lambda_M),
 sqrt(Lambda_m), y_cm, and the rms fluctuations sigma_Theta, sigma_A, sigma_M, sigma_m, sigma_cm,
-whose errors come from the block error of the squared deviations); and the analogues of figures 2,
+whose errors come from the block error of the squared deviations; sigma_cm also about the channel's
+centre line, sqrt(<(y_cm - L_y/2)^2>), as sigma_cm_centre_over_R0); and the analogues of figures 2,
 4, 6, 7, 8 and 10 of the paper against lambda (one panel per S*, one line per kappa/(kT R0)), with
 the Keller-Skalak tank-treading-to-tumbling lambda_c of each S* as a dashed line, computed here
 from the ellipse of that reduced area.
 
 example:  tools/sweep.py runs/grid            # DIR/sweep.csv, DIR/fig02_eta_I.png, ...
+
+Several sweep directories are read as one table (e.g. one per kappa), written to the first one or to
+-o OUTDIR; their directory column then reads SWEEP/pNNNN.
 """
 
 import csv
@@ -237,7 +241,7 @@ DIR_HEAD = ["id", "directory", "status", "overrides", "viscosity_contrast", "ben
             "tau_c_simulated", "tau_c_kept", "core_hours", "eta_out", "eta_out_from_formula"]
 DIR_QUANT = ["eta", "eta_I_strip", "sigma_eta_I_strip", "eta_I", "eta_I_stresslet", "theta", "sigma_theta", "A", "sigma_A",
              "sqrt_lambda_M", "sigma_M", "sqrt_lambda_m", "sigma_m", "y_cm", "sigma_cm",
-             "sigma_cm_over_R0", "temperature", "membrane_kT"]
+             "sigma_cm_over_R0", "sigma_cm_centre_over_R0", "temperature", "membrane_kT"]
 DIR_COLUMNS = DIR_HEAD + [c for q in DIR_QUANT for c in (q, q + "_err")]
 
 
@@ -339,6 +343,15 @@ def point_row(d, pid, pdir, overrides, discard):
                 r[sd], r[sd + "_err"] = rms_err(v)
         r["sigma_cm_over_R0"] = r["sigma_cm"] / R0
         r["sigma_cm_over_R0_err"] = r["sigma_cm_err"] / R0
+        if run.has("center_of_mass"):  # about the channel's centre line instead of the run's mean
+            y = run.series("center_of_mass", 1).kept_value()
+            y = y[np.isfinite(y)]
+            if len(y) >= 2:
+                d2 = (y - 0.5 * run.pnum("box", "cells_y")) ** 2
+                m2, e2, _ = m.mean_err(d2)
+                sd = np.sqrt(m2)
+                r["sigma_cm_centre_over_R0"] = sd / R0
+                r["sigma_cm_centre_over_R0_err"] = (e2 / (2 * sd) if sd > 0 else np.nan) / R0
         g = run.series("gyration_eigenvalues")
         for k, q, sd in ((0, "sqrt_lambda_M", "sigma_M"), (1, "sqrt_lambda_m", "sigma_m")):
             v = np.sqrt(np.clip(g.kept_value()[:, k], 0, None))
@@ -373,7 +386,8 @@ FIGURES = [
      r"$\langle\sqrt{\Lambda}\rangle$  [a]", "paper fig. 7: gyration eigenvalues"),
     ("fig08_sigma_eigenvalues", [("sigma_M", r"$\sigma_M$"), ("sigma_m", r"$\sigma_m$")],
      r"$\sigma_M$, $\sigma_m$  [a]", "paper fig. 8: rms of the eigenvalues"),
-    ("fig10_sigma_cm", [("sigma_cm_over_R0", r"$\sigma_{cm}/R_0$")], r"$\sigma_{cm}/R_0$",
+    ("fig10_sigma_cm", [("sigma_cm_over_R0", r"$\sigma_{cm}/R_0$ about the mean"),
+                        ("sigma_cm_centre_over_R0", r"about $L_y/2$")], r"$\sigma_{cm}/R_0$",
      "paper fig. 10: rms of y_cm"),
 ]
 
@@ -437,10 +451,17 @@ def plot_dir(rows, outdir):
     return written
 
 
-def main_dir(d, args):
-    points = read_points(d)
-    rows = [point_row(d, pid, pdir, ov, args.discard) for pid, pdir, ov in points]
-    outdir = args.outdir or d
+def main_dir(dirs, args):
+    """Rows of one or several sweep directories (several: the directory column names each
+    point's sweep, e.g. kappa/p0003), written to the first one unless -o says otherwise."""
+    rows = []
+    for d in dirs:
+        for pid, pdir, ov in read_points(d):
+            r = point_row(d, pid, pdir, ov, args.discard)
+            if len(dirs) > 1:
+                r["directory"] = os.path.join(os.path.basename(os.path.normpath(d)), pdir)
+            rows.append(r)
+    outdir = args.outdir or dirs[0]
     os.makedirs(outdir, exist_ok=True)
     csv_path = args.csv or os.path.join(outdir, (args.prefix or "") + "sweep.csv")
     with open(csv_path, "w", newline="") as fh:
@@ -449,13 +470,13 @@ def main_dir(d, args):
         for r in rows:
             w.writerow([r[c] if isinstance(r[c], str) else
                         ("" if not np.isfinite(r[c]) else "%.10g" % r[c]) for c in DIR_COLUMNS])
-    hdr = "%-5s %-9s %-11s %7s %7s %5s %8s %7s %7s %16s %16s %16s %16s" % (
+    hdr = "%-5s %-16s %-11s %7s %7s %5s %8s %7s %7s %16s %16s %16s %16s" % (
         "point", "directory", "status", "lambda", "kappa*", "S*", "steps", "tau_c", "core-h",
         "eta_I (strip)", "eta_I (wall)", "Theta [rad]", "A")
     print(hdr)
     print("-" * len(hdr))
     for r in rows:
-        print("%-5d %-9s %-11s %7s %7s %5s %8s %7s %7s %16s %16s %16s %16s" % (
+        print("%-5d %-16s %-11s %7s %7s %5s %8s %7s %7s %16s %16s %16s %16s" % (
             r["id"], r["directory"], r["status"].split(":")[0][:11], cell(r["viscosity_contrast"]),
             cell(r["bending"]), cell(r["reduced_area"]), cell(r["steps"]),
             "-" if not np.isfinite(r["tau_c_simulated"]) else "%.3g" % r["tau_c_simulated"],
@@ -483,11 +504,13 @@ def main():
     p.add_argument("--csv", default=None, metavar="PATH",
                    help="CSV output (default: OUTDIR/[prefix]sweep.csv)")
     args = p.parse_args()
-    if len(args.files) == 1 and os.path.isdir(args.files[0]):
-        if not os.path.exists(os.path.join(args.files[0], "points.tsv")):
-            raise SystemExit("sweep.py: %s is a directory without points.tsv; give a sweep directory "
-                             "(mpcves sweep SWEEP -o DIR) or output files" % args.files[0])
-        return main_dir(args.files[0], args)
+    if any(os.path.isdir(f) for f in args.files):
+        for f in args.files:
+            if not os.path.exists(os.path.join(f, "points.tsv")):
+                raise SystemExit("sweep.py: %s is not a sweep directory (no points.tsv); give sweep "
+                                 "directories (mpcves sweep SWEEP -o DIR) or output files, not both"
+                                 % f)
+        return main_dir(args.files, args)
     rows, failed = [], 0
     ckpt = [f for f in args.files if f.endswith(".ckpt.h5")]
     if ckpt:
