@@ -678,6 +678,7 @@ static void point_script(sweep_text *t, const char *mpcves)
              "sets=()\n"
              "while IFS= read -r line; do [ -n \"$line\" ] && sets+=(--set \"$line\"); done < point.args\n"
              "while IFS= read -r ref; do\n"
+             "    case $ref in auto) continue ;; *[!0-9.eE+-]*) ;; *) continue ;; esac # auto, a number\n"
              "    if [ ! -f \"$ref\" ]; then\n"
              "        echo \"its reference $ref is missing; run run_ref.sh first\" > " SWEEP_FAILED "\n"
              "        echo \"point $id ($dir): its reference $ref is missing; run $here/run_ref.sh first\" >&2\n"

@@ -238,6 +238,18 @@ else
     bad "run_all.sh (rc $rc)"; show all.txt
 fi
 
+# --- a numeric vesicle.eta_out is a value, not a reference file to wait for ---
+printf '[sweep]\nbase = demo.ini\nreference = false\n[vary]\nvesicle.eta_out = 60\nvesicle.viscosity_contrast = 1, 2\n' > numeric.sweep
+"$mpcves" sweep numeric.sweep -o num > num.txt 2>&1
+PATH=$work/fake:$PATH num/run_point.sh 1 mpirun -n 1 > num_run.txt 2>&1
+rc=$?
+if [ $rc -eq 0 ] && grep -qx 'vesicle.eta_out=60' num/p0001/point.args && ! grep -q missing num_run.txt &&
+   grep -q "FAKE mpirun -n 1 $mpcves run scene.ini" num/p0001/run.log; then
+    ok "run_point.sh: a numeric vesicle.eta_out runs (no reference file looked for)"
+else
+    bad "run_point.sh with vesicle.eta_out = 60 (rc $rc)"; show num.txt num_run.txt
+fi
+
 # --- the sweep file's errors: one line each, naming file, line and fix ---
 check_error() { # FILE-TEXT EXPECTED
     printf '%s\n' "$1" > bad.sweep
