@@ -32,19 +32,67 @@
 #include "sim.h"
 #include "sweep.h"
 
-static const char USAGE[] =
-    "usage: mpcves run SCENE.ini [--set section.key=value]... [-o OUT.h5] [--restart CKPT.h5] [--quiet]\n"
-    "       mpcves plan SCENE.ini [--set ...]... [--ranks N] [--target observable:error]...\n"
-    "                             [--calibration FILE]   (predicted cost and error bars)\n"
-    "       mpcves bench [--calibration FILE]   (measure this machine for plan, about 30 s)\n"
-    "       mpcves reference SCENE.ini [--set section.key=value]... [-o REF.h5] [--target-error E]\n"
-    "                        [--wall-velocity V] [--max-steps N] [--quiet]   (measure eta_out)\n"
-    "       mpcves sweep SWEEP [-o DIR]   (a directory of points, references and job scripts)\n"
-    "       mpirun -n N mpcves ensemble SWEEP|DIR --ranks-per-member K [-o DIR]\n"
-    "                             (run the points of a sweep on N/K members of K ranks)\n"
-    "       mpcves keys          (list every scene key)\n"
-    "       mpcves observables   (list every observable the output can hold)\n"
-    "       mpcves --version\n";
+/* Each command's usage, what it does and where it is documented: `mpcves --help` prints every
+ * usage, `mpcves COMMAND --help` one command's entry, and a wrong argument every usage. */
+typedef struct {
+    const char *name, *usage, *what, *doc;
+} command_help;
+
+static const command_help HELP[] = {
+    {"run",
+     "mpcves run SCENE.ini [--set section.key=value]... [-o OUT.h5] [--restart CKPT.h5] [--quiet]",
+     "runs a scene (any number of ranks); -o none writes no output", "docs/keys.md, docs/output.md"},
+    {"plan",
+     "mpcves plan SCENE.ini [--set ...]... [--ranks N] [--target observable:error]...\n"
+     "                             [--calibration FILE]",
+     "predicted cost and error bars of a run, without running it", "docs/plan.md"},
+    {"bench", "mpcves bench [--calibration FILE]",
+     "measures this machine for plan (about 30 s) and writes the calibration", "docs/plan.md"},
+    {"reference",
+     "mpcves reference SCENE.ini [--set section.key=value]... [-o REF.h5] [--target-error E]\n"
+     "                        [--wall-velocity V] [--max-steps N] [--quiet]",
+     "measures the solvent's viscosity eta_out for a scene's vesicle runs", "docs/reference.md"},
+    {"sweep", "mpcves sweep SWEEP [-o DIR]",
+     "writes a directory of points, references and job scripts (nothing runs)", "docs/sweeps.md"},
+    {"ensemble", "mpirun -n N mpcves ensemble SWEEP|DIR --ranks-per-member K [-o DIR]",
+     "runs the points of a sweep on N/K members of K ranks", "docs/sweeps.md"},
+    {"keys", "mpcves keys", "lists every scene key", "docs/keys.md"},
+    {"observables", "mpcves observables", "lists every observable the output can hold",
+     "docs/output.md"},
+};
+#define NCOMMANDS (sizeof HELP / sizeof HELP[0])
+
+/* Every usage line, as `mpcves --help` and the errors print it. */
+static const char *usage_text(void)
+{
+    static char text[4096];
+    if (text[0])
+        return text;
+    size_t len = 0;
+    for (size_t k = 0; k < NCOMMANDS && len < sizeof text; k++)
+        len += (size_t)snprintf(text + len, sizeof text - len, "%s %s\n         %s\n",
+                                k ? "      " : "usage:", HELP[k].usage, HELP[k].what);
+    if (len < sizeof text)
+        snprintf(text + len, sizeof text - len,
+                 "       mpcves --version\n       mpcves COMMAND --help   (one command's usage)\n");
+    return text;
+}
+
+/* `mpcves COMMAND --help` (or -h anywhere after the command): that command's entry. */
+static int wants_help(int argc, char **argv)
+{
+    for (int i = 2; i < argc; i++)
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h"))
+            return 1;
+    return 0;
+}
+
+static void print_command_help(const char *name)
+{
+    for (size_t k = 0; k < NCOMMANDS; k++)
+        if (!strcmp(HELP[k].name, name))
+            printf("usage: %s\n  %s\n  more: %s\n", HELP[k].usage, HELP[k].what, HELP[k].doc);
+}
 
 /* A scene is a page of keys (the largest shipped one is under 2 KB); anything far bigger is not
  * a scene, and refusing it here keeps a wrong path (a log, a data file) from being broadcast. */
@@ -153,13 +201,13 @@ static void parse_options(const mpc_comm *comm, int argc, char **argv, int comma
                 comm_fail_all(comm, "--calibration needs a file, e.g. --calibration calib.ini");
             o->calibration = argv[++i];
         } else if (a[0] == '-' || o->path || command == OPT_BENCH) {
-            comm_fail_all(comm, "unexpected argument '%s'\n%s", a, USAGE);
+            comm_fail_all(comm, "unexpected argument '%s'\n%s", a, usage_text());
         } else {
             o->path = a;
         }
     }
     if (!o->path && command != OPT_BENCH)
-        comm_fail_all(comm, "no scene file given\n%s", USAGE);
+        comm_fail_all(comm, "no scene file given\n%s", usage_text());
     if (o->output_override)
         o->over[o->nover++] = o->output_override;
 }
@@ -234,7 +282,13 @@ int main(int argc, char **argv)
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
     mpc_comm world = comm_world();
     int rank = world.rank, rc = 0;
-    if (argc >= 2 && !strcmp(argv[1], "run")) {
+    int known = 0;
+    for (size_t k = 0; argc >= 2 && k < NCOMMANDS; k++)
+        known |= !strcmp(argv[1], HELP[k].name);
+    if (known && wants_help(argc, argv)) {
+        if (rank == 0)
+            print_command_help(argv[1]);
+    } else if (argc >= 2 && !strcmp(argv[1], "run")) {
         rc = cmd_run(&world, argc, argv);
     } else if (argc >= 2 && !strcmp(argv[1], "plan")) {
         rc = cmd_plan(&world, argc, argv);
@@ -257,11 +311,11 @@ int main(int argc, char **argv)
             printf("mpcves %s\n", MPCVES_VERSION);
     } else if (argc >= 2 && (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h"))) {
         if (rank == 0)
-            fputs(USAGE, stdout);
+            fputs(usage_text(), stdout);
     } else {
         if (argc >= 2)
-            comm_fail_all(&world, "unknown command '%s'\n%s", argv[1], USAGE);
-        comm_fail_all(&world, "no command given\n%s", USAGE);
+            comm_fail_all(&world, "unknown command '%s'\n%s", argv[1], usage_text());
+        comm_fail_all(&world, "no command given\n%s", usage_text());
     }
     MPI_Finalize();
     return rc;

@@ -88,6 +88,13 @@ typedef struct {
     char when[64], host[64];
 } calibration;
 
+/* The cost model plan uses without a calibration file: mpcves bench on the 2-core development
+ * machine (an AMD EPYC virtual machine, 1 rank, 2026-12-17, after issue 20; its host ran slow that
+ * day, so these overstate an idle node's times). A machine of one's own is measured with bench. */
+static const calibration BUILTIN = {.solvent_ns = {52.77, 34.42, 28.45}, .bead_ns = 7.323,
+                                    .couple_ns = 1827, .ranks = 1, .when = "2026-12-17",
+                                    .host = "the 2-core development machine"};
+
 /* the paper channel; %s: the collision rule */
 static const char BENCH_SOLVENT[] =
     "[box]\ncells_x = 144\ncells_y = 44\n[solvent]\ndensity = 10\ndt = 0.016\ncollision = %s\n"
@@ -395,10 +402,10 @@ int plan_print(const mpc_comm *c, const mpc_scene *sc, int ranks, int ntargets,
                d->omega_mode, 0.5 / d->omega_dtp);
 
     if (got > 0) {
-        printf("  no calibration in %s: run `mpirun -n %d mpcves bench --calibration %s` (about 30 s) "
-               "for the time predictions\n", calibration_path, ranks, calibration_path);
-        free(cols);
-        return 0;
+        printf("  no calibration in %s: the times below are the built-in costs of the development "
+               "machine; `mpirun -n %d mpcves bench --calibration %s` (about 30 s) measures this one\n",
+               calibration_path, ranks, calibration_path);
+        cal = BUILTIN;
     }
     double beads = sc->has_vesicle ? sc->beads : 0, substeps = sc->has_vesicle ? sc->substeps : 0;
     double owner = 1e-9 * beads * (substeps * cal.bead_ns + cal.couple_ns);
@@ -413,8 +420,9 @@ int plan_print(const mpc_comm *c, const mpc_scene *sc, int ranks, int ntargets,
         tstep = t > tstep ? t : tstep;
     }
     free(cols);
-    printf("  cost model from %s (%s, %s, %d rank%s): %.4g ns per particle step (%s%s), %.4g ns "
-           "per bead substep\n", calibration_path, cal.host, cal.when, cal.ranks,
+    printf("  cost model %s%s (%s, %s, %d rank%s): %.4g ns per particle step (%s%s), %.4g ns "
+           "per bead substep\n", got > 0 ? "built in" : "from ", got > 0 ? "" : calibration_path,
+           cal.host, cal.when, cal.ranks,
            cal.ranks > 1 ? "s" : "", solvent_ns, RULES[rule].rule,
            cal.solvent_ns[rule] > 0 ? "" : ": not in the calibration, at+a's cost; rerun bench",
            cal.bead_ns);

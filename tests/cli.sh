@@ -118,5 +118,19 @@ assert len(doc.getElementsByTagName("Time")) == 4
 PY
 then passes=$((passes + 1)); else echo "FAIL fields file"; fails=$((fails + 1)); fi
 
+# every command answers --help with its own usage and exit 0; a bad argument still fails
+for cmd in run plan bench reference sweep ensemble keys observables; do
+    if out=$("$mpcves" "$cmd" --help 2>&1) && grep -q "^usage: .*mpcves $cmd" <<<"$out" &&
+       grep -q "more: docs/" <<<"$out"; then passes=$((passes + 1))
+    else echo "FAIL $cmd --help: $out"; fails=$((fails + 1)); fi
+done
+if ! "$mpcves" ensemble --bogus > /dev/null 2>&1; then passes=$((passes + 1))
+else echo "FAIL ensemble --bogus exited 0"; fails=$((fails + 1)); fi
+# plan without a calibration predicts with the built-in costs
+"$mpcves" plan "$src/input/paper_S0.80_k6.58.ini" --calibration none.ini > plan.txt 2>&1
+if grep -q "cost model built in" plan.txt && grep -q "predicted: .* ms per step" plan.txt &&
+   [ "$(tail -c 1 plan.txt | od -An -tx1 | tr -d ' ')" = 0a ]; then passes=$((passes + 1))
+else echo "FAIL plan without a calibration:"; cat plan.txt; fails=$((fails + 1)); fi
+
 echo "cli: $passes passed, $fails failed"
 [ $fails -eq 0 ]
