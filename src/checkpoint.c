@@ -80,8 +80,8 @@ static hid_t h5type(mpc_ckpt_type t)
 
 static hid_t mpio_access(const mpc_comm *c)
 {
-    hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
-    H5Pset_fapl_mpio(fapl, c->comm, MPI_INFO_NULL);
+    hid_t fapl = H5IO_CHECK(-1, H5Pcreate(H5P_FILE_ACCESS));
+    H5IO_CHECK(fapl, H5Pset_fapl_mpio(fapl, c->comm, MPI_INFO_NULL));
     return fapl;
 }
 

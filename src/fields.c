@@ -100,7 +100,7 @@ void fields_open(mpc_fields *f, const mpc_comm *comm, const mpc_scene *sc, const
     for (int k = 0; k < 2; k++)
         f->halo_in[k] = mpc_malloc((size_t)f->ly * 4 * f->groups * sizeof(double));
     int append = append_rows >= 0;
-    hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+    hid_t fapl = H5IO_CHECK(-1, H5Pcreate(H5P_FILE_ACCESS));
     H5IO_CHECK(fapl, H5Pset_fapl_mpio(fapl, comm->comm, MPI_INFO_NULL));
     H5E_BEGIN_TRY
     {

@@ -61,7 +61,7 @@ int h5md_create(mpc_h5md *h, const char *path, const mpc_scene *sc, const char *
                 int noverrides, char *const *overrides)
 {
     memset(h, 0, sizeof *h);
-    hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+    hid_t fapl = H5IO_CHECK(-1, H5Pcreate(H5P_FILE_ACCESS));
     H5IO_CHECK(fapl, H5Pset_libver_bounds(fapl, H5F_LIBVER_EARLIEST, H5F_LIBVER_LATEST));
     H5E_BEGIN_TRY { h->file = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, fapl); }
     H5E_END_TRY;

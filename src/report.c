@@ -22,7 +22,7 @@ static const char *eta_out_source(const mpc_scene *sc)
 void report_banner(const mpc_sim *s)
 {
     const mpc_scene *sc = &s->sc;
-    double tmom = sc->density * sc->cells_y * sc->cells_y / sc->derived.eta_formula;
+    double tmom = sc->derived.momentum_diffusion_time;
     printf("mpcves %s: %s on %d rank%s, slabs of", MPCVES_VERSION, sc->path, s->size,
            s->size > 1 ? "s" : "");
     for (int r = 0; r < s->size; r++)

@@ -30,6 +30,7 @@
 
 #include "couple.h"
 #include "error.h"
+#include "h5io.h"
 #include "solvent.h"
 #include "theory.h"
 
@@ -890,17 +891,16 @@ static void derive(parse_state *ps, mpc_scene *sc)
     if (sc->has_vesicle && !ps->failed)
         derive_vesicle(ps, sc);
     sc->derived.gamma_dot = sc->walls_enabled ? 2.0 * sc->wall_velocity / sc->cells_y : 0.0;
+    sc->derived.momentum_diffusion_time =
+        sc->density * sc->cells_y * sc->cells_y / sc->derived.eta_formula;
     sc->derived.mach = fabs(sc->wall_velocity) / sqrt(2.0 * sc->kT);
     if (!ps->failed)
         check_limits(ps, sc);
     if (!strcmp(sc->checkpoint, "auto")) {
-        size_t n = strlen(sc->output);
         if (!strcmp(sc->output, "none"))
             snprintf(sc->checkpoint, sizeof sc->checkpoint, "none");
-        else if (n > 3 && !strcmp(sc->output + n - 3, ".h5"))
-            snprintf(sc->checkpoint, sizeof sc->checkpoint, "%.*s.ckpt.h5", (int)(n - 3), sc->output);
         else
-            snprintf(sc->checkpoint, sizeof sc->checkpoint, "%.500s.ckpt.h5", sc->output);
+            h5io_sibling(sc->output, ".ckpt.h5", sc->checkpoint, sizeof sc->checkpoint);
     }
 }
 

@@ -23,6 +23,7 @@ typedef enum { MPC_FLOW_STEADY = 0, MPC_FLOW_REST = 1 } mpc_initial_flow;
 typedef struct {
     double gamma_dot;   /* 2 v_wall / L_y, 0 without walls */
     double eta_formula; /* the collision rule's formula viscosity at dt */
+    double momentum_diffusion_time; /* L_y^2 rho / eta_formula: the flow's start-up time */
     double mach;        /* v_wall / sqrt(2 kT / m_out) */
     /* with a vesicle: */
     double kappa;       /* bending rigidity, bending * kT * R0 */

@@ -46,7 +46,7 @@ static void open_output(mpc_sim *s, const char *scene_text, int nover, char *con
         {"mach", sc->derived.mach, 0, REAL},
         {"ranks", s->size, 0, INT},
         {"particles", (double)s->n_start, 0, INT},
-        {"momentum_diffusion_time", sc->density * sc->cells_y * sc->cells_y / sc->derived.eta_formula, 0, REAL},
+        {"momentum_diffusion_time", sc->derived.momentum_diffusion_time, 0, REAL},
         {"kappa", sc->derived.kappa, 1, REAL},
         {"eta_out", sc->derived.eta_out, 1, REAL},
         {"eta_out_from_formula", sc->derived.eta_out_from_formula, 1, BOOL},

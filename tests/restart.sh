@@ -17,6 +17,7 @@ py=${MPCVES_PYTHON-/usr/bin/python3}
 h5diff=${MPCVES_H5DIFF-$(command -v h5diff)}
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 here=$(cd "$(dirname "$0")" && pwd)
+. "$here/ranks.sh"
 scene="$here/../input/vesicle_demo.ini"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -62,18 +63,12 @@ fi
 # 2. a signal mid-run, to the ranks of this mpiexec only (never by name: other jobs may run mpcves).
 # The command runs in the background as timeout -> mpiexec -> ranks (Open MPI 4.1's mpirun forks the
 # local ranks itself), so the ranks are the children of timeout's child running our binary.
-children_running() { # PARENT EXE: the children of PARENT whose executable is EXE
-    local c
-    for c in $(pgrep -P "$1"); do
-        [ "$(readlink -f "/proc/$c/exe" 2> /dev/null)" = "$2" ] && echo "$c"
-    done
-}
 timeout 300 "$mpiexec" -n 2 "$mpcves" run "$scene" --set run.sample_every=100 --set run.steps=400000 \
     --set run.progress_interval=1 -o sig.h5 > sig1.txt 2>&1 &
 pid=$!
 for _ in $(seq 60); do grep -q "^step " sig1.txt 2>/dev/null && break; sleep 1; done
 ranks=""
-for launcher in $(pgrep -P "$pid"); do ranks="$ranks $(children_running "$launcher" "$(readlink -f "$mpcves")")"; done
+for launcher in $(pgrep -P "$pid"); do ranks="$ranks $(ranks_of "$launcher" "$(readlink -f "$mpcves")")"; done
 ranks=$(echo $ranks)
 if [ "$(wc -w <<< "$ranks")" -eq 2 ]; then ok; else bad "expected 2 ranks under mpiexec (pid $pid), found '$ranks'"; ps -o pid,ppid,args --ppid "$pid"; fi
 [ -n "$ranks" ] && kill -USR1 $ranks   # as SLURM's --signal does: every task gets it

@@ -15,6 +15,7 @@
 set -u
 mpcves=$(realpath "$1") mpiexec=$2
 here=$(cd "$(dirname "$0")" && pwd)
+. "$here/ranks.sh"
 scene="$here/../input/vesicle_demo.ini"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 work=$(mktemp -d)
@@ -23,13 +24,6 @@ cd "$work"
 passes=0 fails=0
 ok() { passes=$((passes + 1)); }
 bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
-# the ranks: the children of mpiexec (Open MPI's mpirun forks the local ranks itself) running mpcves
-ranks_of() {
-    local c
-    for c in $(pgrep -P "$1"); do
-        [ "$(readlink -f "/proc/$c/exe" 2> /dev/null)" = "$mpcves" ] && echo "$c"
-    done
-}
 # start NAME: a long run in the background (its mpiexec in $pid) that has begun stepping
 start() {
     "$mpiexec" -n 2 "$mpcves" run "$scene" --set run.sample_every=100 --set run.steps=400000 \
@@ -50,7 +44,7 @@ stopped() {
 
 # 1. SIGTERM to the ranks
 start term-ranks
-r=$(ranks_of "$pid")
+r=$(ranks_of "$pid" "$mpcves")
 [ "$(wc -w <<< "$r")" -eq 2 ] || bad "term-ranks: ranks '$r' under mpiexec $pid"
 [ -n "$r" ] && kill -TERM $r
 wait $pid; stopped term-ranks $? "0"
