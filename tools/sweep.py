@@ -239,7 +239,7 @@ def keller_skalak_lambda_c(s_star):
 DIR_HEAD = ["id", "directory", "status", "overrides", "viscosity_contrast", "bending",
             "reduced_area", "dt", "seed", "ranks", "steps", "samples", "tau_c",
             "tau_c_simulated", "tau_c_kept", "core_hours", "eta_out", "eta_out_from_formula"]
-DIR_QUANT = ["eta", "eta_I_strip", "sigma_eta_I_strip", "eta_I", "eta_I_stresslet", "theta", "sigma_theta", "A", "sigma_A",
+DIR_QUANT = ["eta", "eta_I_strip", "sigma_eta_I_strip", "sigma_eta_I_strip_tau_c", "eta_I", "eta_I_stresslet", "theta", "sigma_theta", "A", "sigma_A",
              "sqrt_lambda_M", "sigma_M", "sqrt_lambda_m", "sigma_m", "y_cm", "sigma_cm",
              "sigma_cm_over_R0", "sigma_cm_centre_over_R0", "temperature", "membrane_kT"]
 DIR_COLUMNS = DIR_HEAD + [c for q in DIR_QUANT for c in (q, q + "_err")]
@@ -337,6 +337,14 @@ def point_row(d, pid, pdir, overrides, discard):
                 continue
             v = run.series(name, col).kept_value()
             r[q], r[q + "_err"], _ = m.mean_err(v)
+            if q == "eta_I_strip" and run.tau_c > 0:  # rms of its 1 tau_c means (the paper's
+                s_all = run.series(name)              # bars are of smoothed values)
+                t = s_all.time[s_all.kept] / run.tau_c
+                k = np.floor(t - t[0]).astype(int) if len(t) else np.array([], int)
+                if len(k) and k.max() >= 2:
+                    cnt = np.bincount(k)
+                    w = np.bincount(k, weights=v)[cnt > 0] / cnt[cnt > 0]
+                    r["sigma_eta_I_strip_tau_c"], r["sigma_eta_I_strip_tau_c_err"] = rms_err(w)
             if q in ("theta", "A", "y_cm", "eta_I_strip"):
                 sd = {"theta": "sigma_theta", "A": "sigma_A", "y_cm": "sigma_cm",
                       "eta_I_strip": "sigma_eta_I_strip"}[q]
@@ -392,7 +400,11 @@ FIGURES = [
 ]
 
 
-def plot_dir(rows, outdir):
+# columns whose rms fluctuation the paper draws as its error bars
+RMS_OF = {"eta_I_strip": "sigma_eta_I_strip_tau_c", "A": "sigma_A"}
+
+
+def plot_dir(rows, outdir, strip_only=False):
     """The figures; returns the paths written."""
     ves = [r for r in rows if np.isfinite(r["viscosity_contrast"]) and np.isfinite(r["theta"])]
     if not ves:
@@ -403,6 +415,8 @@ def plot_dir(rows, outdir):
     lam_c = {s: keller_skalak_lambda_c(s) for s in s_values}
     written = []
     for name, series, ylabel, title in FIGURES:
+        if strip_only and name == "fig02_eta_I":
+            series = series[:1]
         one_panel = name == "fig07_eigenvalues"  # the paper draws both S* in one panel there
         panels = [None] if one_panel else s_values
         fig, axes = plt.subplots(1, len(panels), figsize=(5.0 * len(panels), 4.2), squeeze=False)
@@ -427,6 +441,14 @@ def plot_dir(rows, outdir):
                     ax.errorbar(lams, [p[0] for p in pts], [p[1] for p in pts],
                                 fmt=("o-", "s--", "^:")[si % 3], ms=4, capsize=3, color=color,
                                 mfc=color if si == 0 else "none", label=label)
+                    rms = RMS_OF.get(q)
+                    if rms:  # the paper's error bars: the rms fluctuation, drawn thin and light
+                        sd = [np.nanmean([r[rms] for r in rs if r["viscosity_contrast"] == lam])
+                              for lam in lams]
+                        ax.errorbar(lams, [p[0] for p in pts], sd, fmt="none", elinewidth=4,
+                                    alpha=0.2, color=color,
+                                    label=("rms of 1 $\\tau_c$ means" if q == "eta_I_strip" else "rms")
+                                    + " (the paper's bars)" if gi == 0 and si == 0 else None)
                 if name == "fig10_sigma_cm":  # the paper's TT-regime finding, sqrt(kT R0/kappa)
                     ax.axhline(np.sqrt(1.0 / kappa), color=color, lw=0.8, ls=":")
             for sv in (s_values if one_panel else [s_star]):
@@ -440,7 +462,7 @@ def plot_dir(rows, outdir):
             if not one_panel:
                 ax.set_title("$S^*$ = %g" % s_star, fontsize=10)
             ax.legend(loc="best")
-        fig.suptitle(title + " (means after discard, errors of the mean%s)"
+        fig.suptitle(title + " (means after discard, bars: errors of the mean%s)"
                      % ("; dotted: $\\sqrt{k_BT R_0/\\kappa}$" if name == "fig10_sigma_cm" else ""),
                      fontsize=10)
         fig.tight_layout()
@@ -495,7 +517,7 @@ def main_dir(dirs, args):
         len(rows), "s" if len(rows) != 1 else "",
         sum(1 for r in rows if r["status"] == "finished"), sum(hours)))
     print("wrote %s" % csv_path)
-    for path in plot_dir(rows, outdir):
+    for path in plot_dir(rows, outdir, args.strip_only):
         print("wrote %s" % path)
 
 
@@ -503,6 +525,9 @@ def main():
     p = m.parser(__doc__, multi=True)
     p.add_argument("--csv", default=None, metavar="PATH",
                    help="CSV output (default: OUTDIR/[prefix]sweep.csv)")
+    p.add_argument("--strip-only", action="store_true",
+                   help="sweep directories: fig. 2 with the strip's eta_I alone (the recommended "
+                        "estimator), not beside the wall stress and the stresslet")
     args = p.parse_args()
     if any(os.path.isdir(f) for f in args.files):
         for f in args.files:
