@@ -390,7 +390,7 @@ int plan_print(const mpc_comm *c, const mpc_scene *sc, int ranks, int ntargets,
     if (sc->walls_enabled)
         printf("  v_wall = %.5g, shear rate %.5g, Ma = %.4f, eta (formula) = %.5g\n", sc->wall_velocity,
                d->gamma_dot, d->mach, d->eta_formula);
-    int stages[TIMER_COUNT], ns = sim_stages(sc, stages);
+    int stages[TIMER_COUNT], ns = sim_stages(sc, ranks, stages);
     printf("  stages:");
     for (int k = 0; k < ns; k++)
         printf(" %s", TIMER_NAMES[stages[k]]);

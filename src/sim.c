@@ -76,7 +76,7 @@ static void open_output(mpc_sim *s, const char *scene_text, int nover, char *con
     obs_open_output(&s->obs, &s->out);
 }
 
-int sim_stages(const mpc_scene *sc, int *ids)
+int sim_stages(const mpc_scene *sc, int ranks, int *ids)
 {
     int n = 0;
     /* The paper's coupling: membrane, beads to every rank, then the scattering chain. The normal
@@ -95,9 +95,11 @@ int sim_stages(const mpc_scene *sc, int *ids)
     ids[n++] = TIMER_COLLIDE;
     if (sc->has_vesicle && !paper) {
         /* the other ranks collide the cells far from the membrane while the owner works, then
-         * take the beads and the returned particles and collide the rest */
+         * take the beads and the returned particles and collide the rest (no other rank: no near
+         * stage) */
         ids[n++] = TIMER_HANDOFF;
-        ids[n++] = TIMER_NEAR;
+        if (ranks > 1)
+            ids[n++] = TIMER_NEAR;
     }
     ids[n++] = TIMER_OBSERVE;
     if (sc->fields_every > 0 && strcmp(sc->output, "none"))
@@ -163,7 +165,7 @@ mpc_sim *sim_create(const mpc_comm *comm, const mpc_scene *sc, const char *scene
         if (!restart) /* a restart reopens it for appending, in control_restart */
             fields_open(&s->fields, &s->comm, sc, &s->dom, s->fields_file, -1);
     }
-    s->nstages = sim_stages(sc, s->stages);
+    s->nstages = sim_stages(sc, s->size, s->stages);
     s->defer_cells = sc->has_vesicle && sc->coupling == MPC_COUPLING_NORMAL && s->rank != s->ves.owner;
     if (s->defer_cells)
         s->defer = mpc_malloc(s->cells.ncells);
@@ -190,7 +192,7 @@ static void stage_stream(mpc_sim *s)
                                       &s->win.strip[STRIP_CORRECTIONS]);
     char msg[600] = "";
     if (bad)
-        stream_fault_describe(&fault, s->step + 1, msg, sizeof msg);
+        stream_fault_describe(&fault, s->step, msg, sizeof msg);
     comm_check_all(&s->comm, bad > 0, msg);
 }
 
@@ -198,7 +200,7 @@ static void stage_couple(mpc_sim *s)
 {
     if (s->sc.coupling == MPC_COUPLING_NORMAL) {
         vesicle_couple(&s->ves, &s->sol, &s->dom, s->shift[0], &s->geo, &s->win.dp, &s->skip,
-                       &s->skip_capacity, s->step + 1);
+                       &s->skip_capacity, s->step);
         /* the flags say who skips (those sent back, and the scattered where vesicle.skip_collision
          * asks); the other ranks hold no returned particle yet */
         s->skip_now = !s->defer_cells ? s->skip : NULL;
@@ -299,7 +301,6 @@ static void run_stage(mpc_sim *s, mpc_timer_id id)
         break;
     }
     case TIMER_COLLIDE:
-        s->step++; /* the step is complete once its collision is */
         collide_binned(s);
         break;
     case TIMER_OBSERVE:
@@ -318,6 +319,7 @@ static void run_stage(mpc_sim *s, mpc_timer_id id)
 
 static void step(mpc_sim *s)
 {
+    s->step++; /* the stages see the number of the step they compute */
     s->skip_now = NULL;
     for (int k = 0; k < s->nstages; k++) {
         mpc_timer_id id = (mpc_timer_id)s->stages[k];

@@ -72,9 +72,9 @@ typedef struct mpc_sim mpc_sim;
  * 1 the end-of-run summary and timers, 2 also the start banner and progress lines. */
 mpc_sim *sim_create(const mpc_comm *comm, const mpc_scene *sc, const char *scene_text, int noverrides,
                     char *const *overrides, int verbose, const char *restart);
-/* Local. The stages scene sc runs, in the order of a step (timer ids into ids, at most
- * TIMER_COUNT); returns their number. */
-int sim_stages(const mpc_scene *sc, int *ids);
+/* Local. The stages scene sc runs on `ranks` ranks, in the order of a step (timer ids into ids, at
+ * most TIMER_COUNT); returns their number. */
+int sim_stages(const mpc_scene *sc, int ranks, int *ids);
 /* Asks the run to stop at the next check (every 10 steps): safe to call from a signal handler. */
 void sim_request_stop(int signal_number);
 /* Collective. Runs every step of the scene (or until told to stop) and fills *res. */
