@@ -147,7 +147,7 @@ echo "FAKE $(basename "$0") $*"
 prev=
 for a in "$@"; do [ "$prev" = -o ] && : > "$a"; prev=$a; done
 [ -n "${FAKE_STOP:-}" ] && echo "stopped at step 10 of 20 (SIGUSR1); checkpoint out.ckpt.h5; continue with: ..."
-exit 0
+exit "${FAKE_RC:-0}"
 EOF
 cp fake/srun fake/mpirun
 printf '#!/usr/bin/env bash\necho "$*" >> %s/scontrol.txt\n' "$work" > fake/scontrol
@@ -248,6 +248,17 @@ if [ $rc -eq 0 ] && grep -qx 'vesicle.eta_out=60' num/p0001/point.args && ! grep
     ok "run_point.sh: a numeric vesicle.eta_out runs (no reference file looked for)"
 else
     bad "run_point.sh with vesicle.eta_out = 60 (rc $rc)"; show num.txt num_run.txt
+fi
+
+# --- a leg that wrote its stop line is stopped (75), even when the launcher exits 1 (Open MPI's
+# mpirun, itself sent the SIGTERM it passes on) ---
+rm -f num/p0000/done
+PATH=$work/fake:$PATH FAKE_STOP=1 FAKE_RC=1 num/run_point.sh 0 mpirun -n 1 > stop_rc.txt 2>&1
+rc=$?
+if [ $rc -eq 75 ] && [ ! -f num/p0000/failed ] && grep -q "stopped with a checkpoint" stop_rc.txt; then
+    ok "run_point.sh: a stopped leg is 75 whatever the launcher's exit status"
+else
+    bad "run_point.sh: a stopped leg under a launcher exiting 1 (rc $rc)"; show stop_rc.txt
 fi
 
 # --- the sweep file's errors: one line each, naming file, line and fix ---

@@ -68,7 +68,10 @@ else
 fi
 eta_ref=$(result demo.txt | awk '{print $1}')
 
-run run "$demo" --set vesicle.eta_out=demo.h5 --set run.steps=400 -o v.h5 > v.txt 2>&1
+# accept_limits: a 2000-step reference is 15 % uncertain, and a low draw puts the demo's Re over
+# the paper's limit; what is checked here is that the run takes the file's eta_out
+run run "$demo" --set vesicle.eta_out=demo.h5 --set vesicle.accept_limits=true --set run.steps=400 \
+    -o v.h5 > v.txt 2>&1
 rc=$?
 eta_run=$(sed -n 's/^  eta_out = \([^ ]*\) (reference demo.h5, +- .*/\1/p' v.txt)
 if [ $rc -eq 0 ] && [ -n "$eta_run" ] &&

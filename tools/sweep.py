@@ -443,12 +443,15 @@ def plot_dir(rows, outdir, strip_only=False):
                                 mfc=color if si == 0 else "none", label=label)
                     rms = RMS_OF.get(q)
                     if rms:  # the paper's error bars: the rms fluctuation, drawn thin and light
-                        sd = [np.nanmean([r[rms] for r in rs if r["viscosity_contrast"] == lam])
-                              for lam in lams]
-                        ax.errorbar(lams, [p[0] for p in pts], sd, fmt="none", elinewidth=4,
-                                    alpha=0.2, color=color,
-                                    label=("rms of 1 $\\tau_c$ means" if q == "eta_I_strip" else "rms")
-                                    + " (the paper's bars)" if gi == 0 and si == 0 else None)
+                        sd = [[r[rms] for r in rs if r["viscosity_contrast"] == lam and
+                               np.isfinite(r[rms])] for lam in lams]
+                        sd = [float(np.mean(v)) if v else 0.0 for v in sd]  # none: no bar
+                        if any(sd):
+                            ax.errorbar(lams, [p[0] for p in pts], sd, fmt="none", elinewidth=4,
+                                        alpha=0.2, color=color,
+                                        label=("rms of 1 $\\tau_c$ means" if q == "eta_I_strip"
+                                               else "rms") + " (the paper's bars)"
+                                        if gi == 0 and si == 0 else None)
                 if name == "fig10_sigma_cm":  # the paper's TT-regime finding, sqrt(kT R0/kappa)
                     ax.axhline(np.sqrt(1.0 / kappa), color=color, lw=0.8, ls=":")
             for sv in (s_values if one_panel else [s_star]):
