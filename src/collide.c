@@ -136,8 +136,8 @@ static void scratch_reserve(mpc_cell_scratch *w, size_t n)
 static void draw_pairs(mpc_cell_scratch *w, uint64_t key, size_t n, const double **x,
                        const double **y)
 {
-    if (n > w->draw_capacity) {
-        size_t cap = n + n / 4 + 64;
+    if (rng_pairs_rounded(n) > w->draw_capacity) {
+        size_t cap = rng_pairs_rounded(n + n / 4 + 64);
         w->draw_x = mpc_realloc(w->draw_x, cap * sizeof(double));
         w->draw_y = mpc_realloc(w->draw_y, cap * sizeof(double));
         w->draw_capacity = cap;

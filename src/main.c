@@ -78,12 +78,20 @@ static const char *usage_text(void)
     return text;
 }
 
-/* `mpcves COMMAND --help` (or -h anywhere after the command): that command's entry. */
+/* `mpcves COMMAND --help` (or -h anywhere after the command, but not as an option's value, as in
+ * `-o -h`): that command's entry. */
 static int wants_help(int argc, char **argv)
 {
-    for (int i = 2; i < argc; i++)
-        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h"))
+    static const char *const with_value[] = {"--set", "-s", "-o", "--restart", "--ranks", "--target",
+                                             "--calibration", "--target-error", "--wall-velocity",
+                                             "--max-steps", "--ranks-per-member"};
+    for (int i = 2; i < argc; i++) {
+        int value = 0;
+        for (size_t k = 0; k < sizeof with_value / sizeof with_value[0]; k++)
+            value |= !strcmp(argv[i - 1], with_value[k]);
+        if (!value && (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")))
             return 1;
+    }
     return 0;
 }
 

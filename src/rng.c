@@ -62,13 +62,17 @@ uint64_t rng_key(gsl_rng *r)
 }
 
 /* Two loops so that each vectorizes: the hash and the radius, then the two projections, sin taken
- * as a shifted cos (GCC fuses sin(a) and cos(a) into sincos, which has no vector form). The AVX2 clone calls glibc's 4-wide log, sin and cos
- * (libmvec, enabled by -ffast-math on this file only); the default clone the 2-wide SSE2 ones. */
+ * as a shifted cos (GCC fuses sin(a) and cos(a) into sincos, which has no vector form). The AVX2
+ * clone calls glibc's 4-wide log and cos (libmvec, declared to the vectorizer under -ffast-math,
+ * set for this file only), the default clone the 2-wide SSE2 ones; the two may differ in the last
+ * bits. n is rounded up to RNG_PAIR_BLOCK so that no pair falls to the loops' scalar remainder,
+ * which would round its log or cos differently from the vector body. */
 __attribute__((target_clones("avx2", "default")))
 void rng_gaussian_pairs(uint64_t key, size_t first, size_t n, double *restrict gx,
                         double *restrict gy)
 {
     const double scale = 1.0 / 4294967296.0, turn = 2.0 * M_PI / 4294967296.0;
+    n = rng_pairs_rounded(n);
     for (size_t i = 0; i < n; i++) {
         uint64_t z = mix64(key + (first + i) * GOLDEN);
         double u = ((double)(uint32_t)(z >> 32) + 0.5) * scale; /* in (0, 1) */

@@ -34,9 +34,15 @@ void rng_gaussians(gsl_rng *r, double *g, size_t n);
  * pair number k of a pass is the Box-Muller transform of the two 32-bit halves of
  * splitmix64(key + k * golden), with key one 64-bit draw from the rank's GSL stream per pass. The
  * GSL streams stay the only state (the checkpoint holds them) and pair k depends on nothing but key
- * and k, so the cells may be collided in any order. |g| < 6.66 (32-bit uniforms). */
+ * and k, so the cells may be collided in any order. |g| < 6.77 (32-bit uniforms: sqrt(2 ln 2^33)). */
 uint64_t rng_key(gsl_rng *r);
-/* gx[i], gy[i] for i in [0, n): the pairs first + i of key's stream. */
+/* gx[i], gy[i] for i in [0, n): the pairs first + i of key's stream. It computes, and writes, the
+ * first rng_pairs_rounded(n) of them: gx and gy must hold that many. */
 void rng_gaussian_pairs(uint64_t key, size_t first, size_t n, double *gx, double *gy);
+#define RNG_PAIR_BLOCK 8
+static inline size_t rng_pairs_rounded(size_t n)
+{
+    return (n + RNG_PAIR_BLOCK - 1) / RNG_PAIR_BLOCK * RNG_PAIR_BLOCK;
+}
 
 #endif

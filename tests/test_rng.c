@@ -55,14 +55,15 @@ START_TEST(pairs_have_normal_moments_and_tails)
         ck_assert_msg(fabs(beyond[k] - want) < 5 * sqrt(want) + 1,
                       "%ld draws beyond %d sigma, expected %.1f", beyond[k], k, want);
     }
-    ck_assert_double_lt(largest, 6.67); /* 32-bit uniforms: sqrt(2 ln 2^33) = 6.66 */
+    ck_assert_double_lt(largest, 6.77); /* 32-bit uniforms: u >= 2^-33, sqrt(2 ln 2^33) = 6.764 */
 }
 END_TEST
 
 START_TEST(pairs_are_independent)
 {
     const double tol = 5 / sqrt((double)NPAIRS);
-    double *hx = malloc(NPAIRS * sizeof *hx), *hy = malloc(NPAIRS * sizeof *hy);
+    double *hx = malloc((NPAIRS + RNG_PAIR_BLOCK) * sizeof *hx),
+           *hy = malloc((NPAIRS + RNG_PAIR_BLOCK) * sizeof *hy);
     ck_assert(hx && hy);
     uint64_t key = 0x13198a2e03707344ULL;
     draw(key);
@@ -79,10 +80,16 @@ START_TEST(pairs_are_independent)
     rng_gaussian_pairs(key + 1, 0, NPAIRS, hx, hy);
     ck_assert_double_eq_tol(correlation(gx, hx, NPAIRS), 0, tol);
     ck_assert_double_eq_tol(correlation(gy, hy, NPAIRS), 0, tol);
-    /* pair k of (key, first) is pair first + k of (key, 0), bit for bit */
+    /* pair k of (key, first) is pair first + k of (key, 0), bit for bit, at any offset and length */
     rng_gaussian_pairs(key, 1000, 4096, hx, hy);
     for (size_t i = 0; i < 4096; i++)
         ck_assert(hx[i] == gx[1000 + i] && hy[i] == gy[1000 + i]);
+    rng_gaussian_pairs(key, 1001, 4095, hx, hy);
+    for (size_t i = 0; i < 4095; i++)
+        ck_assert(hx[i] == gx[1001 + i] && hy[i] == gy[1001 + i]);
+    rng_gaussian_pairs(key, 7, 3, hx, hy);
+    for (size_t i = 0; i < 3; i++)
+        ck_assert(hx[i] == gx[7 + i] && hy[i] == gy[7 + i]);
     free(hx);
     free(hy);
 }

@@ -42,6 +42,8 @@ def points(dirs):
         with open(tsv, newline="") as fh:
             rows = list(csv.reader(fh, delimiter="\t"))[1:]
         for r in rows:
+            if len(r) < 2:
+                continue
             path = os.path.join(d, r[1], "out.h5")
             if not os.path.exists(path):
                 continue
@@ -99,15 +101,18 @@ def time_figure(pts, lambdas, name, series, ylabel, width, outdir, title, centre
                 hit = [p for p in pts if np.isclose(p[0], sv) and np.isclose(p[1], kap) and p[2] == lam]
                 if not hit:
                     continue
-                with m.Run(hit[0][3]) as run:
-                    col = series[1]
-                    if not run.has(series[0]):
-                        continue
-                    s = run.series(series[0], col)
-                    t, _ = run.time_axis(s.time)
-                    v = s.value / (run.cells_y if centre_line else 1.0)
-                    tw, vw = window_means(t, v, width)
-                    tdis = run.discard_step() * run.dt / run.tau_c
+                try:  # a file being written, or without this series: that line is left out
+                    with m.Run(hit[0][3]) as run:
+                        if not run.has(series[0]):
+                            continue
+                        s = run.series(series[0], series[1])
+                        t, _ = run.time_axis(s.time)
+                        v = s.value / (run.cells_y if centre_line else 1.0)
+                        tw, vw = window_means(t, v, width)
+                        tdis = run.discard_step() * run.dt / run.tau_c
+                except (SystemExit, OSError, KeyError) as e:
+                    print("warning: %s left out: %s" % (hit[0][3], e), file=sys.stderr)
+                    continue
                 ax.plot(tw, vw, styles[li % 4], color=colors[li % 4], lw=1.2,
                         label=r"$\lambda$ = %g" % lam)
                 ax.axvspan(0, tdis, color="0.9", zorder=0)
@@ -165,7 +170,11 @@ def shape_figure(pts, outdir):
             ax.plot(np.cos(circle), np.sin(circle), "k-", lw=0.8)
             for lam, mk in zip(chosen, ("o", "s")):
                 hit = [p for p in here if p[2] == lam] if lam is not None else []
-                xy = mean_contour(hit[0][3]) if hit else None
+                try:
+                    xy = mean_contour(hit[0][3]) if hit else None
+                except (SystemExit, OSError, KeyError) as e:  # no positions, or unreadable
+                    print("warning: %s left out: %s" % (hit[0][3], e), file=sys.stderr)
+                    xy = None
                 if xy is None:
                     continue
                 ax.plot(xy[0], xy[1], mk, ms=3, mfc="none" if mk == "s" else None,

@@ -343,7 +343,8 @@ def point_row(d, pid, pdir, overrides, discard):
                 k = np.floor(t - t[0]).astype(int) if len(t) else np.array([], int)
                 if len(k) and k.max() >= 2:
                     cnt = np.bincount(k)
-                    w = np.bincount(k, weights=v)[cnt > 0] / cnt[cnt > 0]
+                    full = cnt >= 0.5 * np.median(cnt[cnt > 0])  # not a last, partial window
+                    w = np.bincount(k, weights=v)[full] / cnt[full]
                     r["sigma_eta_I_strip_tau_c"], r["sigma_eta_I_strip_tau_c_err"] = rms_err(w)
             if q in ("theta", "A", "y_cm", "eta_I_strip"):
                 sd = {"theta": "sigma_theta", "A": "sigma_A", "y_cm": "sigma_cm",
@@ -480,11 +481,14 @@ def main_dir(dirs, args):
     """Rows of one or several sweep directories (several: the directory column names each
     point's sweep, e.g. kappa/p0003), written to the first one unless -o says otherwise."""
     rows = []
-    for d in dirs:
+    names = [os.path.basename(os.path.normpath(d)) for d in dirs]
+    if len(set(names)) < len(names):  # two sweeps of one name: label them by their whole path
+        names = [os.path.normpath(d) for d in dirs]
+    for d, name in zip(dirs, names):
         for pid, pdir, ov in read_points(d):
             r = point_row(d, pid, pdir, ov, args.discard)
             if len(dirs) > 1:
-                r["directory"] = os.path.join(os.path.basename(os.path.normpath(d)), pdir)
+                r["directory"] = os.path.join(name, pdir)
             rows.append(r)
     outdir = args.outdir or dirs[0]
     os.makedirs(outdir, exist_ok=True)
