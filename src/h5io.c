@@ -175,19 +175,30 @@ void h5io_attr_string_array(hid_t loc, const char *name, int n, const char *cons
     free(buf);
 }
 
-int h5io_read_attr_llong(hid_t loc, const char *name, long long *value)
+/* A scalar attribute read as the native type. */
+static int read_attr_scalar(hid_t loc, const char *name, hid_t type, void *value)
 {
     int rc = H5IO_MISSING;
     H5E_BEGIN_TRY
     {
         if (H5Aexists(loc, name) > 0) {
             hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
-            rc = a >= 0 && H5Aread(a, H5T_NATIVE_LLONG, value) >= 0 ? 0 : H5IO_READ;
+            rc = a >= 0 && H5Aread(a, type, value) >= 0 ? 0 : H5IO_READ;
             H5Aclose(a);
         }
     }
     H5E_END_TRY;
     return rc;
+}
+
+int h5io_read_attr_llong(hid_t loc, const char *name, long long *value)
+{
+    return read_attr_scalar(loc, name, H5T_NATIVE_LLONG, value);
+}
+
+int h5io_read_attr_double(hid_t loc, const char *name, double *value)
+{
+    return read_attr_scalar(loc, name, H5T_NATIVE_DOUBLE, value);
 }
 
 int h5io_read_attr_string(hid_t loc, const char *name, char **value)

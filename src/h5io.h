@@ -49,6 +49,7 @@ void h5io_attr_int_array(hid_t loc, const char *name, int n, const int *values);
 void h5io_attr_string_array(hid_t loc, const char *name, int n, const char *const *values);
 /* 0, H5IO_MISSING or H5IO_READ. The string comes back in *value (free it), NULL on failure. */
 int h5io_read_attr_llong(hid_t loc, const char *name, long long *value);
+int h5io_read_attr_double(hid_t loc, const char *name, double *value);
 int h5io_read_attr_string(hid_t loc, const char *name, char **value);
 
 /* Group name of loc, created if it does not exist. Close it. */

@@ -426,21 +426,6 @@ int reference_command(const mpc_comm *comm, int argc, char **argv, reference_rea
 
 /* ---- reading a reference file for vesicle.eta_out ---- */
 
-static int read_double(hid_t loc, const char *name, double *value)
-{
-    int rc = -1;
-    H5E_BEGIN_TRY
-    {
-        if (H5Aexists(loc, name) > 0) {
-            hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
-            rc = a >= 0 && H5Aread(a, H5T_NATIVE_DOUBLE, value) >= 0 ? 0 : -1;
-            H5Aclose(a);
-        }
-    }
-    H5E_END_TRY;
-    return rc;
-}
-
 /* Rank 0: fills rv, or rv->why with the reason it cannot. */
 static void read_reference(const char *file, ref_values *rv)
 {
@@ -468,7 +453,7 @@ static void read_reference(const char *file, ref_values *rv)
     if (h5io_read_attr_string(f, "kind", &kind) || strcmp(kind, REFERENCE_KIND))
         missing = "kind";
     for (size_t k = 0; !missing && k < sizeof reals / sizeof reals[0]; k++)
-        if (read_double(f, reals[k].name, reals[k].d))
+        if (h5io_read_attr_double(f, reals[k].name, reals[k].d))
             missing = reals[k].name;
     for (size_t k = 0; !missing && k < sizeof ints / sizeof ints[0]; k++)
         if (h5io_read_attr_llong(f, ints[k].name, ints[k].i))
