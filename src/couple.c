@@ -151,20 +151,33 @@ double bead_grid_image(const mpc_bead_grid *g, double x)
     return xi >= g->x0 + g->lx ? xi - g->lx : xi;
 }
 
+/* The bins [ix0, ix1] x [iy0, iy1] clipped to the grid, into r = {ix0, ix1, iy0, iy1}. */
+static void clip_bins(const mpc_bead_grid *g, int ix0, int ix1, int iy0, int iy1, int r[4])
+{
+    r[0] = ix0 < 0 ? 0 : ix0;
+    r[1] = ix1 >= g->nx ? g->nx - 1 : ix1;
+    r[2] = iy0 < 0 ? 0 : iy0;
+    r[3] = iy1 >= g->ny ? g->ny - 1 : iy1;
+}
+
+/* The bins that meet the square of side 2 r around (x, y) (x already the image in the grid). */
+static void bins_of_square(const mpc_bead_grid *g, double x, double y, double r, int out[4])
+{
+    clip_bins(g, (int)floor((x - r - g->x0) / g->h), (int)floor((x + r - g->x0) / g->h),
+              (int)floor((y - r - g->y0) / g->h), (int)floor((y + r - g->y0) / g->h), out);
+}
+
 int bead_grid_nearest(const mpc_bead_grid *g, const mpc_membrane *m, double x, double y,
                       const double *v)
 {
     double fx = (x - g->x0) / g->h, fy = (y - g->y0) / g->h;
     if (fx < 0 || fy < 0 || fx >= g->nx || fy >= g->ny)
         return -1;
-    int bx = (int)fx, by = (int)fy, best = -1;
+    int bx = (int)fx, by = (int)fy, best = -1, r[4];
     double best_d2 = g->rv * g->rv;
-    for (int ix = bx - 1; ix <= bx + 1; ix++) {
-        if (ix < 0 || ix >= g->nx)
-            continue;
-        for (int iy = by - 1; iy <= by + 1; iy++) {
-            if (iy < 0 || iy >= g->ny)
-                continue;
+    clip_bins(g, bx - 1, bx + 1, by - 1, by + 1, r); /* the 3 x 3 block around the bin */
+    for (int ix = r[0]; ix <= r[1]; ix++) {
+        for (int iy = r[2]; iy <= r[3]; iy++) {
             size_t b = (size_t)ix * g->ny + iy;
             for (int k = g->start[b]; k < g->start[b + 1]; k++) {
                 int j = g->order[k];
@@ -192,15 +205,11 @@ void bead_grid_mark(const mpc_bead_grid *g, const mpc_membrane *m, double r, uns
 {
     memset(mask, 0, (size_t)g->nx * (size_t)g->ny);
     for (int j = 0; j < m->n; j++) {
-        /* the bins that meet the square of side 2 r around the bead */
-        int ix0 = (int)floor((m->x[j] - r - g->x0) / g->h), ix1 = (int)floor((m->x[j] + r - g->x0) / g->h);
-        int iy0 = (int)floor((m->y[j] - r - g->y0) / g->h), iy1 = (int)floor((m->y[j] + r - g->y0) / g->h);
-        ix0 = ix0 < 0 ? 0 : ix0;
-        iy0 = iy0 < 0 ? 0 : iy0;
-        ix1 = ix1 >= g->nx ? g->nx - 1 : ix1;
-        iy1 = iy1 >= g->ny ? g->ny - 1 : iy1;
-        for (int ix = ix0; ix <= ix1; ix++)
-            memset(mask + (size_t)ix * g->ny + iy0, 1, (size_t)(iy1 - iy0 + 1));
+        int q[4];
+        bins_of_square(g, m->x[j], m->y[j], r, q);
+        for (int ix = q[0]; ix <= q[1]; ix++)
+            if (q[3] >= q[2])
+                memset(mask + (size_t)ix * g->ny + q[2], 1, (size_t)(q[3] - q[2] + 1));
     }
 }
 
@@ -209,15 +218,11 @@ int bead_grid_any_within(const mpc_bead_grid *g, const mpc_membrane *m, double x
     /* the image nearest the box's centre */
     double xc = g->x0 + 0.5 * g->nx * g->h;
     x += g->lx * round((xc - x) / g->lx);
-    int ix0 = (int)floor((x - r - g->x0) / g->h), ix1 = (int)floor((x + r - g->x0) / g->h);
-    int iy0 = (int)floor((y - r - g->y0) / g->h), iy1 = (int)floor((y + r - g->y0) / g->h);
-    ix0 = ix0 < 0 ? 0 : ix0;
-    iy0 = iy0 < 0 ? 0 : iy0;
-    ix1 = ix1 >= g->nx ? g->nx - 1 : ix1;
-    iy1 = iy1 >= g->ny ? g->ny - 1 : iy1;
+    int q[4];
+    bins_of_square(g, x, y, r, q);
     const double r2 = r * r;
-    for (int ix = ix0; ix <= ix1; ix++)
-        for (int iy = iy0; iy <= iy1; iy++) {
+    for (int ix = q[0]; ix <= q[1]; ix++)
+        for (int iy = q[2]; iy <= q[3]; iy++) {
             size_t b = (size_t)ix * g->ny + iy;
             for (int k = g->start[b]; k < g->start[b + 1]; k++) {
                 int j = g->order[k];
@@ -359,13 +364,10 @@ int bead_grid_nearest_bond(mpc_bead_grid *g, const mpc_membrane *m, double x, do
     }
     const unsigned stamp = g->stamp;
     unsigned *seen = g->seen;
-    int bx = (int)fx, by = (int)fy, n = m->n;
-    for (int ix = bx - 1; ix <= bx + 1; ix++) {
-        if (ix < 0 || ix >= g->nx)
-            continue;
-        for (int iy = by - 1; iy <= by + 1; iy++) {
-            if (iy < 0 || iy >= g->ny)
-                continue;
+    int bx = (int)fx, by = (int)fy, n = m->n, r[4];
+    clip_bins(g, bx - 1, bx + 1, by - 1, by + 1, r); /* the 3 x 3 block around the bin */
+    for (int ix = r[0]; ix <= r[1]; ix++) {
+        for (int iy = r[2]; iy <= r[3]; iy++) {
             size_t b = (size_t)ix * g->ny + iy;
             for (int q = g->start[b]; q < g->start[b + 1]; q++) {
                 int j = g->order[q], a = j ? j - 1 : n - 1;
