@@ -48,3 +48,11 @@ void *mpc_calloc(size_t n, size_t size)
         MPC_DIE("out of memory allocating %zu x %zu bytes", n, size);
     return p;
 }
+
+void mpc_keep_first_error(int *failed, char *buf, size_t len, const char *fmt, va_list ap)
+{
+    if (*failed)
+        return;
+    vsnprintf(buf, len, fmt, ap);
+    *failed = 1;
+}

@@ -9,6 +9,7 @@
 #ifndef MPC_ERROR_H
 #define MPC_ERROR_H
 
+#include <stdarg.h>
 #include <stddef.h>
 
 void mpc_die_at(const char *file, int line, const char *fmt, ...)
@@ -26,5 +27,10 @@ void *mpc_realloc(void *p, size_t bytes);
 void *mpc_calloc(size_t n, size_t size);
 /* A copy of the string s in memory from mpc_malloc. */
 char *mpc_strdup(const char *s);
+
+/* For the parsers (scene, sweep) that read on after an error so as to report the first one: writes
+ * the message into buf (len bytes) and sets *failed, unless *failed is already set. */
+void mpc_keep_first_error(int *failed, char *buf, size_t len, const char *fmt, va_list ap)
+    __attribute__((format(printf, 4, 0)));
 
 #endif

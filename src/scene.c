@@ -214,13 +214,10 @@ static int given(const parse_state *ps, const char *section, const char *name);
 
 static void fail(parse_state *ps, const char *fmt, ...)
 {
-    if (ps->failed)
-        return;
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(ps->err, ps->errlen, fmt, ap);
+    mpc_keep_first_error(&ps->failed, ps->err, ps->errlen, fmt, ap);
     va_end(ap);
-    ps->failed = 1;
 }
 
 #define FAIL_RETURN(...)                                                                           \

@@ -100,13 +100,10 @@ typedef struct {
 static void sweep_fail(sweep_spec *sp, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 static void sweep_fail(sweep_spec *sp, const char *fmt, ...)
 {
-    if (sp->failed)
-        return;
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(sp->err, sp->errlen, fmt, ap);
+    mpc_keep_first_error(&sp->failed, sp->err, sp->errlen, fmt, ap);
     va_end(ap);
-    sp->failed = 1;
 }
 
 /* A growing text. */
