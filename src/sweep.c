@@ -171,17 +171,38 @@ static char *read_file(const char *path, size_t *len)
     return t.s;
 }
 
+/* Writes path through path.tmp and a rename: a script that a runner is executing when the sweep is
+ * written again keeps its old text (bash reads a script as it goes; a rewrite in place would feed
+ * it the new file from the old offset), and a crash leaves the old file or the new one. */
 static int write_file(const char *path, const char *data, size_t len, int executable, char *err,
                       size_t errlen)
 {
-    FILE *f = fopen(path, "wb");
-    if (!f || fwrite(data, 1, len, f) != len || fclose(f)) {
-        snprintf(err, errlen, "cannot write %s: %s; check that the directory is writable", path,
-                 strerror(errno));
+    char tmp[4200];
+    if (snprintf(tmp, sizeof tmp, "%s.tmp", path) >= (int)sizeof tmp) {
+        snprintf(err, errlen, "%s: path too long", path);
         return -1;
     }
-    if (executable && chmod(path, 0755)) {
-        snprintf(err, errlen, "cannot make %s executable: %s", path, strerror(errno));
+    FILE *f = fopen(tmp, "wb");
+    int bad = !f;
+    if (f) {
+        bad = fwrite(data, 1, len, f) != len;
+        bad |= fclose(f) != 0;
+    }
+    if (bad) {
+        snprintf(err, errlen, "cannot write %s: %s; check that the directory is writable", tmp,
+                 strerror(errno));
+        if (f)
+            remove(tmp);
+        return -1;
+    }
+    if (executable && chmod(tmp, 0755)) {
+        snprintf(err, errlen, "cannot make %s executable: %s", tmp, strerror(errno));
+        remove(tmp);
+        return -1;
+    }
+    if (rename(tmp, path)) {
+        snprintf(err, errlen, "cannot rename %s to %s: %s", tmp, path, strerror(errno));
+        remove(tmp);
         return -1;
     }
     return 0;

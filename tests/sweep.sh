@@ -250,6 +250,17 @@ else
     bad "run_point.sh with vesicle.eta_out = 60 (rc $rc)"; show num.txt num_run.txt
 fi
 
+# --- writing a sweep again replaces its scripts by rename, never in place: a runner executing one
+# keeps reading the text it started with ---
+before=$(stat -c %i num/run_point.sh)
+"$mpcves" sweep numeric.sweep -o num > num2.txt 2>&1
+rc=$?
+if [ $rc -eq 0 ] && [ "$(stat -c %i num/run_point.sh)" != "$before" ] && ! ls num/*.tmp > /dev/null 2>&1; then
+    ok "mpcves sweep again: the scripts replaced by rename (a running script keeps its text)"
+else
+    bad "mpcves sweep again: run_point.sh rewritten in place (rc $rc)"; show num2.txt
+fi
+
 # --- a leg that wrote its stop line is stopped (75), even when the launcher exits 1 (Open MPI's
 # mpirun, itself sent the SIGTERM it passes on) ---
 rm -f num/p0000/done
