@@ -35,6 +35,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "error.h"
@@ -242,13 +243,30 @@ static int take_stale(const char *path, const char *old, const char *session, in
     return 0;
 }
 
-/* Member rank 0: the next point from *next on that is not finished and that this member could
- * claim, or -1. */
+/* When this ensemble job started (world rank 0's clock, the same on every member). */
+static struct timespec job_start;
+
+/* Whether the point failed in this job: a member that fails releases its claim just before the job
+ * is aborted, and another member must not take the point in that moment. Points that failed in an
+ * earlier job are run again. */
+static int failed_in_this_job(const char *dir, const char *pdir)
+{
+    char path[ENSEMBLE_PATH];
+    struct stat st;
+    pathf(path, sizeof path, "%s/%s/%s", dir, pdir, SWEEP_FAILED);
+    if (stat(path, &st))
+        return 0;
+    return st.st_mtim.tv_sec > job_start.tv_sec ||
+           (st.st_mtim.tv_sec == job_start.tv_sec && st.st_mtim.tv_nsec >= job_start.tv_nsec);
+}
+
+/* Member rank 0: the next point from *next on that is not finished, not failed in this job, and
+ * that this member could claim, or -1. */
 static int claim_next(const char *dir, char **pdirs, int npoints, int *next, const char *session,
                       int member)
 {
     for (; *next < npoints; (*next)++) {
-        if (file_exists(dir, pdirs[*next], SWEEP_DONE))
+        if (file_exists(dir, pdirs[*next], SWEEP_DONE) || failed_in_this_job(dir, pdirs[*next]))
             continue;
         char path[ENSEMBLE_PATH], old[1024];
         pathf(path, sizeof path, "%s/%s/%s", dir, pdirs[*next], SWEEP_CLAIM);
@@ -611,6 +629,9 @@ int ensemble_command(const mpc_comm *world, int argc, char **argv)
                npoints == 1 ? "" : "s", members, members == 1 ? "" : "s", k, k == 1 ? "" : "s");
     fflush(stdout);
 
+    if (world->rank == 0)
+        clock_gettime(CLOCK_REALTIME, &job_start);
+    comm_bcast(world, &job_start, sizeof job_start, 0);
     double *rows = mpc_calloc((size_t)npoints * NROW, sizeof *rows);
     int *mine = mpc_calloc((size_t)npoints, sizeof *mine);
     int next = 0, failed = 0;
