@@ -245,14 +245,14 @@ DIR_QUANT = ["eta", "eta_I_strip", "sigma_eta_I_strip", "sigma_eta_I_strip_tau_c
 DIR_COLUMNS = DIR_HEAD + [c for q in DIR_QUANT for c in (q, q + "_err")]
 
 
-def rms_err(v):
-    """(rms deviation, its error) of v: the error from the block error of the squared
-    deviations, d(sigma) = d(sigma^2) / (2 sigma)."""
+def rms_err(v, centre=None):
+    """(rms deviation, its error) of v about its mean, or about centre: the error from the block
+    error of the squared deviations, d(sigma) = d(sigma^2) / (2 sigma)."""
     v = np.asarray(v, float)
     v = v[np.isfinite(v)]
     if len(v) < 2:
         return float("nan"), float("nan")
-    d2 = (v - v.mean()) ** 2
+    d2 = (v - (v.mean() if centre is None else centre)) ** 2
     m2, e2, _ = m.mean_err(d2)
     sd = np.sqrt(m2)
     return sd, (e2 / (2 * sd) if sd > 0 else float("nan"))
@@ -353,14 +353,9 @@ def point_row(d, pid, pdir, overrides, discard):
         r["sigma_cm_over_R0"] = r["sigma_cm"] / R0
         r["sigma_cm_over_R0_err"] = r["sigma_cm_err"] / R0
         if run.has("center_of_mass"):  # about the channel's centre line instead of the run's mean
-            y = run.series("center_of_mass", 1).kept_value()
-            y = y[np.isfinite(y)]
-            if len(y) >= 2:
-                d2 = (y - 0.5 * run.pnum("box", "cells_y")) ** 2
-                m2, e2, _ = m.mean_err(d2)
-                sd = np.sqrt(m2)
-                r["sigma_cm_centre_over_R0"] = sd / R0
-                r["sigma_cm_centre_over_R0_err"] = (e2 / (2 * sd) if sd > 0 else np.nan) / R0
+            sd, e = rms_err(run.series("center_of_mass", 1).kept_value(),
+                            0.5 * run.pnum("box", "cells_y"))
+            r["sigma_cm_centre_over_R0"], r["sigma_cm_centre_over_R0_err"] = sd / R0, e / R0
         g = run.series("gyration_eigenvalues")
         for k, q, sd in ((0, "sqrt_lambda_M", "sigma_M"), (1, "sqrt_lambda_m", "sigma_m")):
             v = np.sqrt(np.clip(g.kept_value()[:, k], 0, None))
