@@ -559,6 +559,14 @@ void ckpt_get_row(mpc_ckpt *ck, const char *name, mpc_ckpt_type t, int row, size
 
 size_t ckpt_root_length(mpc_ckpt *ck, const char *name) { return (size_t)length(ck, name); }
 
+int ckpt_has(mpc_ckpt *ck, const char *name)
+{
+    hsize_t n;
+    int missing = h5io_dataset_length(ck->group, name, &n) == H5IO_MISSING;
+    comm_max_int(ck->comm, &missing, 1);
+    return !missing;
+}
+
 void ckpt_get_root(mpc_ckpt *ck, const char *name, mpc_ckpt_type t, size_t n, void *data)
 {
     hsize_t dims = (hsize_t)n, zero = 0;

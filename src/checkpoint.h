@@ -70,6 +70,8 @@ void ckpt_get_range(mpc_ckpt *ck, const char *name, mpc_ckpt_type t, size_t star
                     void *data);
 /* Row `row` (of length n) of a ROWS dataset into data; data NULL: this rank reads nothing. */
 void ckpt_get_row(mpc_ckpt *ck, const char *name, mpc_ckpt_type t, int row, size_t n, void *data);
+/* Whether the section holds dataset name (the same answer on every rank). */
+int ckpt_has(mpc_ckpt *ck, const char *name);
 /* Length of a ROOT dataset (the same on every rank). */
 size_t ckpt_root_length(mpc_ckpt *ck, const char *name);
 /* Every rank reads a ROOT dataset of n items. */

@@ -113,13 +113,8 @@ int h5md_open_append(mpc_h5md *h, const char *path, long rows, const mpc_scene *
 }
 
 /* Opens an existing series group for appending and cuts it back to h->append_rows samples. */
-static int series_reopen(mpc_h5md *h, hid_t parent, const char *name)
+static int series_reopen(mpc_h5md *h, hid_t g)
 {
-    hid_t g;
-    H5E_BEGIN_TRY { g = H5Gopen2(parent, name, H5P_DEFAULT); }
-    H5E_END_TRY;
-    if (g < 0)
-        MPC_DIE("the output file lacks the series %s: it was not written by this scene", name);
     h5md_series *s = &h->series[h->nseries];
     /* value is appended last, so it has the fewest rows if a run died between the three */
     s->value = h5io_series_reopen(g, "value", h->append_rows, &s->rows);
@@ -127,6 +122,16 @@ static int series_reopen(mpc_h5md *h, hid_t parent, const char *name)
     s->time = h5io_series_reopen(g, "time", s->rows, NULL);
     H5Gclose(g);
     return h->nseries++;
+}
+
+/* The group of series name when appending, or -1 where the file lacks it: an observable newer
+ * than the file then starts its series at the restart (each series has its own steps). */
+static hid_t series_group(hid_t parent, const char *name)
+{
+    hid_t g;
+    H5E_BEGIN_TRY { g = H5Gopen2(parent, name, H5P_DEFAULT); }
+    H5E_END_TRY;
+    return g;
 }
 
 void h5md_derived(mpc_h5md *h, const char *name, double value)
@@ -155,9 +160,10 @@ static int series_in(mpc_h5md *h, hid_t parent, const char *name, int ninner, co
 {
     if (h->nseries == H5MD_MAX_SERIES)
         MPC_DIE("too many observables (raise H5MD_MAX_SERIES)");
-    if (h->append)
-        return series_reopen(h, parent, name);
-    hid_t g = h5io_group(parent, name);
+    hid_t g = h->append ? series_group(parent, name) : -1;
+    if (g >= 0)
+        return series_reopen(h, g);
+    g = h5io_group(parent, name);
     h5md_series *s = &h->series[h->nseries];
     s->rows = 0;
     s->step = h5io_series_create(g, "step", H5T_NATIVE_LLONG, 0, NULL, 0);
@@ -187,9 +193,12 @@ int h5md_ring_create(mpc_h5md *h, const char *name, int n, double lx, double ly)
         char path[128];
         snprintf(path, sizeof path, "particles/%s", name);
         hid_t g = H5IO_CHECK(h->file, H5Gopen2(h->file, path, H5P_DEFAULT));
-        int id = series_reopen(h, g, "position");
+        hid_t pos = series_group(g, "position");
         H5Gclose(g);
-        return id;
+        if (pos < 0)
+            MPC_DIE("the output file lacks particles/%s/position: it was not written by this "
+                    "scene", name);
+        return series_reopen(h, pos);
     }
     hid_t particles = h5io_group(h->file, "particles");
     hid_t g = h5io_group(particles, name);

@@ -27,6 +27,8 @@ typedef struct {
     const char *stage, *reduce, *meaning;
     const char *columns; /* what the columns are (the value's description attribute), or NULL */
     int integer;         /* written as int64 */
+    int balanced;        /* a wall-stress mean: its error is that of the window values less the
+                            change of the momentum moment over each window (obs_init) */
 } obs_spec;
 
 static const char SUM_WINDOW[] = "sum over ranks of the window";
@@ -36,7 +38,8 @@ static const char DERIVED[] = "from the reduced window";
 static const obs_spec OBS[OBS_COUNT] = {
     [OBS_VISCOSITY] = {"viscosity", W_SCALAR, WHEN_SHEAR, 1, 1, SUM_NONE, -1, NULL, "m_out tau-1",
                        "stream, collide", SUM_WINDOW,
-                       "eta = mean wall stress sigma_xy of the window / (2 v_wall / L_y)"},
+                       "eta = mean wall stress sigma_xy of the window / (2 v_wall / L_y)", NULL, 0,
+                       1},
     [OBS_WALL_STRESS] = {"wall_stress", W_PAIR, WHEN_WALLS, 1, 1, SUM_MEAN, -1,
                          "wall stress sigma_xy (bottom, top)", "m_out tau-2",
                          "stream, collide", SUM_WINDOW,
@@ -49,6 +52,12 @@ static const obs_spec OBS[OBS_COUNT] = {
                        "observe", SUM_WINDOW, "solvent particles in the box", NULL, 1},
     [OBS_MOMENTUM] = {"momentum", W_PAIR, WHEN_ALWAYS, 1, 0, SUM_NONE, -1, NULL, "m_out a tau-1",
                       "observe", SUM_WINDOW, "total momentum of solvent and beads", "x, y", 0},
+    [OBS_MOMENTUM_MOMENT] = {"momentum_moment", W_SCALAR, WHEN_SHEAR, 1, 1, SUM_NONE, -1, NULL,
+                             "m_out a+2 tau-1", "observe", "sum over ranks at the sample",
+                             "M = sum of m v_x (y - L_y/2) over solvent and beads; its change over "
+                             "a window, over L_x L_y and the window's time, is the part of the "
+                             "window's wall stress that the next windows pay back (the errors of "
+                             "the wall-stress means are taken without it)"},
     [OBS_VELOCITY_PROFILE] = {"velocity_profile", W_ROWS, WHEN_ALWAYS, 1, 1, SUM_NONE, -1, NULL,
                               "a tau-1", "observe", SUM_WINDOW,
                               "mass-weighted u_x per cell row, window mean",
@@ -65,7 +74,8 @@ static const obs_spec OBS[OBS_COUNT] = {
                                "A of the fitted parabola (the Poiseuille viscosity is rho g / 2<A>)"},
     [OBS_ETA_INTRINSIC] = {"eta_intrinsic", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_NONE, -1, NULL, "",
                            "stream, collide", DERIVED,
-                           "(eta - eta_out) / (eta_out phi) from the window's wall-stress eta"},
+                           "(eta - eta_out) / (eta_out phi) from the window's wall-stress eta",
+                           NULL, 0, 1},
     [OBS_STRESSLET] = {"stresslet", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_MEAN, -1,
                        "stresslet <S_xy>", "m_out a+2 tau-2", "observe (every step)", OWNER,
                        "the membrane's extra shear stress S_xy (docs/stresslet.md), window mean of "
@@ -171,6 +181,19 @@ void obs_init(mpc_observables *o, const mpc_scene *sc, int nmodes)
         if (OBS[id].kept)
             o->series[id] = mpc_calloc((size_t)w, sizeof(mpc_series));
     }
+    /* A window's mean wall stress is the channel's mean Irving-Kirkwood stress plus dM/dt /
+     * (L_x L_y), M the momentum moment: a total derivative that the next windows pay back (the
+     * windows' values anticorrelate). The means keep it (it adds (M_end - M_start) / (L_x L_y T)),
+     * their errors are those of the window values without it. */
+    if (o->active[OBS_MOMENTUM_MOMENT]) {
+        double per_eta = 1.0 / ((double)sc->cells_x * sc->cells_y * sc->dt * (double)sc->sample_every *
+                                sc->derived.gamma_dot);
+        for (int id = 0; id < OBS_COUNT; id++)
+            if (o->active[id] && OBS[id].balanced)
+                o->balance[id] = id == OBS_ETA_INTRINSIC
+                                     ? per_eta / (sc->derived.eta_out * sc->derived.phi)
+                                     : per_eta;
+    }
 }
 
 void obs_destroy(mpc_observables *o)
@@ -230,15 +253,38 @@ size_t obs_discarded(const mpc_observables *o, size_t n)
     return k < n ? k : n;
 }
 
-static mpc_obs_stat series_stat(const mpc_observables *o, const mpc_series *v)
+/* The error of the mean of the kept part of component k of id: for a balanced observable, of its
+ * window values less balance (M_j - M_j-1) (from the second sample on; the raw values where the
+ * moment is not finite, as in a restart from a checkpoint that lacks it). */
+static mpc_mean_error kept_error(const mpc_observables *o, mpc_obs_id id, int k)
 {
+    const mpc_series *v = &o->series[id][k];
+    size_t k0 = obs_discarded(o, v->n), n = v->n - k0;
+    const mpc_series *m = o->balance[id] > 0 ? &o->series[OBS_MOMENTUM_MOMENT][0] : NULL;
+    if (!m || m->n != v->n || k0 + (k0 == 0) >= v->n)
+        return stats_mean_error(v->v + k0, n);
+    size_t j0 = k0 ? k0 : 1;
+    for (size_t j = j0 - 1; j < v->n; j++)
+        if (!isfinite(m->v[j]))
+            return stats_mean_error(v->v + k0, n);
+    double *x = mpc_malloc((v->n - j0) * sizeof *x);
+    for (size_t j = j0; j < v->n; j++)
+        x[j - j0] = v->v[j] - o->balance[id] * (m->v[j] - m->v[j - 1]);
+    mpc_mean_error e = stats_mean_error(x, v->n - j0);
+    free(x);
+    return e;
+}
+
+static mpc_obs_stat series_stat(const mpc_observables *o, mpc_obs_id id, int comp)
+{
+    const mpc_series *v = &o->series[id][comp];
     size_t k = obs_discarded(o, v->n), n = v->n - k;
     mpc_obs_stat st = {NAN, NAN, NAN, 0, NAN, NAN, 1};
     if (!n)
         return st;
     const double *x = v->v + k;
     st.mean = stats_mean(x, n);
-    mpc_mean_error e = stats_mean_error(x, n);
+    mpc_mean_error e = kept_error(o, id, comp);
     st.err = e.err;
     st.tau = e.tau;
     st.independent = e.independent;
@@ -257,7 +303,7 @@ void obs_summarize(mpc_observables *o)
     for (int id = 0; id < OBS_COUNT; id++)
         if (o->series[id])
             for (int k = 0; k < o->width[id]; k++)
-                o->stat[id][k] = series_stat(o, &o->series[id][k]);
+                o->stat[id][k] = series_stat(o, id, k);
 }
 
 mpc_obs_stat obs_stat(const mpc_observables *o, mpc_obs_id id, int k)
@@ -426,8 +472,8 @@ int obs_targets_met(const mpc_observables *o, char *line, size_t len)
     for (int t = 0; t < o->ntargets; t++) {
         const mpc_obs_target *g = &o->target[t];
         const mpc_series *v = &o->series[g->id][g->k];
-        size_t k0 = obs_discarded(o, v->n), n = v->n - k0;
-        mpc_mean_error me = stats_mean_error(v->v + k0, n);
+        size_t n = v->n - obs_discarded(o, v->n);
+        mpc_mean_error me = kept_error(o, g->id, g->k);
         double e = n >= OBS_TARGET_MIN_SAMPLES ? me.err : NAN;
         met &= e < g->error && !me.too_short;
         char name[112];

@@ -27,6 +27,7 @@ typedef enum {
     OBS_TEMPERATURE,
     OBS_PARTICLES,
     OBS_MOMENTUM,
+    OBS_MOMENTUM_MOMENT,
     OBS_VELOCITY_PROFILE,
     OBS_POISEUILLE_VISCOSITY,
     OBS_PROFILE_SLOPE,
@@ -80,6 +81,8 @@ typedef struct {
     mpc_series *series[OBS_COUNT]; /* kept observables: one series per component (rank 0) */
     mpc_obs_stat *stat[OBS_COUNT]; /* per component, after obs_summarize (every rank) */
     int out_id[OBS_COUNT];      /* H5MD series handle, or -1 */
+    double balance[OBS_COUNT];  /* > 0: the mean's error is taken with balance * (M_k - M_k-1) taken
+                                   off each window (M the momentum moment); see obs_init */
     int nmodes;
     mpc_obs_target target[OBS_MAX_TARGETS];
     int ntargets;

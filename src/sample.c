@@ -22,8 +22,9 @@
 #define FIT_SKIP_ROWS 2
 
 /* The reduced window: wall momentum (4), thermal energy and degrees of freedom, particles,
- * momentum (2), leaks, the stress strip's parts, then the profile's mass and momentum per row. */
-enum { R_DP = 0, R_THERMAL = 4, R_DOF, R_PARTICLES, R_MOMENTUM, R_LEAKS = 9, R_STRIP,
+ * momentum (2), leaks, momentum moment, the stress strip's parts, then the profile's mass and
+ * momentum per row. */
+enum { R_DP = 0, R_THERMAL = 4, R_DOF, R_PARTICLES, R_MOMENTUM, R_LEAKS = 9, R_MOMENT, R_STRIP,
        R_PROFILE = R_STRIP + STRIP_PARTS };
 
 void sample_init(mpc_sim *s)
@@ -254,6 +255,22 @@ static int sample_ring_fault(const mpc_sim *s, char *msg, size_t len)
     return 0;
 }
 
+/* This rank's part of the momentum moment sum m v_x (y - L_y/2): its solvent, and the beads on
+ * the owner. */
+static double momentum_moment(const mpc_sim *s)
+{
+    const mpc_solvent *sol = &s->sol;
+    double mid = 0.5 * s->sc.cells_y, M = 0;
+    for (size_t i = 0; i < sol->n; i++)
+        M += sol->mass[sol->species[i]] * sol->vx[i] * (sol->y[i] - mid);
+    if (s->sc.has_vesicle && s->rank == s->ves.owner) {
+        const mpc_membrane *m = &s->ves.mem;
+        for (int i = 0; i < m->n; i++)
+            M += m->mass * m->vx[i] * (m->y[i] - mid);
+    }
+    return M;
+}
+
 /* Collective: a ring that stopped being a vesicle stops every rank with its step. */
 static void sample_check_ring(mpc_sim *s)
 {
@@ -280,7 +297,7 @@ void sample_take(mpc_sim *s)
     double leaks = sc->has_vesicle ? (double)vesicle_leaks(&s->ves, &s->sol) : 0.0;
     const double head[R_STRIP] = {w->dp.bottom[0], w->dp.bottom[1], w->dp.top[0], w->dp.top[1],
                                 w->tsum.thermal_energy, w->tsum.dof, (double)s->sol.n, p[0],
-                                p[1], leaks};
+                                p[1], leaks, momentum_moment(s)};
     memcpy(loc, head, sizeof head);
     memcpy(loc + R_STRIP, w->strip, sizeof w->strip);
     memcpy(loc + R_PROFILE, w->prof_mass, (size_t)ly * sizeof(double));
@@ -317,6 +334,7 @@ void sample_take(mpc_sim *s)
     obs_set(o, OBS_MOMENTUM, glob + R_MOMENTUM);
     if (sc->derived.gamma_dot != 0) {
         obs_set1(o, OBS_VISCOSITY, eta);
+        obs_set1(o, OBS_MOMENTUM_MOMENT, glob[R_MOMENT]);
         obs_set1(o, OBS_PROFILE_SLOPE, C / sc->derived.gamma_dot);
     }
     if (sc->walls_enabled)
@@ -428,15 +446,26 @@ void sample_load(mpc_sim *s, mpc_ckpt *ck)
     }
     ckpt_section(ck, "series");
     int n = obs_kept_count(&s->obs);
+    /* A series the checkpoint lacks (an observable newer than the file) holds NaN up to the
+     * restart, as many as the others hold. */
+    size_t samples = 0;
+    for (int i = 0; i < n && !samples; i++) {
+        char name[64];
+        obs_kept_series(&s->obs, i, name, sizeof name);
+        if (ckpt_has(ck, name))
+            samples = ckpt_root_length(ck, name);
+    }
     for (int i = 0; i < n; i++) {
         char name[64];
         mpc_series *v = obs_kept_series(&s->obs, i, name, sizeof name);
-        size_t len = ckpt_root_length(ck, name);
+        int have = ckpt_has(ck, name);
+        size_t len = have ? ckpt_root_length(ck, name) : samples;
         double *buf = mpc_malloc((len ? len : 1) * sizeof *buf);
-        ckpt_get_range(ck, name, CKPT_DOUBLE, 0, s->rank == 0 ? len : 0, buf);
+        if (have)
+            ckpt_get_range(ck, name, CKPT_DOUBLE, 0, s->rank == 0 ? len : 0, buf);
         v->n = 0;
         for (size_t j = 0; s->rank == 0 && j < len; j++)
-            series_push(v, buf[j]);
+            series_push(v, have ? buf[j] : NAN);
         free(buf);
     }
 }

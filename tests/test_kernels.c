@@ -9,6 +9,8 @@
 #include "collide.h"
 #include "rng.h"
 #include "mpitest.h"
+#include "observables.h"
+#include "scene.h"
 #include "stats.h"
 #include "stream.h"
 #include "theory.h"
@@ -467,6 +469,46 @@ START_TEST(strip_is_the_momentum_balance)
 }
 END_TEST
 
+/* The wall-stress means' errors leave out the change of the momentum moment over each window: a
+ * viscosity series of white noise plus that change (which alone makes the windows anticorrelate)
+ * gets exactly the error of the white noise; the other sign, or a wrong scale, does not. */
+START_TEST(wall_stress_error_leaves_out_the_moment)
+{
+    static const char text[] = "[box]\ncells_x = 30\ncells_y = 12\n[solvent]\ndt = 0.5\n"
+                               "[walls]\nvelocity = 0.1\n[run]\nsteps = 3000\nsample_every = 10\n"
+                               "discard = 0.1\n";
+    mpc_scene sc;
+    char err[MPC_SCENE_ERRLEN];
+    ck_assert_int_eq(scene_parse("t.ini", text, 0, NULL, &sc, err, sizeof err), 0);
+    mpc_observables o;
+    obs_init(&o, &sc, 0);
+    const double per_eta = 1 / (30.0 * 12 * 0.5 * 10 * (2 * 0.1 / 12));
+    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    enum { N = 300, K0 = 30 }; /* samples, and those discarded (discard 0.1) */
+    double noise[N], M = 0, raw[N];
+    for (int k = 0; k < N; k++) {
+        double M_new = 40 * gsl_ran_gaussian(r, 1);
+        noise[k] = 4 + 0.3 * gsl_ran_gaussian(r, 1);
+        raw[k] = noise[k] + per_eta * (M_new - M);
+        M = M_new;
+        obs_set1(&o, OBS_VISCOSITY, raw[k]);
+        obs_set1(&o, OBS_MOMENTUM_MOMENT, M);
+        obs_commit(&o, NULL, 10L * (k + 1), 5.0 * (k + 1));
+    }
+    obs_summarize(&o);
+    mpc_obs_stat st = obs_stat(&o, OBS_VISCOSITY, 0);
+    double want = stats_mean_error(noise + K0, N - K0).err;
+    double naive = stats_mean_error(raw + K0, N - K0).err;
+    printf("wall-stress error without the moment %.4g (white noise %.4g, with it %.4g)\n", st.err,
+           want, naive);
+    ck_assert_double_eq_tol(st.err, want, 1e-12 * want);
+    ck_assert_double_eq_tol(st.mean, stats_mean(raw + K0, N - K0), 1e-12); /* the mean keeps it */
+    ck_assert(fabs(naive / want - 1) > 0.5);
+    obs_destroy(&o);
+    gsl_rng_free(r);
+}
+END_TEST
+
 START_TEST(profile_fit_recovers_a_parabola)
 {
     double u[20];
@@ -565,6 +607,7 @@ int main(void)
     tcase_add_test(tc, strip_is_the_momentum_balance);
     tcase_add_test(tc, profile_fit_recovers_a_parabola);
     tcase_add_test(tc, mean_error_of_ar1_series);
+    tcase_add_test(tc, wall_stress_error_leaves_out_the_moment);
     tcase_add_test(tc, theory_values);
     suite_add_tcase(s, tc);
     return unittest_run(s);

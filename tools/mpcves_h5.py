@@ -289,6 +289,41 @@ class Run:
         return Series(name, step, time, np.asarray(value, dtype=float)[rows], unit,
                       self.kept_mask(step))
 
+    # the wall-stress means' errors (src/observables.c, obs_init)
+    BALANCED = ("viscosity", "eta_intrinsic")
+
+    def error_values(self, name, column=None):
+        """The kept values whose autocorrelation gives the error of the kept mean of name: for the
+        wall-stress means (viscosity, eta_intrinsic), each window's value less the change of the
+        momentum moment M over it, dM / (L_x L_y T_w gamma_dot) (over eta_out phi for eta_I), a
+        total derivative the next windows pay back; the raw values for everything else, or where
+        M is missing or not finite."""
+        s = self.series(name, column)
+        v = s.kept_value()
+        if name not in self.BALANCED or not self.has("momentum_moment") or len(s) < 2:
+            return v
+        M = self.series("momentum_moment")
+        gd = self.pnum("derived", "gamma_dot")
+        if len(M) != len(s) or not np.all(M.step == s.step) or not (gd != 0):
+            return v
+        idx = np.flatnonzero(s.kept)
+        idx = idx[idx >= 1]
+        dM = M.value[idx] - M.value[idx - 1]
+        if not np.all(np.isfinite(dM)):
+            return v
+        scale = 1.0 / (self.cells_x * self.cells_y * (s.time[1] - s.time[0]) * gd)
+        if name == "eta_intrinsic":
+            scale /= self.pnum("derived", "eta_out") * self.pnum("derived", "phi")
+        return s.value[idx] - scale * dM
+
+    def mean_err(self, name, column=None):
+        """(mean, error, samples) of the kept part of name, as the summary gives them: the mean
+        of the kept values, the error from error_values."""
+        v = self.series(name, column).kept_value()
+        mean, _, n = mean_err(v)
+        e = self.error_values(name, column)
+        return mean, mean_error(e[np.isfinite(e)])[0] if n else float("nan"), n
+
     def positions(self):
         """particles/membrane/position as a Series whose value is the h5py dataset
         [T][N_p][2] (x unwrapped), read on demand: it can be large."""

@@ -53,7 +53,8 @@ def main():
         for r in runs:
             v = r.series(name, col).kept_value()
             v = v[np.isfinite(v)]
-            err, tau, ind, too_short = m.mean_error(v)
+            e = r.error_values(name, col)
+            err, tau, ind, too_short = m.mean_error(e[np.isfinite(e)])
             means.append(v.mean() if len(v) else np.nan)
             errs.append(err)
             taus.append(tau)

@@ -58,8 +58,7 @@ def row_of(path, discard):
         r["cells_x"], r["cells_y"] = run.cells_x, run.cells_y
         r["eta_formula"] = run.pnum("derived", "eta_formula")
         if run.has("viscosity"):
-            s = run.series("viscosity")
-            r["eta"], r["eta_err"], r["samples"] = m.mean_err(s.kept_value())
+            r["eta"], r["eta_err"], r["samples"] = run.mean_err("viscosity")
         else:
             r["samples"] = int(run.series("temperature").kept.sum())
         if run.has("poiseuille_viscosity"):
@@ -70,8 +69,7 @@ def row_of(path, discard):
                 r[key] = run.pnum("vesicle", key)
             for key, name, col in (("eta_I", "eta_intrinsic", None), ("theta", "inclination", None),
                                    ("A", "asphericity", None), ("y_cm", "center_of_mass", 1)):
-                s = run.series(name, col)
-                r[key], r[key + "_err"], n = m.mean_err(s.kept_value())
+                r[key], r[key + "_err"], n = run.mean_err(name, col)
                 r["samples"] = n
             s = run.series("inclination")
             if s.kept.any():
@@ -318,7 +316,7 @@ def point_row(d, pid, pdir, overrides, discard):
             r["steps"] = int(s.step[-1])
         r["temperature"], r["temperature_err"], _ = m.mean_err(s.kept_value())
         if run.has("viscosity"):
-            r["eta"], r["eta_err"], _ = m.mean_err(run.series("viscosity").kept_value())
+            r["eta"], r["eta_err"], _ = run.mean_err("viscosity")
         if not run.has_vesicle:
             return r
         for key in ("viscosity_contrast", "bending", "reduced_area"):
@@ -336,7 +334,7 @@ def point_row(d, pid, pdir, overrides, discard):
             if not run.has(name):
                 continue
             v = run.series(name, col).kept_value()
-            r[q], r[q + "_err"], _ = m.mean_err(v)
+            r[q], r[q + "_err"], _ = run.mean_err(name, col)
             if q == "eta_I_strip" and run.tau_c > 0:  # rms of its 1 tau_c means (the paper's
                 s_all = run.series(name)              # bars are of smoothed values)
                 t = s_all.time[s_all.kept] / run.tau_c
