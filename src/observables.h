@@ -91,6 +91,8 @@ typedef struct {
 /* Decides which observables scene sc needs; nmodes is the highest mode of the spectrum. Local. */
 void obs_init(mpc_observables *o, const mpc_scene *sc, int nmodes);
 void obs_destroy(mpc_observables *o);
+/* Doubles rank 0 keeps per sample for scene sc (its kept series), for the memory estimate. */
+int obs_kept_per_sample(const mpc_scene *sc);
 /* Rank 0: declares the written observables in the output file. */
 void obs_open_output(mpc_observables *o, mpc_h5md *out);
 

@@ -17,6 +17,7 @@
  * whitespace is ignored (there are no continuation lines).
  */
 #include "scene.h"
+#include "observables.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -854,7 +855,7 @@ static void check_limits(parse_state *ps, mpc_scene *sc)
      * scene_memory_estimate); the rest is the driver's scene_memory_check with the real ranks */
     double phys = scene_physical_memory();
     double samples = (double)sc->steps / (double)sc->sample_every;
-    double kept = 2 * samples * (ly + 8 + (sc->has_vesicle ? 10 + 2.0 * (sc->modes + 1) : 0)) * 8;
+    double kept = 2 * samples * obs_kept_per_sample(sc) * sizeof(double);
     if (phys > 0 && kept + MPC_RANK_OVERHEAD > phys)
         FAIL_RETURN(ps, "%s: [run] steps = %ld with sample_every = %ld keeps %.4g samples in rank 0's "
                         "memory, about %.3g GiB, more than this machine's %.3g GiB; raise "
@@ -1077,10 +1078,10 @@ double scene_memory_estimate(const mpc_scene *sc, int ranks)
     if (sc->fields_every)
         per_cell += 4 * groups * sizeof(double) + 3 * groups * sizeof(float); /* fields.c */
     double cells = cols * (ly + 2);
-    /* rank 0 keeps every sample: profile (L_y), ~8 scalar series, the vesicle's 10 series and mode
-     * spectrum; series double when full, so up to 2x */
+    /* rank 0 keeps every sample of the kept series (the registry's); series double when full,
+     * so up to 2x */
     double samples = (double)sc->steps / (double)sc->sample_every;
-    double per_sample = (ly + 8 + (sc->has_vesicle ? 10 + 2.0 * (sc->modes + 1) : 0)) * sizeof(double);
+    double per_sample = obs_kept_per_sample(sc) * (double)sizeof(double);
     double membrane = sc->has_vesicle ? (double)sc->beads * 40 * sizeof(double) : 0;
     return particles * bytes_per_particle(sc) + cells * per_cell + 2 * samples * per_sample +
            membrane + MPC_RANK_OVERHEAD;
