@@ -11,6 +11,7 @@
  * state.c.
  */
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
 
 #include "error.h"
@@ -21,21 +22,109 @@
 /* Rows next to each wall left out of the profile fits: the no-slip layer is a cell or two thick. */
 #define FIT_SKIP_ROWS 2
 
-/* The reduced window: wall momentum (4), thermal energy and degrees of freedom, particles,
- * momentum (2), leaks, momentum moment, the stress strip's parts, then the profile's mass and
- * momentum per row. */
-enum { R_DP = 0, R_THERMAL = 4, R_DOF, R_PARTICLES, R_MOMENTUM, R_LEAKS = 9, R_MOMENT, R_STRIP,
-       R_PROFILE = R_STRIP + STRIP_PARTS };
+/* The window table: each row is a field of mpc_window, its doubles at offset (a fixed count) or
+ * behind the pointer at offset (count 0: one per cell row). A row is summed over the window (reduced
+ * to rank 0 at each sample, kept in checkpoints, then cleared), taken at the sample (reduced only),
+ * or summed over the run (kept in checkpoints only). The reduction and the checkpoint's window row
+ * hold the rows in the table's order, so adding a reduced quantity is a field, a row and the code
+ * that computes its value. */
+typedef enum { OVER_WINDOW, AT_SAMPLE, OVER_RUN } win_span;
+typedef struct {
+    size_t offset;
+    int count;
+    win_span span;
+} win_row;
+
+#define ROW(field, count, span) {offsetof(mpc_window, field), count, span}
+static const win_row WINDOW[] = {
+    ROW(dp, 4, OVER_WINDOW),       /* wall momentum (bottom x, y, top x, y) */
+    ROW(dp_total, 4, OVER_RUN),    /* ... of the sampled windows */
+    ROW(tsum, 2, OVER_WINDOW),     /* thermal energy, degrees of freedom */
+    ROW(particles, 1, AT_SAMPLE),
+    ROW(momentum, 2, AT_SAMPLE),
+    ROW(leaks, 1, AT_SAMPLE),
+    ROW(moment, 1, AT_SAMPLE),     /* momentum moment */
+    ROW(events, 1, OVER_RUN),      /* scattering events */
+    ROW(strip, STRIP_PARTS, OVER_WINDOW),
+    ROW(prof_mass, 0, OVER_WINDOW),
+    ROW(prof_mom, 0, OVER_WINDOW),
+};
+#undef ROW
+#define WINDOW_ROWS (sizeof WINDOW / sizeof WINDOW[0])
+_Static_assert(sizeof(mpc_wall_momentum) == 4 * sizeof(double), "wall momentum: 4 doubles");
+_Static_assert(sizeof(mpc_temperature_sums) == 2 * sizeof(double), "temperature sums: 2 doubles");
+
+/* A row's doubles in w (read and written with memcpy: some rows are structs of doubles). */
+static void *row_at(const mpc_window *w, const win_row *r)
+{
+    char *at = (char *)w + r->offset;
+    return r->count ? (void *)at : (void *)*(double **)at;
+}
+
+static size_t row_len(const win_row *r, const mpc_sim *s)
+{
+    return (size_t)(r->count ? r->count : s->sc.cells_y);
+}
+
+/* Whether a row is in the reduction (saved 0) or in the checkpoint (saved 1). */
+static int row_in(const win_row *r, int saved)
+{
+    return saved ? r->span != AT_SAMPLE : r->span != OVER_RUN;
+}
+
+/* Copies w's rows of the reduction or the checkpoint into a (NULL: only counts them); returns the
+ * doubles. */
+static size_t window_pack(const mpc_sim *s, const mpc_window *w, int saved, double *a)
+{
+    size_t k = 0;
+    for (size_t i = 0; i < WINDOW_ROWS; i++) {
+        const win_row *r = &WINDOW[i];
+        if (!row_in(r, saved))
+            continue;
+        size_t n = row_len(r, s);
+        if (a)
+            memcpy(a + k, row_at(w, r), n * sizeof(double));
+        k += n;
+    }
+    return k;
+}
+
+/* The inverse of window_pack: sets (add 0) or adds to (add 1) w's rows from a. */
+static void window_unpack(const mpc_sim *s, mpc_window *w, int saved, int add, const double *a)
+{
+    size_t k = 0;
+    for (size_t i = 0; i < WINDOW_ROWS; i++) {
+        const win_row *r = &WINDOW[i];
+        if (!row_in(r, saved))
+            continue;
+        size_t n = row_len(r, s);
+        double v[n];
+        memcpy(v, row_at(w, r), n * sizeof(double));
+        for (size_t j = 0; j < n; j++)
+            v[j] = add ? v[j] + a[k + j] : a[k + j];
+        memcpy(row_at(w, r), v, n * sizeof(double));
+        k += n;
+    }
+}
+
+/* Clears the rows summed over the window, after a sample. */
+static void window_clear(const mpc_sim *s, mpc_window *w)
+{
+    for (size_t i = 0; i < WINDOW_ROWS; i++)
+        if (WINDOW[i].span == OVER_WINDOW)
+            memset(row_at(w, &WINDOW[i]), 0, row_len(&WINDOW[i], s) * sizeof(double));
+}
 
 void sample_init(mpc_sim *s)
 {
     const mpc_scene *sc = &s->sc;
     int ly = sc->cells_y;
-    mpc_window *w = &s->win;
-    w->prof_mass = mpc_calloc((size_t)ly, sizeof(double));
-    w->prof_mom = mpc_calloc((size_t)ly, sizeof(double));
-    w->reduce_len = R_PROFILE + 2 * ly;
-    w->reduce = mpc_calloc(2 * (size_t)w->reduce_len, sizeof(double));
+    mpc_window *w[2] = {&s->win, &s->win_sum};
+    for (int k = 0; k < 2; k++) {
+        w[k]->prof_mass = mpc_calloc((size_t)ly, sizeof(double));
+        w[k]->prof_mom = mpc_calloc((size_t)ly, sizeof(double));
+    }
+    s->reduce = mpc_calloc(2 * window_pack(s, &s->win, 0, NULL), sizeof(double));
     int nmodes = 0;
     if (sc->has_vesicle) {
         mpc_mode_window *mw = &s->mw;
@@ -60,10 +149,12 @@ void sample_init(mpc_sim *s)
 
 void sample_destroy(mpc_sim *s)
 {
-    mpc_window *w = &s->win;
-    free(w->prof_mass);
-    free(w->prof_mom);
-    free(w->reduce);
+    mpc_window *w[2] = {&s->win, &s->win_sum};
+    for (int k = 0; k < 2; k++) {
+        free(w[k]->prof_mass);
+        free(w[k]->prof_mom);
+    }
+    free(s->reduce);
     mpc_mode_window *mw = &s->mw;
     modes_destroy(&mw->modes);
     free(mw->a);
@@ -292,49 +383,41 @@ void sample_take(mpc_sim *s)
     const mpc_scene *sc = &s->sc;
     mpc_window *w = &s->win;
     int ly = sc->cells_y;
-    double *loc = w->reduce, *glob = w->reduce + w->reduce_len, p[2];
-    setup_total_momentum(s, p);
-    double leaks = sc->has_vesicle ? (double)vesicle_leaks(&s->ves, &s->sol) : 0.0;
-    const double head[R_STRIP] = {w->dp.bottom[0], w->dp.bottom[1], w->dp.top[0], w->dp.top[1],
-                                w->tsum.thermal_energy, w->tsum.dof, (double)s->sol.n, p[0],
-                                p[1], leaks, momentum_moment(s)};
-    memcpy(loc, head, sizeof head);
-    memcpy(loc + R_STRIP, w->strip, sizeof w->strip);
-    memcpy(loc + R_PROFILE, w->prof_mass, (size_t)ly * sizeof(double));
-    memcpy(loc + R_PROFILE + ly, w->prof_mom, (size_t)ly * sizeof(double));
-    comm_sum_double_root(&s->comm, loc, glob, w->reduce_len);
-
+    w->particles = (double)s->sol.n;
+    setup_total_momentum(s, w->momentum);
+    w->leaks = sc->has_vesicle ? (double)vesicle_leaks(&s->ves, &s->sol) : 0.0;
+    w->moment = momentum_moment(s);
+    size_t len = window_pack(s, w, 0, s->reduce);
+    comm_sum_double_root(&s->comm, s->reduce, s->reduce + len, len);
+    const mpc_window *g = &s->win_sum;
+    window_unpack(s, &s->win_sum, 0, 0, s->reduce + len);
     for (int k = 0; k < 2; k++) {
         w->dp_total.bottom[k] += w->dp.bottom[k];
         w->dp_total.top[k] += w->dp.top[k];
     }
-    memset(&w->dp, 0, sizeof w->dp);
-    memset(&w->tsum, 0, sizeof w->tsum);
-    memset(w->strip, 0, sizeof w->strip);
-    memset(w->prof_mass, 0, (size_t)ly * sizeof(double));
-    memset(w->prof_mom, 0, (size_t)ly * sizeof(double));
+    window_clear(s, w);
     if (s->rank)
         return;
 
     mpc_observables *o = &s->obs;
     double time = s->step * sc->dt, norm = sc->cells_x * sc->dt * (double)sc->sample_every;
-    double stress[2] = {-glob[R_DP] / norm, glob[R_DP + 2] / norm};
+    double stress[2] = {-g->dp.bottom[0] / norm, g->dp.top[0] / norm};
     double eta = sc->derived.gamma_dot != 0 ? 0.5 * (stress[0] + stress[1]) / sc->derived.gamma_dot : NAN;
     double *u = o->value[OBS_VELOCITY_PROFILE];
     for (int j = 0; j < ly; j++)
-        u[j] = glob[R_PROFILE + j] > 0 ? glob[R_PROFILE + ly + j] / glob[R_PROFILE + j] : 0.0;
+        u[j] = g->prof_mass[j] > 0 ? g->prof_mom[j] / g->prof_mass[j] : 0.0;
     double A = NAN, C = NAN, B = NAN, eta_p = NAN;
     int curved = sc->body_force != 0;
     if (sc->walls_enabled && stats_fit_profile(u, ly, FIT_SKIP_ROWS, curved, &A, &C, &B) == 0 &&
         curved)
         eta_p = sc->density * sc->body_force / (2.0 * A);
 
-    obs_set1(o, OBS_TEMPERATURE, glob[R_DOF] > 0 ? glob[R_THERMAL] / glob[R_DOF] : NAN);
-    obs_set1(o, OBS_PARTICLES, glob[R_PARTICLES]);
-    obs_set(o, OBS_MOMENTUM, glob + R_MOMENTUM);
+    obs_set1(o, OBS_TEMPERATURE, g->tsum.dof > 0 ? g->tsum.thermal_energy / g->tsum.dof : NAN);
+    obs_set1(o, OBS_PARTICLES, g->particles);
+    obs_set(o, OBS_MOMENTUM, g->momentum);
     if (sc->derived.gamma_dot != 0) {
         obs_set1(o, OBS_VISCOSITY, eta);
-        obs_set1(o, OBS_MOMENTUM_MOMENT, glob[R_MOMENT]);
+        obs_set1(o, OBS_MOMENTUM_MOMENT, g->moment);
         obs_set1(o, OBS_PROFILE_SLOPE, C / sc->derived.gamma_dot);
     }
     if (sc->walls_enabled)
@@ -344,62 +427,24 @@ void sample_take(mpc_sim *s)
         obs_set1(o, OBS_PROFILE_CURVATURE, A);
     }
     if (sc->has_vesicle) {
-        sample_vesicle(s, eta, glob[R_LEAKS]);
-        sample_strip_observables(s, glob + R_STRIP);
+        sample_vesicle(s, eta, g->leaks);
+        sample_strip_observables(s, g->strip);
     }
     obs_commit(o, s->have_output ? &s->out : NULL, s->step, time);
 }
 
-/* ---- the window in checkpoints: per rank, packed ---- */
-
-enum { W_DP = 0, W_DP_TOTAL = 4, W_THERMAL = 8, W_DOF, W_EVENTS, W_STRIP,
-       W_PROFILE = W_STRIP + STRIP_PARTS };
-
-int sample_window_len(const mpc_sim *s) { return W_PROFILE + 2 * s->sc.cells_y; }
-
-void sample_window_pack(const mpc_sim *s, double *a)
-{
-    const mpc_window *w = &s->win;
-    const double head[W_STRIP] = {w->dp.bottom[0],       w->dp.bottom[1],       w->dp.top[0],
-                                w->dp.top[1],          w->dp_total.bottom[0], w->dp_total.bottom[1],
-                                w->dp_total.top[0],    w->dp_total.top[1],    w->tsum.thermal_energy,
-                                w->tsum.dof,           s->sc.has_vesicle ? (double)s->ves.events : 0};
-    memcpy(a, head, sizeof head);
-    memcpy(a + W_STRIP, w->strip, sizeof w->strip);
-    memcpy(a + W_PROFILE, w->prof_mass, (size_t)s->sc.cells_y * sizeof(double));
-    memcpy(a + W_PROFILE + s->sc.cells_y, w->prof_mom, (size_t)s->sc.cells_y * sizeof(double));
-}
-
-void sample_window_add(mpc_sim *s, const double *a)
-{
-    mpc_window *w = &s->win;
-    for (int k = 0; k < 2; k++) {
-        w->dp.bottom[k] += a[W_DP + k];
-        w->dp.top[k] += a[W_DP + 2 + k];
-        w->dp_total.bottom[k] += a[W_DP_TOTAL + k];
-        w->dp_total.top[k] += a[W_DP_TOTAL + 2 + k];
-    }
-    w->tsum.thermal_energy += a[W_THERMAL];
-    w->tsum.dof += a[W_DOF];
-    if (s->sc.has_vesicle)
-        s->ves.events += (long long)a[W_EVENTS];
-    for (int k = 0; k < STRIP_PARTS; k++)
-        w->strip[k] += a[W_STRIP + k];
-    for (int j = 0; j < s->sc.cells_y; j++) {
-        w->prof_mass[j] += a[W_PROFILE + j];
-        w->prof_mom[j] += a[W_PROFILE + s->sc.cells_y + j];
-    }
-}
+/* ---- the window in checkpoints: per rank, the rows of the table ---- */
 
 /* Section "window": each rank's window sums; section "series": rank 0's kept series and the
  * owner's spectrum window. */
 void sample_save(mpc_sim *s, mpc_ckpt *ck)
 {
-    int K = sample_window_len(s);
-    double *acc = mpc_malloc((size_t)K * sizeof *acc);
-    sample_window_pack(s, acc);
+    s->win.events = s->sc.has_vesicle ? (double)s->ves.events : 0;
+    size_t K = window_pack(s, &s->win, 1, NULL);
+    double *acc = mpc_malloc(K * sizeof *acc);
+    window_pack(s, &s->win, 1, acc);
     ckpt_section(ck, "window");
-    ckpt_put_rows(ck, "sums", CKPT_DOUBLE, (size_t)K, acc);
+    ckpt_put_rows(ck, "sums", CKPT_DOUBLE, K, acc);
     free(acc);
     double leaks = (double)s->leaks_max;
     ckpt_put_root(ck, "leaks_max", CKPT_DOUBLE, 1, &leaks);
@@ -421,15 +466,19 @@ void sample_save(mpc_sim *s, mpc_ckpt *ck)
 void sample_load(mpc_sim *s, mpc_ckpt *ck)
 {
     /* Each rank its own window; from another number of ranks all go to rank 0 (they are sums). */
-    int K = sample_window_len(s), same = ckpt_same_ranks(ck);
-    double *acc = mpc_malloc((size_t)K * sizeof *acc);
+    size_t K = window_pack(s, &s->win, 1, NULL);
+    int same = ckpt_same_ranks(ck);
+    double *acc = mpc_malloc(K * sizeof *acc);
     ckpt_section(ck, "window");
+    s->win.events = 0;
     for (int k = 0; k < ckpt_ranks(ck); k++) {
         int mine = same ? k == s->rank : s->rank == 0;
-        ckpt_get_row(ck, "sums", CKPT_DOUBLE, k, (size_t)K, mine ? acc : NULL);
+        ckpt_get_row(ck, "sums", CKPT_DOUBLE, k, K, mine ? acc : NULL);
         if (mine)
-            sample_window_add(s, acc);
+            window_unpack(s, &s->win, 1, 1, acc);
     }
+    if (s->sc.has_vesicle)
+        s->ves.events += (long long)s->win.events;
     free(acc);
     double leaks;
     ckpt_get_root(ck, "leaks_max", CKPT_DOUBLE, 1, &leaks);

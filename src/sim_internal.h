@@ -14,15 +14,16 @@
 #include "stressstrip.h"
 #include "vesicle.h"
 
-/* Per-rank sums of a sample window, reduced to rank 0 at each sample (sample.c). */
+/* Per-rank sums of a sample window, reduced to rank 0 at each sample. Each field is a row of the
+ * window table in sample.c, which says how it is reduced and checkpointed. */
 typedef struct {
     mpc_wall_momentum dp;       /* wall momentum of this window */
     mpc_wall_momentum dp_total; /* ... of the windows already sampled, for the momentum balance */
     mpc_temperature_sums tsum;
-    double *prof_mass, *prof_mom; /* per cell row */
+    double particles, momentum[2], leaks, moment; /* taken at the sample */
+    double events;                /* the scattering events, in checkpoints (mpc_vesicle counts them) */
     double strip[STRIP_PARTS];    /* vesicle scenes: the stress strip's parts (stressstrip.h) */
-    double *reduce;               /* send and receive buffers of the reduction */
-    int reduce_len;
+    double *prof_mass, *prof_mom; /* per cell row */
 } mpc_window;
 
 /* The owner's window of the shape spectrum (vesicle scenes). */
@@ -65,7 +66,9 @@ struct mpc_sim {
     long long n_start;
     double p_start[2], total_mass;
 
-    mpc_window win;
+    mpc_window win;     /* this rank's sums */
+    mpc_window win_sum; /* rank 0: their sums over the ranks at the last sample */
+    double *reduce;     /* send and receive buffers of that reduction */
     mpc_observables obs;
     long long leaks_max;
     /* End-of-run means every rank can read (sim_profile, sim_mode_spectrum). */
@@ -106,9 +109,6 @@ void sample_place_strip(mpc_sim *s); /* the stress strip around the beads as the
 void sample_every_step(mpc_sim *s);  /* the stresslet on the owner, the stress strip's parts */
 void sample_accumulate(mpc_sim *s); /* every profile_every steps */
 void sample_take(mpc_sim *s);       /* collective, every sample_every steps */
-int sample_window_len(const mpc_sim *s);
-void sample_window_pack(const mpc_sim *s, double *a);
-void sample_window_add(mpc_sim *s, const double *a);
 void sample_save(mpc_sim *s, mpc_ckpt *ck);
 void sample_load(mpc_sim *s, mpc_ckpt *ck);
 void sample_summarize(mpc_sim *s, mpc_results *res, double seconds); /* collective */
