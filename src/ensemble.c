@@ -375,14 +375,11 @@ static int run_point(const mpc_comm *m, const char *dir, const char *pdir, int m
                  res.momentum_residual, pd);
     row[R_STEPS] = (double)res.step;
     row[R_SECONDS] = res.seconds;
-    const double means[NMEANS][2] = {{res.eta_intrinsic_strip, res.eta_intrinsic_strip_err},
-                                     {res.eta_intrinsic, res.eta_intrinsic_err},
-                                     {res.theta, res.theta_err},
-                                     {res.asphericity, res.asphericity_err},
-                                     {res.eta, res.eta_err}};
+    const mpc_obs_id means[NMEANS] = {OBS_ETA_INTRINSIC_STRIP, OBS_ETA_INTRINSIC, OBS_INCLINATION,
+                                      OBS_ASPHERICITY, OBS_VISCOSITY};
     for (int k = 0; k < NMEANS; k++) {
-        row[R_MEANS + 2 * k] = means[k][0];
-        row[R_MEANS + 2 * k + 1] = means[k][1];
+        row[R_MEANS + 2 * k] = results_mean(&res, means[k], 0);
+        row[R_MEANS + 2 * k + 1] = results_error(&res, means[k], 0);
     }
 back:
     if (moved && chdir(cwd))

@@ -12,8 +12,9 @@
 typedef enum { W_SCALAR, W_PAIR, W_ROWS, W_MODES_AB, W_MODES, W_BEADS, W_STRIP } width_kind;
 /* When a scene needs an observable. */
 typedef enum { WHEN_ALWAYS, WHEN_SHEAR, WHEN_WALLS, WHEN_BODY_FORCE, WHEN_VESICLE } when_kind;
-/* How the summary reads it: not at all, mean +- error, also the spread, the largest |value|. */
-typedef enum { SUM_NONE, SUM_MEAN, SUM_MEAN_SD, SUM_MAX } summary_kind;
+/* How the summary reads it: not at all, mean +- error, also the spread, the largest |value|; then,
+ * after those lines, a viscosity against the formula, an eta_I estimator, the parts of one. */
+typedef enum { SUM_NONE, SUM_MEAN, SUM_MEAN_SD, SUM_MAX, SUM_FORMULA, SUM_ETA_I, SUM_PARTS } summary_kind;
 
 typedef struct {
     const char *name;
@@ -29,17 +30,24 @@ typedef struct {
     int integer;         /* written as int64 */
     int balanced;        /* a wall-stress mean: its error is that of the window values less the
                             change of the momentum moment over each window (obs_init) */
+    const char *note;    /* a line the summary prints under the entry's, or NULL */
 } obs_spec;
 
 static const char SUM_WINDOW[] = "sum over ranks of the window";
 static const char OWNER[] = "vesicle owner";
 static const char DERIVED[] = "from the reduced window";
+static const char FROM_MEANS[] = "from the means (summary only)";
 
 static const obs_spec OBS[OBS_COUNT] = {
-    [OBS_VISCOSITY] = {"viscosity", W_SCALAR, WHEN_SHEAR, 1, 1, SUM_NONE, -1, NULL, "m_out tau-1",
-                       "stream, collide", SUM_WINDOW,
-                       "eta = mean wall stress sigma_xy of the window / (2 v_wall / L_y)", NULL, 0,
-                       1},
+    [OBS_VISCOSITY] = {"viscosity", W_SCALAR, WHEN_SHEAR, 1, 1, SUM_FORMULA, -1,
+                       "viscosity (wall stress)  eta", "m_out tau-1", "stream, collide",
+                       SUM_WINDOW, "eta = mean wall stress sigma_xy of the window / (2 v_wall / L_y)",
+                       NULL, 0, 1},
+    [OBS_VISCOSITY_BULK] = {"viscosity_bulk", W_SCALAR, WHEN_SHEAR, 0, 0, SUM_FORMULA, -1,
+                            "viscosity (wall stress / bulk slope) eta", "m_out tau-1",
+                            "stream, collide, observe", FROM_MEANS,
+                            "<eta> / <profile slope ratio>: the wall stress over the fitted bulk "
+                            "shear rate, free of the wall slip"},
     [OBS_WALL_STRESS] = {"wall_stress", W_PAIR, WHEN_WALLS, 1, 1, SUM_MEAN, -1,
                          "wall stress sigma_xy (bottom, top)", "m_out tau-2",
                          "stream, collide", SUM_WINDOW,
@@ -62,18 +70,19 @@ static const obs_spec OBS[OBS_COUNT] = {
                               "a tau-1", "observe", SUM_WINDOW,
                               "mass-weighted u_x per cell row, window mean",
                               "cell rows j = 0 .. L_y - 1, at y = j + 1/2", 0},
-    [OBS_POISEUILLE_VISCOSITY] = {"poiseuille_viscosity", W_SCALAR, WHEN_BODY_FORCE, 1, 0, SUM_NONE,
-                                  -1, NULL, "m_out tau-1", "observe", DERIVED,
+    [OBS_POISEUILLE_VISCOSITY] = {"poiseuille_viscosity", W_SCALAR, WHEN_BODY_FORCE, 1, 0,
+                                  SUM_FORMULA, -1, "viscosity (Poiseuille fit) eta", "m_out tau-1",
+                                  "observe", DERIVED,
                                   "rho g / (2 A) from the parabola u = A y (L_y - y) + ... fitted "
-                                  "to the window's profile"},
+                                  "to the window's profile (the summary's: rho g / (2 <A>))"},
     [OBS_PROFILE_SLOPE] = {"profile_slope_ratio", W_SCALAR, WHEN_SHEAR, 0, 1, SUM_MEAN, -1,
                            "profile slope / (2 v_wall/L_y)", "", "observe", DERIVED,
                            "bulk slope of the fitted profile over the nominal shear rate"},
     [OBS_PROFILE_CURVATURE] = {"profile_curvature", W_SCALAR, WHEN_BODY_FORCE, 0, 1, SUM_NONE, -1,
                                NULL, "a-1 tau-1", "observe", DERIVED,
                                "A of the fitted parabola (the Poiseuille viscosity is rho g / 2<A>)"},
-    [OBS_ETA_INTRINSIC] = {"eta_intrinsic", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_NONE, -1, NULL, "",
-                           "stream, collide", DERIVED,
+    [OBS_ETA_INTRINSIC] = {"eta_intrinsic", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_ETA_I, -1,
+                           "<eta_I> (wall stress)", "", "stream, collide", DERIVED,
                            "(eta - eta_out) / (eta_out phi) from the window's wall-stress eta",
                            NULL, 0, 1},
     [OBS_STRESSLET] = {"stresslet", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_MEAN, -1,
@@ -81,19 +90,26 @@ static const obs_spec OBS[OBS_COUNT] = {
                        "the membrane's extra shear stress S_xy (docs/stresslet.md), window mean of "
                        "every step"},
     [OBS_ETA_INTRINSIC_STRESSLET] = {"eta_intrinsic_stresslet", W_SCALAR, WHEN_VESICLE, 1, 1,
-                                     SUM_NONE, -1, NULL, "", "observe (every step)", OWNER,
-                                     "S_xy / (eta_out gamma_dot S0), window mean"},
-    [OBS_STRIP_STRESS] = {"strip_stress", W_STRIP, WHEN_VESICLE, 1, 1, SUM_NONE, -1, NULL,
-                          "m_out a+2 tau-2", "stream, couple, collide, observe", SUM_WINDOW,
+                                     SUM_ETA_I, -1, "<eta_I> (stresslet)", "",
+                                     "observe (every step)", OWNER,
+                                     "S_xy / (eta_out gamma_dot S0), window mean", NULL, 0, 0,
+                                     "the membrane's part only: it leaves out the layer where the "
+                                     "solvent meets it"},
+    [OBS_STRIP_STRESS] = {"strip_stress", W_STRIP, WHEN_VESICLE, 1, 1, SUM_PARTS, -1,
+                          "its parts /(eta_out gamma_dot S0):", "m_out a+2 tau-2",
+                          "stream, couple, collide, observe", SUM_WINDOW,
                           "the parts of the vesicle's extra stress Delta S_xy from the Irving-Kirkwood "
                           "stress of a strip of the channel around it (docs/stresslet.md), window "
                           "means; their sum is Delta S_xy",
                           "kinetic, broken flights, collision one species, collision both species, "
                           "events, membrane, viscous", 0},
-    [OBS_ETA_INTRINSIC_STRIP] = {"eta_intrinsic_strip", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_NONE, -1,
-                                 NULL, "", "stream, couple, collide, observe", DERIVED,
+    [OBS_ETA_INTRINSIC_STRIP] = {"eta_intrinsic_strip", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_ETA_I,
+                                 -1, "<eta_I> (strip)", "", "stream, couple, collide, observe",
+                                 DERIVED,
                                  "Delta S_xy / (eta_out gamma_dot S0) from the strip's stress, window "
-                                 "mean: the eta_I to read"},
+                                 "mean: the eta_I to read", NULL, 0, 0,
+                                 "the Irving-Kirkwood stress of a strip around the vesicle: "
+                                 "complete, read this one; docs/stresslet.md"},
     [OBS_INCLINATION] = {"inclination", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_MEAN_SD, -1,
                          "<Theta> [rad]", "rad", "observe", OWNER,
                          "angle of the gyration tensor's main axis to the flow"},
@@ -186,7 +202,7 @@ void obs_init(mpc_observables *o, const mpc_scene *sc, int nmodes)
         o->value[id] = mpc_calloc((size_t)w, sizeof(double));
         o->stat[id] = mpc_calloc((size_t)w, sizeof(mpc_obs_stat));
         for (int k = 0; k < w; k++)
-            o->stat[id][k] = (mpc_obs_stat){NAN, NAN, NAN, NAN, NAN, NAN, 1};
+            o->stat[id][k] = OBS_STAT_NONE;
         if (OBS[id].kept)
             o->series[id] = mpc_calloc((size_t)w, sizeof(mpc_series));
     }
@@ -288,7 +304,8 @@ static mpc_obs_stat series_stat(const mpc_observables *o, mpc_obs_id id, int com
 {
     const mpc_series *v = &o->series[id][comp];
     size_t k = obs_discarded(o, v->n), n = v->n - k;
-    mpc_obs_stat st = {NAN, NAN, NAN, 0, NAN, NAN, 1};
+    mpc_obs_stat st = OBS_STAT_NONE;
+    st.max_abs = 0;
     if (!n)
         return st;
     const double *x = v->v + k;
@@ -318,8 +335,14 @@ void obs_summarize(mpc_observables *o)
 mpc_obs_stat obs_stat(const mpc_observables *o, mpc_obs_id id, int k)
 {
     if (!o->active[id] || k >= o->width[id])
-        return (mpc_obs_stat){NAN, NAN, NAN, NAN, NAN, NAN, 1};
+        return OBS_STAT_NONE;
     return o->stat[id][k];
+}
+
+void obs_set_stat(mpc_observables *o, mpc_obs_id id, int k, mpc_obs_stat st)
+{
+    if (o->active[id] && k < o->width[id])
+        o->stat[id][k] = st;
 }
 
 size_t obs_samples(const mpc_observables *o, mpc_obs_id id)
@@ -354,41 +377,115 @@ void obs_error_text(const mpc_obs_stat *st, const mpc_obs_cost *cost, double fac
     snprintf(buf, len, "%s; tau_int %.3g samples, %.0f independent", c, st->tau, st->independent);
 }
 
+/* A plain mean (or several components) with its error and cost. */
+static void print_mean_line(const mpc_observables *o, int id, FILE *out, const mpc_obs_cost *cost)
+{
+    const obs_spec *s = &OBS[id];
+    fprintf(out, "  %s", s->label);
+    for (int k = 0; k < o->width[id]; k++) {
+        if (s->component >= 0 && k != s->component)
+            continue;
+        const mpc_obs_stat *st = &o->stat[id][k];
+        const char *sep = k > 0 && s->component < 0 ? "," : "";
+        if (s->summary == SUM_MAX)
+            fprintf(out, "%s %+.3e (max |.| %.3e)", sep, st->mean, st->max_abs);
+        else if (st->too_short)
+            fprintf(out, "%s %s%.6g (too short a run for an error bar)", sep,
+                    k == 0 || s->component >= 0 ? "= " : "", st->mean);
+        else
+            fprintf(out, "%s %s%.6g +- %.2g", sep, k == 0 || s->component >= 0 ? "= " : "",
+                    st->mean, st->err);
+    }
+    if (s->summary != SUM_MAX) {
+        /* one mean: its own half error; several: "half the errors" */
+        int k0 = s->component >= 0 ? s->component : 0;
+        int one = s->component >= 0 || o->width[id] == 1;
+        char c[400];
+        if (one)
+            obs_error_text(&o->stat[id][k0], cost, 4, c, sizeof c);
+        else
+            obs_cost_text(cost, NAN, 4, c, sizeof c);
+        fprintf(out, " %s", c);
+        if (s->summary == SUM_MEAN_SD)
+            fprintf(out, "; spread %.4g", o->stat[id][k0].sd);
+    }
+    fprintf(out, "\n");
+}
+
+/* A viscosity against the formula. */
+static void print_formula_line(const mpc_observables *o, int id, FILE *out, const mpc_obs_cost *cost)
+{
+    const mpc_obs_stat *st = &o->stat[id][0];
+    double f = o->sc->derived.eta_formula;
+    char c[240];
+    obs_cost_text(cost, st->err, 4, c, sizeof c);
+    fprintf(out, "  %s = %.5g +- %.2g %s; formula %.5g, deviation %+.2f%% (+- %.2f%%)\n",
+            OBS[id].label, st->mean, st->err, c, f, 100 * (st->mean / f - 1), 100 * st->err / f);
+}
+
+/* An eta_I estimator: its error holds the run's own (its statistics) and eta_out's part, which a
+ * longer run does not shrink; half of it needs err^2 / ((whole/2)^2 - ref^2) times the run. */
+static void print_eta_i_line(const mpc_observables *o, int id, FILE *out, const mpc_obs_cost *c)
+{
+    const mpc_obs_stat *st = &o->stat[id][0];
+    const char *label = OBS[id].label;
+    char cost[400];
+    if (o->sc->derived.gamma_dot == 0) {
+        fprintf(out, "  %s: not defined without shear (it divides by the shear rate)\n", label);
+        return;
+    }
+    double whole = hypot(st->err, st->ref), room = whole * whole / 4 - st->ref * st->ref;
+    if (st->too_short) {
+        obs_error_text(st, c, 4, cost, sizeof cost);
+        fprintf(out, "  %s = %.4g (too short a run for an error bar) %s\n", label, st->mean, cost);
+    } else {
+        if (room > 0)
+            obs_error_text(st, c, st->err * st->err / room, cost, sizeof cost);
+        else
+            snprintf(cost, sizeof cost, "after %.4g %s; +- %.2g needs a better eta_out first (its "
+                     "error alone gives +- %.2g: mpcves reference --target-error)", c->time,
+                     c->unit, whole / 2, st->ref);
+        fprintf(out, "  %s = %.4g +- %.2g %s\n", label, st->mean, whole, cost);
+    }
+    if (OBS[id].note)
+        fprintf(out, "    (%s)\n", OBS[id].note);
+}
+
+/* The components of a sum in units of eta_out gamma_dot S0, named by the entry's columns. */
+static void print_parts_line(const mpc_observables *o, int id, FILE *out)
+{
+    const mpc_derived *d = &o->sc->derived;
+    double unit = d->eta_out * d->gamma_dot * d->s0;
+    if (unit == 0)
+        return;
+    const char *name = OBS[id].columns;
+    fprintf(out, "    %s", OBS[id].label);
+    for (int k = 0; k < o->width[id]; k++) {
+        size_t len = strcspn(name, ",");
+        const mpc_obs_stat *st = &o->stat[id][k];
+        fprintf(out, "%s %.*s %.4g +- %.2g", k ? "," : "", (int)len, name, st->mean / unit,
+                st->err / unit);
+        name += len + (name[len] ? 2 : 0);
+    }
+    fprintf(out, "\n");
+}
+
 void obs_print_summary(const mpc_observables *o, FILE *out, const mpc_obs_cost *cost)
 {
     for (int id = 0; id < OBS_COUNT; id++) {
-        const obs_spec *s = &OBS[id];
-        if (!o->series[id] || s->summary == SUM_NONE)
+        summary_kind k = OBS[id].summary;
+        if (o->series[id] && (k == SUM_MEAN || k == SUM_MEAN_SD || k == SUM_MAX))
+            print_mean_line(o, id, out, cost);
+    }
+    for (int id = 0; id < OBS_COUNT; id++) {
+        if (!o->active[id])
             continue;
-        fprintf(out, "  %s", s->label);
-        for (int k = 0; k < o->width[id]; k++) {
-            if (s->component >= 0 && k != s->component)
-                continue;
-            const mpc_obs_stat *st = &o->stat[id][k];
-            const char *sep = k > 0 && s->component < 0 ? "," : "";
-            if (s->summary == SUM_MAX)
-                fprintf(out, "%s %+.3e (max |.| %.3e)", sep, st->mean, st->max_abs);
-            else if (st->too_short)
-                fprintf(out, "%s %s%.6g (too short a run for an error bar)", sep,
-                        k == 0 || s->component >= 0 ? "= " : "", st->mean);
-            else
-                fprintf(out, "%s %s%.6g +- %.2g", sep, k == 0 || s->component >= 0 ? "= " : "",
-                        st->mean, st->err);
+        switch (OBS[id].summary) {
+        case SUM_FORMULA: print_formula_line(o, id, out, cost); break;
+        case SUM_ETA_I: print_eta_i_line(o, id, out, cost); break;
+        case SUM_PARTS: print_parts_line(o, id, out); break;
+        default: break;
         }
-        if (s->summary != SUM_MAX) {
-            /* one mean: its own half error; several: "half the errors" */
-            int k0 = s->component >= 0 ? s->component : 0;
-            int one = s->component >= 0 || o->width[id] == 1;
-            char c[400];
-            if (one)
-                obs_error_text(&o->stat[id][k0], cost, 4, c, sizeof c);
-            else
-                obs_cost_text(cost, NAN, 4, c, sizeof c);
-            fprintf(out, " %s", c);
-            if (s->summary == SUM_MEAN_SD)
-                fprintf(out, "; spread %.4g", o->stat[id][k0].sd);
-        }
-        fprintf(out, "\n");
     }
 }
 

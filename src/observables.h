@@ -23,6 +23,7 @@
 
 typedef enum {
     OBS_VISCOSITY,
+    OBS_VISCOSITY_BULK,
     OBS_WALL_STRESS,
     OBS_TEMPERATURE,
     OBS_PARTICLES,
@@ -32,11 +33,11 @@ typedef enum {
     OBS_POISEUILLE_VISCOSITY,
     OBS_PROFILE_SLOPE,
     OBS_PROFILE_CURVATURE,
+    OBS_ETA_INTRINSIC_STRIP,
+    OBS_STRIP_STRESS,
     OBS_ETA_INTRINSIC,
     OBS_STRESSLET,
     OBS_ETA_INTRINSIC_STRESSLET,
-    OBS_STRIP_STRESS,
-    OBS_ETA_INTRINSIC_STRIP,
     OBS_INCLINATION,
     OBS_GYRATION,
     OBS_ASPHERICITY,
@@ -55,12 +56,17 @@ typedef enum {
     OBS_COUNT
 } mpc_obs_id;
 
-/* Per observable and component, over the kept samples. */
+/* Per observable and component, over the kept samples (or, for a derived entry, from the
+ * statistics of the ones it is derived from). */
 typedef struct {
     double mean, err, sd, max_abs;
     double tau, independent; /* integrated autocorrelation time (samples), n / (2 tau) */
     int too_short;           /* the error bar is not to be trusted (stats.h) */
+    double ref;              /* the error the reference eta_out adds (a longer run does not shrink
+                                it): the whole error is hypot(err, ref) */
 } mpc_obs_stat;
+
+#define OBS_STAT_NONE ((mpc_obs_stat){NAN, NAN, NAN, NAN, NAN, NAN, 1, 0})
 
 /* A target of run.target_error: the block error of component k of observable id. */
 typedef struct {
@@ -102,6 +108,10 @@ void obs_set1(mpc_observables *o, mpc_obs_id id, double value);
 /* Rank 0: writes this sample (out may be NULL) and pushes the kept values. */
 void obs_commit(mpc_observables *o, mpc_h5md *out, long step, double time);
 
+/* Rank 0, after obs_summarize: sets the statistics of component k of a derived entry (or the
+ * reference part of a kept one's). */
+void obs_set_stat(mpc_observables *o, mpc_obs_id id, int k, mpc_obs_stat st);
+
 /* Samples the summary leaves out of a series of n samples. */
 size_t obs_discarded(const mpc_observables *o, size_t n);
 /* Rank 0: statistics of every kept observable (the caller broadcasts them with obs_stat_bytes). */
@@ -126,8 +136,9 @@ void obs_cost_text(const mpc_obs_cost *cost, double err, double factor, char *bu
  * for an error bar, that instead (stats.h). */
 void obs_error_text(const mpc_obs_stat *st, const mpc_obs_cost *cost, double factor, char *buf,
                     size_t len);
-/* Rank 0: one line per kept observable that has a summary label, each mean with its block error
- * and what half of it would cost. */
+/* Rank 0: the summary, a line per observable that has a summary label: first the plain means,
+ * each with its error and what half of it would cost, then the viscosities against the formula
+ * and the eta_I estimators (the one to read first, each with its note). */
 void obs_print_summary(const mpc_observables *o, FILE *out, const mpc_obs_cost *cost);
 
 /* The kept series, for the checkpoints: returns the number of (observable, component) series and,

@@ -369,7 +369,8 @@ int reference_command(const mpc_comm *comm, int argc, char **argv, reference_rea
         }
         r.seconds += res.seconds;
         r.legs = leg;
-        double rel = res.eta_err / res.eta;
+        double eta = results_mean(&res, OBS_VISCOSITY, 0), eta_err = results_error(&res, OBS_VISCOSITY, 0);
+        double rel = eta_err / eta;
         int done = rel <= target, capped = !done && total >= cap;
         long next = total;
         if (!done && !capped) {
@@ -378,8 +379,8 @@ int reference_command(const mpc_comm *comm, int argc, char **argv, reference_rea
                 next = cap;
         }
         if (comm->rank == 0 && !quiet) {
-            printf("  leg %d: %ld steps, eta = %.6g +- %.3g (%.3g %%), %.0f s", leg, total, res.eta,
-                   res.eta_err, 100 * rel, res.seconds);
+            printf("  leg %d: %ld steps, eta = %.6g +- %.3g (%.3g %%), %.0f s", leg, total, eta,
+                   eta_err, 100 * rel, res.seconds);
             if (next > total) {
                 double per_step = res.seconds * sc.density * sc.cells_x * ly / res.updates;
                 printf("; extending to %ld steps (about %.0f s more)", next, per_step * (next - total));
@@ -395,8 +396,8 @@ int reference_command(const mpc_comm *comm, int argc, char **argv, reference_rea
             break;
         total = next;
     }
-    r.eta = res.eta;
-    r.err = res.eta_err;
+    r.eta = results_mean(&res, OBS_VISCOSITY, 0);
+    r.err = results_error(&res, OBS_VISCOSITY, 0);
     r.steps = total;
     r.time = total * sc.dt;
     int reached = r.err / r.eta <= target;

@@ -96,84 +96,13 @@ static mpc_obs_cost run_cost(const mpc_sim *s, const mpc_results *r)
     return c;
 }
 
-/* One eta_I estimator: err holds the run's own error (run, its statistics) and eta_out's part,
- * which a longer run does not shrink; half of err needs run_err^2 / ((err/2)^2 - ref^2) times the
- * run. */
-static void eta_intrinsic_line(const char *label, double mean, double err, const mpc_obs_stat *run,
-                               const mpc_obs_cost *c)
-{
-    double run_err = run->err, ref2 = fmax(0, err * err - run_err * run_err);
-    double room = err * err / 4 - ref2;
-    char cost[400];
-    if (run->too_short) {
-        obs_error_text(run, c, 4, cost, sizeof cost);
-        printf("  <eta_I> (%s) = %.4g (too short a run for an error bar) %s\n", label, mean, cost);
-        return;
-    }
-    if (room > 0)
-        obs_error_text(run, c, run_err * run_err / room, cost, sizeof cost);
-    else
-        snprintf(cost, sizeof cost, "after %.4g %s; +- %.2g needs a better eta_out first (its error "
-                 "alone gives +- %.2g: mpcves reference --target-error)", c->time, c->unit, err / 2,
-                 sqrt(ref2));
-    printf("  <eta_I> (%s) = %.4g +- %.2g %s\n", label, mean, err, cost);
-}
-
-/* The stress strip's parts in units of eta_out gamma_dot S0 (their sum is its eta_I). */
-static void strip_parts_line(const mpc_sim *s)
-{
-    static const char *const name[STRIP_PARTS] = {"kinetic", "broken flights", "collision (one species)",
-                                                 "collision (both)", "events", "membrane", "viscous"};
-    const mpc_scene *sc = &s->sc;
-    double unit = sc->derived.eta_out * sc->derived.gamma_dot * sc->derived.s0;
-    printf("    its parts /(eta_out gamma_dot S0):");
-    for (int k = 0; k < STRIP_PARTS; k++) {
-        mpc_obs_stat st = obs_stat(&s->obs, OBS_STRIP_STRESS, k);
-        printf("%s %s %.4g +- %.2g", k ? "," : "", name[k], st.mean / unit, st.err / unit);
-    }
-    printf("\n");
-}
-
 void report_summary(const mpc_sim *s, const mpc_results *r)
 {
     const mpc_scene *sc = &s->sc;
     mpc_obs_cost cost = run_cost(s, r);
-    char c[240];
     printf("summary over %d samples (after discarding the first %.0f%% of the run; costs at this "
            "run's rate):\n", r->samples, 100 * sc->discard);
     obs_print_summary(&s->obs, stdout, &cost);
-    if (sc->derived.gamma_dot != 0) {
-        obs_cost_text(&cost, r->eta_err, 4, c, sizeof c);
-        printf("  viscosity (wall stress)  eta = %.5g +- %.2g %s; formula %.5g, deviation %+.2f%% "
-               "(+- %.2f%%)\n",
-               r->eta, r->eta_err, c, sc->derived.eta_formula, 100 * (r->eta / sc->derived.eta_formula - 1),
-               100 * r->eta_err / sc->derived.eta_formula);
-        obs_cost_text(&cost, r->eta_bulk_err, 4, c, sizeof c);
-        printf("  viscosity (wall stress / bulk slope) eta = %.5g +- %.2g %s; deviation %+.2f%%; "
-               "wall slip %.2f%%\n",
-               r->eta_bulk, r->eta_bulk_err, c, 100 * (r->eta_bulk / sc->derived.eta_formula - 1),
-               100 * (1 - r->slope_ratio));
-    }
-    if (sc->body_force != 0) {
-        obs_cost_text(&cost, r->eta_poiseuille_err, 4, c, sizeof c);
-        printf("  viscosity (Poiseuille fit) eta = %.5g +- %.2g %s; formula %.5g, deviation %+.2f%%\n",
-               r->eta_poiseuille, r->eta_poiseuille_err, c, sc->derived.eta_formula,
-               100 * (r->eta_poiseuille / sc->derived.eta_formula - 1));
-    }
-    if (sc->has_vesicle && sc->derived.gamma_dot == 0)
-        printf("  <eta_I>: not defined without shear (both estimators divide by the shear rate)\n");
-    if (sc->has_vesicle && sc->derived.gamma_dot != 0) {
-        mpc_obs_stat st = obs_stat(&s->obs, OBS_ETA_INTRINSIC_STRIP, 0);
-        eta_intrinsic_line("strip", r->eta_intrinsic_strip, r->eta_intrinsic_strip_err, &st, &cost);
-        printf("    (the Irving-Kirkwood stress of a strip around the vesicle: complete, read this "
-               "one; docs/stresslet.md)\n");
-        strip_parts_line(s);
-        st = obs_stat(&s->obs, OBS_ETA_INTRINSIC, 0);
-        eta_intrinsic_line("wall stress", r->eta_intrinsic, r->eta_intrinsic_err, &st, &cost);
-        st = obs_stat(&s->obs, OBS_ETA_INTRINSIC_STRESSLET, 0);
-        eta_intrinsic_line("stresslet", r->eta_intrinsic_s, r->eta_intrinsic_s_err, &st, &cost);
-        printf("    (the membrane's part only: it leaves out the layer where the solvent meets it)\n");
-    }
     if (sc->has_vesicle) {
         printf("  vesicle: eta_out %.5g from the %s; bond variance kT/k_s = %.3g; %lld scattering "
                "events", sc->derived.eta_out, eta_out_source(sc),

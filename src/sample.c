@@ -521,65 +521,48 @@ void sample_load(mpc_sim *s, mpc_ckpt *ck)
 
 /* ---- end of run ---- */
 
-static void fill_results(const mpc_sim *s, mpc_results *res)
+/* Rank 0, after obs_summarize: the entries derived from other means, and the part of each eta_I's
+ * error that the reference eta_out adds. */
+static void derived_stats(mpc_sim *s)
 {
     const mpc_scene *sc = &s->sc;
-    const mpc_observables *o = &s->obs;
-    mpc_obs_stat st;
-#define MEAN_ERR(id, k, m, e) (st = obs_stat(o, id, k), res->m = st.mean, res->e = st.err)
-    MEAN_ERR(OBS_VISCOSITY, 0, eta, eta_err);
-    MEAN_ERR(OBS_WALL_STRESS, 0, stress[0], stress_err[0]);
-    MEAN_ERR(OBS_WALL_STRESS, 1, stress[1], stress_err[1]);
-    MEAN_ERR(OBS_PROFILE_SLOPE, 0, slope_ratio, slope_ratio_err);
-    MEAN_ERR(OBS_TEMPERATURE, 0, temperature, temperature_err);
-    /* Poiseuille eta = rho g / (2 <A>): from the mean curvature, not a mean of noisy ratios */
-    st = obs_stat(o, OBS_PROFILE_CURVATURE, 0);
-    res->eta_poiseuille = sc->density * sc->body_force / (2.0 * st.mean);
-    res->eta_poiseuille_err = fabs(res->eta_poiseuille) * st.err / fabs(st.mean);
+    mpc_observables *o = &s->obs;
+    mpc_obs_stat eta = obs_stat(o, OBS_VISCOSITY, 0), st;
     if (o->series[OBS_PROFILE_SLOPE] && o->series[OBS_PROFILE_SLOPE][0].n) {
         /* eta_bulk = <sigma> / <slope>: a ratio of means, not a mean of noisy ratios */
-        double q = res->eta / res->slope_ratio;
-        res->eta_bulk = q;
-        res->eta_bulk_err = fabs(q) * hypot(res->eta_err / res->eta,
-                                            res->slope_ratio_err / res->slope_ratio);
-    } else {
-        res->eta_bulk = res->eta_bulk_err = NAN;
+        mpc_obs_stat slope = obs_stat(o, OBS_PROFILE_SLOPE, 0);
+        st = OBS_STAT_NONE;
+        st.mean = eta.mean / slope.mean;
+        st.err = fabs(st.mean) * hypot(eta.err / eta.mean, slope.err / slope.mean);
+        obs_set_stat(o, OBS_VISCOSITY_BULK, 0, st);
     }
-    res->samples = (int)obs_samples(o, OBS_TEMPERATURE);
+    if (sc->body_force != 0) {
+        /* Poiseuille eta = rho g / (2 <A>): from the mean curvature, not a mean of noisy ratios */
+        mpc_obs_stat A = obs_stat(o, OBS_PROFILE_CURVATURE, 0);
+        st = OBS_STAT_NONE;
+        st.mean = sc->density * sc->body_force / (2.0 * A.mean);
+        st.err = fabs(st.mean) * A.err / fabs(A.mean);
+        obs_set_stat(o, OBS_POISEUILLE_VISCOSITY, 0, st);
+    }
     if (!sc->has_vesicle)
         return;
-    MEAN_ERR(OBS_ETA_INTRINSIC, 0, eta_intrinsic, eta_intrinsic_err);
-    /* the reference viscosity's own error: d eta_I / d eta_out = -eta / (eta_out^2 phi) */
-    double deriv = res->eta / (sc->derived.eta_out * sc->derived.eta_out * sc->derived.phi);
-    res->eta_intrinsic_err = hypot(res->eta_intrinsic_err, deriv * sc->eta_out_error);
-    MEAN_ERR(OBS_STRESSLET, 0, stresslet, stresslet_err);
-    /* eta_out enters the stresslet's eta_I only as a factor: its relative error carries over */
-    MEAN_ERR(OBS_ETA_INTRINSIC_STRESSLET, 0, eta_intrinsic_s, eta_intrinsic_s_err);
-    res->eta_intrinsic_s_err = hypot(res->eta_intrinsic_s_err,
-                                     res->eta_intrinsic_s * sc->eta_out_error / sc->derived.eta_out);
+    const mpc_derived *d = &sc->derived;
+    /* the wall stress's: d eta_I / d eta_out = -eta / (eta_out^2 phi) */
+    st = obs_stat(o, OBS_ETA_INTRINSIC, 0);
+    st.ref = fabs(eta.mean / (d->eta_out * d->eta_out * d->phi)) * sc->eta_out_error;
+    obs_set_stat(o, OBS_ETA_INTRINSIC, 0, st);
+    /* the stresslet's: eta_out enters only as a factor, its relative error carries over */
+    st = obs_stat(o, OBS_ETA_INTRINSIC_STRESSLET, 0);
+    st.ref = fabs(st.mean) * sc->eta_out_error / d->eta_out;
+    obs_set_stat(o, OBS_ETA_INTRINSIC_STRESSLET, 0, st);
     /* the strip's eta_I = (T + eta_out Q) / (eta_out gamma_dot S0), T the parts but the viscous
      * one: d eta_I / d eta_out = -T / (eta_out^2 gamma_dot S0) */
-    MEAN_ERR(OBS_ETA_INTRINSIC_STRIP, 0, eta_intrinsic_strip, eta_intrinsic_strip_err);
     double T = 0;
     for (int k = 0; k < STRIP_PARTS; k++)
         T += k == STRIP_VISCOUS ? 0 : obs_stat(o, OBS_STRIP_STRESS, k).mean;
-    double scale = sc->derived.eta_out * sc->derived.eta_out * sc->derived.gamma_dot * sc->derived.s0;
-    res->eta_intrinsic_strip_err = hypot(res->eta_intrinsic_strip_err, T * sc->eta_out_error / scale);
-    MEAN_ERR(OBS_INCLINATION, 0, theta, theta_err);
-    res->theta_sd = obs_stat(o, OBS_INCLINATION, 0).sd;
-    MEAN_ERR(OBS_ASPHERICITY, 0, asphericity, asphericity_err);
-    MEAN_ERR(OBS_CENTER_OF_MASS, 1, ycm, ycm_err);
-    res->ycm_sd = obs_stat(o, OBS_CENTER_OF_MASS, 1).sd;
-    res->membrane_kT = obs_stat(o, OBS_MEMBRANE_TEMPERATURE, 0).mean;
-    res->bond_variance = obs_stat(o, OBS_BOND_VARIANCE, 0).mean;
-    st = obs_stat(o, OBS_AREA_ERROR, 0);
-    res->area_error = st.mean;
-    res->area_error_max = st.max_abs;
-    st = obs_stat(o, OBS_LENGTH_ERROR, 0);
-    res->length_error = st.mean;
-    res->length_error_max = st.max_abs;
-    res->leaks_max = s->leaks_max;
-#undef MEAN_ERR
+    st = obs_stat(o, OBS_ETA_INTRINSIC_STRIP, 0);
+    st.ref = fabs(T) * sc->eta_out_error / (d->eta_out * d->eta_out * d->gamma_dot * d->s0);
+    obs_set_stat(o, OBS_ETA_INTRINSIC_STRIP, 0, st);
 }
 
 void sample_summarize(mpc_sim *s, mpc_results *res, double seconds)
@@ -605,15 +588,20 @@ void sample_summarize(mpc_sim *s, mpc_results *res, double seconds)
     mpc_observables *o = &s->obs;
     if (s->rank == 0) {
         obs_summarize(o);
-        fill_results(s, res);
+        derived_stats(s);
+        res->samples = (int)obs_samples(o, OBS_TEMPERATURE);
     }
+    res->leaks_max = s->leaks_max;
     res->scatter_events = comm_sum_ll_root(&s->comm, sc->has_vesicle ? s->ves.events : 0);
     res->found_across = comm_sum_ll_root(&s->comm, sc->has_vesicle ? s->ves.counts.wrong_side : 0);
     res->sent_back = comm_sum_ll_root(&s->comm, sc->has_vesicle ? s->ves.counts.returned : 0);
     comm_bcast(&s->comm, res, sizeof *res, 0);
-    for (int id = 0; id < OBS_COUNT; id++)
-        if (o->series[id])
+    for (int id = 0; id < OBS_COUNT; id++) {
+        if (o->active[id])
             comm_bcast(&s->comm, o->stat[id], (size_t)o->width[id] * sizeof(mpc_obs_stat), 0);
+        for (int k = 0; k < 2; k++)
+            res->stat[id][k] = obs_stat(o, (mpc_obs_id)id, k);
+    }
     for (int j = 0; j < sc->cells_y; j++)
         s->profile_mean[j] = obs_stat(o, OBS_VELOCITY_PROFILE, j).mean;
     if (sc->has_vesicle) {

@@ -17,11 +17,14 @@
 #ifndef MPC_SIM_H
 #define MPC_SIM_H
 
+#include <math.h>
+
 #include "cells.h"
 #include "collide.h"
 #include "comm.h"
 #include "domain.h"
 #include "h5md.h"
+#include "observables.h"
 #include "rng.h"
 #include "scene.h"
 #include "solvent.h"
@@ -29,40 +32,36 @@
 #include "stream.h"
 #include "timers.h"
 
-/* End-of-run figures, identical on every rank. Means are over the samples after run.discard. */
+/* End of a run, identical on every rank: its self-check and timing, and the statistics of every
+ * observable of the registry (observables.h). Means are over the samples after run.discard. */
 typedef struct {
     long long particles_start, particles_end;
     double momentum_residual; /* |P_end - P_start - wall impulse - body-force impulse| / sqrt(N kT) */
-    double eta, eta_err;      /* wall stress / nominal shear rate 2 v_wall/L_y (NaN without walls
-                                 in motion) */
-    double eta_bulk, eta_bulk_err; /* wall stress / fitted bulk shear rate: free of wall slip */
-    double stress[2], stress_err[2]; /* bottom, top wall stress sigma_xy */
-    double eta_poiseuille, eta_poiseuille_err; /* from the fitted parabola (NaN without body force) */
-    double slope_ratio, slope_ratio_err;       /* fitted bulk slope / (2 v_wall / L_y) */
-    double temperature, temperature_err;
-    int samples;      /* samples entering the means */
-    /* With a vesicle (NaN otherwise): */
-    double eta_intrinsic, eta_intrinsic_err;       /* from the wall stress and eta_out */
-    double eta_intrinsic_s, eta_intrinsic_s_err;   /* from the membrane's stresslet (its part) */
-    double eta_intrinsic_strip, eta_intrinsic_strip_err; /* from the stress strip: complete, the one
-                                                      to read */
-    double stresslet, stresslet_err;               /* <S_xy> */
-    double theta, theta_err, theta_sd;   /* inclination: mean, its error, spread */
-    double asphericity, asphericity_err;
-    double ycm, ycm_err, ycm_sd;
-    double area_error, length_error;         /* <S/S0 - 1>, <L/L0 - 1> */
-    double area_error_max, length_error_max; /* max |S/S0 - 1|, |L/L0 - 1| over samples */
-    double membrane_kT, bond_variance;    /* bead kinetic temperature, <(b - r0)^2> */
-    long long leaks_max;                  /* largest leak count seen at a sample */
-    long long scatter_events;             /* in this leg of the run */
-    long long found_across, sent_back;    /* normal coupling, this leg: particles found on the wrong
-                                             side of their nearest bond, and those flown back */
+    int samples;              /* samples entering the means */
+    long long leaks_max;      /* vesicle scenes: the largest leak count seen at a sample */
+    long long scatter_events; /* ... in this leg of the run */
+    long long found_across, sent_back; /* normal coupling, this leg: particles found on the wrong
+                                          side of their nearest bond, and those flown back */
     double seconds;   /* wall-clock time of the loop */
     long step;        /* step reached */
     int stopped;      /* 1: stopped early by a signal or run.max_hours (a checkpoint was written) */
     double updates;   /* particle updates (particles x steps) */
     double stage_seconds[TIMER_COUNT]; /* per stage, mean over ranks */
+    /* components 0 and 1 of each observable (the profile and the spectrum whole: sim_profile,
+     * sim_mode_spectrum); OBS_STAT_NONE where the scene does not measure it */
+    mpc_obs_stat stat[OBS_COUNT][2];
 } mpc_results;
+
+/* The mean of component k (0 or 1) of observable id, and its whole error (the run's and, for
+ * eta_I, the reference eta_out's). */
+static inline double results_mean(const mpc_results *r, mpc_obs_id id, int k)
+{
+    return r->stat[id][k].mean;
+}
+static inline double results_error(const mpc_results *r, mpc_obs_id id, int k)
+{
+    return hypot(r->stat[id][k].err, r->stat[id][k].ref);
+}
 
 typedef struct mpc_sim mpc_sim;
 

@@ -48,6 +48,9 @@ set_tests_properties(readers PROPERTIES TIMEOUT 600 PROCESSORS 2 LABELS shell SK
 # docs/keys.md and docs/observables.md are the program's own tables (tools/gendocs rewrites them).
 add_test(NAME docs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs.sh $<TARGET_FILE:mpcves> ${PROJECT_SOURCE_DIR})
 set_tests_properties(docs PROPERTIES TIMEOUT 60 LABELS shell)
+# One results path (issue 23): every summary line is a registry entry's, none is missing.
+add_test(NAME summary_lines COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/summary_lines.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR})
+set_tests_properties(summary_lines PROPERTIES TIMEOUT 300 LABELS shell)
 
 # Hostile input (issue 13): the streaming kernel on bad particles, the corpus of bad scenes and
 # command lines through the real binary, and a time-bounded mutational fuzz of the shipped scenes

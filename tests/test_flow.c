@@ -51,12 +51,12 @@ START_TEST(couette_profile_and_wall_stresses)
     mpc_results r = couette_dt1();
     if (rank0())
         printf("couette dt=1: slope ratio %.4f +- %.4f; stress bottom %.5f +- %.5f top %.5f +- %.5f\n",
-               r.slope_ratio, r.slope_ratio_err, r.stress[0], r.stress_err[0], r.stress[1],
-               r.stress_err[1]);
-    ck_assert(r.slope_ratio_err < 0.01);
-    ck_assert_msg(fabs(r.slope_ratio - 1) < 0.03, "slope ratio %g", r.slope_ratio);
-    double diff = fabs(r.stress[0] - r.stress[1]) / (0.5 * (r.stress[0] + r.stress[1]));
-    ck_assert(hypot(r.stress_err[0], r.stress_err[1]) < 0.01 * r.stress[0]);
+               results_mean(&r, OBS_PROFILE_SLOPE, 0), results_error(&r, OBS_PROFILE_SLOPE, 0), results_mean(&r, OBS_WALL_STRESS, 0), results_error(&r, OBS_WALL_STRESS, 0), results_mean(&r, OBS_WALL_STRESS, 1),
+               results_error(&r, OBS_WALL_STRESS, 1));
+    ck_assert(results_error(&r, OBS_PROFILE_SLOPE, 0) < 0.01);
+    ck_assert_msg(fabs(results_mean(&r, OBS_PROFILE_SLOPE, 0) - 1) < 0.03, "slope ratio %g", results_mean(&r, OBS_PROFILE_SLOPE, 0));
+    double diff = fabs(results_mean(&r, OBS_WALL_STRESS, 0) - results_mean(&r, OBS_WALL_STRESS, 1)) / (0.5 * (results_mean(&r, OBS_WALL_STRESS, 0) + results_mean(&r, OBS_WALL_STRESS, 1)));
+    ck_assert(hypot(results_error(&r, OBS_WALL_STRESS, 0), results_error(&r, OBS_WALL_STRESS, 1)) < 0.01 * results_mean(&r, OBS_WALL_STRESS, 0));
     ck_assert_msg(diff < 0.03, "wall stresses differ by %.2f%%", 100 * diff);
 }
 END_TEST
@@ -73,14 +73,14 @@ static void check_viscosity(const char *dt, const char *cells_x, const char *cel
     char *over[] = {a, b, c, d, e, NULL};
     mpc_scene sc = test_scene(CHANNEL, over);
     mpc_results r = given ? *given : run(MPI_COMM_WORLD, CHANNEL, over);
-    double dev = r.eta_bulk / sc.derived.eta_formula - 1, rel = r.eta_bulk_err / sc.derived.eta_formula;
+    double dev = results_mean(&r, OBS_VISCOSITY_BULK, 0) / sc.derived.eta_formula - 1, rel = results_error(&r, OBS_VISCOSITY_BULK, 0) / sc.derived.eta_formula;
     if (rank0())
         printf("viscosity %s dt=%s: eta %.4f +- %.4f (nominal shear rate %.4f, slip %.2f%%), formula "
                "%.4f, deviation %+.2f%% +- %.2f%%\n",
-               rule, dt, r.eta_bulk, r.eta_bulk_err, r.eta, 100 * (1 - r.slope_ratio), sc.derived.eta_formula,
+               rule, dt, results_mean(&r, OBS_VISCOSITY_BULK, 0), results_error(&r, OBS_VISCOSITY_BULK, 0), results_mean(&r, OBS_VISCOSITY, 0), 100 * (1 - results_mean(&r, OBS_PROFILE_SLOPE, 0)), sc.derived.eta_formula,
                100 * dev, 100 * rel);
     ck_assert_msg(rel < 0.08 / 3, "error bar %.2f%% too large for the 8%% check", 100 * rel);
-    ck_assert_msg(fabs(dev) < 0.08, "eta %.4f deviates %.2f%% from the formula %.4f", r.eta_bulk,
+    ck_assert_msg(fabs(dev) < 0.08, "eta %.4f deviates %.2f%% from the formula %.4f", results_mean(&r, OBS_VISCOSITY_BULK, 0),
                   100 * dev, sc.derived.eta_formula);
 }
 
@@ -106,20 +106,20 @@ START_TEST(poiseuille_matches_wall_stress_viscosity)
     char *over[] = {"walls.velocity=0", "solvent.body_force=0.004", "box.cells_x=80",
                     "run.steps=40000", NULL};
     mpc_results pois = run(MPI_COMM_WORLD, CHANNEL, over);
-    double dev = pois.eta_poiseuille / couette.eta_bulk - 1;
-    double err = hypot(pois.eta_poiseuille_err / pois.eta_poiseuille,
-                       couette.eta_bulk_err / couette.eta_bulk);
+    double dev = results_mean(&pois, OBS_POISEUILLE_VISCOSITY, 0) / results_mean(&couette, OBS_VISCOSITY_BULK, 0) - 1;
+    double err = hypot(results_error(&pois, OBS_POISEUILLE_VISCOSITY, 0) / results_mean(&pois, OBS_POISEUILLE_VISCOSITY, 0),
+                       results_error(&couette, OBS_VISCOSITY_BULK, 0) / results_mean(&couette, OBS_VISCOSITY_BULK, 0));
     if (rank0())
         printf("poiseuille dt=1: eta %.4f +- %.4f vs wall stress %.4f +- %.4f: %+.2f%% +- %.2f%%\n",
-               pois.eta_poiseuille, pois.eta_poiseuille_err, couette.eta_bulk, couette.eta_bulk_err,
+               results_mean(&pois, OBS_POISEUILLE_VISCOSITY, 0), results_error(&pois, OBS_POISEUILLE_VISCOSITY, 0), results_mean(&couette, OBS_VISCOSITY_BULK, 0), results_error(&couette, OBS_VISCOSITY_BULK, 0),
                100 * dev, 100 * err);
     ck_assert(err < 0.01);
     ck_assert_msg(fabs(dev) < 0.03, "Poiseuille and wall-stress eta differ by %.2f%%", 100 * dev);
     /* Momentum balance: each resting wall carries half the body force on the channel, rho g L_y / 2. */
     double half = 10 * 0.004 * 20 / 2.0;
-    ck_assert_msg(fabs(pois.stress[0] - half) < 4 * pois.stress_err[0] + 1e-3 * half &&
-                      fabs(-pois.stress[1] - half) < 4 * pois.stress_err[1] + 1e-3 * half,
-                  "wall stresses %g, %g, expected +-%g", pois.stress[0], pois.stress[1], half);
+    ck_assert_msg(fabs(results_mean(&pois, OBS_WALL_STRESS, 0) - half) < 4 * results_error(&pois, OBS_WALL_STRESS, 0) + 1e-3 * half &&
+                      fabs(-results_mean(&pois, OBS_WALL_STRESS, 1) - half) < 4 * results_error(&pois, OBS_WALL_STRESS, 1) + 1e-3 * half,
+                  "wall stresses %g, %g, expected +-%g", results_mean(&pois, OBS_WALL_STRESS, 0), results_mean(&pois, OBS_WALL_STRESS, 1), half);
 }
 END_TEST
 
@@ -138,14 +138,14 @@ START_TEST(one_and_two_ranks_agree)
     }
     MPI_Bcast(&one, (int)sizeof one, MPI_BYTE, 0, MPI_COMM_WORLD);
     mpc_results two = run(MPI_COMM_WORLD, CHANNEL, NULL);
-    double diff = fabs(one.eta - two.eta), err = hypot(one.eta_err, two.eta_err);
+    double diff = fabs(results_mean(&one, OBS_VISCOSITY, 0) - results_mean(&two, OBS_VISCOSITY, 0)), err = hypot(results_error(&one, OBS_VISCOSITY, 0), results_error(&two, OBS_VISCOSITY, 0));
     if (rank == 0)
-        printf("1 rank: eta %.4f +- %.4f; 2 ranks: eta %.4f +- %.4f (%.1f sigma)\n", one.eta,
-               one.eta_err, two.eta, two.eta_err, diff / err);
-    ck_assert(err < 0.01 * two.eta);
+        printf("1 rank: eta %.4f +- %.4f; 2 ranks: eta %.4f +- %.4f (%.1f sigma)\n", results_mean(&one, OBS_VISCOSITY, 0),
+               results_error(&one, OBS_VISCOSITY, 0), results_mean(&two, OBS_VISCOSITY, 0), results_error(&two, OBS_VISCOSITY, 0), diff / err);
+    ck_assert(err < 0.01 * results_mean(&two, OBS_VISCOSITY, 0));
     ck_assert_msg(diff < 3 * err, "1 and 2 ranks differ by %.1f sigma", diff / err);
-    ck_assert(fabs(one.temperature - two.temperature) <
-              3 * hypot(one.temperature_err, two.temperature_err) + 1e-4);
+    ck_assert(fabs(results_mean(&one, OBS_TEMPERATURE, 0) - results_mean(&two, OBS_TEMPERATURE, 0)) <
+              3 * hypot(results_error(&one, OBS_TEMPERATURE, 0), results_error(&two, OBS_TEMPERATURE, 0)) + 1e-4);
 }
 END_TEST
 

@@ -48,10 +48,10 @@ START_TEST(stresslet_vanishes_at_rest)
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     if (rank == 0)
         printf("ring at rest, lambda = 4, %ld steps: <S_xy> = %.3f +- %.3f (%+.2f sigma); leaks %lld\n",
-               sc.steps, r.stresslet, r.stresslet_err, r.stresslet / r.stresslet_err, r.leaks_max);
-    ck_assert_msg(r.stresslet_err > 0 && r.stresslet_err < 3.5, "error bar %g: no power", r.stresslet_err);
-    ck_assert_msg(fabs(r.stresslet) < 3 * r.stresslet_err, "<S_xy> = %g +- %g at rest", r.stresslet,
-                  r.stresslet_err);
+               sc.steps, results_mean(&r, OBS_STRESSLET, 0), results_error(&r, OBS_STRESSLET, 0), results_mean(&r, OBS_STRESSLET, 0) / results_error(&r, OBS_STRESSLET, 0), r.leaks_max);
+    ck_assert_msg(results_error(&r, OBS_STRESSLET, 0) > 0 && results_error(&r, OBS_STRESSLET, 0) < 3.5, "error bar %g: no power", results_error(&r, OBS_STRESSLET, 0));
+    ck_assert_msg(fabs(results_mean(&r, OBS_STRESSLET, 0)) < 3 * results_error(&r, OBS_STRESSLET, 0), "<S_xy> = %g +- %g at rest", results_mean(&r, OBS_STRESSLET, 0),
+                  results_error(&r, OBS_STRESSLET, 0));
     ck_assert(r.leaks_max == 0);
     ck_assert(r.particles_end == r.particles_start);
     sim_destroy(&sim);

@@ -75,14 +75,14 @@ START_TEST(equilibrium_spectrum_in_solvent)
     double ks = sc.bond_stiffness * sc.kT / (sc.derived.r0 * sc.derived.r0);
     if (rank0())
         printf("  bond variance %.4f kT/k_s; bead kinetic temperature %.4f kT; leaks %lld\n",
-               r.bond_variance * ks / sc.kT, r.membrane_kT / sc.kT, r.leaks_max);
+               results_mean(&r, OBS_BOND_VARIANCE, 0) * ks / sc.kT, results_mean(&r, OBS_MEMBRANE_TEMPERATURE, 0) / sc.kT, r.leaks_max);
     /* The run's blocking errors at this length (a bead snapshot every 50 steps): 0.005 kT and
      * 0.9 % of kT/k_s. Measured (docs/model.md): beads 1.003-1.011 kT, bond variance 1.000-1.016
      * kT/k_s (1 and 2 ranks, 7 runs). Bounds: issue 8's 2 %, 2 error bars beyond the warmest run.
      * The paper's coupling (1.135 kT, bond variance 1.106), the normal one at K = 1 and 4 (1.106,
      * 1.054 kT) fail them; the normal one with the paper's skip (1.016-1.028 kT) sits at them. */
-    ck_assert(fabs(r.bond_variance * ks / sc.kT - 1) < 0.02);
-    ck_assert(fabs(r.membrane_kT / sc.kT - 1) < 0.02);
+    ck_assert(fabs(results_mean(&r, OBS_BOND_VARIANCE, 0) * ks / sc.kT - 1) < 0.02);
+    ck_assert(fabs(results_mean(&r, OBS_MEMBRANE_TEMPERATURE, 0) / sc.kT - 1) < 0.02);
     ck_assert(r.leaks_max == 0);
     ck_assert(r.particles_end == r.particles_start);
     ck_assert(r.momentum_residual < 1e-10);
@@ -103,8 +103,8 @@ START_TEST(paper_coupling_runs_hot)
     sim_destroy(&sim);
     if (rank0())
         printf("paper coupling at rest, %ld steps: bead kinetic temperature %.4f kT\n", sc.steps,
-               r.membrane_kT / sc.kT);
-    ck_assert(r.membrane_kT / sc.kT > 1.08);
+               results_mean(&r, OBS_MEMBRANE_TEMPERATURE, 0) / sc.kT);
+    ck_assert(results_mean(&r, OBS_MEMBRANE_TEMPERATURE, 0) / sc.kT > 1.08);
     ck_assert(r.momentum_residual < 1e-10);
 }
 END_TEST
@@ -126,11 +126,11 @@ START_TEST(paper_case_holds_area_length_and_membrane)
     if (rank0())
         printf("paper case, %.2f tau_c: <S/S0-1> %+.2e (max %.2e), <L/L0-1> %+.2e (max %.2e), leaks "
                "%lld, %lld scattering events, residual %.1e\n",
-               sc.steps * sc.dt / sc.derived.tau_c, r.area_error, r.area_error_max, r.length_error,
-               r.length_error_max, r.leaks_max, r.scatter_events, r.momentum_residual);
-    ck_assert(fabs(r.area_error) < 0.01);
-    ck_assert(fabs(r.length_error) < 0.01);
-    ck_assert(r.area_error_max < 0.02 && r.length_error_max < 0.02);
+               sc.steps * sc.dt / sc.derived.tau_c, results_mean(&r, OBS_AREA_ERROR, 0), r.stat[OBS_AREA_ERROR][0].max_abs, results_mean(&r, OBS_LENGTH_ERROR, 0),
+               r.stat[OBS_LENGTH_ERROR][0].max_abs, r.leaks_max, r.scatter_events, r.momentum_residual);
+    ck_assert(fabs(results_mean(&r, OBS_AREA_ERROR, 0)) < 0.01);
+    ck_assert(fabs(results_mean(&r, OBS_LENGTH_ERROR, 0)) < 0.01);
+    ck_assert(r.stat[OBS_AREA_ERROR][0].max_abs < 0.02 && r.stat[OBS_LENGTH_ERROR][0].max_abs < 0.02);
     ck_assert(r.leaks_max == 0);
     ck_assert(r.scatter_events > 20000);
     ck_assert(r.momentum_residual < 1e-10);
@@ -164,20 +164,20 @@ START_TEST(one_and_two_ranks_agree_with_a_vesicle)
     mpc_sim *sim = sim_create((mpc_comm[]){comm_of(MPI_COMM_WORLD)}, &sc2, DEMO, 0, NULL, 0, NULL);
     sim_run(sim, &two);
     sim_destroy(&sim);
-    double dA = fabs(one.asphericity - two.asphericity), eA = hypot(one.asphericity_err, two.asphericity_err);
-    double dT = fabs(one.theta - two.theta), eT = hypot(one.theta_err, two.theta_err);
+    double dA = fabs(results_mean(&one, OBS_ASPHERICITY, 0) - results_mean(&two, OBS_ASPHERICITY, 0)), eA = hypot(results_error(&one, OBS_ASPHERICITY, 0), results_error(&two, OBS_ASPHERICITY, 0));
+    double dT = fabs(results_mean(&one, OBS_INCLINATION, 0) - results_mean(&two, OBS_INCLINATION, 0)), eT = hypot(results_error(&one, OBS_INCLINATION, 0), results_error(&two, OBS_INCLINATION, 0));
     if (rank == 0)
         printf("1 rank: A %.4f +- %.4f, Theta %.4f +- %.4f, kT_m %.4f; 2 ranks: A %.4f +- %.4f, Theta "
                "%.4f +- %.4f, kT_m %.4f\n",
-               one.asphericity, one.asphericity_err, one.theta, one.theta_err, one.membrane_kT,
-               two.asphericity, two.asphericity_err, two.theta, two.theta_err, two.membrane_kT);
+               results_mean(&one, OBS_ASPHERICITY, 0), results_error(&one, OBS_ASPHERICITY, 0), results_mean(&one, OBS_INCLINATION, 0), results_error(&one, OBS_INCLINATION, 0), results_mean(&one, OBS_MEMBRANE_TEMPERATURE, 0),
+               results_mean(&two, OBS_ASPHERICITY, 0), results_error(&two, OBS_ASPHERICITY, 0), results_mean(&two, OBS_INCLINATION, 0), results_error(&two, OBS_INCLINATION, 0), results_mean(&two, OBS_MEMBRANE_TEMPERATURE, 0));
     ck_assert(one.leaks_max == 0 && two.leaks_max == 0);
     ck_assert(one.particles_end == one.particles_start && two.particles_end == two.particles_start);
     ck_assert_msg(dA < 3 * eA, "asphericity differs by %.1f sigma", dA / eA);
     ck_assert_msg(dT < 3 * eT, "inclination differs by %.1f sigma", dT / eT);
     /* sharp enough to see a real difference (measured at this length: 0.032-0.041 on Theta per run) */
     ck_assert(eT < 0.06 && eA < 0.02);
-    ck_assert(fabs(one.membrane_kT - two.membrane_kT) < 0.05);
+    ck_assert(fabs(results_mean(&one, OBS_MEMBRANE_TEMPERATURE, 0) - results_mean(&two, OBS_MEMBRANE_TEMPERATURE, 0)) < 0.05);
 }
 END_TEST
 
@@ -199,14 +199,14 @@ static void check_hard_case(const char *label, char *const *over)
     if (rank0())
         printf("hard case %-22s dt %.4g: A %.4f, Theta %.4f, y_cm %.3f, kT_m %.3f, <S/S0-1> %+.3f "
                "(max %.3f), leaks %lld\n",
-               label, sc.dt, r.asphericity, r.theta, r.ycm, r.membrane_kT, r.area_error,
-               r.area_error_max, r.leaks_max);
-    ck_assert_msg(isfinite(r.asphericity) && isfinite(r.theta) && isfinite(r.eta) && isfinite(r.ycm),
+               label, sc.dt, results_mean(&r, OBS_ASPHERICITY, 0), results_mean(&r, OBS_INCLINATION, 0), results_mean(&r, OBS_CENTER_OF_MASS, 1), results_mean(&r, OBS_MEMBRANE_TEMPERATURE, 0), results_mean(&r, OBS_AREA_ERROR, 0),
+               r.stat[OBS_AREA_ERROR][0].max_abs, r.leaks_max);
+    ck_assert_msg(isfinite(results_mean(&r, OBS_ASPHERICITY, 0)) && isfinite(results_mean(&r, OBS_INCLINATION, 0)) && isfinite(results_mean(&r, OBS_VISCOSITY, 0)) && isfinite(results_mean(&r, OBS_CENTER_OF_MASS, 1)),
                   "%s: non-finite observables", label);
-    ck_assert_msg(r.membrane_kT < 1.5, "%s: membrane temperature %g", label, r.membrane_kT);
-    ck_assert_msg(fabs(r.area_error) < 0.02 && r.area_error_max < 0.10, "%s: area off by %g (max %g)",
-                  label, r.area_error, r.area_error_max);
-    ck_assert(r.ycm > 0 && r.ycm < sc.cells_y);
+    ck_assert_msg(results_mean(&r, OBS_MEMBRANE_TEMPERATURE, 0) < 1.5, "%s: membrane temperature %g", label, results_mean(&r, OBS_MEMBRANE_TEMPERATURE, 0));
+    ck_assert_msg(fabs(results_mean(&r, OBS_AREA_ERROR, 0)) < 0.02 && r.stat[OBS_AREA_ERROR][0].max_abs < 0.10, "%s: area off by %g (max %g)",
+                  label, results_mean(&r, OBS_AREA_ERROR, 0), r.stat[OBS_AREA_ERROR][0].max_abs);
+    ck_assert(results_mean(&r, OBS_CENTER_OF_MASS, 1) > 0 && results_mean(&r, OBS_CENTER_OF_MASS, 1) < sc.cells_y);
     ck_assert(r.particles_end == r.particles_start);
     ck_assert(r.momentum_residual < 1e-9);
 }
@@ -241,7 +241,7 @@ START_TEST(leaky_scene_holds_with_the_normal_coupling)
     if (rank0())
         printf("leaky scene (dt 0.05, r_v = r0), normal coupling, %ld steps: leaks %lld (largest at a "
                "sample), kT_m %.3f, %lld scattering events, residual %.1e\n",
-               sc.steps, r.leaks_max, r.membrane_kT, r.scatter_events, r.momentum_residual);
+               sc.steps, r.leaks_max, results_mean(&r, OBS_MEMBRANE_TEMPERATURE, 0), r.scatter_events, r.momentum_residual);
     ck_assert(r.leaks_max == 0);
     ck_assert(r.particles_end == r.particles_start);
     ck_assert(r.momentum_residual < 1e-10);

@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# One results path: every line of a run's summary (between "summary over" and "self-check") is an
+# observable's line of the registry, and every observable with a summary label that the scene
+# measures has its line. The registry is read from `mpcves observables` (its summary and "written
+# when" columns); a Couette, a Poiseuille and a vesicle scene are run on one rank. The notes under
+# a line start with "(", the vesicle's facts line with "vesicle:" (the coupling's counts, no mean).
+# Usage: summary_lines.sh MPCVES MPIEXEC SOURCE_DIR
+set -u
+mpcves=$1 mpiexec=$2 src=$3
+. "$(dirname "$0")/lib.sh"
+
+# "label<TAB>when" for every entry with a summary label
+"$mpcves" observables | awk -F' [|] ' 'NR > 2 && $8 != "-" && $8 != "kept" { print $8 "\t" $5 }' > labels.tsv
+[ "$(wc -l < labels.tsv)" -ge 10 ] || bad "the registry lists $(wc -l < labels.tsv) summary labels"
+
+# from_registry LINE: whether LINE starts with a label of labels.tsv
+from_registry() {
+    local label
+    while IFS=$'\t' read -r label _; do
+        [ "${1#"$label"}" != "$1" ] && return 0
+    done < labels.tsv
+    return 1
+}
+
+# check NAME FEATURES... -- RUN ARGS: FEATURES are the "written when" values the scene has
+check() {
+    local name=$1 line label when missing=0 stray=0
+    local out=$name.txt
+    shift
+    local features=()
+    while [ "$1" != "--" ]; do features+=("$1"); shift; done
+    shift
+    if ! timeout 300 "$mpiexec" -n 1 "$mpcves" run "$@" > "$out" 2>&1; then
+        bad "$name: the run failed"; tail -5 "$out"; return
+    fi
+    sed -n '/^summary over/,/^self-check/p' "$out" | sed '1d;$d' | sed 's/^ *//' > lines.txt
+    while IFS= read -r line; do
+        case $line in "("*|"vesicle:"*) continue ;; esac
+        from_registry "$line" && continue
+        echo "  not from the registry: $line"; stray=$((stray + 1))
+    done < lines.txt
+    while IFS=$'\t' read -r label when; do
+        for f in "${features[@]}"; do
+            if [ "$when" = "$f" ] && ! grep -qF -- "$label" lines.txt; then
+                echo "  no line for: $label ($when)"; missing=$((missing + 1))
+            fi
+        done
+    done < labels.tsv
+    if [ $stray = 0 ] && [ $missing = 0 ] && [ -s lines.txt ]; then
+        ok "$name: $(wc -l < lines.txt) summary lines, all from the registry, none missing"
+    else
+        bad "$name: $stray lines not from the registry, $missing labels without a line"
+    fi
+}
+
+check couette always "walls in motion" walls -- "$src/input/demo.ini" --set run.steps=2000 \
+    --set run.output=none
+check poiseuille always walls "body force" -- "$src/input/demo.ini" --set run.steps=2000 \
+    --set walls.velocity=0 --set solvent.body_force=0.001 --set run.output=none
+check vesicle always "walls in motion" walls vesicle -- "$src/input/vesicle_demo.ini" \
+    --set run.steps=2000 --set run.output=none
+exit $((fails > 0))
