@@ -1034,6 +1034,33 @@ void scene_value(const mpc_scene *sc, int k, char *buf, size_t len)
     }
 }
 
+void scene_visit_derived(const mpc_scene *sc, scene_derived_fn fn, void *user)
+{
+    const mpc_derived *d = &sc->derived;
+    fn(user, "gamma_dot", d->gamma_dot, 0, 0);
+    fn(user, "eta_formula", d->eta_formula, 0, 0);
+    fn(user, "mach", d->mach, 0, 0);
+    fn(user, "momentum_diffusion_time", d->momentum_diffusion_time, 0, 0);
+    if (!sc->has_vesicle)
+        return;
+    fn(user, "kappa", d->kappa, 0, 0);
+    fn(user, "eta_out", d->eta_out, 0, 0);
+    fn(user, "eta_out_from_formula", d->eta_out_from_formula, 1, 1);
+    fn(user, "wall_velocity", sc->wall_velocity, 0, 0);
+    fn(user, "dt", sc->dt, 0, 0);
+    fn(user, "tau_c", d->tau_c, 0, 0);
+    fn(user, "reynolds", d->reynolds, 0, 0);
+    fn(user, "peclet", d->peclet, 0, 0);
+    fn(user, "phi", d->phi, 0, 0);
+    fn(user, "r0", d->r0, 0, 0);
+    fn(user, "disk_radius", d->rv, 0, 0);
+    fn(user, "s0", d->s0, 0, 0);
+    fn(user, "l0", d->l0, 0, 0);
+    fn(user, "omega_dtp", d->omega_dtp, 0, 0);
+    fn(user, "x0", d->x0, 0, 0);
+    fn(user, "y0", d->y0, 0, 0);
+}
+
 void scene_visit(const mpc_scene *sc, scene_visit_fn fn, void *user)
 {
     for (int k = 0; k < NKEYS; k++) {

@@ -165,6 +165,13 @@ typedef void (*scene_visit_fn)(void *user, const char *section, const char *key,
                                const char *value, const char *unit, const char *meaning);
 void scene_visit(const mpc_scene *scene, scene_visit_fn fn, void *user);
 
+/* Calls fn once for every derived value the scene has (the vesicle's only in vesicle scenes, and
+ * the effective dt and v_wall there), as parameters/derived of the output names them; integer
+ * marks a count or flag (is_bool: a flag). */
+typedef void (*scene_derived_fn)(void *user, const char *name, double value, int integer,
+                                 int is_bool);
+void scene_visit_derived(const mpc_scene *scene, scene_derived_fn fn, void *user);
+
 /* The effective value of key number k as text. */
 void scene_value(const mpc_scene *scene, int k, char *buf, size_t len);
 /* The number k of key section.name, or -1. */

@@ -11,6 +11,15 @@
 #include "sim_internal.h"
 #include "xdmf.h"
 
+/* One value of parameters/derived. */
+static void write_derived(void *out, const char *name, double value, int integer, int is_bool)
+{
+    if (integer)
+        h5md_derived_int(out, name, (long long)value, is_bool);
+    else
+        h5md_derived(out, name, value);
+}
+
 static void open_output(mpc_sim *s, const char *scene_text, int nover, char *const *over,
                         int append)
 {
@@ -34,45 +43,9 @@ static void open_output(mpc_sim *s, const char *scene_text, int nover, char *con
                       sc->path, sc->output);
     if (s->rank)
         return;
-    enum { REAL, INT, BOOL };
-    const struct {
-        const char *name;
-        double value;
-        int vesicle; /* only in vesicle scenes */
-        int type;
-    } derived[] = {
-        {"gamma_dot", sc->derived.gamma_dot, 0, REAL},
-        {"eta_formula", sc->derived.eta_formula, 0, REAL},
-        {"mach", sc->derived.mach, 0, REAL},
-        {"ranks", s->size, 0, INT},
-        {"particles", (double)s->n_start, 0, INT},
-        {"momentum_diffusion_time", sc->derived.momentum_diffusion_time, 0, REAL},
-        {"kappa", sc->derived.kappa, 1, REAL},
-        {"eta_out", sc->derived.eta_out, 1, REAL},
-        {"eta_out_from_formula", sc->derived.eta_out_from_formula, 1, BOOL},
-        {"wall_velocity", sc->wall_velocity, 1, REAL},
-        {"dt", sc->dt, 1, REAL},
-        {"tau_c", sc->derived.tau_c, 1, REAL},
-        {"reynolds", sc->derived.reynolds, 1, REAL},
-        {"peclet", sc->derived.peclet, 1, REAL},
-        {"phi", sc->derived.phi, 1, REAL},
-        {"r0", sc->derived.r0, 1, REAL},
-        {"disk_radius", sc->derived.rv, 1, REAL},
-        {"s0", sc->derived.s0, 1, REAL},
-        {"l0", sc->derived.l0, 1, REAL},
-        {"omega_dtp", sc->derived.omega_dtp, 1, REAL},
-        {"x0", sc->derived.x0, 1, REAL},
-        {"y0", sc->derived.y0, 1, REAL},
-    };
-    for (size_t k = 0; k < sizeof derived / sizeof derived[0]; k++) {
-        if (derived[k].vesicle && !sc->has_vesicle)
-            continue;
-        if (derived[k].type == REAL)
-            h5md_derived(&s->out, derived[k].name, derived[k].value);
-        else
-            h5md_derived_int(&s->out, derived[k].name, (long long)derived[k].value,
-                             derived[k].type == BOOL);
-    }
+    h5md_derived_int(&s->out, "ranks", s->size, 0);
+    h5md_derived_int(&s->out, "particles", s->n_start, 0);
+    scene_visit_derived(sc, write_derived, &s->out);
     obs_open_output(&s->obs, &s->out);
 }
 
