@@ -489,43 +489,51 @@ static int print_summary(const char *dir, char **pdirs, int npoints, double *row
     return missing;
 }
 
-int ensemble_command(const mpc_comm *world, int argc, char **argv)
+/* The command line: the sweep file or directory, -o and the ranks per member (*k). */
+static void ensemble_args(const mpc_comm *world, int argc, char **argv, const char **path,
+                          const char **out, long *k)
 {
-    const char *path = NULL, *out = NULL;
-    long k = 0;
+    *path = *out = NULL;
+    *k = 0;
     for (int i = 2; i < argc; i++) {
         int has = i + 1 < argc;
         if (!strcmp(argv[i], "--ranks-per-member")) {
             char *end;
-            k = has ? strtol(argv[i + 1], &end, 10) : 0;
-            if (!has || *end || k < 1 || k > world->size)
+            *k = has ? strtol(argv[i + 1], &end, 10) : 0;
+            if (!has || *end || *k < 1 || *k > world->size)
                 comm_fail_all(world, "--ranks-per-member needs a number of ranks in [1, %d] (this job's "
                                      "ranks), e.g. --ranks-per-member 2", world->size);
             i++;
         } else if (!strcmp(argv[i], "-o")) {
             if (!has)
                 comm_fail_all(world, "-o needs a directory, e.g. -o runs/grid");
-            out = argv[++i];
-        } else if (argv[i][0] == '-' || path) {
+            *out = argv[++i];
+        } else if (argv[i][0] == '-' || *path) {
             comm_fail_all(world, "unexpected argument '%s'; usage: mpcves ensemble SWEEP|DIR "
                                  "--ranks-per-member K [-o DIR]", argv[i]);
         } else {
-            path = argv[i];
+            *path = argv[i];
         }
     }
-    if (!path)
+    if (!*path)
         comm_fail_all(world, "no sweep file or directory given; usage: mpcves ensemble SWEEP|DIR "
                              "--ranks-per-member K [-o DIR]");
-    if (!k)
+    if (!*k)
         comm_fail_all(world, "--ranks-per-member K is missing: the ranks of each member (the job's %d "
                              "ranks must be a multiple of it)", world->size);
-    if (world->size % k)
+    if (world->size % *k)
         comm_fail_all(world, "--ranks-per-member %ld does not divide the job's %d ranks; launch a "
-                             "multiple of %ld ranks", k, world->size, k);
+                             "multiple of %ld ranks", *k, world->size, *k);
+}
 
-    /* World rank 0 writes the directory of a sweep file (or takes DIR as it is). */
-    char dir[ENSEMBLE_PATH] = "", err[2 * MPC_SCENE_ERRLEN] = "";
+/* The sweep directory into dir (ENSEMBLE_PATH), its absolute path: world rank 0 writes the
+ * directory of a sweep file, or takes DIR as it is. Collective. */
+static void ensemble_dir(const mpc_comm *world, const char *path, const char *out, const char *argv0,
+                         char *dir)
+{
+    char err[2 * MPC_SCENE_ERRLEN] = "";
     int rc = 0;
+    dir[0] = '\0';
     if (world->rank == 0) {
         struct stat st;
         if (!stat(path, &st) && S_ISDIR(st.st_mode)) {
@@ -537,13 +545,13 @@ int ensemble_command(const mpc_comm *world, int argc, char **argv)
             else if (access(tsv, R_OK))
                 rc = snprintf(err, sizeof err, "%.1000s is not a sweep directory (no points.tsv); write "
                               "one with mpcves sweep SWEEP -o %.1000s", path, path) > 0;
-            snprintf(dir, sizeof dir, "%.*s", (int)sizeof dir - 1, path);
+            snprintf(dir, ENSEMBLE_PATH, "%.*s", ENSEMBLE_PATH - 1, path);
         } else {
             char prog[ENSEMBLE_PATH];
-            snprintf(dir, sizeof dir, "%.*s", (int)sizeof dir - 1, out ? out : "");
+            snprintf(dir, ENSEMBLE_PATH, "%.*s", ENSEMBLE_PATH - 1, out ? out : "");
             if (!out)
-                sweep_default_dir(path, dir, sizeof dir);
-            sweep_program_path(argv[0], prog, sizeof prog);
+                sweep_default_dir(path, dir, ENSEMBLE_PATH);
+            sweep_program_path(argv0, prog, sizeof prog);
             rc = sweep_write(path, dir, prog, err, sizeof err) != 0;
         }
         char real[PATH_MAX];
@@ -552,27 +560,34 @@ int ensemble_command(const mpc_comm *world, int argc, char **argv)
         else if (!rc && strlen(real) > ENSEMBLE_PATH - 256) /* room for the names inside */
             rc = snprintf(err, sizeof err, "the path of %.1000s is too long; use a shorter one", dir) > 0;
         else if (!rc) /* the members work inside the point directories */
-            snprintf(dir, sizeof dir, "%.*s", (int)sizeof dir - 1, real);
+            snprintf(dir, ENSEMBLE_PATH, "%.*s", ENSEMBLE_PATH - 1, real);
     }
     comm_bcast(world, &rc, sizeof rc, 0);
     if (rc)
         comm_fail_all(world, "%s", err);
-    comm_bcast(world, dir, sizeof dir, 0);
+    comm_bcast(world, dir, ENSEMBLE_PATH, 0);
+}
 
+/* The point directories of dir's points.tsv (pdirs[i] points into *table); returns their number.
+ * Collective. */
+static int ensemble_points(const mpc_comm *world, const char *dir, char **table, char ***lines,
+                           char ***pdirs_out)
+{
     char tsv[ENSEMBLE_PATH + 16];
     pathf(tsv, sizeof tsv, "%s/points.tsv", dir);
     long len;
-    char *table = share_file(world, tsv, &len), **lines = NULL;
-    if (!table)
+    *table = share_file(world, tsv, &len);
+    *lines = NULL;
+    if (!*table)
         comm_fail_all(world, "cannot read %s; write the directory with mpcves sweep", tsv);
-    int nlines = split_lines(table, &lines), npoints = nlines - 1;
-    if (npoints < 1 || strcmp(lines[0], SWEEP_POINTS_HEADER))
+    int nlines = split_lines(*table, lines), npoints = nlines - 1;
+    if (npoints < 1 || strcmp((*lines)[0], SWEEP_POINTS_HEADER))
         comm_fail_all(world, "%s is not the points table of mpcves sweep (%s); write the directory "
                              "again with mpcves sweep SWEEP -o DIR", tsv,
                       nlines == 0 ? "it is empty" : npoints < 1 ? "it has no points" : "no header line");
     char **pdirs = mpc_calloc((size_t)npoints, sizeof *pdirs);
     for (int i = 0; i < npoints; i++) {
-        char *id = lines[i + 1], *tab = strchr(id, '\t'), *tab2 = tab ? strchr(tab + 1, '\t') : NULL;
+        char *id = (*lines)[i + 1], *tab = strchr(id, '\t'), *tab2 = tab ? strchr(tab + 1, '\t') : NULL;
         if (!tab || !tab2 || atoi(id) != i)
             comm_fail_all(world, "%s:%d: not a line of mpcves sweep (id, directory, overrides); write "
                                  "the directory again", tsv, i + 2);
@@ -583,8 +598,15 @@ int ensemble_command(const mpc_comm *world, int argc, char **argv)
             comm_fail_all(world, "%s:%d: directory '%.100s' is not a point directory pNNNN of the sweep; "
                                  "write the directory again", tsv, i + 2, pdirs[i]);
     }
+    *pdirs_out = pdirs;
+    return npoints;
+}
 
-    /* The references the points name must exist (run_ref.sh, or refs.slurm, measures them). */
+/* The references the points name must exist (run_ref.sh, or refs.slurm, measures them).
+ * Collective. */
+static void ensemble_check_references(const mpc_comm *world, const char *dir, char **pdirs,
+                                      int npoints)
+{
     char missing[ENSEMBLE_PATH] = "";
     if (world->rank == 0)
         for (int i = 0; i < npoints && !missing[0]; i++) {
@@ -607,6 +629,81 @@ int ensemble_command(const mpc_comm *world, int argc, char **argv)
     if (missing[0])
         comm_fail_all(world, "the reference %s is not measured yet; run %s/run_ref.sh for each line of "
                              "%s/refs.tsv first (or set [sweep] reference = false)", missing, dir, dir);
+}
+
+/* Member `member` (of mc) claims and runs points until none is left or a signal came; each row it
+ * ran goes into rows (on mc's rank 0) and mine[i] is set. Returns whether one of them failed. */
+static int ensemble_work(const mpc_comm *mc, int member, const char *dir, char **pdirs, int npoints,
+                         const char *session, double *rows, int *mine)
+{
+    int next = 0, failed = 0;
+    for (;;) {
+        int i = -1;
+        if (mc->rank == 0 && !ensemble_signal)
+            i = claim_next(dir, pdirs, npoints, &next, session, member);
+        comm_bcast(mc, &i, sizeof i, 0);
+        if (i < 0)
+            break;
+        mine[i] = 1;
+        double row[NROW];
+        for (int c = 0; c < NROW; c++)
+            row[c] = NAN;
+        char why[2 * MPC_SCENE_ERRLEN];
+        if (mc->rank == 0) {
+            printf("member %d: point %d (%s) started\n", member, i, pdirs[i]);
+            fflush(stdout);
+        }
+        running.dir = dir;
+        running.pdir = pdirs[i];
+        running.point = i;
+        running.member = member;
+        comm_on_fail(member_failed);
+        int st = run_point(mc, dir, pdirs[i], member, row, why, sizeof why);
+        comm_on_fail(NULL);
+        failed |= st == ST_FAILED;
+        if (mc->rank == 0) {
+            memcpy(rows + (size_t)i * NROW, row, sizeof row);
+            if (st == ST_FAILED)
+                printf("member %d: point %d (%s) failed: %s\n", member, i, pdirs[i], why);
+            else
+                printf("member %d: point %d (%s) %s at step %.0f (%.1f s)\n", member, i, pdirs[i],
+                       st == ST_DONE ? "finished" : "stopped with a checkpoint", row[R_STEPS],
+                       row[R_SECONDS]);
+            fflush(stdout);
+        }
+    }
+    return failed;
+}
+
+/* Every point's row on every rank: rows of points run elsewhere, and on the members' other ranks,
+ * are zero (ST_NOT_RUN); NaN (a value the point lacks) would spoil the sum, so it travels as a
+ * flag of its own. Collective. */
+static void ensemble_gather(const mpc_comm *world, double *rows, int npoints)
+{
+    double *nan = mpc_calloc((size_t)npoints * NROW, sizeof *nan);
+    for (size_t c = 0; c < (size_t)npoints * NROW; c++)
+        if (isnan(rows[c])) {
+            nan[c] = 1;
+            rows[c] = 0;
+        }
+    comm_sum_double(world, rows, npoints * NROW);
+    comm_sum_double(world, nan, npoints * NROW);
+    for (size_t c = 0; c < (size_t)npoints * NROW; c++)
+        if (nan[c])
+            rows[c] = NAN;
+    free(nan);
+}
+
+int ensemble_command(const mpc_comm *world, int argc, char **argv)
+{
+    const char *path, *out;
+    long k;
+    ensemble_args(world, argc, argv, &path, &out, &k);
+    char dir[ENSEMBLE_PATH];
+    ensemble_dir(world, path, out, argv[0], dir);
+    char *table, **lines, **pdirs;
+    int npoints = ensemble_points(world, dir, &table, &lines, &pdirs);
+    ensemble_check_references(world, dir, pdirs, npoints);
 
     int members = world->size / (int)k, member = world->rank / (int)k;
     mpc_comm mc;
@@ -631,56 +728,8 @@ int ensemble_command(const mpc_comm *world, int argc, char **argv)
     comm_bcast(world, &job_start, sizeof job_start, 0);
     double *rows = mpc_calloc((size_t)npoints * NROW, sizeof *rows);
     int *mine = mpc_calloc((size_t)npoints, sizeof *mine);
-    int next = 0, failed = 0;
-    for (;;) {
-        int i = -1;
-        if (mc.rank == 0 && !ensemble_signal)
-            i = claim_next(dir, pdirs, npoints, &next, session, member);
-        comm_bcast(&mc, &i, sizeof i, 0);
-        if (i < 0)
-            break;
-        mine[i] = 1;
-        double row[NROW];
-        for (int c = 0; c < NROW; c++)
-            row[c] = NAN;
-        char why[2 * MPC_SCENE_ERRLEN];
-        if (mc.rank == 0) {
-            printf("member %d: point %d (%s) started\n", member, i, pdirs[i]);
-            fflush(stdout);
-        }
-        running.dir = dir;
-        running.pdir = pdirs[i];
-        running.point = i;
-        running.member = member;
-        comm_on_fail(member_failed);
-        int st = run_point(&mc, dir, pdirs[i], member, row, why, sizeof why);
-        comm_on_fail(NULL);
-        failed |= st == ST_FAILED;
-        if (mc.rank == 0) {
-            memcpy(rows + (size_t)i * NROW, row, sizeof row);
-            if (st == ST_FAILED)
-                printf("member %d: point %d (%s) failed: %s\n", member, i, pdirs[i], why);
-            else
-                printf("member %d: point %d (%s) %s at step %.0f (%.1f s)\n", member, i, pdirs[i],
-                       st == ST_DONE ? "finished" : "stopped with a checkpoint", row[R_STEPS],
-                       row[R_SECONDS]);
-            fflush(stdout);
-        }
-    }
-
-    /* Rows of points run elsewhere, and on the members' other ranks, are zero (ST_NOT_RUN); NaN
-     * (a value the point lacks) would spoil the sum, so it travels as a flag of its own. */
-    double *nan = mpc_calloc((size_t)npoints * NROW, sizeof *nan);
-    for (size_t c = 0; c < (size_t)npoints * NROW; c++)
-        if (isnan(rows[c])) {
-            nan[c] = 1;
-            rows[c] = 0;
-        }
-    comm_sum_double(world, rows, npoints * NROW);
-    comm_sum_double(world, nan, npoints * NROW);
-    for (size_t c = 0; c < (size_t)npoints * NROW; c++)
-        if (nan[c])
-            rows[c] = NAN;
+    int failed = ensemble_work(&mc, member, dir, pdirs, npoints, session, rows, mine);
+    ensemble_gather(world, rows, npoints);
     int any_failed = comm_any(world, failed);
     if (world->rank == 0)
         any_failed |= print_summary(dir, pdirs, npoints, rows, members, (int)k) > 0;
@@ -692,7 +741,6 @@ int ensemble_command(const mpc_comm *world, int argc, char **argv)
                 pathf(claim, sizeof claim, "%s/%s/%s", dir, pdirs[i], SWEEP_CLAIM);
                 unlink(claim);
             }
-    free(nan);
     free(rows);
     free(mine);
     free(pdirs);

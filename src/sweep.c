@@ -1045,217 +1045,243 @@ static long long checkpoint_step(const char *path)
     return step;
 }
 
-int sweep_write(const char *sweep_path, const char *dir, const char *mpcves, char *err, size_t errlen)
+/* A sweep being written: its file, its base scene and its points. */
+typedef struct {
+    sweep_spec sp;
+    char *text, *base_text; /* the sweep file and the base scene */
+    size_t len, base_len;
+    mpc_scene sc;           /* the base scene */
+    sweep_point *pts;
+    long npoints;
+    int width;              /* digits of the point directories' numbers */
+    int nrefs;
+    char (*sigs)[256];      /* the references' effective solvents */
+} sweep_build;
+
+/* Reads and checks the sweep file and its base scene; returns -1 with b->sp.err set. */
+static int read_sweep(sweep_build *b, const char *sweep_path)
 {
-    sweep_spec sp = {.path = sweep_path, .ranks = 1, .replicas = 1, .reference = 1, .err = err,
-                     .errlen = errlen};
-    snprintf(sp.target_error, sizeof sp.target_error, "none");
-    snprintf(sp.launcher, sizeof sp.launcher, "srun");
-    err[0] = '\0';
-    size_t len;
-    char *text = read_file(sweep_path, &len), *base_text = NULL;
-    if (!text) {
-        snprintf(err, errlen, "cannot read sweep file %s: %s; give the path of a .sweep file (see "
-                              "input/)", sweep_path, strerror(errno));
+    sweep_spec *sp = &b->sp;
+    b->text = read_file(sweep_path, &b->len);
+    if (!b->text) {
+        snprintf(sp->err, sp->errlen, "cannot read sweep file %s: %s; give the path of a .sweep file "
+                                      "(see input/)", sweep_path, strerror(errno));
+        sp->failed = 1;
         return -1;
     }
-    if (memchr(text, '\0', len))
-        sweep_fail(&sp, "%s: holds a NUL byte; the sweep file must be plain text", sweep_path);
+    if (memchr(b->text, '\0', b->len))
+        sweep_fail(sp, "%s: holds a NUL byte; the sweep file must be plain text", sweep_path);
     else
-        parse_sweep(&sp, text, len);
-    if (!sp.failed && !sp.line[SK_BASE])
-        sweep_fail(&sp, "%s: required key 'base' is missing from [sweep]; add 'base = SCENE.ini' (a "
-                        "path relative to the sweep file)", sweep_path);
-    size_t base_len = 0;
-    mpc_scene sc;
+        parse_sweep(sp, b->text, b->len);
+    if (!sp->failed && !sp->line[SK_BASE])
+        sweep_fail(sp, "%s: required key 'base' is missing from [sweep]; add 'base = SCENE.ini' (a "
+                       "path relative to the sweep file)", sweep_path);
     char why[MPC_SCENE_ERRLEN];
-    if (!sp.failed) {
-        base_text = read_file(sp.base, &base_len);
-        if (!base_text)
-            sweep_fail(&sp, "%s:%d: [sweep] base = %s cannot be read: %s", sweep_path, sp.line[SK_BASE],
-                       sp.base, strerror(errno));
-        else if (scene_parse_text(sp.base, base_text, base_len, 0, NULL, &sc, why, sizeof why))
-            sweep_fail(&sp, "%s:%d: [sweep] base: %s", sweep_path, sp.line[SK_BASE], why);
+    if (!sp->failed) {
+        b->base_text = read_file(sp->base, &b->base_len);
+        if (!b->base_text)
+            sweep_fail(sp, "%s:%d: [sweep] base = %s cannot be read: %s", sweep_path,
+                       sp->line[SK_BASE], sp->base, strerror(errno));
+        else if (scene_parse_text(sp->base, b->base_text, b->base_len, 0, NULL, &b->sc, why, sizeof why))
+            sweep_fail(sp, "%s:%d: [sweep] base: %s", sweep_path, sp->line[SK_BASE], why);
     }
-    if (!sp.failed)
-        check_axes(&sp, &sc);
-    check_duplicates(&sp);
-
-    long npoints = sp.replicas;
-    for (int a = 0; a < sp.naxes && !sp.failed; a++) {
-        npoints *= sp.axis[a].nvalues;
-        if (npoints > SWEEP_MAX_POINTS)
-            sweep_fail(&sp, "%s:%d: the sweep has more than %d points; split it", sweep_path,
-                       sp.axis[a].line, SWEEP_MAX_POINTS);
+    if (!sp->failed)
+        check_axes(sp, &b->sc);
+    check_duplicates(sp);
+    b->npoints = sp->replicas;
+    for (int a = 0; a < sp->naxes && !sp->failed; a++) {
+        b->npoints *= sp->axis[a].nvalues;
+        if (b->npoints > SWEEP_MAX_POINTS)
+            sweep_fail(sp, "%s:%d: the sweep has more than %d points; split it", sweep_path,
+                       sp->axis[a].line, SWEEP_MAX_POINTS);
     }
-    sweep_point *pts = NULL;
-    int nrefs = 0, width = 4;
-    char (*sigs)[256] = NULL;
-    if (sp.failed)
-        goto done;
-    while (npoints > 1 && pow(10, width) < (double)npoints)
-        width++;
+    b->width = 4;
+    while (b->npoints > 1 && pow(10, b->width) < (double)b->npoints)
+        b->width++;
+    return sp->failed ? -1 : 0;
+}
 
-    /* The points, each checked by the scene parser (without the reference, which it reads from a
-     * file); the references by effective solvent. */
-    pts = mpc_calloc((size_t)npoints, sizeof *pts);
-    sigs = mpc_calloc((size_t)npoints, sizeof *sigs);
+/* The overrides of point i: the axes' values and the replica seed, then the run settings. */
+static void point_overrides(const sweep_spec *sp, long i, int cap, sweep_point *pt)
+{
+    pt->over = mpc_calloc((size_t)cap, sizeof *pt->over);
+    long rest = i / sp->replicas;
+    int choice[SWEEP_MAX_AXES];
+    for (int a = sp->naxes - 1; a >= 0; a--) {
+        choice[a] = (int)(rest % sp->axis[a].nvalues);
+        rest /= sp->axis[a].nvalues;
+    }
+    for (int a = 0; a < sp->naxes; a++)
+        for (int k = 0; k < sp->axis[a].nkeys; k++)
+            add_override(pt, cap, "%s=%s", sp->axis[a].key[k],
+                         sp->axis[a].value[choice[a] * sp->axis[a].nkeys + k]);
+    if (sp->replicas > 1)
+        add_override(pt, cap, "run.seed=%ld", i % sp->replicas + 1);
+    pt->nvary = pt->nover;
+    add_override(pt, cap, "run.output=out.h5");
+    add_override(pt, cap, "run.checkpoint=out.ckpt.h5");
+    if (sp->line[SK_TARGET])
+        add_override(pt, cap, "run.target_error=%s", sp->target_error);
+    if (sp->line[SK_MIN_STEPS])
+        add_override(pt, cap, "run.min_steps=%ld", sp->min_steps);
+    if (sp->line[SK_CKPT])
+        add_override(pt, cap, "run.checkpoint_every=%ld", sp->checkpoint_every);
+    if (sp->time_limit > 0) /* before SLURM's limit: the start and the checkpoint need time */
+        add_override(pt, cap, "run.max_hours=%.6g",
+                     sp->time_limit - fmin(0.25 * sp->time_limit, 1.0 / 6.0));
+}
+
+/* The points, each checked by the scene parser (without the reference, which it reads from a
+ * file); the references by effective solvent. */
+static void build_points(sweep_build *b, const char *sweep_path, const char *dir)
+{
+    sweep_spec *sp = &b->sp;
+    b->pts = mpc_calloc((size_t)b->npoints, sizeof *b->pts);
+    b->sigs = mpc_calloc((size_t)b->npoints, sizeof *b->sigs);
     int cap = 8;
-    for (int a = 0; a < sp.naxes; a++)
-        cap += sp.axis[a].nkeys;
-    for (long i = 0; i < npoints; i++) {
-        sweep_point *pt = &pts[i];
-        pt->over = mpc_calloc((size_t)cap, sizeof *pt->over);
-        long rest = i / sp.replicas;
-        int choice[SWEEP_MAX_AXES];
-        for (int a = sp.naxes - 1; a >= 0; a--) {
-            choice[a] = (int)(rest % sp.axis[a].nvalues);
-            rest /= sp.axis[a].nvalues;
-        }
-        for (int a = 0; a < sp.naxes; a++)
-            for (int k = 0; k < sp.axis[a].nkeys; k++)
-                add_override(pt, cap, "%s=%s", sp.axis[a].key[k],
-                             sp.axis[a].value[choice[a] * sp.axis[a].nkeys + k]);
-        if (sp.replicas > 1)
-            add_override(pt, cap, "run.seed=%ld", i % sp.replicas + 1);
-        pt->nvary = pt->nover;
-        add_override(pt, cap, "run.output=out.h5");
-        add_override(pt, cap, "run.checkpoint=out.ckpt.h5");
-        if (sp.line[SK_TARGET])
-            add_override(pt, cap, "run.target_error=%s", sp.target_error);
-        if (sp.line[SK_MIN_STEPS])
-            add_override(pt, cap, "run.min_steps=%ld", sp.min_steps);
-        if (sp.line[SK_CKPT])
-            add_override(pt, cap, "run.checkpoint_every=%ld", sp.checkpoint_every);
-        if (sp.time_limit > 0) /* before SLURM's limit: the start and the checkpoint need time */
-            add_override(pt, cap, "run.max_hours=%.6g",
-                         sp.time_limit - fmin(0.25 * sp.time_limit, 1.0 / 6.0));
+    for (int a = 0; a < sp->naxes; a++)
+        cap += sp->axis[a].nkeys;
+    for (long i = 0; i < b->npoints; i++) {
+        sweep_point *pt = &b->pts[i];
+        point_overrides(sp, i, cap, pt);
         mpc_scene psc;
         pt->ref = -1;
         char pwhy[2 * MPC_SCENE_ERRLEN];
-        if (check_point(&sp, dir, base_text, base_len, pt, &psc, pwhy, sizeof pwhy)) {
-            sweep_fail(&sp, "%s: point %ld (p%0*ld) cannot run: %s; change the sweep or its base "
-                            "scene (nothing was written)", sweep_path, i, width, i, pwhy);
-            break;
+        if (check_point(sp, dir, b->base_text, b->base_len, pt, &psc, pwhy, sizeof pwhy)) {
+            sweep_fail(sp, "%s: point %ld (p%0*ld) cannot run: %s; change the sweep or its base "
+                           "scene (nothing was written)", sweep_path, i, b->width, i, pwhy);
+            return;
         }
         pt->steps = psc.steps;
-        if (sp.reference && psc.has_vesicle) {
-            solvent_signature(&psc, sigs[nrefs], sizeof sigs[nrefs]);
+        if (sp->reference && psc.has_vesicle) {
+            char (*sig)[256] = &b->sigs[b->nrefs];
+            solvent_signature(&psc, *sig, sizeof *sig);
             int r = 0;
-            while (r < nrefs && strcmp(sigs[r], sigs[nrefs]))
+            while (r < b->nrefs && strcmp(b->sigs[r], *sig))
                 r++;
-            if (r == nrefs)
-                nrefs++;
+            if (r == b->nrefs)
+                b->nrefs++;
             pt->ref = r;
             add_override(pt, cap, "vesicle.eta_out=../refs/r%02d.h5", r);
         }
     }
+}
 
-    /* Before anything is written: DIR is new, empty or a sweep's, and no point directory holds a
-     * run of other settings. */
-    if (!sp.failed)
-        check_target_dir(&sp, dir);
+/* Before anything is written: no point directory of DIR holds a run of other settings. */
+static void check_existing_points(sweep_build *b, const char *sweep_path, const char *dir)
+{
+    sweep_spec *sp = &b->sp;
     char path[SWEEP_PATH], pdir[64], line[1024];
-    for (long i = 0; i < npoints && !sp.failed; i++) {
-        pathf(pdir, sizeof pdir, "p%0*ld", width, i);
+    for (long i = 0; i < b->npoints && !sp->failed; i++) {
+        pathf(pdir, sizeof pdir, "p%0*ld", b->width, i);
         char args_path[SWEEP_PATH], scene_path[SWEEP_PATH], out_path[SWEEP_PATH], ck_path[SWEEP_PATH];
         if (join(path, sizeof path, dir, pdir) || join(args_path, sizeof args_path, path, "point.args") ||
             join(scene_path, sizeof scene_path, path, "scene.ini") ||
             join(out_path, sizeof out_path, path, "out.h5") ||
             join(ck_path, sizeof ck_path, path, "out.ckpt.h5")) {
-            sweep_fail(&sp, "%s: path too long", dir);
-            break;
+            sweep_fail(sp, "%s: path too long", dir);
+            return;
         }
         if (!exists(out_path) && !exists(ck_path))
             continue;
         char *old = read_file(args_path, NULL), *old_scene = read_file(scene_path, NULL);
         sweep_text now = {0};
-        for (int k = 0; k < pts[i].nover; k++)
-            text_add(&now, "%s\n", pts[i].over[k]);
+        for (int k = 0; k < b->pts[i].nover; k++)
+            text_add(&now, "%s\n", b->pts[i].over[k]);
         const char *diff = NULL;
         if (!old)
             diff = "(no point.args)";
-        else if (!old_scene || strcmp(old_scene, base_text))
+        else if (!old_scene || strcmp(old_scene, b->base_text))
             diff = "(its scene.ini is not the base scene)";
         else if (!(diff = first_missing(now.s, old, line, sizeof line)))
             diff = first_missing(old, now.s, line, sizeof line);
         if (diff)
-            sweep_fail(&sp, "%s holds a run of other settings than point %ld of %s (%s); write the "
-                            "sweep to a new directory, or remove %s", path, i, sweep_path, diff, path);
+            sweep_fail(sp, "%s holds a run of other settings than point %ld of %s (%s); write the "
+                           "sweep to a new directory, or remove %s", path, i, sweep_path, diff, path);
         free(old);
         free(old_scene);
         free(now.s);
     }
-    if (sp.failed)
-        goto done;
+}
 
-    /* The directory. */
-    if (make_dir(dir, err, errlen))
-        goto failed;
+/* DIR's own files: the base scene, the sweep file, logs/, refs/ with each reference's
+ * overrides, points.tsv and refs.tsv. */
+static int write_tables(const sweep_build *b, const char *dir, char *err, size_t errlen)
+{
+    char path[SWEEP_PATH];
     sweep_text t = {0};
-    int kept = 0, reset = 0;
-    if (join(path, sizeof path, dir, "scene.ini") || write_file(path, base_text, base_len, 0, err, errlen))
-        goto write_failed;
-    if (join(path, sizeof path, dir, "source.sweep") || write_file(path, text, len, 0, err, errlen))
-        goto write_failed;
-    if (join(path, sizeof path, dir, "logs") || make_dir(path, err, errlen))
-        goto write_failed;
-    if (join(path, sizeof path, dir, "refs") || make_dir(path, err, errlen))
-        goto write_failed;
+    int bad = join(path, sizeof path, dir, "scene.ini") ||
+              write_file(path, b->base_text, b->base_len, 0, err, errlen) ||
+              join(path, sizeof path, dir, "source.sweep") ||
+              write_file(path, b->text, b->len, 0, err, errlen) ||
+              join(path, sizeof path, dir, "logs") || make_dir(path, err, errlen) ||
+              join(path, sizeof path, dir, "refs") || make_dir(path, err, errlen);
     text_add(&t, SWEEP_POINTS_HEADER "\n");
-    for (long i = 0; i < npoints; i++) {
-        text_add(&t, "%ld\tp%0*ld\t", i, width, i);
-        for (int k = 0; k < pts[i].nvary; k++)
-            text_add(&t, "%s%s", k ? " " : "", pts[i].over[k]);
+    for (long i = 0; i < b->npoints; i++) {
+        text_add(&t, "%ld\tp%0*ld\t", i, b->width, i);
+        for (int k = 0; k < b->pts[i].nvary; k++)
+            text_add(&t, "%s%s", k ? " " : "", b->pts[i].over[k]);
         text_add(&t, "\n");
     }
-    if (join(path, sizeof path, dir, "points.tsv") || write_file(path, t.s, t.len, 0, err, errlen))
-        goto write_failed;
+    bad = bad || join(path, sizeof path, dir, "points.tsv") || write_file(path, t.s, t.len, 0, err, errlen);
     t.len = 0;
     text_add(&t, "id\tfile\toverrides\n");
-    for (int r = 0; r < nrefs; r++) {
+    for (int r = 0; r < b->nrefs && !bad; r++) {
         long first = 0;
-        while (pts[first].ref != r)
+        while (b->pts[first].ref != r)
             first++;
         text_add(&t, "%d\tr%02d.h5\t", r, r);
         sweep_text args = {0};
         text_add(&args, "%s", "");
-        for (int k = 0; k < pts[first].nvary; k++) {
-            text_add(&t, "%s%s", k ? " " : "", pts[first].over[k]);
-            text_add(&args, "%s\n", pts[first].over[k]);
+        for (int k = 0; k < b->pts[first].nvary; k++) {
+            text_add(&t, "%s%s", k ? " " : "", b->pts[first].over[k]);
+            text_add(&args, "%s\n", b->pts[first].over[k]);
         }
         text_add(&t, "\n");
         char name[32];
         snprintf(name, sizeof name, "refs/r%02d.args", r);
-        int bad = join(path, sizeof path, dir, name) || write_file(path, args.s, args.len, 0, err, errlen);
+        bad = join(path, sizeof path, dir, name) || write_file(path, args.s, args.len, 0, err, errlen);
         free(args.s);
-        if (bad)
-            goto write_failed;
     }
-    if (join(path, sizeof path, dir, "refs.tsv") || write_file(path, t.s, t.len, 0, err, errlen))
-        goto write_failed;
-    for (long i = 0; i < npoints; i++) {
-        char pd[SWEEP_PATH], f[SWEEP_PATH];
-        pathf(pdir, sizeof pdir, "p%0*ld", width, i);
-        if (join(pd, sizeof pd, dir, pdir) || make_dir(pd, err, errlen))
-            goto write_failed;
+    bad = bad || join(path, sizeof path, dir, "refs.tsv") || write_file(path, t.s, t.len, 0, err, errlen);
+    free(t.s);
+    return bad ? -1 : 0;
+}
+
+/* Each point's directory: its overrides, the base scene, its markers cleared (a finished point
+ * is kept, *kept, unless its run control changed and it is not past the new run.steps, *reset). */
+static int write_point_dirs(const sweep_build *b, const char *dir, int *kept, int *reset, char *err,
+                            size_t errlen)
+{
+    sweep_text t = {0};
+    int bad = 0;
+    for (long i = 0; i < b->npoints && !bad; i++) {
+        char pdir[64], pd[SWEEP_PATH], f[SWEEP_PATH];
+        pathf(pdir, sizeof pdir, "p%0*ld", b->width, i);
+        if (join(pd, sizeof pd, dir, pdir) || make_dir(pd, err, errlen)) {
+            bad = 1;
+            break;
+        }
         t.len = 0;
-        for (int k = 0; k < pts[i].nover; k++)
-            text_add(&t, "%s\n", pts[i].over[k]);
+        for (int k = 0; k < b->pts[i].nover; k++)
+            text_add(&t, "%s\n", b->pts[i].over[k]);
         char *old = join(f, sizeof f, pd, "point.args") ? NULL : read_file(f, NULL);
-        if (write_file(f, t.s, t.len, 0, err, errlen))
-            goto write_failed;
+        if (write_file(f, t.s, t.len, 0, err, errlen)) {
+            free(old);
+            bad = 1;
+            break;
+        }
         join(f, sizeof f, pd, SWEEP_DONE);
         if (exists(f)) {
             char ck[SWEEP_PATH];
             /* run control changed: the next leg continues, unless the run is already past the new
              * run.steps (a restart would refuse it) */
             if (old && strcmp(old, t.s) &&
-                (join(ck, sizeof ck, pd, "out.ckpt.h5") || checkpoint_step(ck) < pts[i].steps)) {
+                (join(ck, sizeof ck, pd, "out.ckpt.h5") || checkpoint_step(ck) < b->pts[i].steps)) {
                 unlink(f);
-                reset++;
+                (*reset)++;
             } else {
-                kept++;
+                (*kept)++;
             }
         }
         free(old);
@@ -1263,39 +1289,53 @@ int sweep_write(const char *sweep_path, const char *dir, const char *mpcves, cha
         unlink(f);
         join(f, sizeof f, pd, SWEEP_CLAIM);
         unlink(f);
-        if (join(f, sizeof f, pd, "scene.ini") || write_file(f, base_text, base_len, 0, err, errlen))
-            goto write_failed;
+        bad = join(f, sizeof f, pd, "scene.ini") || write_file(f, b->base_text, b->base_len, 0, err, errlen);
     }
-    if (write_scripts(dir, &sp, (int)npoints, nrefs, mpcves, err, errlen))
-        goto write_failed;
+    free(t.s);
+    return bad ? -1 : 0;
+}
 
-    printf("wrote %s: %ld point%s, %d reference run%s", dir, npoints, npoints == 1 ? "" : "s", nrefs,
-           nrefs == 1 ? "" : "s");
-    if (kept)
-        printf("; %d point%s finished before, kept", kept, kept == 1 ? "" : "s");
-    if (reset)
-        printf("; %d finished before with other run control, to continue", reset);
-    printf("\n");
-    printf("run it with %s/run_all.sh (this machine), %s/submit.sh (SLURM), or\n"
-           "  mpirun -n N %s ensemble %s --ranks-per-member K\n", dir, dir, mpcves, dir);
-    free(t.s);
-    goto done;
-write_failed:
-    free(t.s);
-failed:
-    sp.failed = 1;
-done:
-    for (long i = 0; pts && i < npoints; i++) {
-        for (int k = 0; k < pts[i].nover; k++)
-            free(pts[i].over[k]);
-        free(pts[i].over);
+int sweep_write(const char *sweep_path, const char *dir, const char *mpcves, char *err, size_t errlen)
+{
+    sweep_build b = {.sp = {.path = sweep_path, .ranks = 1, .replicas = 1, .reference = 1,
+                            .err = err, .errlen = errlen}};
+    sweep_spec *sp = &b.sp;
+    snprintf(sp->target_error, sizeof sp->target_error, "none");
+    snprintf(sp->launcher, sizeof sp->launcher, "srun");
+    err[0] = '\0';
+    int kept = 0, reset = 0;
+    if (read_sweep(&b, sweep_path) == 0)
+        build_points(&b, sweep_path, dir);
+    if (!sp->failed)
+        check_target_dir(sp, dir);
+    if (!sp->failed)
+        check_existing_points(&b, sweep_path, dir);
+    if (!sp->failed && (make_dir(dir, err, errlen) || write_tables(&b, dir, err, errlen) ||
+                        write_point_dirs(&b, dir, &kept, &reset, err, errlen) ||
+                        write_scripts(dir, sp, (int)b.npoints, b.nrefs, mpcves, err, errlen)))
+        sp->failed = 1;
+    if (!sp->failed) {
+        printf("wrote %s: %ld point%s, %d reference run%s", dir, b.npoints, b.npoints == 1 ? "" : "s",
+               b.nrefs, b.nrefs == 1 ? "" : "s");
+        if (kept)
+            printf("; %d point%s finished before, kept", kept, kept == 1 ? "" : "s");
+        if (reset)
+            printf("; %d finished before with other run control, to continue", reset);
+        printf("\n");
+        printf("run it with %s/run_all.sh (this machine), %s/submit.sh (SLURM), or\n"
+               "  mpirun -n N %s ensemble %s --ranks-per-member K\n", dir, dir, mpcves, dir);
     }
-    free(pts);
-    free(sigs);
-    free(base_text);
-    free(text);
-    free_spec(&sp);
-    return sp.failed ? -1 : 0;
+    for (long i = 0; b.pts && i < b.npoints; i++) {
+        for (int k = 0; k < b.pts[i].nover; k++)
+            free(b.pts[i].over[k]);
+        free(b.pts[i].over);
+    }
+    free(b.pts);
+    free(b.sigs);
+    free(b.base_text);
+    free(b.text);
+    free_spec(sp);
+    return sp->failed ? -1 : 0;
 }
 
 int sweep_command(const mpc_comm *world, int argc, char **argv)
