@@ -221,169 +221,162 @@ static void run_leg(const mpc_comm *comm, const char *text, long total, int resu
     sim_destroy(&sim);
 }
 
-int reference_command(const mpc_comm *comm, int argc, char **argv, reference_read_fn read)
+/* A reference measurement: its options, scene and plan of legs. */
+typedef struct {
+    const char *path, *out_opt;
+    double target, v_opt;
+    long cap_opt;
+    int quiet, nover;
+    char **over;
+    mpc_scene sc;
+    char out[600], ckpt[620], tmp[620], legfile[640];
+    double v, eta0, t_gk, keep;
+    long cap, every, total;
+} ref_job;
+
+/* The command line into j. */
+static void reference_args(const mpc_comm *comm, int argc, char **argv, ref_job *j)
 {
-    const char *path = NULL, *out_opt = NULL;
-    double target = 0.003, v_opt = NAN;
-    long cap_opt = 0;
-    int quiet = 0, nover = 0;
-    char **over = mpc_calloc((size_t)argc + 1, sizeof *over);
+    j->target = 0.003;
+    j->v_opt = NAN;
+    j->over = mpc_calloc((size_t)argc + 1, sizeof *j->over);
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i];
         int has = i + 1 < argc;
         if (!strcmp(a, "--set") || !strcmp(a, "-s")) {
             if (!has)
                 comm_fail_all(comm, "--set needs an argument section.key=value, e.g. --set solvent.dt=0.1");
-            over[nover++] = argv[++i];
+            j->over[j->nover++] = argv[++i];
         } else if (!strcmp(a, "-o") || !strcmp(a, "--target-error") || !strcmp(a, "--wall-velocity") ||
                    !strcmp(a, "--max-steps")) {
             if (!has)
                 comm_fail_all(comm, "%s needs a value\n%s", a, USAGE);
             const char *val = argv[++i];
             if (!strcmp(a, "-o"))
-                out_opt = val;
+                j->out_opt = val;
             else if (!strcmp(a, "--target-error")) /* a relative error, as [sweep] reference_error */
-                target = parse_option(comm, a, val, 1e-6, 0.5, 0, "0.003");
+                j->target = parse_option(comm, a, val, 1e-6, 0.5, 0, "0.003");
             else if (!strcmp(a, "--wall-velocity"))
-                v_opt = parse_option(comm, a, val, 1e-9, 1e3, 0, "0.2");
+                j->v_opt = parse_option(comm, a, val, 1e-9, 1e3, 0, "0.2");
             else
-                cap_opt = (long)parse_option(comm, a, val, 160, REFERENCE_MAX_STEPS, 1, "1000000");
+                j->cap_opt = (long)parse_option(comm, a, val, 160, REFERENCE_MAX_STEPS, 1, "1000000");
         } else if (!strcmp(a, "--quiet")) {
-            quiet = 1;
-        } else if (a[0] == '-' || path) {
+            j->quiet = 1;
+        } else if (a[0] == '-' || j->path) {
             comm_fail_all(comm, "unexpected argument '%s'\n%s", a, USAGE);
         } else {
-            path = a;
+            j->path = a;
         }
     }
-    if (!path)
+    if (!j->path)
         comm_fail_all(comm, "no scene file given\n%s", USAGE);
+}
 
-    size_t len;
-    char *scene_text = read(comm, path, &len);
-    mpc_scene sc;
-    char err[MPC_SCENE_ERRLEN];
-    if (scene_parse_text(path, scene_text, len, nover, over, &sc, err, sizeof err))
-        comm_fail_all(comm, "%s", err);
-    char out[600], ckpt[620], tmp[620];
-    if (out_opt)
-        snprintf(out, sizeof out, "%s", out_opt);
-    else
-        h5io_sibling(sc.output, ".ref.h5", out, sizeof out);
-    h5io_sibling(out, ".ckpt.h5", ckpt, sizeof ckpt);
-    snprintf(tmp, sizeof tmp, "%s.tmp", out);
-
+/* The wall velocity and the first leg: the Green-Kubo bound, at least REFERENCE_MIN_RELAXATIONS
+ * relaxation times, both for the samples kept after run.discard. */
+static void reference_plan(const mpc_comm *comm, ref_job *j)
+{
+    const mpc_scene *sc = &j->sc;
     /* the fastest wall: Ma = MPC_MAX_MACH, and at most MPC_MAX_WALL_STEP cells per step */
-    double v_max = fmin(MPC_MAX_MACH * sqrt(2 * sc.kT), MPC_MAX_WALL_STEP / sc.dt);
-    double v = isnan(v_opt) ? v_max : v_opt;
-    if (v > v_max * (1 + 1e-12))
+    double v_max = fmin(MPC_MAX_MACH * sqrt(2 * sc->kT), MPC_MAX_WALL_STEP / sc->dt);
+    j->v = isnan(j->v_opt) ? v_max : j->v_opt;
+    if (j->v > v_max * (1 + 1e-12))
         comm_fail_all(comm, "--wall-velocity = %g exceeds what the limits allow at kT = %g, dt = %g: "
                             "%.6g (Ma <= %g and v_wall dt <= %g cell); give a smaller one or leave "
-                            "it out", v, sc.kT, sc.dt, v_max, MPC_MAX_MACH, MPC_MAX_WALL_STEP);
-
-    /* the first leg: the Green-Kubo bound, at least REFERENCE_MIN_RELAXATIONS relaxation times,
-     * both for the samples kept after run.discard */
-    double eta0 = sc.derived.eta_formula, ly = sc.cells_y, gd = 2 * v / ly;
-    double t_gk = 2 * sc.kT / (eta0 * sc.cells_x * ly * gd * gd * target * target);
-    double t_relax = ly * ly * sc.density / (M_PI * M_PI * eta0);
-    double keep = 1 - sc.discard;
-    double first = fmax(t_gk, REFERENCE_MIN_RELAXATIONS * t_relax) / keep / sc.dt;
+                            "it out", j->v, sc->kT, sc->dt, v_max, MPC_MAX_MACH, MPC_MAX_WALL_STEP);
+    double ly = sc->cells_y, gd = 2 * j->v / ly;
+    j->eta0 = sc->derived.eta_formula;
+    j->t_gk = 2 * sc->kT / (j->eta0 * sc->cells_x * ly * gd * gd * j->target * j->target);
+    double t_relax = ly * ly * sc->density / (M_PI * M_PI * j->eta0);
+    j->keep = 1 - sc->discard;
+    double first = fmax(j->t_gk, REFERENCE_MIN_RELAXATIONS * t_relax) / j->keep / sc->dt;
     if (!(first <= REFERENCE_MAX_STEPS / REFERENCE_CAP_FACTOR))
         comm_fail_all(comm, "--target-error %g at v_wall = %.4g needs a first leg of about %.3g steps, "
                             "beyond the limit of %.3g; give a larger target error or a faster wall",
-                      target, v, first, REFERENCE_MAX_STEPS / REFERENCE_CAP_FACTOR);
-    long cap = cap_opt ? cap_opt : REFERENCE_CAP_FACTOR * (long)ceil(first);
-    first = fmin(first, (double)cap);
-    long every = (long)fmax(10, ceil(first / REFERENCE_SAMPLES));
-    long total = (long)ceil(first / every) * every;
-    if (total > cap)
-        total -= every;
-    if (total < 16 * every)
+                      j->target, j->v, first, REFERENCE_MAX_STEPS / REFERENCE_CAP_FACTOR);
+    j->cap = j->cap_opt ? j->cap_opt : REFERENCE_CAP_FACTOR * (long)ceil(first);
+    first = fmin(first, (double)j->cap);
+    j->every = (long)fmax(10, ceil(first / REFERENCE_SAMPLES));
+    j->total = (long)ceil(first / j->every) * j->every;
+    if (j->total > j->cap)
+        j->total -= j->every;
+    if (j->total < 16 * j->every)
         comm_fail_all(comm, "--max-steps = %ld is too short for a block error (%ld samples of %ld "
-                            "steps); allow at least %d", cap, total / every, every, 16 * 10);
-    char why[1600];
-    if (comm->rank == 0)
-        check_output(out, tmp, path, why, sizeof why);
-    comm_bcast(comm, why, sizeof why, 0);
-    if (why[0])
-        comm_fail_all(comm, "%s", why);
-    /* a run that a signal stopped continues from its checkpoint, at least to its step */
-    char *text = solvent_text(&sc, v, every, ckpt), over1[64];
+                            "steps); allow at least %d", j->cap, j->total / j->every, j->every, 16 * 10);
+}
+
+/* A run that a signal stopped continues from its checkpoint, at least to its step, in the leg it
+ * was in (REF.ckpt.h5.leg), so that it ends as the run would have without the stop: plan gets the
+ * leg and its steps; returns the checkpoint's step, or -1 for a new run. Collective. */
+static long long reference_resume(const mpc_comm *comm, ref_job *j, const char *text, long plan[2])
+{
+    char over1[64];
     mpc_scene first_leg;
-    leg_scene(comm, text, total, over1, sizeof over1, &first_leg);
-    long long resumed = comm->rank == 0 ? checkpoint_step(ckpt, &first_leg) : -1;
+    leg_scene(comm, text, j->total, over1, sizeof over1, &first_leg);
+    long long resumed = comm->rank == 0 ? checkpoint_step(j->ckpt, &first_leg) : -1;
     comm_bcast(comm, &resumed, sizeof resumed, 0);
     if (resumed == -2)
         comm_fail_all(comm, "%s holds a stopped reference run of other settings (another scene, "
                             "--set, --target-error or --wall-velocity); continue it with the options "
-                            "it was started with, or remove it to start anew", ckpt);
-    /* the leg it was in (REF.ckpt.h5.leg), so that it ends as the run would have without the stop */
-    char legfile[640];
-    snprintf(legfile, sizeof legfile, "%s.leg", ckpt);
-    long plan[2] = {1, total}; /* leg, its steps */
+                            "it was started with, or remove it to start anew", j->ckpt);
+    plan[0] = 1;
+    plan[1] = j->total;
     if (comm->rank == 0 && resumed >= 0) {
-        FILE *f = fopen(legfile, "r");
+        FILE *f = fopen(j->legfile, "r");
         long l, t;
-        if (f && fscanf(f, "leg %ld steps %ld", &l, &t) == 2 && l >= 1 && t >= resumed && t <= cap) {
+        if (f && fscanf(f, "leg %ld steps %ld", &l, &t) == 2 && l >= 1 && t >= resumed && t <= j->cap) {
             plan[0] = l;
             plan[1] = t;
-        } else if (resumed > total) {
-            plan[1] = (long)fmin((double)cap, ceil((double)resumed / every) * every);
+        } else if (resumed > j->total) {
+            plan[1] = (long)fmin((double)j->cap, ceil((double)resumed / j->every) * j->every);
         }
         if (f)
             fclose(f);
     }
-    comm_bcast(comm, plan, sizeof plan, 0);
-    total = plan[1];
-    if (comm->rank == 0 && !quiet)
-        printf("reference for %s: %d x %d cells, n = %g, kT = %g, dt = %.6g, collision %s; v_wall = "
-               "%.6g (Ma %.3g); target %.3g %% (Green-Kubo bound: %.4g steps; first leg %ld, cap "
-               "%ld)\n", path, sc.cells_x, sc.cells_y, sc.density, sc.kT, sc.dt,
-               sc.collision == MPC_AT_PLUS_A ? "at+a" : sc.collision == MPC_SRD ? "srd" : "at-a", v,
-               v / sqrt(2 * sc.kT), 100 * target, t_gk / keep / sc.dt, total, cap);
+    comm_bcast(comm, plan, 2 * sizeof plan[0], 0);
+    j->total = plan[1];
+    return resumed;
+}
 
-    if (comm->rank == 0 && !quiet && resumed >= 0)
-        printf("  continuing from %s at step %lld\n", ckpt, resumed);
-    /* SIGUSR1 / SIGTERM (SLURM: --signal=USR1@300, scancel): the leg stops with its checkpoint */
-    signal(SIGUSR1, sim_request_stop);
-    signal(SIGTERM, sim_request_stop);
-    ref_result r = {.v = v, .target = target, .ranks = comm->size};
+/* The legs, each longer than the last until the target or the cap; r gets the result. Returns
+ * REFERENCE_STOPPED when a signal stopped a leg, else 0. Collective. */
+static int reference_legs(const mpc_comm *comm, ref_job *j, const char *text, const long plan[2],
+                          long long resumed, ref_result *r)
+{
+    const mpc_scene *sc = &j->sc;
     mpc_results res;
     for (int leg = (int)plan[0];; leg++) {
-        FILE *lf = comm->rank == 0 ? fopen(legfile, "w") : NULL;
+        FILE *lf = comm->rank == 0 ? fopen(j->legfile, "w") : NULL;
         if (lf) {
-            fprintf(lf, "leg %d steps %ld\n", leg, total);
+            fprintf(lf, "leg %d steps %ld\n", leg, j->total);
             fclose(lf);
         }
-        run_leg(comm, text, total, leg > plan[0] || resumed >= 0, ckpt, &res);
+        run_leg(comm, text, j->total, leg > plan[0] || resumed >= 0, j->ckpt, &res);
         if (res.stopped) {
             if (comm->rank == 0)
                 printf("reference: stopped by a signal at step %ld (leg %d); checkpoint %s; %s is "
                        "not written (an earlier one is kept); run the same command again to "
-                       "continue\n", res.step, leg, ckpt, out);
+                       "continue\n", res.step, leg, j->ckpt, j->out);
             fflush(stdout);
-            free(text);
-            free(scene_text);
-            free(over);
             return REFERENCE_STOPPED;
         }
-        r.seconds += res.seconds;
-        r.legs = leg;
+        r->seconds += res.seconds;
+        r->legs = leg;
         double eta = results_mean(&res, OBS_VISCOSITY, 0), eta_err = results_error(&res, OBS_VISCOSITY, 0);
         double rel = eta_err / eta;
-        int done = rel <= target, capped = !done && total >= cap;
-        long next = total;
+        int done = rel <= j->target, capped = !done && j->total >= j->cap;
+        long next = j->total;
         if (!done && !capped) {
-            next = (long)ceil(total * 1.1 * (rel / target) * (rel / target) / every) * every;
-            if (next > cap)
-                next = cap;
+            next = (long)ceil(j->total * 1.1 * (rel / j->target) * (rel / j->target) / j->every) * j->every;
+            if (next > j->cap)
+                next = j->cap;
         }
-        if (comm->rank == 0 && !quiet) {
-            printf("  leg %d: %ld steps, eta = %.6g +- %.3g (%.3g %%), %.0f s", leg, total, eta,
+        if (comm->rank == 0 && !j->quiet) {
+            printf("  leg %d: %ld steps, eta = %.6g +- %.3g (%.3g %%), %.0f s", leg, j->total, eta,
                    eta_err, 100 * rel, res.seconds);
-            if (next > total) {
-                double per_step = res.seconds * sc.density * sc.cells_x * ly / res.updates;
-                printf("; extending to %ld steps (about %.0f s more)", next, per_step * (next - total));
+            if (next > j->total) {
+                double per_step = res.seconds * sc->density * sc->cells_x * sc->cells_y / res.updates;
+                printf("; extending to %ld steps (about %.0f s more)", next, per_step * (next - j->total));
             }
             printf("\n");
             fflush(stdout);
@@ -392,37 +385,88 @@ int reference_command(const mpc_comm *comm, int argc, char **argv, reference_rea
             comm_fail_all(comm, "reference run failed its self-check (particles %lld -> %lld, "
                                 "momentum residual %.3g): a bug; report it with the scene",
                           res.particles_start, res.particles_end, res.momentum_residual);
+        r->eta = eta;
+        r->err = eta_err;
         if (done || capped)
-            break;
-        total = next;
+            return 0;
+        j->total = next;
     }
-    r.eta = results_mean(&res, OBS_VISCOSITY, 0);
-    r.err = results_error(&res, OBS_VISCOSITY, 0);
-    r.steps = total;
-    r.time = total * sc.dt;
-    int reached = r.err / r.eta <= target;
-    if (comm->rank == 0) {
-        write_reference(tmp, &sc, path, text, &r);
-        if (rename(tmp, out))
-            MPC_DIE("cannot rename %s to %s: %s", tmp, out, strerror(errno));
-        remove(ckpt);
-        remove(legfile);
-        if (!reached)
-            printf("reference: stopped at the cap of %ld steps (--max-steps) at %.3g %%, above the "
-                   "target %.3g %%; %s holds that error bar; for the target allow about %.3g steps\n",
-                   cap, 100 * r.err / r.eta, 100 * target, out,
-                   total * (r.err / r.eta / target) * (r.err / r.eta / target));
-        printf("reference: eta_out = %.6g +- %.3g (%.3g %%; formula %.6g, %+.2f %%) at v_wall = %.4g "
-               "after %ld steps = %.4g time units, %d leg%s, %.3g core-hours on %d rank%s; wrote %s\n",
-               r.eta, r.err, 100 * r.err / r.eta, eta0, 100 * (r.eta / eta0 - 1), v, r.steps, r.time,
-               r.legs, r.legs > 1 ? "s" : "", r.seconds * comm->size / 3600, comm->size,
-               comm->size > 1 ? "s" : "", out);
-        fflush(stdout);
+}
+
+/* Rank 0: the reference file (through its .tmp) and the closing lines. */
+static void reference_finish(const mpc_comm *comm, const ref_job *j, const char *text,
+                             const ref_result *r)
+{
+    int reached = r->err / r->eta <= j->target;
+    write_reference(j->tmp, &j->sc, j->path, text, r);
+    if (rename(j->tmp, j->out))
+        MPC_DIE("cannot rename %s to %s: %s", j->tmp, j->out, strerror(errno));
+    remove(j->ckpt);
+    remove(j->legfile);
+    if (!reached)
+        printf("reference: stopped at the cap of %ld steps (--max-steps) at %.3g %%, above the "
+               "target %.3g %%; %s holds that error bar; for the target allow about %.3g steps\n",
+               j->cap, 100 * r->err / r->eta, 100 * j->target, j->out,
+               j->total * (r->err / r->eta / j->target) * (r->err / r->eta / j->target));
+    printf("reference: eta_out = %.6g +- %.3g (%.3g %%; formula %.6g, %+.2f %%) at v_wall = %.4g "
+           "after %ld steps = %.4g time units, %d leg%s, %.3g core-hours on %d rank%s; wrote %s\n",
+           r->eta, r->err, 100 * r->err / r->eta, j->eta0, 100 * (r->eta / j->eta0 - 1), j->v,
+           r->steps, r->time, r->legs, r->legs > 1 ? "s" : "", r->seconds * comm->size / 3600,
+           comm->size, comm->size > 1 ? "s" : "", j->out);
+    fflush(stdout);
+}
+
+int reference_command(const mpc_comm *comm, int argc, char **argv, reference_read_fn read)
+{
+    ref_job j = {0};
+    reference_args(comm, argc, argv, &j);
+    size_t len;
+    char *scene_text = read(comm, j.path, &len);
+    char err[MPC_SCENE_ERRLEN];
+    if (scene_parse_text(j.path, scene_text, len, j.nover, j.over, &j.sc, err, sizeof err))
+        comm_fail_all(comm, "%s", err);
+    if (j.out_opt)
+        snprintf(j.out, sizeof j.out, "%s", j.out_opt);
+    else
+        h5io_sibling(j.sc.output, ".ref.h5", j.out, sizeof j.out);
+    h5io_sibling(j.out, ".ckpt.h5", j.ckpt, sizeof j.ckpt);
+    snprintf(j.tmp, sizeof j.tmp, "%s.tmp", j.out);
+    snprintf(j.legfile, sizeof j.legfile, "%s.leg", j.ckpt);
+    reference_plan(comm, &j);
+    char why[1600];
+    if (comm->rank == 0)
+        check_output(j.out, j.tmp, j.path, why, sizeof why);
+    comm_bcast(comm, why, sizeof why, 0);
+    if (why[0])
+        comm_fail_all(comm, "%s", why);
+    char *text = solvent_text(&j.sc, j.v, j.every, j.ckpt);
+    long plan[2];
+    long long resumed = reference_resume(comm, &j, text, plan);
+    const mpc_scene *sc = &j.sc;
+    if (comm->rank == 0 && !j.quiet)
+        printf("reference for %s: %d x %d cells, n = %g, kT = %g, dt = %.6g, collision %s; v_wall = "
+               "%.6g (Ma %.3g); target %.3g %% (Green-Kubo bound: %.4g steps; first leg %ld, cap "
+               "%ld)\n", j.path, sc->cells_x, sc->cells_y, sc->density, sc->kT, sc->dt,
+               sc->collision == MPC_AT_PLUS_A ? "at+a" : sc->collision == MPC_SRD ? "srd" : "at-a",
+               j.v, j.v / sqrt(2 * sc->kT), 100 * j.target, j.t_gk / j.keep / sc->dt, j.total, j.cap);
+    if (comm->rank == 0 && !j.quiet && resumed >= 0)
+        printf("  continuing from %s at step %lld\n", j.ckpt, resumed);
+    /* SIGUSR1 / SIGTERM (SLURM: --signal=USR1@300, scancel): the leg stops with its checkpoint */
+    signal(SIGUSR1, sim_request_stop);
+    signal(SIGTERM, sim_request_stop);
+    ref_result r = {.v = j.v, .target = j.target, .ranks = comm->size};
+    int rc = reference_legs(comm, &j, text, plan, resumed, &r);
+    if (rc == 0) {
+        r.steps = j.total;
+        r.time = j.total * sc->dt;
+        if (comm->rank == 0)
+            reference_finish(comm, &j, text, &r);
+        rc = r.err / r.eta <= j.target ? 0 : 3;
     }
     free(text);
     free(scene_text);
-    free(over);
-    return reached ? 0 : 3;
+    free(j.over);
+    return rc;
 }
 
 /* ---- reading a reference file for vesicle.eta_out ---- */
