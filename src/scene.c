@@ -662,12 +662,11 @@ static double formula_viscosity(const mpc_scene *sc, double dt)
     return scene_formula_viscosity(sc, dt, 1.0);
 }
 
-/* Derived parameters of a vesicle scene (paper section 2): the shear follows from gamma_dot*, dt from a
- * target Mach number if one is given; the paper's limits and the integrator's stability are checked. */
-static void derive_vesicle(parse_state *ps, mpc_scene *sc)
+/* The vesicle's size: bending rigidity, contour, bond length, disk radius and area. */
+static void vesicle_size(parse_state *ps, mpc_scene *sc)
 {
     const char *p = ps->path;
-    const double R0 = sc->radius, kT = sc->kT, n = sc->density;
+    const double R0 = sc->radius, kT = sc->kT;
     if (!sc->walls_enabled)
         FAIL_RETURN(ps, "%s: a [vesicle] needs walls; set [walls] enabled = true", p);
     if (given(ps, "walls", "velocity"))
@@ -693,6 +692,14 @@ static void derive_vesicle(parse_state *ps, mpc_scene *sc)
                         "least %d beads)", p, sc->beads, sc->derived.r0, R0, need, MPC_MAX_BEAD_SPACING,
                     MPC_MIN_BEADS);
     sc->derived.s0 = sc->reduced_area * M_PI * R0 * R0;
+}
+
+/* The shear (paper section 2): gamma_dot from gamma_dot*, dt from a target Mach number if one is
+ * given, and the numbers that follow (tau_c, Re, Pe, phi, the initial centre). */
+static void vesicle_shear(parse_state *ps, mpc_scene *sc)
+{
+    const char *p = ps->path;
+    const double R0 = sc->radius, kT = sc->kT, n = sc->density;
     const double ly = sc->cells_y, R3 = R0 * R0 * R0;
     if (sc->eta_out_file[0] && given(ps, "vesicle", "eta_out_error"))
         FAIL_RETURN(ps, "%s: [vesicle] eta_out = %s takes its error bar from that file; remove "
@@ -728,8 +735,11 @@ static void derive_vesicle(parse_state *ps, mpc_scene *sc)
     sc->derived.phi = sc->derived.s0 / (sc->cells_x * ly);
     sc->derived.x0 = isnan(sc->x0) ? 0.5 * sc->cells_x : sc->x0;
     sc->derived.y0 = isnan(sc->y0) ? 0.5 * ly : sc->y0;
+}
 
-    /* Fastest membrane modes (see DESIGN.md): bonds, bending, area breathing. */
+/* The fastest membrane modes (see DESIGN.md): bonds, bending, area breathing. */
+static void vesicle_modes(mpc_scene *sc)
+{
     double mp = sc->bead_mass, r0 = sc->derived.r0;
     double w_bond = 2 * sqrt(sc->bond_stiffness / (r0 * r0) / mp);
     double w_bend = 4 * sqrt(sc->derived.kappa / (mp * r0 * r0 * r0));
@@ -745,7 +755,13 @@ static void derive_vesicle(parse_state *ps, mpc_scene *sc)
         sc->derived.omega_mode = "area";
     }
     sc->derived.omega_dtp = sc->derived.omega_max * sc->dt / sc->substeps;
+}
 
+/* The vesicle fits the box, its integrator is stable, the coupling's keys agree. */
+static void vesicle_checks(parse_state *ps, mpc_scene *sc)
+{
+    const char *p = ps->path;
+    const double R0 = sc->radius, ly = sc->cells_y;
     double half_height = sqrt(sc->reduced_area) * R0 + sc->derived.rv; /* b <= sqrt(S*) R0 */
     if (2 * half_height >= ly)
         FAIL_RETURN(ps, "%s: [box] cells_y = %d is too narrow for the vesicle (radius %g, half height "
@@ -781,8 +797,12 @@ static void derive_vesicle(parse_state *ps, mpc_scene *sc)
         FAIL_RETURN(ps, "%s: [vesicle] coupling_checks = %d needs coupling = normal (the paper's "
                         "coupling checks once per step); remove the key or set coupling = normal",
                     p, sc->coupling_checks);
-    if (sc->accept_limits)
-        return;
+}
+
+/* The paper's limits (unless vesicle.accept_limits). */
+static void vesicle_paper_limits(parse_state *ps, const mpc_scene *sc)
+{
+    const char *p = ps->path;
     if (sc->derived.reynolds > 0.15)
         FAIL_RETURN(ps, "%s: Re = %.4g exceeds the paper's limit 0.15; lower the shear (vesicle."
                         "reduced_shear_rate), raise the viscosity (smaller solvent.dt), or set "
@@ -795,6 +815,20 @@ static void derive_vesicle(parse_state *ps, mpc_scene *sc)
         FAIL_RETURN(ps, "%s: the membrane integrator is inaccurate: %s mode omega dt_p = %.3g > 0.5; "
                         "raise [vesicle] substeps to %d, or set [vesicle] accept_limits = true",
                     p, sc->derived.omega_mode, sc->derived.omega_dtp, (int)ceil(sc->derived.omega_max * sc->dt / 0.3));
+}
+
+/* Derived parameters of a vesicle scene, each part checked before the next is derived. */
+static void derive_vesicle(parse_state *ps, mpc_scene *sc)
+{
+    vesicle_size(ps, sc);
+    if (!ps->failed)
+        vesicle_shear(ps, sc);
+    if (ps->failed)
+        return;
+    vesicle_modes(sc);
+    vesicle_checks(ps, sc);
+    if (!ps->failed && !sc->accept_limits)
+        vesicle_paper_limits(ps, sc);
 }
 
 
