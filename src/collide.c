@@ -195,6 +195,56 @@ static int strip_mixed(int n, const unsigned char *sp)
     return both;
 }
 
+/* A cell cut by a wall (bottom: the bottom wall, f the wall's offset in the cell's rows): its real
+ * particles and the virtual ones in scratch collide together; d gets the real particles' change
+ * of momentum, the wall's. gx, gy: the real particles' draws (NULL for SRD). */
+static void collide_cut_cell(mpc_solvent *s, const mpc_cells *c, size_t cell, int bottom, double f,
+                             const mpc_geometry *geo, const collide_species *spt,
+                             const mpc_collision *rule, gsl_rng *r, mpc_cell_scratch *w,
+                             const double *gx, const double *gy, const mpc_stress_strip *strip,
+                             double *strip_part, double d[2])
+{
+    size_t b = c->start[cell];
+    int nreal = (int)(c->start[cell + 1] - b);
+    double *vx = s->vx + b, *vy = s->vy + b;
+    const unsigned char *spc = s->species + b;
+    scratch_reserve(w, (size_t)nreal);
+    double p0x = 0, p0y = 0;
+    cells_offsets(c, cell, nreal, s->x + b, s->y + b, w->rx, w->ry);
+    for (int j = 0; j < nreal; j++) {
+        w->vx[j] = vx[j];
+        w->vy[j] = vy[j];
+        w->sp[j] = spc[j];
+        p0x += spt->mass[spc[j]] * vx[j];
+        p0y += spt->mass[spc[j]] * vy[j];
+        if (gx) {
+            w->gx[j] = gx[j];
+            w->gy[j] = gy[j];
+        }
+    }
+    int n = bottom ? add_virtual(w, nreal, 0.0, f, -geo->wall_speed, spt, rule, r)
+                   : add_virtual(w, nreal, f, 1.0, geo->wall_speed, spt, rule, r);
+    if (gx) { /* the virtual particles' draws, from the GSL stream */
+        rng_gaussians(r, w->gx + nreal, (size_t)(n - nreal));
+        rng_gaussians(r, w->gy + nreal, (size_t)(n - nreal));
+    }
+    collide_cell(n, w->rx, w->ry, w->vx, w->vy, w->sp, spt, rule, r, w->gx, w->gy);
+    /* the real particles' virial about the wall, where the virtual ones take their impulse */
+    double wc = strip ? strip_cell_weight(c, cell, strip) : 0;
+    if (wc > 0)
+        strip_part[STRIP_COLLISION_ONE] +=
+            wc * stress_strip_cell_virial(nreal, w->ry, f, vx, w->vx, spc, spt->mass) / strip->dt;
+    double p1x = 0, p1y = 0;
+    for (int j = 0; j < nreal; j++) {
+        vx[j] = w->vx[j];
+        vy[j] = w->vy[j];
+        p1x += spt->mass[spc[j]] * vx[j];
+        p1y += spt->mass[spc[j]] * vy[j];
+    }
+    d[0] = p1x - p0x;
+    d[1] = p1y - p0y;
+}
+
 void collide_solvent(mpc_solvent *s, const mpc_cells *c, const mpc_geometry *geo,
                      const mpc_collision *rule, gsl_rng *r, mpc_cell_scratch *w,
                      mpc_wall_momentum *dp, mpc_temperature_sums *t,
@@ -248,46 +298,16 @@ void collide_solvent(mpc_solvent *s, const mpc_cells *c, const mpc_geometry *geo
             }
             continue;
         }
-        /* Cut cell: the real particles and the virtual ones in scratch. */
-        scratch_reserve(w, (size_t)nreal);
-        double p0x = 0, p0y = 0;
-        cells_offsets(c, cell, nreal, s->x + b, s->y + b, w->rx, w->ry);
-        for (int j = 0; j < nreal; j++) {
-            w->vx[j] = vx[j];
-            w->vy[j] = vy[j];
-            w->sp[j] = spc[j];
-            p0x += sp.mass[spc[j]] * vx[j];
-            p0y += sp.mass[spc[j]] * vy[j];
-            if (draw_x) {
-                w->gx[j] = draw_x[b - first + (size_t)j];
-                w->gy[j] = draw_y[b - first + (size_t)j];
-            }
-        }
-        int n = row == bottom ? add_virtual(w, nreal, 0.0, f, -geo->wall_speed, &sp, rule, r)
-                              : add_virtual(w, nreal, f, 1.0, geo->wall_speed, &sp, rule, r);
-        if (draw_x) { /* the virtual particles' draws, from the GSL stream */
-            rng_gaussians(r, w->gx + nreal, (size_t)(n - nreal));
-            rng_gaussians(r, w->gy + nreal, (size_t)(n - nreal));
-        }
-        collide_cell(n, w->rx, w->ry, w->vx, w->vy, w->sp, &sp, rule, r, w->gx, w->gy);
-        /* the real particles' virial about the wall, where the virtual ones take their impulse */
-        double wc = strip ? strip_cell_weight(c, cell, strip) : 0;
-        if (wc > 0)
-            strip_part[STRIP_COLLISION_ONE] +=
-                wc * stress_strip_cell_virial(nreal, w->ry, f, vx, w->vx, spc, sp.mass) / strip->dt;
-        double p1x = 0, p1y = 0;
-        for (int j = 0; j < nreal; j++) {
-            vx[j] = w->vx[j];
-            vy[j] = w->vy[j];
-            p1x += sp.mass[spc[j]] * vx[j];
-            p1y += sp.mass[spc[j]] * vy[j];
-        }
+        double d[2];
+        collide_cut_cell(s, c, cell, row == bottom, f, geo, &sp, rule, r, w,
+                         draw_x ? draw_x + (b - first) : NULL, draw_y ? draw_y + (b - first) : NULL,
+                         strip, strip_part, d);
         if (row == bottom) {
-            bx += p1x - p0x; /* zero when the draw gave no virtual particle */
-            by += p1y - p0y;
+            bx += d[0]; /* zero when the draw gave no virtual particle */
+            by += d[1];
         } else {
-            tx += p1x - p0x;
-            ty += p1y - p0y;
+            tx += d[0];
+            ty += d[1];
         }
     }
     dp->bottom[0] += bx;

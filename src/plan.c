@@ -353,6 +353,42 @@ static void predict(const char *label, const char *name, double err, double T, d
     }
 }
 
+/* The error bars the scene's run should reach, each with the run a target needs (models:
+ * docs/plan.md). */
+static void predict_errors(const mpc_scene *sc, double area, double tstep, int ranks, int ntargets,
+                           char *const *targets)
+{
+    const mpc_derived *d = &sc->derived;
+    double T = sc->steps * sc->dt * (1 - sc->discard);
+    printf("predicted error bars after %.4g time units%s (models: docs/plan.md):\n", T,
+           sc->has_vesicle ? "" : "");
+    if (d->gamma_dot != 0) {
+        double eta = sc->has_vesicle ? d->eta_out : d->eta_formula;
+        double err_eta = WALL_NOISE * sqrt(2 * eta * sc->kT / (area * T)) / fabs(d->gamma_dot);
+        predict("eta (wall stress)", "viscosity", err_eta, T, tstep, sc->dt, ranks, ntargets,
+                targets);
+        if (sc->has_vesicle)
+            predict("<eta_I> (wall stress)", "eta_intrinsic", err_eta / (d->eta_out * d->phi), T,
+                    tstep, sc->dt, ranks, ntargets, targets);
+    }
+    if (sc->has_vesicle && d->gamma_dot != 0) {
+        /* the strip's noise is the Green-Kubo bound of its area's stress, as the wall's of the channel */
+        double noise = STRIP_NOISE * sqrt(2 * d->eta_out * sc->kT * strip_area(sc) / T);
+        predict("<eta_I> (strip)", "eta_intrinsic_strip", noise / (d->eta_out * d->gamma_dot * d->s0),
+                T, tstep, sc->dt, ranks, ntargets, targets);
+    }
+    if (sc->has_vesicle) {
+        double tc = T / d->tau_c;
+        predict("<eta_I> (stresslet)", "eta_intrinsic_stresslet",
+                rate_of("eta_intrinsic_stresslet") / sqrt(tc), T, tstep, sc->dt, ranks, ntargets,
+                targets);
+        predict("<Theta> [rad]", "inclination", rate_of("inclination") / sqrt(tc), T, tstep, sc->dt,
+                ranks, ntargets, targets);
+        predict("<A>", "asphericity", rate_of("asphericity") / sqrt(tc), T, tstep, sc->dt, ranks,
+                ntargets, targets);
+    }
+}
+
 int plan_print(const mpc_comm *c, const mpc_scene *sc, int ranks, int ntargets,
                char *const *targets, const char *calibration_path)
 {
@@ -436,33 +472,6 @@ int plan_print(const mpc_comm *c, const mpc_scene *sc, int ranks, int ntargets,
         printf(", %.3g s per tau_c", tstep * d->tau_c / sc->dt);
     printf("\n");
 
-    double T = sc->steps * sc->dt * (1 - sc->discard);
-    printf("predicted error bars after %.4g time units%s (models: docs/plan.md):\n", T,
-           sc->has_vesicle ? "" : "");
-    if (d->gamma_dot != 0) {
-        double eta = sc->has_vesicle ? d->eta_out : d->eta_formula;
-        double err_eta = WALL_NOISE * sqrt(2 * eta * sc->kT / (area * T)) / fabs(d->gamma_dot);
-        predict("eta (wall stress)", "viscosity", err_eta, T, tstep, sc->dt, ranks, ntargets,
-                targets);
-        if (sc->has_vesicle)
-            predict("<eta_I> (wall stress)", "eta_intrinsic", err_eta / (d->eta_out * d->phi), T,
-                    tstep, sc->dt, ranks, ntargets, targets);
-    }
-    if (sc->has_vesicle && d->gamma_dot != 0) {
-        /* the strip's noise is the Green-Kubo bound of its area's stress, as the wall's of the channel */
-        double noise = STRIP_NOISE * sqrt(2 * d->eta_out * sc->kT * strip_area(sc) / T);
-        predict("<eta_I> (strip)", "eta_intrinsic_strip", noise / (d->eta_out * d->gamma_dot * d->s0),
-                T, tstep, sc->dt, ranks, ntargets, targets);
-    }
-    if (sc->has_vesicle) {
-        double tc = T / d->tau_c;
-        predict("<eta_I> (stresslet)", "eta_intrinsic_stresslet",
-                rate_of("eta_intrinsic_stresslet") / sqrt(tc), T, tstep, sc->dt, ranks, ntargets,
-                targets);
-        predict("<Theta> [rad]", "inclination", rate_of("inclination") / sqrt(tc), T, tstep, sc->dt,
-                ranks, ntargets, targets);
-        predict("<A>", "asphericity", rate_of("asphericity") / sqrt(tc), T, tstep, sc->dt, ranks,
-                ntargets, targets);
-    }
+    predict_errors(sc, area, tstep, ranks, ntargets, targets);
     return 0;
 }
