@@ -121,6 +121,10 @@ static const obs_spec OBS[OBS_COUNT] = {
     [OBS_CENTER_OF_MASS] = {"center_of_mass", W_PAIR, WHEN_VESICLE, 1, 1, SUM_MEAN_SD, 1, "<y_cm>",
                             "a", "observe", OWNER,
                             "centre of mass of the beads", "x unwrapped, y", 0},
+    [OBS_CENTER_VELOCITY] = {"center_velocity", W_PAIR, WHEN_VESICLE, 1, 1, SUM_MEAN, -1,
+                             "<v_cm> (x, y)", "a tau-1", "observe", OWNER,
+                             "mean velocity of the beads: the vesicle's drift along the flow and "
+                             "its lateral migration", "x, y", 0},
     [OBS_AREA] = {"area", W_SCALAR, WHEN_VESICLE, 1, 0, SUM_NONE, -1, NULL, "a+2", "observe",
                   OWNER, "enclosed area S of the ring"},
     [OBS_AREA_ERROR] = {"area_error", W_SCALAR, WHEN_VESICLE, 0, 1, SUM_MAX, -1, "area S/S0 - 1",

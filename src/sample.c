@@ -282,6 +282,7 @@ static void sample_vesicle(mpc_sim *s, double eta, double leaks)
     obs_set(o, OBS_GYRATION, gyr);
     obs_set1(o, OBS_ASPHERICITY, sh.asphericity);
     obs_set(o, OBS_CENTER_OF_MASS, com);
+    obs_set(o, OBS_CENTER_VELOCITY, (const double[2]){vcx, vcy});
     obs_set1(o, OBS_AREA, sh.area);
     obs_set1(o, OBS_AREA_ERROR, sh.area / sc->derived.s0 - 1);
     obs_set1(o, OBS_LENGTH, sh.length);
