@@ -72,9 +72,10 @@ static int row_in(const win_row *r, int saved)
     return saved ? r->span != AT_SAMPLE : r->span != OVER_RUN;
 }
 
-/* Copies w's rows of the reduction or the checkpoint into a (NULL: only counts them); returns the
- * doubles. */
-static size_t window_pack(const mpc_sim *s, const mpc_window *w, int saved, double *a)
+/* Copies w's rows of the reduction or the checkpoint (saved) into a, from a, or adds a to them;
+ * a NULL: only counts them. Returns the doubles. */
+typedef enum { TO_BUFFER, FROM_BUFFER, ADD_FROM_BUFFER } win_copy;
+static size_t window_copy(const mpc_sim *s, mpc_window *w, int saved, double *a, win_copy how)
 {
     size_t k = 0;
     for (size_t i = 0; i < WINDOW_ROWS; i++) {
@@ -82,29 +83,20 @@ static size_t window_pack(const mpc_sim *s, const mpc_window *w, int saved, doub
         if (!row_in(r, saved))
             continue;
         size_t n = row_len(r, s);
-        if (a)
-            memcpy(a + k, row_at(w, r), n * sizeof(double));
+        if (a) {
+            double v[n];
+            memcpy(v, row_at(w, r), n * sizeof(double));
+            for (size_t j = 0; j < n; j++)
+                if (how == TO_BUFFER)
+                    a[k + j] = v[j];
+                else
+                    v[j] = how == ADD_FROM_BUFFER ? v[j] + a[k + j] : a[k + j];
+            if (how != TO_BUFFER)
+                memcpy(row_at(w, r), v, n * sizeof(double));
+        }
         k += n;
     }
     return k;
-}
-
-/* The inverse of window_pack: sets (add 0) or adds to (add 1) w's rows from a. */
-static void window_unpack(const mpc_sim *s, mpc_window *w, int saved, int add, const double *a)
-{
-    size_t k = 0;
-    for (size_t i = 0; i < WINDOW_ROWS; i++) {
-        const win_row *r = &WINDOW[i];
-        if (!row_in(r, saved))
-            continue;
-        size_t n = row_len(r, s);
-        double v[n];
-        memcpy(v, row_at(w, r), n * sizeof(double));
-        for (size_t j = 0; j < n; j++)
-            v[j] = add ? v[j] + a[k + j] : a[k + j];
-        memcpy(row_at(w, r), v, n * sizeof(double));
-        k += n;
-    }
 }
 
 /* Clears the rows summed over the window, after a sample. */
@@ -124,7 +116,7 @@ void sample_init(mpc_sim *s)
         w[k]->prof_mass = mpc_calloc((size_t)ly, sizeof(double));
         w[k]->prof_mom = mpc_calloc((size_t)ly, sizeof(double));
     }
-    s->reduce = mpc_calloc(2 * window_pack(s, &s->win, 0, NULL), sizeof(double));
+    s->reduce = mpc_calloc(2 * window_copy(s, &s->win, 0, NULL, TO_BUFFER), sizeof(double));
     int nmodes = 0;
     if (sc->has_vesicle) {
         mpc_mode_window *mw = &s->mw;
@@ -388,10 +380,10 @@ void sample_take(mpc_sim *s)
     setup_total_momentum(s, w->momentum);
     w->leaks = sc->has_vesicle ? (double)vesicle_leaks(&s->ves, &s->sol) : 0.0;
     w->moment = momentum_moment(s);
-    size_t len = window_pack(s, w, 0, s->reduce);
+    size_t len = window_copy(s, w, 0, s->reduce, TO_BUFFER);
     comm_sum_double_root(&s->comm, s->reduce, s->reduce + len, len);
     const mpc_window *g = &s->win_sum;
-    window_unpack(s, &s->win_sum, 0, 0, s->reduce + len);
+    window_copy(s, &s->win_sum, 0, s->reduce + len, FROM_BUFFER);
     for (int k = 0; k < 2; k++) {
         w->dp_total.bottom[k] += w->dp.bottom[k];
         w->dp_total.top[k] += w->dp.top[k];
@@ -441,9 +433,9 @@ void sample_take(mpc_sim *s)
 void sample_save(mpc_sim *s, mpc_ckpt *ck)
 {
     s->win.events = s->sc.has_vesicle ? (double)s->ves.events : 0;
-    size_t K = window_pack(s, &s->win, 1, NULL);
+    size_t K = window_copy(s, &s->win, 1, NULL, TO_BUFFER);
     double *acc = mpc_malloc(K * sizeof *acc);
-    window_pack(s, &s->win, 1, acc);
+    window_copy(s, &s->win, 1, acc, TO_BUFFER);
     ckpt_section(ck, "window");
     ckpt_put_rows(ck, "sums", CKPT_DOUBLE, K, acc);
     free(acc);
@@ -467,7 +459,7 @@ void sample_save(mpc_sim *s, mpc_ckpt *ck)
 void sample_load(mpc_sim *s, mpc_ckpt *ck)
 {
     /* Each rank its own window; from another number of ranks all go to rank 0 (they are sums). */
-    size_t K = window_pack(s, &s->win, 1, NULL);
+    size_t K = window_copy(s, &s->win, 1, NULL, TO_BUFFER);
     int same = ckpt_same_ranks(ck);
     double *acc = mpc_malloc(K * sizeof *acc);
     ckpt_section(ck, "window");
@@ -476,7 +468,7 @@ void sample_load(mpc_sim *s, mpc_ckpt *ck)
         int mine = same ? k == s->rank : s->rank == 0;
         ckpt_get_row(ck, "sums", CKPT_DOUBLE, k, K, mine ? acc : NULL);
         if (mine)
-            window_unpack(s, &s->win, 1, 1, acc);
+            window_copy(s, &s->win, 1, acc, ADD_FROM_BUFFER);
     }
     if (s->sc.has_vesicle)
         s->ves.events += (long long)s->win.events;
