@@ -225,70 +225,78 @@ static void collide_binned(mpc_sim *s)
                     s->sc.has_vesicle ? &s->strip : NULL, s->win.strip);
 }
 
-static void run_stage(mpc_sim *s, mpc_timer_id id)
+static void stage_membrane(mpc_sim *s) { vesicle_md(&s->ves, &s->geo, &s->win.dp); }
+
+/* The beads to every rank; with the normal coupling also the particles the owner streamed. */
+static void stage_handoff(mpc_sim *s)
 {
-    const mpc_scene *sc = &s->sc;
-    switch (id) {
-    case TIMER_MEMBRANE: vesicle_md(&s->ves, &s->geo, &s->win.dp); break;
-    case TIMER_HANDOFF:
-        if (sc->coupling == MPC_COUPLING_NORMAL)
-            vesicle_rejoin(&s->ves, &s->sol, &s->skip, &s->skip_capacity);
-        else
-            vesicle_share(&s->ves);
-        break;
-    case TIMER_STREAM: stage_stream(s); break;
-    case TIMER_MIGRATE:
-        s->shift[0] = s->shift[1] = 0;
-        if (sc->grid_shift) {
-            s->shift[0] = gsl_rng_uniform(s->rng.shared) - 0.5;
-            s->shift[1] = gsl_rng_uniform(s->rng.shared) - 0.5;
-        }
-        domain_migrate(&s->dom, &s->sol, s->shift[0], sc->cells_x);
-        break;
-    case TIMER_COUPLE: stage_couple(s); break;
-    case TIMER_BIN: {
-        size_t outside;
-        if (s->defer_cells) {
-            vesicle_defer_mask(&s->ves, &s->cells, s->shift[0], s->shift[1], sc->wall_velocity,
-                               s->defer);
-            outside = cells_bin_deferred(&s->cells, &s->sol, &s->geo, s->shift[0], s->shift[1],
-                                         s->defer);
-            s->defer_first = s->cells.start[s->cells.ncells];
-        } else
-            outside = cells_bin(&s->cells, &s->sol, &s->geo, s->shift[0], s->shift[1], s->skip_now);
-        if (outside)
-            MPC_DIE("%zu particles outside this rank's cells after migration (a bug)", outside);
-        break;
-    }
-    case TIMER_NEAR: {
-        if (!s->defer_cells)
-            break;
-        size_t misplaced = 0, first = s->defer_first;
-        size_t outside = cells_bin_tail(&s->cells, &s->sol, &s->geo, first,
-                                        s->skip + first, s->defer,
-                                        &misplaced);
-        if (outside || misplaced)
-            MPC_DIE("%zu returned particles outside this rank's cells, %zu in cells already collided "
-                    "(a bug)", outside, misplaced);
-        collide_binned(s);
-        break;
-    }
-    case TIMER_COLLIDE:
-        collide_binned(s);
-        break;
-    case TIMER_OBSERVE:
-        sample_every_step(s);
-        if (s->step % sc->profile_every == 0)
-            sample_accumulate(s);
-        if (s->step % sc->sample_every == 0)
-            sample_take(s);
-        break;
-    case TIMER_FIELDS: stage_fields(s); break;
-    case TIMER_OUTPUT: stage_output(s); break;
-    case TIMER_CHECKPOINT: /* between steps, see sim_run */
-    case TIMER_COUNT: break;
-    }
+    if (s->sc.coupling == MPC_COUPLING_NORMAL)
+        vesicle_rejoin(&s->ves, &s->sol, &s->skip, &s->skip_capacity);
+    else
+        vesicle_share(&s->ves);
 }
+
+/* The random grid shift (the same on every rank) and the particles to the owners of their
+ * shifted columns. */
+static void stage_migrate(mpc_sim *s)
+{
+    s->shift[0] = s->shift[1] = 0;
+    if (s->sc.grid_shift) {
+        s->shift[0] = gsl_rng_uniform(s->rng.shared) - 0.5;
+        s->shift[1] = gsl_rng_uniform(s->rng.shared) - 0.5;
+    }
+    domain_migrate(&s->dom, &s->sol, s->shift[0], s->sc.cells_x);
+}
+
+/* The counting sort into the shifted cells; with the deferred collision (normal coupling, ranks
+ * other than the owner) the cells near the membrane are left for the near stage. */
+static void stage_bin(mpc_sim *s)
+{
+    size_t outside;
+    if (s->defer_cells) {
+        vesicle_defer_mask(&s->ves, &s->cells, s->shift[0], s->shift[1], s->sc.wall_velocity,
+                           s->defer);
+        outside = cells_bin_deferred(&s->cells, &s->sol, &s->geo, s->shift[0], s->shift[1], s->defer);
+        s->defer_first = s->cells.start[s->cells.ncells];
+    } else {
+        outside = cells_bin(&s->cells, &s->sol, &s->geo, s->shift[0], s->shift[1], s->skip_now);
+    }
+    if (outside)
+        MPC_DIE("%zu particles outside this rank's cells after migration (a bug)", outside);
+}
+
+/* The deferred cells, once the owner's particles are back: binned and collided. */
+static void stage_near(mpc_sim *s)
+{
+    if (!s->defer_cells)
+        return;
+    size_t misplaced = 0, first = s->defer_first;
+    size_t outside = cells_bin_tail(&s->cells, &s->sol, &s->geo, first, s->skip + first, s->defer,
+                                    &misplaced);
+    if (outside || misplaced)
+        MPC_DIE("%zu returned particles outside this rank's cells, %zu in cells already collided "
+                "(a bug)", outside, misplaced);
+    collide_binned(s);
+}
+
+static void stage_observe(mpc_sim *s)
+{
+    sample_every_step(s);
+    if (s->step % s->sc.profile_every == 0)
+        sample_accumulate(s);
+    if (s->step % s->sc.sample_every == 0)
+        sample_take(s);
+}
+
+/* Each stage's work, by its timer (the checkpoint is written between steps, see sim_run). */
+static void (*const STAGE[TIMER_COUNT])(mpc_sim *) = {
+    [TIMER_MEMBRANE] = stage_membrane, [TIMER_HANDOFF] = stage_handoff,
+    [TIMER_STREAM] = stage_stream,     [TIMER_MIGRATE] = stage_migrate,
+    [TIMER_COUPLE] = stage_couple,     [TIMER_BIN] = stage_bin,
+    [TIMER_NEAR] = stage_near,         [TIMER_COLLIDE] = collide_binned,
+    [TIMER_OBSERVE] = stage_observe,   [TIMER_FIELDS] = stage_fields,
+    [TIMER_OUTPUT] = stage_output,
+};
 
 static void step(mpc_sim *s)
 {
@@ -297,7 +305,8 @@ static void step(mpc_sim *s)
     for (int k = 0; k < s->nstages; k++) {
         mpc_timer_id id = (mpc_timer_id)s->stages[k];
         timer_start(&s->timers, id);
-        run_stage(s, id);
+        if (STAGE[id])
+            STAGE[id](s);
         timer_stop(&s->timers, id);
     }
 }
