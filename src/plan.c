@@ -53,11 +53,11 @@ static const struct {
     {"asphericity", "paper case, 8 seeds, 7.84 tau_c: 0.00214", 0.00214 * 2.801},
 };
 
-/* What the runs quote over the Green-Kubo bound of their area (the same seeds): the wall-stress eta
- * 0.568 against 0.393 (its seeds scatter by 0.373: the quoted error is 1.5 times too large, its
- * windows carry the change of the channel's momentum moment, docs/plan.md); the strip's eta_I 0.38
- * against 0.343 for its area (its seeds scatter by 0.45). */
-#define WALL_NOISE 1.45
+/* What the runs quote over the Green-Kubo bound of their area: the wall-stress eta 0.403 against
+ * 0.393, its error taken without the change of the channel's momentum moment (8 seeds of the
+ * same point, which scatter by 0.364; docs/plan.md); the strip's eta_I 0.38 against 0.343 for its
+ * area (the first 8 seeds, which scatter by 0.45). */
+#define WALL_NOISE 1.03
 #define STRIP_NOISE 1.11
 
 /* The area of the vesicle's stress strip: the channel's height times the weight's width around the
