@@ -215,7 +215,7 @@ void obs_init(mpc_observables *o, const mpc_scene *sc, int nmodes)
      * windows' values anticorrelate). The means keep it (it adds (M_end - M_start) / (L_x L_y T)),
      * their errors are those of the window values without it. */
     if (o->active[OBS_MOMENTUM_MOMENT]) {
-        double per_eta = 1.0 / ((double)sc->cells_x * sc->cells_y * sc->dt * (double)sc->sample_every *
+        double per_eta = 1.0 / ((double)sc->cells_x * sc->cells_y * sc->derived.dt * (double)sc->sample_every *
                                 sc->derived.gamma_dot);
         for (int id = 0; id < OBS_COUNT; id++)
             if (o->active[id] && OBS[id].balanced)

@@ -68,7 +68,7 @@ static double strip_area(const mpc_scene *sc)
     membrane_init(&m, sc->beads);
     membrane_ellipse(&m, sc->radius, sc->reduced_area, 0.5 * sc->cells_x, 0.5 * sc->cells_y);
     mpc_stress_strip b;
-    stress_strip_around(&b, m.n, m.x, sc->strip_margin, sc->strip_ramp, sc->cells_x, sc->dt);
+    stress_strip_around(&b, m.n, m.x, sc->strip_margin, sc->strip_ramp, sc->cells_x, sc->derived.dt);
     membrane_destroy(&m);
     return stress_strip_width(&b) * sc->cells_y;
 }
@@ -359,32 +359,32 @@ static void predict_errors(const mpc_scene *sc, double area, double tstep, int r
                            char *const *targets)
 {
     const mpc_derived *d = &sc->derived;
-    double T = sc->steps * sc->dt * (1 - sc->discard);
+    double T = sc->steps * sc->derived.dt * (1 - sc->discard);
     printf("predicted error bars after %.4g time units%s (models: docs/plan.md):\n", T,
            sc->has_vesicle ? "" : "");
     if (d->gamma_dot != 0) {
         double eta = sc->has_vesicle ? d->eta_out : d->eta_formula;
         double err_eta = WALL_NOISE * sqrt(2 * eta * sc->kT / (area * T)) / fabs(d->gamma_dot);
-        predict("eta (wall stress)", "viscosity", err_eta, T, tstep, sc->dt, ranks, ntargets,
+        predict("eta (wall stress)", "viscosity", err_eta, T, tstep, sc->derived.dt, ranks, ntargets,
                 targets);
         if (sc->has_vesicle)
             predict("<eta_I> (wall stress)", "eta_intrinsic", err_eta / (d->eta_out * d->phi), T,
-                    tstep, sc->dt, ranks, ntargets, targets);
+                    tstep, sc->derived.dt, ranks, ntargets, targets);
     }
     if (sc->has_vesicle && d->gamma_dot != 0) {
         /* the strip's noise is the Green-Kubo bound of its area's stress, as the wall's of the channel */
         double noise = STRIP_NOISE * sqrt(2 * d->eta_out * sc->kT * strip_area(sc) / T);
         predict("<eta_I> (strip)", "eta_intrinsic_strip", noise / (d->eta_out * d->gamma_dot * d->s0),
-                T, tstep, sc->dt, ranks, ntargets, targets);
+                T, tstep, sc->derived.dt, ranks, ntargets, targets);
     }
     if (sc->has_vesicle) {
         double tc = T / d->tau_c;
         predict("<eta_I> (stresslet)", "eta_intrinsic_stresslet",
-                rate_of("eta_intrinsic_stresslet") / sqrt(tc), T, tstep, sc->dt, ranks, ntargets,
+                rate_of("eta_intrinsic_stresslet") / sqrt(tc), T, tstep, sc->derived.dt, ranks, ntargets,
                 targets);
-        predict("<Theta> [rad]", "inclination", rate_of("inclination") / sqrt(tc), T, tstep, sc->dt,
+        predict("<Theta> [rad]", "inclination", rate_of("inclination") / sqrt(tc), T, tstep, sc->derived.dt,
                 ranks, ntargets, targets);
-        predict("<A>", "asphericity", rate_of("asphericity") / sqrt(tc), T, tstep, sc->dt, ranks,
+        predict("<A>", "asphericity", rate_of("asphericity") / sqrt(tc), T, tstep, sc->derived.dt, ranks,
                 ntargets, targets);
     }
 }
@@ -419,12 +419,12 @@ int plan_print(const mpc_comm *c, const mpc_scene *sc, int ranks, int ntargets,
     double area = (double)sc->cells_x * sc->cells_y, particles = sc->density * area;
     printf("plan for %s on %d rank%s\n", sc->path, ranks, ranks > 1 ? "s" : "");
     printf("  box %d x %d cells, %.0f particles, dt = %g, %ld steps; slabs of", sc->cells_x,
-           sc->cells_y, particles, sc->dt, sc->steps);
+           sc->cells_y, particles, sc->derived.dt, sc->steps);
     for (int r = 0; r < ranks; r++)
         printf("%s%d", r ? "/" : " ", cols[r + 1] - cols[r]);
     printf(" columns; memory about %.3g MB per rank\n", scene_memory_estimate(sc, ranks) / 1e6);
     if (sc->walls_enabled)
-        printf("  v_wall = %.5g, shear rate %.5g, Ma = %.4f, eta (formula) = %.5g\n", sc->wall_velocity,
+        printf("  v_wall = %.5g, shear rate %.5g, Ma = %.4f, eta (formula) = %.5g\n", sc->derived.wall_velocity,
                d->gamma_dot, d->mach, d->eta_formula);
     int stages[TIMER_COUNT], ns = sim_stages(sc, ranks, stages);
     printf("  stages:");
@@ -434,7 +434,7 @@ int plan_print(const mpc_comm *c, const mpc_scene *sc, int ranks, int ntargets,
     if (sc->has_vesicle)
         printf("  Re = %.4f, Ma = %.4f, Pe = %.3g, tau_c = %.5g = %.0f steps; omega dt_p = %.3f "
                "(%s mode; stable below 2, accurate below 0.5: margin %.2fx)\n",
-               d->reynolds, d->mach, d->peclet, d->tau_c, d->tau_c / sc->dt, d->omega_dtp,
+               d->reynolds, d->mach, d->peclet, d->tau_c, d->tau_c / sc->derived.dt, d->omega_dtp,
                d->omega_mode, 0.5 / d->omega_dtp);
 
     if (got > 0) {
@@ -469,7 +469,7 @@ int plan_print(const mpc_comm *c, const mpc_scene *sc, int ranks, int ntargets,
     printf("  predicted: %.3g ms per step, %.3g s per run (%.3g core-hours)", 1e3 * tstep, run_s,
            run_s * ranks / 3600.0);
     if (sc->has_vesicle)
-        printf(", %.3g s per tau_c", tstep * d->tau_c / sc->dt);
+        printf(", %.3g s per tau_c", tstep * d->tau_c / sc->derived.dt);
     printf("\n");
 
     predict_errors(sc, area, tstep, ranks, ntargets, targets);

@@ -75,7 +75,7 @@ static char *solvent_text(const mpc_scene *sc, double v, long sample_every, cons
              "[walls]\nenabled = true\nvelocity = %.17g\n"
              "[run]\nsteps = %ld\nsample_every = %ld\nseed = %ld\noutput = none\ncheckpoint = %s\n"
              "; run.steps is set for each leg (--set run.steps=N)\n",
-             sc->cells_x, sc->cells_y, sc->density, sc->dt, sc->kT, coll, sc->srd_angle,
+             sc->cells_x, sc->cells_y, sc->density, sc->derived.dt, sc->kT, coll, sc->srd_angle,
              bool_text(sc->srd_thermostat), bool_text(sc->grid_shift), v, sample_every, sample_every,
              sc->seed, ckpt);
     return t;
@@ -174,7 +174,7 @@ static void write_reference(const char *out, const mpc_scene *sc, const char *sc
     h5io_attr_int(f, "ranks", r->ranks);
     h5io_attr_double(f, "density", sc->density);
     h5io_attr_double(f, "kT", sc->kT);
-    h5io_attr_double(f, "dt", sc->dt);
+    h5io_attr_double(f, "dt", sc->derived.dt);
     h5io_attr_int(f, "cells_x", sc->cells_x);
     h5io_attr_int(f, "cells_y", sc->cells_y);
     h5io_attr_string(f, "collision", coll);
@@ -278,18 +278,18 @@ static void reference_plan(const mpc_comm *comm, ref_job *j)
 {
     const mpc_scene *sc = &j->sc;
     /* the fastest wall: Ma = MPC_MAX_MACH, and at most MPC_MAX_WALL_STEP cells per step */
-    double v_max = fmin(MPC_MAX_MACH * sqrt(2 * sc->kT), MPC_MAX_WALL_STEP / sc->dt);
+    double v_max = fmin(MPC_MAX_MACH * sqrt(2 * sc->kT), MPC_MAX_WALL_STEP / sc->derived.dt);
     j->v = isnan(j->v_opt) ? v_max : j->v_opt;
     if (j->v > v_max * (1 + 1e-12))
         comm_fail_all(comm, "--wall-velocity = %g exceeds what the limits allow at kT = %g, dt = %g: "
                             "%.6g (Ma <= %g and v_wall dt <= %g cell); give a smaller one or leave "
-                            "it out", j->v, sc->kT, sc->dt, v_max, MPC_MAX_MACH, MPC_MAX_WALL_STEP);
+                            "it out", j->v, sc->kT, sc->derived.dt, v_max, MPC_MAX_MACH, MPC_MAX_WALL_STEP);
     double ly = sc->cells_y, gd = 2 * j->v / ly;
     j->eta0 = sc->derived.eta_formula;
     j->t_gk = 2 * sc->kT / (j->eta0 * sc->cells_x * ly * gd * gd * j->target * j->target);
     double t_relax = ly * ly * sc->density / (M_PI * M_PI * j->eta0);
     j->keep = 1 - sc->discard;
-    double first = fmax(j->t_gk, REFERENCE_MIN_RELAXATIONS * t_relax) / j->keep / sc->dt;
+    double first = fmax(j->t_gk, REFERENCE_MIN_RELAXATIONS * t_relax) / j->keep / sc->derived.dt;
     if (!(first <= REFERENCE_MAX_STEPS / REFERENCE_CAP_FACTOR))
         comm_fail_all(comm, "--target-error %g at v_wall = %.4g needs a first leg of about %.3g steps, "
                             "beyond the limit of %.3g; give a larger target error or a faster wall",
@@ -446,9 +446,9 @@ int reference_command(const mpc_comm *comm, int argc, char **argv, reference_rea
     if (comm->rank == 0 && !j.quiet)
         printf("reference for %s: %d x %d cells, n = %g, kT = %g, dt = %.6g, collision %s; v_wall = "
                "%.6g (Ma %.3g); target %.3g %% (Green-Kubo bound: %.4g steps; first leg %ld, cap "
-               "%ld)\n", j.path, sc->cells_x, sc->cells_y, sc->density, sc->kT, sc->dt,
+               "%ld)\n", j.path, sc->cells_x, sc->cells_y, sc->density, sc->kT, sc->derived.dt,
                sc->collision == MPC_AT_PLUS_A ? "at+a" : sc->collision == MPC_SRD ? "srd" : "at-a",
-               j.v, j.v / sqrt(2 * sc->kT), 100 * j.target, j.t_gk / j.keep / sc->dt, j.total, j.cap);
+               j.v, j.v / sqrt(2 * sc->kT), 100 * j.target, j.t_gk / j.keep / sc->derived.dt, j.total, j.cap);
     if (comm->rank == 0 && !j.quiet && resumed >= 0)
         printf("  continuing from %s at step %lld\n", j.ckpt, resumed);
     /* SIGUSR1 / SIGTERM (SLURM: --signal=USR1@300, scancel): the leg stops with its checkpoint */
@@ -458,7 +458,7 @@ int reference_command(const mpc_comm *comm, int argc, char **argv, reference_rea
     int rc = reference_legs(comm, &j, text, plan, resumed, &r);
     if (rc == 0) {
         r.steps = j.total;
-        r.time = j.total * sc->dt;
+        r.time = j.total * sc->derived.dt;
         if (comm->rank == 0)
             reference_finish(comm, &j, text, &r);
         rc = r.err / r.eta <= j.target ? 0 : 3;
@@ -550,8 +550,8 @@ int reference_resolve(const mpc_comm *comm, const char *path, const char *text, 
                  sc->density);
     else if (differ(rv.kT, sc->kT))
         snprintf(what, sizeof what, "solvent.kT = %.10g, the scene has %.10g", rv.kT, sc->kT);
-    else if (differ(rv.dt, sc->dt))
-        snprintf(what, sizeof what, "solvent.dt = %.10g, the scene runs dt = %.10g", rv.dt, sc->dt);
+    else if (differ(rv.dt, sc->derived.dt))
+        snprintf(what, sizeof what, "solvent.dt = %.10g, the scene runs dt = %.10g", rv.dt, sc->derived.dt);
     else if (strcmp(rv.collision, coll))
         snprintf(what, sizeof what, "solvent.collision = %s, the scene has %s", rv.collision, coll);
     else if (srd && differ(rv.srd_angle, sc->srd_angle))

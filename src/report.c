@@ -29,15 +29,15 @@ void report_banner(const mpc_sim *s)
         printf("%s%d", r ? "/" : " ", s->dom.col_start[r + 1] - s->dom.col_start[r]);
     printf(" columns\n");
     printf("  box %d x %d cells, n = %g, %lld particles, dt = %g, kT = %g, %s%s\n", sc->cells_x,
-           sc->cells_y, sc->density, s->n_start, sc->dt, sc->kT,
+           sc->cells_y, sc->density, s->n_start, sc->derived.dt, sc->kT,
            sc->collision == MPC_AT_PLUS_A ? "AT+a" : sc->collision == MPC_SRD ? "SRD" : "AT-a", sc->grid_shift ? "" : ", no grid shift");
     if (sc->walls_enabled)
-        printf("  walls: v_wall = %g, shear rate %.6g, Ma = %.4f; body force %g\n", sc->wall_velocity,
+        printf("  walls: v_wall = %g, shear rate %.6g, Ma = %.4f; body force %g\n", sc->derived.wall_velocity,
                sc->derived.gamma_dot, sc->derived.mach, sc->body_force);
     else
         printf("  no walls: y is periodic\n");
     printf("  eta (formula) = %.6g; momentum diffusion time L_y^2 rho/eta = %.4g = %.0f steps\n",
-           sc->derived.eta_formula, tmom, tmom / sc->dt);
+           sc->derived.eta_formula, tmom, tmom / sc->derived.dt);
     if (sc->has_vesicle) {
         printf("  vesicle: R0 = %g, S* = %g, N_p = %d, r0 = %.4g, r_v = %.4g, lambda = %g (m_in), "
                "kappa = %.5g (kappa/(kT R0) = %g)\n",
@@ -45,9 +45,9 @@ void report_banner(const mpc_sim *s)
                sc->viscosity_contrast, sc->derived.kappa, sc->bending);
         printf("  eta_out = %.5g (%s), gamma_dot* = %g -> gamma_dot = %.5g, v_wall = %.5g\n",
                sc->derived.eta_out, eta_out_source(sc), sc->reduced_shear_rate,
-               sc->derived.gamma_dot, sc->wall_velocity);
+               sc->derived.gamma_dot, sc->derived.wall_velocity);
         printf("  Re = %.4f, Ma = %.4f, Pe = %.4g, tau_c = %.5g = %.0f steps, phi = %.4f\n",
-               sc->derived.reynolds, sc->derived.mach, sc->derived.peclet, sc->derived.tau_c, sc->derived.tau_c / sc->dt, sc->derived.phi);
+               sc->derived.reynolds, sc->derived.mach, sc->derived.peclet, sc->derived.tau_c, sc->derived.tau_c / sc->derived.dt, sc->derived.phi);
         printf("  membrane: dt_p = dt/%d, fastest mode %s omega = %.4g, omega dt_p = %.3f\n",
                sc->substeps, sc->derived.omega_mode, sc->derived.omega_max, sc->derived.omega_dtp);
         if (sc->coupling == MPC_COUPLING_PAPER)
@@ -55,7 +55,7 @@ void report_banner(const mpc_sim *s)
         else
             printf("  coupling: normal (nearest bond, %d checks per step)", sc->coupling_checks);
         printf(", scattered particles %s the collision\n", sc->skip_collision ? "skip" : "join");
-        printf("  run: %.4g tau_c\n", sc->steps * sc->dt / sc->derived.tau_c);
+        printf("  run: %.4g tau_c\n", sc->steps * sc->derived.dt / sc->derived.tau_c);
     }
     printf("  stages:");
     for (int k = 0; k < s->nstages; k++)
@@ -70,7 +70,7 @@ void report_progress(mpc_sim *s, double now)
     long done = s->step - s->start_step; /* this leg's steps: t0 is this leg's start */
     double elapsed = now - s->t0, rate = (double)s->n_start * done / elapsed;
     double eta_time = done ? elapsed / done * (sc->steps - s->step) : 0;
-    printf("step %ld/%ld  t = %.6g", s->step, sc->steps, s->step * sc->dt);
+    printf("step %ld/%ld  t = %.6g", s->step, sc->steps, s->step * sc->derived.dt);
     const mpc_series *eta = s->obs.series[OBS_VISCOSITY], *temp = s->obs.series[OBS_TEMPERATURE];
     if (eta && eta->n)
         printf("  <eta> = %.5g (formula %.5g)", stats_mean(eta->v, eta->n), sc->derived.eta_formula);
@@ -85,7 +85,7 @@ static mpc_obs_cost run_cost(const mpc_sim *s, const mpc_results *r)
 {
     const mpc_scene *sc = &s->sc;
     long done = s->step - s->start_step; /* this leg's steps: r->seconds is this leg's time */
-    mpc_obs_cost c = {.time = (double)r->samples * sc->sample_every * sc->dt,
+    mpc_obs_cost c = {.time = (double)r->samples * sc->sample_every * sc->derived.dt,
                       .unit = "time units",
                       .core_hours = done > 0 ? r->seconds / done * s->step * s->size / 3600 : NAN,
                       .ranks = s->size};

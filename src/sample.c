@@ -130,8 +130,8 @@ void sample_init(mpc_sim *s)
             mw->modes = modes_create(sc->beads, nmodes);
         /* eta_in at this dt: the outer viscosity scaled as the formula scales with the mass */
         mw->eta_difference =
-            sc->derived.eta_out * (scene_formula_viscosity(sc, sc->dt, sc->viscosity_contrast) /
-                               scene_formula_viscosity(sc, sc->dt, 1.0) - 1.0);
+            sc->derived.eta_out * (scene_formula_viscosity(sc, sc->derived.dt, sc->viscosity_contrast) /
+                               scene_formula_viscosity(sc, sc->derived.dt, 1.0) - 1.0);
         s->mode_mean = mpc_calloc(nm, sizeof(double));
         s->mode_err = mpc_calloc(nm, sizeof(double));
     }
@@ -177,7 +177,7 @@ void sample_place_strip(mpc_sim *s)
 {
     const mpc_scene *sc = &s->sc;
     const mpc_membrane *m = &s->ves.mem;
-    stress_strip_around(&s->strip, m->n, m->x, sc->strip_margin, sc->strip_ramp, sc->cells_x, sc->dt);
+    stress_strip_around(&s->strip, m->n, m->x, sc->strip_margin, sc->strip_ramp, sc->cells_x, sc->derived.dt);
 }
 
 /* Every rank: the parts of the stress strip's stress this step. The step's collisions, events and
@@ -188,14 +188,14 @@ static void sample_strip(mpc_sim *s, const mpc_stresslet *p)
     const mpc_scene *sc = &s->sc;
     mpc_vesicle *v = &s->ves;
     double *part = s->win.strip;
-    part[STRIP_EVENTS] += v->counts.virial / sc->dt;
+    part[STRIP_EVENTS] += v->counts.virial / sc->derived.dt;
     part[STRIP_CORRECTIONS] += v->near_kinetic;
     v->counts.virial = v->near_kinetic = 0;
     sample_place_strip(s);
     stress_strip_particles(&s->strip, &s->sol, sc->derived.eta_out, sc->density, part);
     if (p) { /* the owner: the membrane, and the walls' part of the velocity term */
         part[STRIP_MEMBRANE] += p->virial + p->kinetic;
-        part[STRIP_VISCOUS] -= sc->derived.eta_out * 2 * sc->wall_velocity * stress_strip_width(&s->strip);
+        part[STRIP_VISCOUS] -= sc->derived.eta_out * 2 * sc->derived.wall_velocity * stress_strip_width(&s->strip);
     }
 }
 
@@ -393,7 +393,7 @@ void sample_take(mpc_sim *s)
         return;
 
     mpc_observables *o = &s->obs;
-    double time = s->step * sc->dt, norm = sc->cells_x * sc->dt * (double)sc->sample_every;
+    double time = s->step * sc->derived.dt, norm = sc->cells_x * sc->derived.dt * (double)sc->sample_every;
     double stress[2] = {-g->dp.bottom[0] / norm, g->dp.top[0] / norm};
     double eta = sc->derived.gamma_dot != 0 ? 0.5 * (stress[0] + stress[1]) / sc->derived.gamma_dot : NAN;
     double *u = o->value[OBS_VELOCITY_PROFILE];
@@ -573,7 +573,7 @@ void sample_summarize(mpc_sim *s, mpc_results *res, double seconds)
     bal[1] = p[1] - w->dp_total.bottom[1] - w->dp_total.top[1] - w->dp.bottom[1] - w->dp.top[1];
     bal[2] = bal[3] = 0;
     comm_sum_double(&s->comm, bal, 4);
-    double impulse = s->total_mass * sc->body_force * sc->dt * (double)s->step;
+    double impulse = s->total_mass * sc->body_force * sc->derived.dt * (double)s->step;
     res->momentum_residual = hypot(bal[0] - s->p_start[0] - impulse, bal[1] - s->p_start[1]) /
                              sqrt((double)s->n_start * sc->kT);
     res->updates = (double)s->n_start * (double)s->step;

@@ -721,14 +721,14 @@ static void vesicle_shear(parse_state *ps, mpc_scene *sc)
             FAIL_RETURN(ps, "%s: [solvent] mach = %g cannot be reached: it needs eta = %.4g but the "
                             "formula viscosity at n = %g is at least %.4g; lower the Mach number",
                         p, sc->mach_target, target, n, 2 * sqrt(A * B));
-        sc->dt = (target - sqrt(disc)) / (2 * A); /* the small-dt (collisional) branch */
-        sc->derived.eta_formula = formula_viscosity(sc, sc->dt);
+        sc->derived.dt = (target - sqrt(disc)) / (2 * A); /* the small-dt (collisional) branch */
+        sc->derived.eta_formula = formula_viscosity(sc, sc->derived.dt);
     }
     sc->derived.eta_out_from_formula = isnan(sc->eta_out_given);
     sc->derived.eta_out = sc->derived.eta_out_from_formula ? sc->derived.eta_formula : sc->eta_out_given;
     sc->derived.gamma_dot = sc->reduced_shear_rate * sc->derived.kappa / (sc->derived.eta_out * R3);
-    sc->wall_velocity = 0.5 * sc->derived.gamma_dot * ly;
-    sc->derived.mach = sc->wall_velocity / sqrt(2 * kT);
+    sc->derived.wall_velocity = 0.5 * sc->derived.gamma_dot * ly;
+    sc->derived.mach = sc->derived.wall_velocity / sqrt(2 * kT);
     sc->derived.tau_c = sc->derived.eta_out * R3 / sc->derived.kappa;
     sc->derived.reynolds = sc->derived.gamma_dot * n * R0 * R0 / sc->derived.eta_out;
     sc->derived.peclet = 4 * M_PI * sc->reduced_shear_rate * sc->bending;
@@ -754,7 +754,7 @@ static void vesicle_modes(mpc_scene *sc)
         sc->derived.omega_max = w_area;
         sc->derived.omega_mode = "area";
     }
-    sc->derived.omega_dtp = sc->derived.omega_max * sc->dt / sc->substeps;
+    sc->derived.omega_dtp = sc->derived.omega_max * sc->derived.dt / sc->substeps;
 }
 
 /* The vesicle fits the box, its integrator is stable, the coupling's keys agree. */
@@ -779,7 +779,7 @@ static void vesicle_checks(parse_state *ps, mpc_scene *sc)
         FAIL_RETURN(ps, "%s: the membrane integrator is unstable: %s mode omega = %.4g, omega dt_p = "
                         "%.3g >= 2; raise [vesicle] substeps to at least %d",
                     p, sc->derived.omega_mode, sc->derived.omega_max, sc->derived.omega_dtp,
-                    (int)ceil(sc->derived.omega_max * sc->dt / 0.3));
+                    (int)ceil(sc->derived.omega_max * sc->derived.dt / 0.3));
     /* after the integrator's stability: raising substeps, as that message asks, may settle this too */
     /* the default K needs as many substeps: a scene with fewer that does not name K gets one
      * check per substep */
@@ -814,7 +814,7 @@ static void vesicle_paper_limits(parse_state *ps, const mpc_scene *sc)
     if (sc->derived.omega_dtp > 0.5)
         FAIL_RETURN(ps, "%s: the membrane integrator is inaccurate: %s mode omega dt_p = %.3g > 0.5; "
                         "raise [vesicle] substeps to %d, or set [vesicle] accept_limits = true",
-                    p, sc->derived.omega_mode, sc->derived.omega_dtp, (int)ceil(sc->derived.omega_max * sc->dt / 0.3));
+                    p, sc->derived.omega_mode, sc->derived.omega_dtp, (int)ceil(sc->derived.omega_max * sc->derived.dt / 0.3));
 }
 
 /* Derived parameters of a vesicle scene, each part checked before the next is derived. */
@@ -837,7 +837,7 @@ static void derive_vesicle(parse_state *ps, mpc_scene *sc)
 static void check_limits(parse_state *ps, mpc_scene *sc)
 {
     const char *p = ps->path;
-    const double dt = sc->dt, kT = sc->kT, ly = sc->cells_y, lx = sc->cells_x;
+    const double dt = sc->derived.dt, kT = sc->kT, ly = sc->cells_y, lx = sc->cells_x;
     /* mean free path of each species (m = 1 outside, viscosity_contrast inside) */
     double m_heavy = sc->has_vesicle && sc->viscosity_contrast > 1 ? sc->viscosity_contrast : 1.0;
     double m_light = sc->has_vesicle && sc->viscosity_contrast < 1 ? sc->viscosity_contrast : 1.0;
@@ -854,11 +854,11 @@ static void check_limits(parse_state *ps, mpc_scene *sc)
                         "than the box (%g cells): particles cross it between collisions (Knudsen number "
                         "> 1, not a fluid); use dt <= %.3g", p, dt, lam_max, lbox,
                     lbox / sqrt(kT / m_light));
-    if (sc->walls_enabled && !(fabs(sc->wall_velocity) * dt <= MPC_MAX_WALL_STEP))
+    if (sc->walls_enabled && !(fabs(sc->derived.wall_velocity) * dt <= MPC_MAX_WALL_STEP))
         FAIL_RETURN(ps, "%s: [walls] velocity = %g moves the wall %.3g cells per step (v_wall dt with dt "
                         "= %g); a bounce changes a particle's velocity by 2 v_wall, so keep v_wall dt "
-                        "<= %g cell: |velocity| <= %.4g", p, sc->wall_velocity,
-                    fabs(sc->wall_velocity) * dt, dt, MPC_MAX_WALL_STEP, MPC_MAX_WALL_STEP / dt);
+                        "<= %g cell: |velocity| <= %.4g", p, sc->derived.wall_velocity,
+                    fabs(sc->derived.wall_velocity) * dt, dt, MPC_MAX_WALL_STEP, MPC_MAX_WALL_STEP / dt);
     if (sc->body_force != 0) {
         double g = fabs(sc->body_force);
         double umax = g * sc->density * ly * ly / (8 * sc->derived.eta_formula); /* Poiseuille centre */
@@ -919,13 +919,15 @@ static void derive(parse_state *ps, mpc_scene *sc)
                  "field slice has a membrane sample beside it)", p, sc->fields_every, sc->sample_every);
     if (!sc->has_vesicle && !isnan(sc->mach_target))
         fail(ps, "%s: [solvent] mach derives dt only in a scene with a [vesicle]; give solvent.dt", p);
-    sc->derived.eta_formula = formula_viscosity(sc, sc->dt);
+    sc->derived.dt = sc->dt;
+    sc->derived.wall_velocity = sc->wall_velocity;
+    sc->derived.eta_formula = formula_viscosity(sc, sc->derived.dt);
     if (sc->has_vesicle && !ps->failed)
         derive_vesicle(ps, sc);
-    sc->derived.gamma_dot = sc->walls_enabled ? 2.0 * sc->wall_velocity / sc->cells_y : 0.0;
+    sc->derived.gamma_dot = sc->walls_enabled ? 2.0 * sc->derived.wall_velocity / sc->cells_y : 0.0;
     sc->derived.momentum_diffusion_time =
         sc->density * sc->cells_y * sc->cells_y / sc->derived.eta_formula;
-    sc->derived.mach = fabs(sc->wall_velocity) / sqrt(2.0 * sc->kT);
+    sc->derived.mach = fabs(sc->derived.wall_velocity) / sqrt(2.0 * sc->kT);
     if (!ps->failed)
         check_limits(ps, sc);
     if (!strcmp(sc->checkpoint, "auto")) {
@@ -1049,6 +1051,11 @@ void scene_value(const mpc_scene *sc, int k, char *buf, size_t len)
     case K_REAL:
     case K_REAL_AUTO: {
         double v = *(const double *)field;
+        /* dt and v_wall: the run's, which a vesicle scene may derive from other keys */
+        if (ks->offset == OFF(dt))
+            v = sc->derived.dt;
+        else if (ks->offset == OFF(wall_velocity))
+            v = sc->derived.wall_velocity;
         if (isnan(v))
             snprintf(buf, len, "auto");
         else
@@ -1080,8 +1087,8 @@ void scene_visit_derived(const mpc_scene *sc, scene_derived_fn fn, void *user)
     fn(user, "kappa", d->kappa, 0, 0);
     fn(user, "eta_out", d->eta_out, 0, 0);
     fn(user, "eta_out_from_formula", d->eta_out_from_formula, 1, 1);
-    fn(user, "wall_velocity", sc->wall_velocity, 0, 0);
-    fn(user, "dt", sc->dt, 0, 0);
+    fn(user, "wall_velocity", d->wall_velocity, 0, 0);
+    fn(user, "dt", d->dt, 0, 0);
     fn(user, "tau_c", d->tau_c, 0, 0);
     fn(user, "reynolds", d->reynolds, 0, 0);
     fn(user, "peclet", d->peclet, 0, 0);

@@ -21,6 +21,9 @@ typedef enum { MPC_FLOW_STEADY = 0, MPC_FLOW_REST = 1 } mpc_initial_flow;
 /* Values derived from the keys, computed once by scene_parse (scene.c derive()); the banner,
  * parameters/derived and the summary print from them. */
 typedef struct {
+    double dt;            /* the collision step: solvent.dt, or in a vesicle scene with solvent.mach
+                             the one that Mach number gives */
+    double wall_velocity; /* walls.velocity, or in a vesicle scene the one gamma_dot* gives */
     double gamma_dot;   /* 2 v_wall / L_y, 0 without walls */
     double eta_formula; /* the collision rule's formula viscosity at dt */
     double momentum_diffusion_time; /* L_y^2 rho / eta_formula: the flow's start-up time */
@@ -36,9 +39,10 @@ typedef struct {
     const char *omega_mode;
 } mpc_derived;
 
-/* The keys (as given, or their defaults; dt and v_wall are the effective values in a vesicle
- * scene, where they follow from solvent.mach and vesicle.reduced_shear_rate), and what is
- * derived from them. */
+/* The keys as given, or their defaults, and what is derived from them. The run uses derived.dt and
+ * derived.wall_velocity, which a vesicle scene derives from solvent.mach and
+ * vesicle.reduced_shear_rate; scene_value (the output's parameters/, the checkpoint's
+ * fingerprint) reports those for solvent.dt and walls.velocity. */
 typedef struct {
     /* [box] */
     int cells_x, cells_y;

@@ -14,17 +14,17 @@ double setup_steady_flow(const mpc_scene *sc, double y)
     if (!sc->walls_enabled || sc->initial_flow == MPC_FLOW_REST)
         return 0.0;
     double ly = sc->cells_y;
-    return sc->wall_velocity * (2.0 * y / ly - 1.0) +
+    return sc->derived.wall_velocity * (2.0 * y / ly - 1.0) +
            sc->density * sc->body_force / (2.0 * sc->derived.eta_formula) * y * (ly - y);
 }
 
 /* Largest distance in columns a particle can move in one step, plus the grid-shift change. */
 int setup_max_columns_per_step(const mpc_scene *sc)
 {
-    double umax = fabs(sc->wall_velocity);
+    double umax = fabs(sc->derived.wall_velocity);
     if (sc->body_force != 0)
         umax += fabs(sc->body_force) * sc->density * sc->cells_y * sc->cells_y / (8 * sc->derived.eta_formula);
-    double reach = sc->dt * (6.0 * sqrt(sc->kT) + umax) + 0.5 * fabs(sc->body_force) * sc->dt * sc->dt;
+    double reach = sc->derived.dt * (6.0 * sqrt(sc->kT) + umax) + 0.5 * fabs(sc->body_force) * sc->derived.dt * sc->derived.dt;
     return (int)ceil(reach + 1.0);
 }
 

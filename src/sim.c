@@ -110,7 +110,7 @@ mpc_sim *sim_create(const mpc_comm *comm, const mpc_scene *sc, const char *scene
     control_preflight(s, restart);
 
     s->geo = (mpc_geometry){.lx = sc->cells_x, .ly = sc->cells_y, .walls = sc->walls_enabled,
-                            .wall_speed = sc->wall_velocity, .body_force = sc->body_force};
+                            .wall_speed = sc->derived.wall_velocity, .body_force = sc->body_force};
     if (domain_init(&s->dom, &s->comm, sc->cells_x, setup_max_columns_per_step(sc),
                     setup_owner_load(sc), err, sizeof err))
         comm_fail_all(&s->comm, "%s: %s", sc->path, err);
@@ -160,7 +160,7 @@ static void stage_stream(mpc_sim *s)
     if (s->sc.has_vesicle && s->sc.coupling == MPC_COUPLING_NORMAL)
         vesicle_pick(&s->ves, &s->sol);
     mpc_stream_fault fault;
-    long bad = stream_solvent_checked(&s->sol, &s->geo, s->sc.dt, &s->win.dp, &fault,
+    long bad = stream_solvent_checked(&s->sol, &s->geo, s->sc.derived.dt, &s->win.dp, &fault,
                                       s->sc.has_vesicle ? &s->strip : NULL,
                                       &s->win.strip[STRIP_CORRECTIONS]);
     char msg[600] = "";
@@ -198,7 +198,7 @@ static void stage_fields(mpc_sim *s)
     if (s->step % sc->fields_every)
         return;
     const double *x = sc->has_vesicle ? s->ves.mem.x : NULL, *y = sc->has_vesicle ? s->ves.mem.y : NULL;
-    fields_write(&s->fields, s->step, s->step * sc->dt, x, y);
+    fields_write(&s->fields, s->step, s->step * sc->derived.dt, x, y);
     if (s->rank == 0)
         xdmf_write(sc, s->fields_file, (long)s->fields.rows, s->fields.nfields);
 }
@@ -254,7 +254,7 @@ static void stage_bin(mpc_sim *s)
 {
     size_t outside;
     if (s->defer_cells) {
-        vesicle_defer_mask(&s->ves, &s->cells, s->shift[0], s->shift[1], s->sc.wall_velocity,
+        vesicle_defer_mask(&s->ves, &s->cells, s->shift[0], s->shift[1], s->sc.derived.wall_velocity,
                            s->defer);
         outside = cells_bin_deferred(&s->cells, &s->sol, &s->geo, s->shift[0], s->shift[1], s->defer);
         s->defer_first = s->cells.start[s->cells.ncells];

@@ -575,7 +575,7 @@ static void check_axes(sweep_spec *sp, const mpc_scene *base)
 static void solvent_signature(const mpc_scene *sc, char *buf, size_t len)
 {
     int n = snprintf(buf, len, "n=%.15g kT=%.15g dt=%.15g box=%dx%d collision=%d grid_shift=%d",
-                     sc->density, sc->kT, sc->dt, sc->cells_x, sc->cells_y, sc->collision,
+                     sc->density, sc->kT, sc->derived.dt, sc->cells_x, sc->cells_y, sc->collision,
                      sc->grid_shift);
     if (sc->collision == MPC_SRD && n > 0 && (size_t)n < len)
         snprintf(buf + n, len - (size_t)n, " srd_angle=%.15g srd_thermostat=%d", sc->srd_angle,

@@ -36,11 +36,11 @@ void vesicle_init(mpc_vesicle *v, const mpc_scene *sc, const mpc_comm *comm, gsl
     m->s0 = sc->derived.s0;
     m->r0 = sc->derived.r0;
     v->nsub = sc->substeps;
-    v->dtp = sc->dt / sc->substeps;
+    v->dtp = sc->derived.dt / sc->substeps;
     v->rv = sc->derived.rv;
     v->lx = sc->cells_x;
     v->ly = sc->walls_enabled ? sc->cells_y : 0;
-    v->dt = sc->dt;
+    v->dt = sc->derived.dt;
     v->coupling = sc->coupling;
     v->checks = sc->coupling_checks;
     v->skip_scattered = sc->skip_collision;
@@ -48,7 +48,7 @@ void vesicle_init(mpc_vesicle *v, const mpc_scene *sc, const mpc_comm *comm, gsl
         v->back_counts = mpc_calloc((size_t)comm->size, sizeof *v->back_counts);
         solvent_init(&v->near, 0);
         double mlight = sc->viscosity_contrast < 1 ? sc->viscosity_contrast : 1.0;
-        v->vcap = 4 * sqrt(sc->kT / mlight) + fabs(sc->wall_velocity);
+        v->vcap = 4 * sqrt(sc->kT / mlight) + fabs(sc->derived.wall_velocity);
         v->event_gain = 2.0 * v->checks * sc->bead_mass / mlight;
     }
     v->share = mpc_malloc(4 * (size_t)n * sizeof(double));

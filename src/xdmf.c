@@ -31,7 +31,7 @@ void xdmf_write(const mpc_scene *sc, const char *fields_file, long slices, int n
                    "     <Geometry GeometryType=\"XY\">\n"
                    "      <DataItem Dimensions=\"%d %d 2\" NumberType=\"Float\" Precision=\"8\" "
                    "Format=\"HDF\">%s:/xdmf/points</DataItem>\n     </Geometry>\n",
-                (k + 1) * sc->fields_every, (double)(k + 1) * sc->fields_every * sc->dt, lx + 1,
+                (k + 1) * sc->fields_every, (double)(k + 1) * sc->fields_every * sc->derived.dt, lx + 1,
                 ly + 1, lx + 1, ly + 1, h5);
         for (int q = 0; q < names; q++)
             fprintf(f,

@@ -33,7 +33,7 @@ START_TEST(good_scene_and_defaults)
     char err[MPC_SCENE_ERRLEN];
     ck_assert_int_eq(parse(GOOD, 0, NULL, &sc, err), 0);
     ck_assert_int_eq(sc.cells_x, 30);
-    ck_assert_double_eq(sc.dt, 0.5);
+    ck_assert_double_eq(sc.derived.dt, 0.5);
     ck_assert_double_eq(sc.density, 10);
     ck_assert_int_eq(sc.collision, MPC_AT_PLUS_A);
     ck_assert_int_eq(sc.grid_shift, 1);
@@ -48,7 +48,7 @@ START_TEST(overrides_replace_and_add_keys)
     mpc_scene sc;
     char err[MPC_SCENE_ERRLEN];
     ck_assert_int_eq(parse(GOOD, 3, over, &sc, err), 0);
-    ck_assert_double_eq(sc.dt, 0.02);
+    ck_assert_double_eq(sc.derived.dt, 0.02);
     ck_assert_int_eq(sc.collision, MPC_AT_MINUS_A);
     ck_assert_str_eq(sc.output, "x.h5");
 }

@@ -40,7 +40,7 @@ static const char REST[] =
 START_TEST(stresslet_vanishes_at_rest)
 {
     mpc_scene sc = test_scene(REST, NULL);
-    ck_assert(sc.wall_velocity == 0);
+    ck_assert(sc.derived.wall_velocity == 0);
     mpc_sim *sim = sim_create((mpc_comm[]){comm_of(MPI_COMM_WORLD)}, &sc, REST, 0, NULL, 0, NULL);
     mpc_results r;
     sim_run(sim, &r);

@@ -126,7 +126,7 @@ START_TEST(paper_case_holds_area_length_and_membrane)
     if (rank0())
         printf("paper case, %.2f tau_c: <S/S0-1> %+.2e (max %.2e), <L/L0-1> %+.2e (max %.2e), leaks "
                "%lld, %lld scattering events, residual %.1e\n",
-               sc.steps * sc.dt / sc.derived.tau_c, results_mean(&r, OBS_AREA_ERROR, 0), r.stat[OBS_AREA_ERROR][0].max_abs, results_mean(&r, OBS_LENGTH_ERROR, 0),
+               sc.steps * sc.derived.dt / sc.derived.tau_c, results_mean(&r, OBS_AREA_ERROR, 0), r.stat[OBS_AREA_ERROR][0].max_abs, results_mean(&r, OBS_LENGTH_ERROR, 0),
                r.stat[OBS_LENGTH_ERROR][0].max_abs, r.leaks_max, r.scatter_events, r.momentum_residual);
     ck_assert(fabs(results_mean(&r, OBS_AREA_ERROR, 0)) < 0.01);
     ck_assert(fabs(results_mean(&r, OBS_LENGTH_ERROR, 0)) < 0.01);
@@ -199,7 +199,7 @@ static void check_hard_case(const char *label, char *const *over)
     if (rank0())
         printf("hard case %-22s dt %.4g: A %.4f, Theta %.4f, y_cm %.3f, kT_m %.3f, <S/S0-1> %+.3f "
                "(max %.3f), leaks %lld\n",
-               label, sc.dt, results_mean(&r, OBS_ASPHERICITY, 0), results_mean(&r, OBS_INCLINATION, 0), results_mean(&r, OBS_CENTER_OF_MASS, 1), results_mean(&r, OBS_MEMBRANE_TEMPERATURE, 0), results_mean(&r, OBS_AREA_ERROR, 0),
+               label, sc.derived.dt, results_mean(&r, OBS_ASPHERICITY, 0), results_mean(&r, OBS_INCLINATION, 0), results_mean(&r, OBS_CENTER_OF_MASS, 1), results_mean(&r, OBS_MEMBRANE_TEMPERATURE, 0), results_mean(&r, OBS_AREA_ERROR, 0),
                r.stat[OBS_AREA_ERROR][0].max_abs, r.leaks_max);
     ck_assert_msg(isfinite(results_mean(&r, OBS_ASPHERICITY, 0)) && isfinite(results_mean(&r, OBS_INCLINATION, 0)) && isfinite(results_mean(&r, OBS_VISCOSITY, 0)) && isfinite(results_mean(&r, OBS_CENTER_OF_MASS, 1)),
                   "%s: non-finite observables", label);
