@@ -107,9 +107,10 @@ def print_table(rows):
 
 
 def combine(vals, errs):
-    """Mean of replicas (runs that differ only in the seed) and its error: from their scatter
-    (sd / sqrt(N)) when there are at least MIN_SEEDS_FOR_SCATTER of them, else their quoted errors
-    combined as independent."""
+    """Mean of runs of one point (seeds, or runs of other lengths) and its error: from their
+    scatter (sd / sqrt(N)) when there are at least MIN_SEEDS_FOR_SCATTER of them, else their
+    quoted errors combined as independent, each weighted by 1/err^2 (a short run counts for less
+    than a long one)."""
     vals, errs = np.asarray(vals, float), np.asarray(errs, float)
     ok = np.isfinite(vals)
     vals, errs = vals[ok], errs[ok]
@@ -117,6 +118,9 @@ def combine(vals, errs):
         return float("nan"), float("nan")
     if len(vals) >= MIN_SEEDS_FOR_SCATTER:
         return vals.mean(), vals.std(ddof=1) / np.sqrt(len(vals))
+    if np.all(np.isfinite(errs) & (errs > 0)):
+        w = 1 / errs ** 2
+        return float((w * vals).sum() / w.sum()), float(1 / np.sqrt(w.sum()))
     return vals.mean(), np.sqrt((errs ** 2).sum()) / len(vals)
 
 
