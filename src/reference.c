@@ -451,6 +451,7 @@ int reference_command(const mpc_comm *comm, int argc, char **argv, reference_rea
                j.v, j.v / sqrt(2 * sc->kT), 100 * j.target, j.t_gk / j.keep / sc->derived.dt, j.total, j.cap);
     if (comm->rank == 0 && !j.quiet && resumed >= 0)
         printf("  continuing from %s at step %lld\n", j.ckpt, resumed);
+    fflush(stdout); /* a log being followed shows the start at once */
     /* SIGUSR1 / SIGTERM (SLURM: --signal=USR1@300, scancel): the leg stops with its checkpoint */
     signal(SIGUSR1, sim_request_stop);
     signal(SIGTERM, sim_request_stop);

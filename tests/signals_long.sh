@@ -54,7 +54,7 @@ steps = 1000
 sample_every = 50
 output = chan.h5
 SCENE
-opts=(--target-error 0.02 --max-steps 40000)
+opts=(--target-error 0.01 --max-steps 100000) # a leg of several seconds, for the signal to land in
 "$mpcves" reference chan.ini "${opts[@]}" -o whole.h5 > whole.txt 2>&1
 cp whole.h5 old.h5 # an earlier reference, to be kept while a new one runs
 cp old.h5 part.h5
