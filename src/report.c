@@ -53,8 +53,8 @@ void report_banner(const mpc_sim *s)
         if (sc->coupling == MPC_COUPLING_PAPER)
             printf("  coupling: paper (nearest approaching bead, one check per step)");
         else
-            printf("  coupling: normal (nearest bond, %d checks per step)", sc->coupling_checks);
-        printf(", scattered particles %s the collision\n", sc->skip_collision ? "skip" : "join");
+            printf("  coupling: normal (nearest bond, %d checks per step)", sc->derived.coupling_checks);
+        printf(", scattered particles %s the collision\n", sc->derived.skip_collision ? "skip" : "join");
         printf("  run: %.4g tau_c\n", sc->steps * sc->derived.dt / sc->derived.tau_c);
     }
     printf("  stages:");

@@ -784,14 +784,14 @@ static void vesicle_checks(parse_state *ps, mpc_scene *sc)
     /* the default K needs as many substeps: a scene with fewer that does not name K gets one
      * check per substep */
     if (!given(ps, "vesicle", "coupling_checks") && sc->coupling_checks > sc->substeps)
-        sc->coupling_checks = sc->substeps;
-    if (sc->coupling == MPC_COUPLING_NORMAL && sc->coupling_checks > sc->substeps)
+        sc->derived.coupling_checks = sc->substeps;
+    if (sc->coupling == MPC_COUPLING_NORMAL && sc->derived.coupling_checks > sc->substeps)
         FAIL_RETURN(ps, "%s: [vesicle] coupling_checks = %d exceeds substeps = %d (each check follows "
                         "at least one Verlet substep); use coupling_checks <= %d or more substeps",
-                    p, sc->coupling_checks, sc->substeps, sc->substeps);
+                    p, sc->derived.coupling_checks, sc->substeps, sc->substeps);
     /* the paper's algorithm whole: its coupling skips the collision of scattered particles */
     if (sc->coupling == MPC_COUPLING_PAPER && !given(ps, "vesicle", "skip_collision"))
-        sc->skip_collision = 1;
+        sc->derived.skip_collision = 1;
     if (sc->coupling == MPC_COUPLING_PAPER && given(ps, "vesicle", "coupling_checks") &&
         sc->coupling_checks != 1)
         FAIL_RETURN(ps, "%s: [vesicle] coupling_checks = %d needs coupling = normal (the paper's "
@@ -921,6 +921,8 @@ static void derive(parse_state *ps, mpc_scene *sc)
         fail(ps, "%s: [solvent] mach derives dt only in a scene with a [vesicle]; give solvent.dt", p);
     sc->derived.dt = sc->dt;
     sc->derived.wall_velocity = sc->wall_velocity;
+    sc->derived.coupling_checks = sc->coupling_checks;
+    sc->derived.skip_collision = sc->skip_collision;
     sc->derived.eta_formula = formula_viscosity(sc, sc->derived.dt);
     if (sc->has_vesicle && !ps->failed)
         derive_vesicle(ps, sc);
@@ -1035,10 +1037,24 @@ int scene_parse_reference(const char *path, const char *text, size_t len, int no
     return ps.failed ? -1 : 0;
 }
 
+/* Where the run's value of a key is: derived.* for the keys a scene may derive from others. */
+static const char *effective_field(const mpc_scene *sc, const key_spec *ks)
+{
+    if (ks->offset == OFF(dt))
+        return (const char *)&sc->derived.dt;
+    if (ks->offset == OFF(wall_velocity))
+        return (const char *)&sc->derived.wall_velocity;
+    if (ks->offset == OFF(coupling_checks))
+        return (const char *)&sc->derived.coupling_checks;
+    if (ks->offset == OFF(skip_collision))
+        return (const char *)&sc->derived.skip_collision;
+    return (const char *)sc + ks->offset;
+}
+
 void scene_value(const mpc_scene *sc, int k, char *buf, size_t len)
 {
     const key_spec *ks = &KEYS[k];
-    const char *field = (const char *)sc + ks->offset;
+    const char *field = effective_field(sc, ks);
     switch (ks->kind) {
     case K_INT: snprintf(buf, len, "%d", *(const int *)field); break;
     case K_LONG: snprintf(buf, len, "%ld", *(const long *)field); break;
@@ -1051,11 +1067,6 @@ void scene_value(const mpc_scene *sc, int k, char *buf, size_t len)
     case K_REAL:
     case K_REAL_AUTO: {
         double v = *(const double *)field;
-        /* dt and v_wall: the run's, which a vesicle scene may derive from other keys */
-        if (ks->offset == OFF(dt))
-            v = sc->derived.dt;
-        else if (ks->offset == OFF(wall_velocity))
-            v = sc->derived.wall_velocity;
         if (isnan(v))
             snprintf(buf, len, "auto");
         else

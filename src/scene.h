@@ -24,6 +24,8 @@ typedef struct {
     double dt;            /* the collision step: solvent.dt, or in a vesicle scene with solvent.mach
                              the one that Mach number gives */
     double wall_velocity; /* walls.velocity, or in a vesicle scene the one gamma_dot* gives */
+    int coupling_checks;  /* vesicle.coupling_checks, at most substeps unless given */
+    int skip_collision;   /* vesicle.skip_collision, true for the paper's coupling unless given */
     double gamma_dot;   /* 2 v_wall / L_y, 0 without walls */
     double eta_formula; /* the collision rule's formula viscosity at dt */
     double momentum_diffusion_time; /* L_y^2 rho / eta_formula: the flow's start-up time */
@@ -39,10 +41,11 @@ typedef struct {
     const char *omega_mode;
 } mpc_derived;
 
-/* The keys as given, or their defaults, and what is derived from them. The run uses derived.dt and
- * derived.wall_velocity, which a vesicle scene derives from solvent.mach and
- * vesicle.reduced_shear_rate; scene_value (the output's parameters/, the checkpoint's
- * fingerprint) reports those for solvent.dt and walls.velocity. */
+/* The keys as given, or their defaults, and what is derived from them. The run uses derived.dt,
+ * derived.wall_velocity, derived.coupling_checks and derived.skip_collision, which a vesicle scene
+ * derives from other keys (solvent.mach, vesicle.reduced_shear_rate, substeps, coupling);
+ * scene_value (the output's parameters/, the checkpoint's fingerprint) reports those for the four
+ * keys. */
 typedef struct {
     /* [box] */
     int cells_x, cells_y;

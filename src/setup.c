@@ -39,7 +39,7 @@ double setup_owner_load(const mpc_scene *sc)
 {
     if (!sc->has_vesicle)
         return 0;
-    double checks = sc->coupling == MPC_COUPLING_NORMAL ? MPCVES_CHECK_COST * sc->coupling_checks : 0;
+    double checks = sc->coupling == MPC_COUPLING_NORMAL ? MPCVES_CHECK_COST * sc->derived.coupling_checks : 0;
     return (MPCVES_MEMBRANE_COST * sc->substeps + checks) * sc->beads / (sc->cells_y * sc->density);
 }
 

@@ -187,7 +187,7 @@ static void stage_couple(mpc_sim *s)
     /* After migration: the same physics as before it (positions are unshifted), and the skip
      * flags then need not travel with the particles. */
     vesicle_scatter(&s->ves, &s->sol, s->skip, s->dom.col0, s->dom.ncols);
-    s->skip_now = s->sc.skip_collision ? s->skip : NULL;
+    s->skip_now = s->sc.derived.skip_collision ? s->skip : NULL;
 }
 
 static void stage_fields(mpc_sim *s)

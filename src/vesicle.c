@@ -42,8 +42,8 @@ void vesicle_init(mpc_vesicle *v, const mpc_scene *sc, const mpc_comm *comm, gsl
     v->ly = sc->walls_enabled ? sc->cells_y : 0;
     v->dt = sc->derived.dt;
     v->coupling = sc->coupling;
-    v->checks = sc->coupling_checks;
-    v->skip_scattered = sc->skip_collision;
+    v->checks = sc->derived.coupling_checks;
+    v->skip_scattered = sc->derived.skip_collision;
     if (v->coupling == MPC_COUPLING_NORMAL) {
         v->back_counts = mpc_calloc((size_t)comm->size, sizeof *v->back_counts);
         solvent_init(&v->near, 0);

@@ -34,7 +34,7 @@ static const char EQUILIBRIUM[] =
 START_TEST(equilibrium_spectrum_in_solvent)
 {
     mpc_scene sc = test_scene(EQUILIBRIUM, NULL);
-    ck_assert_int_eq(sc.coupling_checks, 16); /* the default */
+    ck_assert_int_eq(sc.derived.coupling_checks, 16); /* the default */
     mpc_sim *sim = sim_create((mpc_comm[]){comm_of(MPI_COMM_WORLD)}, &sc, EQUILIBRIUM, 0, NULL, 0, NULL);
     mpc_results r;
     sim_run(sim, &r);
