@@ -139,9 +139,9 @@ mpc_sim *sim_create(const mpc_comm *comm, const mpc_scene *sc, const char *scene
             fields_open(&s->fields, &s->comm, sc, &s->dom, s->fields_file, -1);
     }
     s->nstages = sim_stages(sc, s->size, s->stages);
-    s->defer_cells = sc->has_vesicle && sc->coupling == MPC_COUPLING_NORMAL && s->rank != s->ves.owner;
-    if (s->defer_cells)
-        s->defer = mpc_malloc(s->cells.ncells);
+    skipcells_init(&s->skipcells,
+                   sc->has_vesicle && sc->coupling == MPC_COUPLING_NORMAL && s->rank != s->ves.owner,
+                   s->cells.ncells);
     if (restart)
         control_restart(s, restart);
     if (sc->has_vesicle) /* the first step's stress strip, from the beads it starts from */
@@ -172,22 +172,19 @@ static void stage_stream(mpc_sim *s)
 static void stage_couple(mpc_sim *s)
 {
     if (s->sc.coupling == MPC_COUPLING_NORMAL) {
-        vesicle_couple(&s->ves, &s->sol, &s->dom, s->shift[0], &s->geo, &s->win.dp, &s->skip,
-                       &s->skip_capacity, s->step);
+        mpc_skipcells *k = &s->skipcells;
+        vesicle_couple(&s->ves, &s->sol, &s->dom, s->shift[0], &s->geo, &s->win.dp, &k->skip,
+                       &k->capacity, s->step);
         /* the flags say who skips (those sent back, and the scattered where vesicle.skip_collision
          * asks); the other ranks hold no returned particle yet */
-        s->skip_now = !s->defer_cells ? s->skip : NULL;
+        k->now = !k->deferring ? k->skip : NULL;
         return;
     }
-    if (s->sol.n > s->skip_capacity) {
-        s->skip_capacity = s->sol.n + s->sol.n / 4 + 64;
-        s->skip = mpc_realloc(s->skip, s->skip_capacity);
-    }
-    memset(s->skip, 0, s->sol.n);
     /* After migration: the same physics as before it (positions are unshifted), and the skip
      * flags then need not travel with the particles. */
-    vesicle_scatter(&s->ves, &s->sol, s->skip, s->dom.col0, s->dom.ncols);
-    s->skip_now = s->sc.derived.skip_collision ? s->skip : NULL;
+    unsigned char *skip = skipcells_clear(&s->skipcells, s->sol.n);
+    vesicle_scatter(&s->ves, &s->sol, skip, s->dom.col0, s->dom.ncols);
+    s->skipcells.now = s->sc.derived.skip_collision ? skip : NULL;
 }
 
 static void stage_fields(mpc_sim *s)
@@ -231,7 +228,7 @@ static void stage_membrane(mpc_sim *s) { vesicle_md(&s->ves, &s->geo, &s->win.dp
 static void stage_handoff(mpc_sim *s)
 {
     if (s->sc.coupling == MPC_COUPLING_NORMAL)
-        vesicle_rejoin(&s->ves, &s->sol, &s->skip, &s->skip_capacity);
+        vesicle_rejoin(&s->ves, &s->sol, &s->skipcells.skip, &s->skipcells.capacity);
     else
         vesicle_share(&s->ves);
 }
@@ -252,15 +249,8 @@ static void stage_migrate(mpc_sim *s)
  * other than the owner) the cells near the membrane are left for the near stage. */
 static void stage_bin(mpc_sim *s)
 {
-    size_t outside;
-    if (s->defer_cells) {
-        vesicle_defer_mask(&s->ves, &s->cells, s->shift[0], s->shift[1], s->sc.derived.wall_velocity,
-                           s->defer);
-        outside = cells_bin_deferred(&s->cells, &s->sol, &s->geo, s->shift[0], s->shift[1], s->defer);
-        s->defer_first = s->cells.start[s->cells.ncells];
-    } else {
-        outside = cells_bin(&s->cells, &s->sol, &s->geo, s->shift[0], s->shift[1], s->skip_now);
-    }
+    size_t outside = skipcells_bin(&s->skipcells, &s->ves, &s->cells, &s->sol, &s->geo, s->shift[0],
+                                   s->shift[1], s->sc.derived.wall_velocity);
     if (outside)
         MPC_DIE("%zu particles outside this rank's cells after migration (a bug)", outside);
 }
@@ -268,11 +258,10 @@ static void stage_bin(mpc_sim *s)
 /* The deferred cells, once the owner's particles are back: binned and collided. */
 static void stage_near(mpc_sim *s)
 {
-    if (!s->defer_cells)
+    if (!s->skipcells.deferring)
         return;
-    size_t misplaced = 0, first = s->defer_first;
-    size_t outside = cells_bin_tail(&s->cells, &s->sol, &s->geo, first, s->skip + first, s->defer,
-                                    &misplaced);
+    size_t misplaced;
+    size_t outside = skipcells_bin_rest(&s->skipcells, &s->cells, &s->sol, &s->geo, &misplaced);
     if (outside || misplaced)
         MPC_DIE("%zu returned particles outside this rank's cells, %zu in cells already collided "
                 "(a bug)", outside, misplaced);
@@ -301,7 +290,7 @@ static void (*const STAGE[TIMER_COUNT])(mpc_sim *) = {
 static void step(mpc_sim *s)
 {
     s->step++; /* the stages see the number of the step they compute */
-    s->skip_now = NULL;
+    s->skipcells.now = NULL;
     for (int k = 0; k < s->nstages; k++) {
         mpc_timer_id id = (mpc_timer_id)s->stages[k];
         timer_start(&s->timers, id);
@@ -372,8 +361,7 @@ void sim_destroy(mpc_sim **sp)
     sample_destroy(s);
     if (s->sc.has_vesicle)
         vesicle_destroy(&s->ves);
-    free(s->skip);
-    free(s->defer);
+    skipcells_destroy(&s->skipcells);
     domain_destroy(&s->dom);
     solvent_destroy(&s->sol);
     cells_destroy(&s->cells);

@@ -11,6 +11,7 @@
 #include "observables.h"
 #include "setup.h"
 #include "sim.h"
+#include "skipcells.h"
 #include "stressstrip.h"
 #include "vesicle.h"
 
@@ -59,7 +60,6 @@ struct mpc_sim {
     double t0, next_progress;
     int stages[TIMER_COUNT], nstages; /* the stages this scene runs, in order (sim.c) */
     double shift[2];                  /* this step's grid shift */
-    unsigned char *skip_now;          /* this step's collision-skip flags, or NULL */
     mpc_stress_strip strip;           /* vesicle scenes: the stress strip of the coming step */
 
     /* Start values (every rank): the self-check compares the end with them. */
@@ -89,13 +89,7 @@ struct mpc_sim {
     /* Vesicle scenes only. */
     mpc_vesicle ves;
     mpc_mode_window mw;
-    unsigned char *skip;
-    size_t skip_capacity;
-    /* Normal coupling, ranks other than the owner: the cells left for after the owner's return,
-     * and where their particles start (cells_bin_deferred). */
-    int defer_cells;
-    unsigned char *defer;
-    size_t defer_first;
+    mpc_skipcells skipcells; /* who skips the collision, and the deferred cells */
 };
 
 /* setup.c (and setup.h) */
