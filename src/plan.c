@@ -35,6 +35,7 @@
 
 #include "domain.h"
 #include "error.h"
+#include "memory.h"
 #include "membrane.h"
 #include "setup.h"
 #include "sim.h"
@@ -412,8 +413,8 @@ int plan_print(const mpc_comm *c, const mpc_scene *sc, int ranks, int ntargets,
         free(cols);
         return 1;
     }
-    double phys = scene_physical_memory();
-    if (scene_memory_check(sc, ranks, ranks, phys, err, sizeof err))
+    double phys = memory_physical();
+    if (memory_check(sc, ranks, ranks, phys, err, sizeof err))
         printf("warning: %s: %s (if all %d ranks share one node)\n", sc->path, err, ranks);
 
     double area = (double)sc->cells_x * sc->cells_y, particles = sc->density * area;
@@ -422,7 +423,7 @@ int plan_print(const mpc_comm *c, const mpc_scene *sc, int ranks, int ntargets,
            sc->cells_y, particles, sc->derived.dt, sc->steps);
     for (int r = 0; r < ranks; r++)
         printf("%s%d", r ? "/" : " ", cols[r + 1] - cols[r]);
-    printf(" columns; memory about %.3g MB per rank\n", scene_memory_estimate(sc, ranks) / 1e6);
+    printf(" columns; memory about %.3g MB per rank\n", memory_estimate(sc, ranks) / 1e6);
     if (sc->walls_enabled)
         printf("  v_wall = %.5g, shear rate %.5g, Ma = %.4f, eta (formula) = %.5g\n", sc->derived.wall_velocity,
                d->gamma_dot, d->mach, d->eta_formula);

@@ -130,7 +130,7 @@ int scene_parse_reference(const char *path, const char *text, size_t len, int no
  *    MPC_MIN_BEADS (see derive_vesicle);
  *  - cells_x (cells_y + 2) <= INT_MAX and density cells_x cells_y <= MPC_MAX_PARTICLES (int
  *    indices and MPI counts);
- *  - the memory no rank count can spread (scene_memory_check at cells_x/2 ranks). */
+ *  - the memory (memory.h, checked by the driver before it allocates). */
 #define MPC_MIN_MEAN_FREE_PATH 1e-4
 /* The paper's Mach limit v_wall / sqrt(2 kT / m_out) of a vesicle scene (accept_limits lifts it);
  * `mpcves reference` shears at it. */
@@ -138,21 +138,6 @@ int scene_parse_reference(const char *path, const char *text, size_t len, int no
 #define MPC_MAX_WALL_STEP 1.0
 #define MPC_MAX_BEAD_SPACING 0.5
 #define MPC_MIN_BEADS 32
-/* MPI, HDF5 and the program itself, per rank (resident size of a tiny run, rounded up). */
-#define MPC_RANK_OVERHEAD (96.0 * 1048576.0)
-
-/* Estimated bytes one rank needs for the scene on ranks ranks (its widest slab's particles and
- * cells, rank 0's sample series, the membrane, a fixed overhead). */
-double scene_memory_estimate(const mpc_scene *scene, int ranks);
-/* This machine's physical memory in bytes (sysconf), 0 if unknown. */
-double scene_physical_memory(void);
-/* 0 if ranks_here ranks of the scene (of ranks in all) fit in phys bytes; otherwise writes one
- * line with the figures into err (no file name: the caller prefixes it) and returns -1. The driver
- * calls it before allocating, with MPI_Comm_size and the ranks sharing this node
- * (MPI_Comm_split_type MPI_COMM_TYPE_SHARED), and refuses with mpc_check_all. */
-int scene_memory_check(const mpc_scene *scene, int ranks, int ranks_here, double phys, char *err,
-                       size_t len);
-
 /* The kind of a key's value: SCENE_REAL_AUTO is a real or "auto" (the value the program derives,
  * in mpc_scene.derived), SCENE_REAL_FILE the same or the path of a file holding the value
  * (vesicle.eta_out: a reference of `mpcves reference`), SCENE_ENUM one word of a fixed list. */

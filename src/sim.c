@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "error.h"
+#include "memory.h"
 #include "h5io.h"
 #include "sim_internal.h"
 #include "xdmf.h"
@@ -100,7 +101,7 @@ mpc_sim *sim_create(const mpc_comm *comm, const mpc_scene *sc, const char *scene
      * node share its memory (a node with the most ranks decides) */
     char err[MPC_SCENE_ERRLEN];
     int here = comm_ranks_on_node(comm), phys_fail;
-    phys_fail = scene_memory_check(sc, s->size, here, scene_physical_memory(), err, sizeof err) != 0;
+    phys_fail = memory_check(sc, s->size, here, memory_physical(), err, sizeof err) != 0;
     if (comm_any(comm, phys_fail)) {
         int speaker = phys_fail ? s->size - s->rank : 0; /* the lowest failing rank's figures */
         comm_max_int(comm, &speaker, 1);

@@ -45,6 +45,7 @@
 
 #include "domain.h"
 #include "error.h"
+#include "memory.h"
 #include "h5io.h"
 #include "observables.h"
 #include "reference.h"
@@ -965,6 +966,11 @@ int sweep_check_point(const mpc_scene *sc, int ranks, char *why, size_t len)
                            cols, err, sizeof err);
     free(cols);
     if (bad) {
+        snprintf(why, len, "%s: %s", sc->path, err);
+        return -1;
+    }
+    /* as the driver would refuse it on one node */
+    if (memory_check(sc, ranks, 1, memory_physical(), err, sizeof err)) {
         snprintf(why, len, "%s: %s", sc->path, err);
         return -1;
     }

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "mpitest.h"
+#include "memory.h"
 #include "scene.h"
 
 static const char GOOD[] = "[box]\ncells_x = 30   # length\ncells_y = 12\n"
@@ -182,10 +183,10 @@ START_TEST(vesicle_and_size_limits)
     ck_assert_int_eq(parse(GOOD, 2, many, &sc, err), -1);
     ck_assert_msg(strstr(err, "3e+09 particles") && strstr(err, "2147483647"), "%s", err);
     ck_assert_msg(parse(GOOD, 0, NULL, &sc, err) == 0, "%s", err);
-    double one = scene_memory_estimate(&sc, 1), two = scene_memory_estimate(&sc, 2);
+    double one = memory_estimate(&sc, 1), two = memory_estimate(&sc, 2);
     ck_assert(one > MPC_RANK_OVERHEAD && two < one);
-    ck_assert_int_eq(scene_memory_check(&sc, 2, 2, 1e12, err, sizeof err), 0);
-    ck_assert_int_eq(scene_memory_check(&sc, 2, 2, 1e6, err, sizeof err), -1);
+    ck_assert_int_eq(memory_check(&sc, 2, 2, 1e12, err, sizeof err), 0);
+    ck_assert_int_eq(memory_check(&sc, 2, 2, 1e6, err, sizeof err), -1);
     ck_assert_msg(strstr(err, "GiB per rank on 2 ranks"), "%s", err);
 }
 END_TEST
