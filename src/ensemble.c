@@ -262,11 +262,30 @@ static int failed_in_this_job(const char *dir, const char *pdir)
 
 /* Member rank 0: the next point from *next on that is not finished, not failed in this job, and
  * that this member could claim, or -1. */
+/* A finished point's claim whose process is gone (its job died after the point finished, before it
+ * released its claims) is removed. */
+static void release_stale_claim(const char *dir, const char *pdir)
+{
+    char old[1024];
+    if (!file_exists(dir, pdir, SWEEP_CLAIM))
+        return;
+    first_line(dir, pdir, SWEEP_CLAIM, old, sizeof old);
+    if (claim_is_stale(old)) {
+        char path[ENSEMBLE_PATH];
+        pathf(path, sizeof path, "%s/%s/%s", dir, pdir, SWEEP_CLAIM);
+        unlink(path);
+    }
+}
+
 static int claim_next(const char *dir, char **pdirs, int npoints, int *next, const char *session,
                       int member)
 {
     for (; *next < npoints; (*next)++) {
-        if (file_exists(dir, pdirs[*next], SWEEP_DONE) || failed_in_this_job(dir, pdirs[*next]))
+        if (file_exists(dir, pdirs[*next], SWEEP_DONE)) {
+            release_stale_claim(dir, pdirs[*next]);
+            continue;
+        }
+        if (failed_in_this_job(dir, pdirs[*next]))
             continue;
         char path[ENSEMBLE_PATH], old[1024];
         pathf(path, sizeof path, "%s/%s/%s", dir, pdirs[*next], SWEEP_CLAIM);

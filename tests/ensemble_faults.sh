@@ -49,7 +49,6 @@ sweep crash 3000
 ensemble crash > c.out 2> c.err &
 job=$!
 for _ in $(seq 100); do [ "$(grep -c started c.out)" = 2 ] && break; sleep 0.1; done
-claim=$(cat crash/p0000/claim 2> /dev/null)
 pid=$(sed -n 's/.*, pid \([0-9]*\),.*/\1/p' crash/p0000/claim 2> /dev/null)
 [ -n "$pid" ] && kill -9 "$pid"
 start=$(date +%s)
@@ -62,7 +61,10 @@ else
 fi
 ensemble crash > c2.out 2> c2.err
 rc=$?
-if [ $rc -eq 0 ] && grep -q "point 0 (p0000): took over the stale claim '$claim' (its process is gone)" c2.out &&
+# the killed member's claim, or (when the job's abort reached the other member first) its
+# partner's: some claim of the crashed job is taken over
+stale=$(grep -c "took over the stale claim 'mpcves ensemble on [^']*' (its process is gone)" c2.out)
+if [ $rc -eq 0 ] && [ "$stale" -ge 1 ] &&
    [ "$(ls crash/p000*/done | wc -l)" = 3 ] && ! ls crash/p*/claim > /dev/null 2>&1; then
     ok "the next ensemble took over the stale claim and finished every point"
 else
