@@ -183,9 +183,14 @@ static int width_of(width_kind w, const mpc_scene *sc, int nmodes)
     return 1;
 }
 
+int obs_nmodes(const mpc_scene *sc)
+{
+    return sc->has_vesicle ? (sc->modes < sc->beads / 2 ? sc->modes : sc->beads / 2) : 0;
+}
+
 int obs_kept_per_sample(const mpc_scene *sc)
 {
-    int nmodes = sc->has_vesicle ? (sc->modes < sc->beads / 2 ? sc->modes : sc->beads / 2) : 0, n = 0;
+    int nmodes = obs_nmodes(sc), n = 0;
     for (int id = 0; id < OBS_COUNT; id++)
         if (OBS[id].kept && needed(&OBS[id], sc))
             n += width_of(OBS[id].width, sc, nmodes);

@@ -98,6 +98,9 @@ typedef struct {
 /* Decides which observables scene sc needs; nmodes is the highest mode of the spectrum. Local. */
 void obs_init(mpc_observables *o, const mpc_scene *sc, int nmodes);
 void obs_destroy(mpc_observables *o);
+/* The highest mode of the shape spectrum scene sc measures (vesicle.modes, at most N_p/2; 0
+ * without a vesicle). */
+int obs_nmodes(const mpc_scene *sc);
 /* Doubles rank 0 keeps per sample for scene sc (its kept series), for the memory estimate. */
 int obs_kept_per_sample(const mpc_scene *sc);
 /* Rank 0: declares the written observables in the output file. */

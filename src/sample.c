@@ -120,7 +120,7 @@ void sample_init(mpc_sim *s)
     int nmodes = 0;
     if (sc->has_vesicle) {
         mpc_mode_window *mw = &s->mw;
-        nmodes = mw->nmodes = sc->modes < sc->beads / 2 ? sc->modes : sc->beads / 2;
+        nmodes = mw->nmodes = obs_nmodes(sc);
         size_t nm = (size_t)nmodes + 1;
         mw->a = mpc_calloc(nm, sizeof(double));
         mw->b = mpc_calloc(nm, sizeof(double));

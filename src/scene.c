@@ -57,9 +57,14 @@ typedef struct {
     const char *choices; /* K_ENUM: "a|b|c", index = stored value */
     const char *unit, *meaning;
     size_t offset;
+    size_t effective; /* where the run's value is when a scene may derive it from other keys (in
+                         mpc_scene.derived), else 0: the key's own */
 } key_spec;
 
-#define OFF(f) offsetof(mpc_scene, f)
+/* A key's place in mpc_scene, and for the keys a scene may derive from others, where the run's
+ * value is (mpc_scene.derived). */
+#define OFF(f) offsetof(mpc_scene, f), 0
+#define OFF_DERIVED(f) offsetof(mpc_scene, f), offsetof(mpc_scene, derived.f)
 #define BIG 1e300
 
 static const key_spec KEYS[] = {
@@ -71,7 +76,7 @@ static const key_spec KEYS[] = {
     {"solvent", "density", K_REAL, "10", 1, 1e4, 1, 0, NULL, "particles/cell",
      "mean number n of solvent particles per cell", OFF(density)},
     {"solvent", "dt", K_REAL, "0.1", 0, 10, 1, 0, NULL, "time",
-     "collision time step dt_s", OFF(dt)},
+     "collision time step dt_s", OFF_DERIVED(dt)},
     {"solvent", "kT", K_REAL, "1", 0, 1e6, 1, 0, NULL, "energy", "thermal energy", OFF(kT)},
     {"solvent", "collision", K_ENUM, "at+a", 0, 0, 0, 0, "at+a|at-a|srd", "-",
      "collision rule: Andersen thermostat with (at+a) or without (at-a) angular-momentum "
@@ -98,7 +103,7 @@ static const key_spec KEYS[] = {
     {"walls", "enabled", K_BOOL, "true", 0, 0, 0, 0, NULL, "-",
      "walls at y = 0 and y = L_y; false makes y periodic (bulk fluid)", OFF(walls_enabled)},
     {"walls", "velocity", K_REAL, "0", -BIG, BIG, 0, 0, NULL, "a/time",
-     "v_wall: the top wall moves at +v_wall, the bottom one at -v_wall", OFF(wall_velocity)},
+     "v_wall: the top wall moves at +v_wall, the bottom one at -v_wall", OFF_DERIVED(wall_velocity)},
 
     {"run", "steps", K_LONG, NULL, 1, 1e15, 0, 0, NULL, "steps", "number of collision steps",
      OFF(steps)},
@@ -180,7 +185,7 @@ static const key_spec KEYS[] = {
     {"vesicle", "skip_collision", K_BOOL, "false", 0, 0, 0, 0, NULL, "-",
      "solvent particles that scattered off the membrane skip that step's collision (the paper's "
      "rule: left unset, coupling = paper sets it; with the normal coupling it heats the beads)",
-     OFF(skip_collision)},
+     OFF_DERIVED(skip_collision)},
     {"vesicle", "coupling", K_ENUM, "normal", 0, 0, 0, 0, "paper|normal", "-",
      "when a particle scatters off the membrane: paper, off the nearest bead within r_v it approaches "
      "(lets particles through between beads); normal, whenever it is within r_v of its nearest bond "
@@ -190,7 +195,7 @@ static const key_spec KEYS[] = {
      "K, normal coupling: overlap checks per collision step, interleaved with the Verlet substeps "
      "(at most substeps; left at its default, it is lowered to substeps when there are fewer; the "
      "paper's coupling checks once)",
-     OFF(coupling_checks)},
+     OFF_DERIVED(coupling_checks)},
     {"vesicle", "accept_limits", K_BOOL, "false", 0, 0, 0, 0, NULL, "-",
      "run even if Re > 0.15, Ma > 0.25 or omega dt_p > 0.5 (never past omega dt_p >= 2)",
      OFF(accept_limits)},
@@ -1026,24 +1031,10 @@ int scene_parse_reference(const char *path, const char *text, size_t len, int no
     return ps.failed ? -1 : 0;
 }
 
-/* Where the run's value of a key is: derived.* for the keys a scene may derive from others. */
-static const char *effective_field(const mpc_scene *sc, const key_spec *ks)
-{
-    if (ks->offset == OFF(dt))
-        return (const char *)&sc->derived.dt;
-    if (ks->offset == OFF(wall_velocity))
-        return (const char *)&sc->derived.wall_velocity;
-    if (ks->offset == OFF(coupling_checks))
-        return (const char *)&sc->derived.coupling_checks;
-    if (ks->offset == OFF(skip_collision))
-        return (const char *)&sc->derived.skip_collision;
-    return (const char *)sc + ks->offset;
-}
-
 void scene_value(const mpc_scene *sc, int k, char *buf, size_t len)
 {
     const key_spec *ks = &KEYS[k];
-    const char *field = effective_field(sc, ks);
+    const char *field = (const char *)sc + (ks->effective ? ks->effective : ks->offset);
     switch (ks->kind) {
     case K_INT: snprintf(buf, len, "%d", *(const int *)field); break;
     case K_LONG: snprintf(buf, len, "%ld", *(const long *)field); break;

@@ -975,8 +975,7 @@ int sweep_check_point(const mpc_scene *sc, int ranks, char *why, size_t len)
         return -1;
     }
     mpc_observables o;
-    int nmodes = sc->has_vesicle ? (sc->modes < sc->beads / 2 ? sc->modes : sc->beads / 2) : 0;
-    obs_init(&o, sc, nmodes);
+    obs_init(&o, sc, obs_nmodes(sc));
     bad = obs_targets_parse(&o, sc->target_error, err, sizeof err);
     obs_destroy(&o);
     if (bad)
