@@ -403,35 +403,31 @@ static int control_check_files(const mpc_sim *s, const char *restart, char *msg,
                 return -1;
             }
         }
+    /* The two files a run writes: each must be creatable, then not in use by another run. */
+    const struct {
+        int used;
+        const char *key, *path, *fix_dir, *fix_busy;
+    } made[2] = {
+        {output, "output", sc->output, "check that its directory exists and is writable, or pass -o PATH",
+         "wait for it to end or pass another -o PATH"},
+        {ckpt, "checkpoint", sc->checkpoint,
+         "create its directory or set run.checkpoint to a writable path",
+         "wait for it to end or set another run.checkpoint"},
+    };
     char why[1400];
-    if (output && (!f[1].dir_ok || control_probe_directory(sc->output, why, sizeof why))) {
-        snprintf(msg, len,
-                 "%s: [run] output = %s cannot be created; check that its directory exists and is "
-                 "writable, or pass -o PATH",
-                 sc->path, sc->output);
-        return -1;
-    }
-    if (ckpt && control_probe_directory(sc->checkpoint, why, sizeof why)) {
-        snprintf(msg, len,
-                 "%s: [run] checkpoint = %s cannot be created (%s); create its directory or set "
-                 "run.checkpoint to a writable path",
-                 sc->path, sc->checkpoint, why);
-        return -1;
-    }
-    if (output && control_lock(sc->output, why, sizeof why)) {
-        snprintf(msg, len,
-                 "%s: [run] output = %s is in use by another run (%s); wait for it to end or pass "
-                 "another -o PATH",
-                 sc->path, sc->output, why);
-        return -1;
-    }
-    if (ckpt && control_lock(sc->checkpoint, why, sizeof why)) {
-        snprintf(msg, len,
-                 "%s: [run] checkpoint = %s is in use by another run (%s); wait for it to end or "
-                 "set another run.checkpoint",
-                 sc->path, sc->checkpoint, why);
-        return -1;
-    }
+    for (int pass = 0; pass < 2; pass++)
+        for (int k = 0; k < 2; k++) {
+            if (!made[k].used)
+                continue;
+            int bad = pass == 0 ? control_probe_directory(made[k].path, why, sizeof why)
+                                : control_lock(made[k].path, why, sizeof why);
+            if (bad) {
+                snprintf(msg, len, "%s: [run] %s = %s %s (%s); %s", sc->path, made[k].key,
+                         made[k].path, pass == 0 ? "cannot be created" : "is in use by another run",
+                         why, pass == 0 ? made[k].fix_dir : made[k].fix_busy);
+                return -1;
+            }
+        }
     if (output)
         control_make_reserve(sc->output);
     return 0;

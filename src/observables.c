@@ -16,6 +16,15 @@ typedef enum { WHEN_ALWAYS, WHEN_SHEAR, WHEN_WALLS, WHEN_BODY_FORCE, WHEN_VESICL
  * after those lines, a viscosity against the formula, an eta_I estimator, the parts of one. */
 typedef enum { SUM_NONE, SUM_MEAN, SUM_MEAN_SD, SUM_MAX, SUM_FORMULA, SUM_ETA_I, SUM_PARTS } summary_kind;
 
+/* Where a value comes from. RED_SAMPLE is the registry's own reduction: each rank's local value
+ * (obs_local, filled at the sample by sample.c's sample_locals) summed over ranks to rank 0; the
+ * others are set by rank 0, from the window's sums that the stages keep (sample.c's window table),
+ * the vesicle owner's data, or other observables. */
+typedef enum { RED_WINDOW, RED_SAMPLE, RED_OWNER, RED_DERIVED, RED_MEANS } reduce_kind;
+static const char *const REDUCE_TEXT[] = {"sum over ranks of the window", "sum over ranks at the sample",
+                                          "vesicle owner", "from the reduced window",
+                                          "from the means (summary only)"};
+
 typedef struct {
     const char *name;
     width_kind width;
@@ -25,7 +34,9 @@ typedef struct {
     int component;      /* the component the summary prints (-1: every one) */
     const char *label;  /* summary label */
     const char *unit;   /* in the H5MD units module's syntax (h5md.h); "" for a pure number */
-    const char *stage, *reduce, *meaning;
+    const char *stage;
+    reduce_kind reduce;
+    const char *meaning;
     const char *columns; /* what the columns are (the value's description attribute), or NULL */
     int integer;         /* written as int64 */
     int balanced;        /* a wall-stress mean: its error is that of the window values less the
@@ -33,71 +44,67 @@ typedef struct {
     const char *note;    /* a line the summary prints under the entry's, or NULL */
 } obs_spec;
 
-static const char SUM_WINDOW[] = "sum over ranks of the window";
-static const char OWNER[] = "vesicle owner";
-static const char DERIVED[] = "from the reduced window";
-static const char FROM_MEANS[] = "from the means (summary only)";
 
 static const obs_spec OBS[OBS_COUNT] = {
     [OBS_VISCOSITY] = {"viscosity", W_SCALAR, WHEN_SHEAR, 1, 1, SUM_FORMULA, -1,
                        "viscosity (wall stress)  eta", "m_out tau-1", "stream, collide",
-                       SUM_WINDOW, "eta = mean wall stress sigma_xy of the window / (2 v_wall / L_y)",
+                       RED_WINDOW, "eta = mean wall stress sigma_xy of the window / (2 v_wall / L_y)",
                        NULL, 0, 1},
     [OBS_VISCOSITY_BULK] = {"viscosity_bulk", W_SCALAR, WHEN_SHEAR, 0, 0, SUM_FORMULA, -1,
                             "viscosity (wall stress / bulk slope) eta", "m_out tau-1",
-                            "stream, collide, observe", FROM_MEANS,
+                            "stream, collide, observe", RED_MEANS,
                             "<eta> / <profile slope ratio>: the wall stress over the fitted bulk "
                             "shear rate, free of the wall slip"},
     [OBS_WALL_STRESS] = {"wall_stress", W_PAIR, WHEN_WALLS, 1, 1, SUM_MEAN, -1,
                          "wall stress sigma_xy (bottom, top)", "m_out tau-2",
-                         "stream, collide", SUM_WINDOW,
+                         "stream, collide", RED_WINDOW,
                          "x-momentum the fluid hands to each wall per unit length and time",
                          "bottom, top", 0},
     [OBS_TEMPERATURE] = {"temperature", W_SCALAR, WHEN_ALWAYS, 1, 1, SUM_MEAN, -1, "temperature",
-                         "m_out a+2 tau-2", "collide", SUM_WINDOW,
+                         "m_out a+2 tau-2", "collide", RED_WINDOW,
                          "kinetic temperature relative to the cell velocities, uncut cells"},
     [OBS_PARTICLES] = {"particles", W_SCALAR, WHEN_ALWAYS, 1, 0, SUM_NONE, -1, NULL, "",
-                       "observe", SUM_WINDOW, "solvent particles in the box", NULL, 1},
+                       "observe", RED_SAMPLE, "solvent particles in the box", NULL, 1},
     [OBS_MOMENTUM] = {"momentum", W_PAIR, WHEN_ALWAYS, 1, 0, SUM_NONE, -1, NULL, "m_out a tau-1",
-                      "observe", SUM_WINDOW, "total momentum of solvent and beads", "x, y", 0},
+                      "observe", RED_SAMPLE, "total momentum of solvent and beads", "x, y", 0},
     [OBS_MOMENTUM_MOMENT] = {"momentum_moment", W_SCALAR, WHEN_SHEAR, 1, 1, SUM_NONE, -1, NULL,
-                             "m_out a+2 tau-1", "observe", "sum over ranks at the sample",
+                             "m_out a+2 tau-1", "observe", RED_SAMPLE,
                              "M = sum of m v_x (y - L_y/2) over solvent and beads; its change over "
                              "a window, over L_x L_y and the window's time, is the part of the "
                              "window's wall stress that the next windows pay back (the errors of "
                              "the wall-stress means are taken without it)"},
     [OBS_VELOCITY_PROFILE] = {"velocity_profile", W_ROWS, WHEN_ALWAYS, 1, 1, SUM_NONE, -1, NULL,
-                              "a tau-1", "observe", SUM_WINDOW,
+                              "a tau-1", "observe", RED_WINDOW,
                               "mass-weighted u_x per cell row, window mean",
                               "cell rows j = 0 .. L_y - 1, at y = j + 1/2", 0},
     [OBS_POISEUILLE_VISCOSITY] = {"poiseuille_viscosity", W_SCALAR, WHEN_BODY_FORCE, 1, 0,
                                   SUM_FORMULA, -1, "viscosity (Poiseuille fit) eta", "m_out tau-1",
-                                  "observe", DERIVED,
+                                  "observe", RED_DERIVED,
                                   "rho g / (2 A) from the parabola u = A y (L_y - y) + ... fitted "
                                   "to the window's profile (the summary's: rho g / (2 <A>))"},
     [OBS_PROFILE_SLOPE] = {"profile_slope_ratio", W_SCALAR, WHEN_SHEAR, 0, 1, SUM_MEAN, -1,
-                           "profile slope / (2 v_wall/L_y)", "", "observe", DERIVED,
+                           "profile slope / (2 v_wall/L_y)", "", "observe", RED_DERIVED,
                            "bulk slope of the fitted profile over the nominal shear rate"},
     [OBS_PROFILE_CURVATURE] = {"profile_curvature", W_SCALAR, WHEN_BODY_FORCE, 0, 1, SUM_NONE, -1,
-                               NULL, "a-1 tau-1", "observe", DERIVED,
+                               NULL, "a-1 tau-1", "observe", RED_DERIVED,
                                "A of the fitted parabola (the Poiseuille viscosity is rho g / 2<A>)"},
     [OBS_ETA_INTRINSIC] = {"eta_intrinsic", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_ETA_I, -1,
-                           "<eta_I> (wall stress)", "", "stream, collide", DERIVED,
+                           "<eta_I> (wall stress)", "", "stream, collide", RED_DERIVED,
                            "(eta - eta_out) / (eta_out phi) from the window's wall-stress eta",
                            NULL, 0, 1},
     [OBS_STRESSLET] = {"stresslet", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_MEAN, -1,
-                       "stresslet <S_xy>", "m_out a+2 tau-2", "observe (every step)", OWNER,
+                       "stresslet <S_xy>", "m_out a+2 tau-2", "observe (every step)", RED_OWNER,
                        "the membrane's extra shear stress S_xy (docs/stresslet.md), window mean of "
                        "every step"},
     [OBS_ETA_INTRINSIC_STRESSLET] = {"eta_intrinsic_stresslet", W_SCALAR, WHEN_VESICLE, 1, 1,
                                      SUM_ETA_I, -1, "<eta_I> (stresslet)", "",
-                                     "observe (every step)", OWNER,
+                                     "observe (every step)", RED_OWNER,
                                      "S_xy / (eta_out gamma_dot S0), window mean", NULL, 0, 0,
                                      "the membrane's part only: it leaves out the layer where the "
                                      "solvent meets it"},
     [OBS_STRIP_STRESS] = {"strip_stress", W_STRIP, WHEN_VESICLE, 1, 1, SUM_PARTS, -1,
                           "its parts /(eta_out gamma_dot S0):", "m_out a+2 tau-2",
-                          "stream, couple, collide, observe", SUM_WINDOW,
+                          "stream, couple, collide, observe", RED_WINDOW,
                           "the parts of the vesicle's extra stress Delta S_xy from the Irving-Kirkwood "
                           "stress of a strip of the channel around it (docs/stresslet.md), window "
                           "means; their sum is Delta S_xy",
@@ -105,54 +112,54 @@ static const obs_spec OBS[OBS_COUNT] = {
                           "events, membrane, viscous", 0},
     [OBS_ETA_INTRINSIC_STRIP] = {"eta_intrinsic_strip", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_ETA_I,
                                  -1, "<eta_I> (strip)", "", "stream, couple, collide, observe",
-                                 DERIVED,
+                                 RED_DERIVED,
                                  "Delta S_xy / (eta_out gamma_dot S0) from the strip's stress, window "
                                  "mean: the eta_I to read", NULL, 0, 0,
                                  "the Irving-Kirkwood stress of a strip around the vesicle: "
                                  "complete, read this one; docs/stresslet.md"},
     [OBS_INCLINATION] = {"inclination", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_MEAN_SD, -1,
-                         "<Theta> [rad]", "rad", "observe", OWNER,
+                         "<Theta> [rad]", "rad", "observe", RED_OWNER,
                          "angle of the gyration tensor's main axis to the flow"},
     [OBS_GYRATION] = {"gyration_eigenvalues", W_PAIR, WHEN_VESICLE, 1, 0, SUM_NONE, -1, NULL,
-                      "a+2", "observe", OWNER,
+                      "a+2", "observe", RED_OWNER,
                       "eigenvalues Lambda_M >= Lambda_m of the gyration tensor", "major, minor", 0},
     [OBS_ASPHERICITY] = {"asphericity", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_MEAN, -1, "<A>", "",
-                         "observe", OWNER, "((Lambda_M - Lambda_m) / (Lambda_M + Lambda_m))^2"},
+                         "observe", RED_OWNER, "((Lambda_M - Lambda_m) / (Lambda_M + Lambda_m))^2"},
     [OBS_CENTER_OF_MASS] = {"center_of_mass", W_PAIR, WHEN_VESICLE, 1, 1, SUM_MEAN_SD, 1, "<y_cm>",
-                            "a", "observe", OWNER,
+                            "a", "observe", RED_OWNER,
                             "centre of mass of the beads", "x unwrapped, y", 0},
     [OBS_CENTER_VELOCITY] = {"center_velocity", W_PAIR, WHEN_VESICLE, 1, 1, SUM_MEAN, -1,
-                             "<v_cm> (x, y)", "a tau-1", "observe", OWNER,
+                             "<v_cm> (x, y)", "a tau-1", "observe", RED_OWNER,
                              "mean velocity of the beads: the vesicle's drift along the flow and "
                              "its lateral migration", "x, y", 0},
     [OBS_AREA] = {"area", W_SCALAR, WHEN_VESICLE, 1, 0, SUM_NONE, -1, NULL, "a+2", "observe",
-                  OWNER, "enclosed area S of the ring"},
+                  RED_OWNER, "enclosed area S of the ring"},
     [OBS_AREA_ERROR] = {"area_error", W_SCALAR, WHEN_VESICLE, 0, 1, SUM_MAX, -1, "area S/S0 - 1",
-                        "", "observe", OWNER, "S/S0 - 1"},
+                        "", "observe", RED_OWNER, "S/S0 - 1"},
     [OBS_LENGTH] = {"contour_length", W_SCALAR, WHEN_VESICLE, 1, 0, SUM_NONE, -1, NULL, "a",
-                    "observe", OWNER, "contour length L of the ring"},
+                    "observe", RED_OWNER, "contour length L of the ring"},
     [OBS_LENGTH_ERROR] = {"length_error", W_SCALAR, WHEN_VESICLE, 0, 1, SUM_MAX, -1,
-                          "contour L/L0 - 1", "", "observe", OWNER, "L/L0 - 1"},
+                          "contour L/L0 - 1", "", "observe", RED_OWNER, "L/L0 - 1"},
     [OBS_LEAKS] = {"leaks", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_NONE, -1, NULL, "", "observe",
-                   "sum over ranks at the sample",
+                   RED_SAMPLE,
                    "solvent particles on the wrong side of the membrane (outside the bead disks)",
                    NULL, 1},
     [OBS_MEMBRANE_TEMPERATURE] = {"membrane_temperature", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_MEAN, -1,
-                                  "membrane kT", "m_out a+2 tau-2", "observe", OWNER,
+                                  "membrane kT", "m_out a+2 tau-2", "observe", RED_OWNER,
                                   "bead kinetic temperature relative to the ring's drift"},
     [OBS_BOND_VARIANCE] = {"bond_variance", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_MEAN, -1,
-                           "bond variance <(b - r0)^2>", "a+2", "observe", OWNER,
+                           "bond variance <(b - r0)^2>", "a+2", "observe", RED_OWNER,
                            "mean (b - r0)^2 over the bonds"},
     [OBS_MODE_SPECTRUM] = {"mode_spectrum", W_MODES_AB, WHEN_VESICLE, 1, 0, SUM_NONE, -1, NULL,
-                           "", "observe", OWNER,
+                           "", "observe", RED_OWNER,
                            "Fourier modes of the radius R(phi), window means",
                            "window means of a_n^2 (n = 0 .. nmax), then of b_n^2", 0},
     [OBS_MODE_POWER] = {"mode_power", W_MODES, WHEN_VESICLE, 0, 1, SUM_NONE, -1, NULL, "",
-                        "observe", OWNER, "(a_n^2 + b_n^2) / 2, window means"},
+                        "observe", RED_OWNER, "(a_n^2 + b_n^2) / 2, window means"},
     [OBS_MODE_RADIUS] = {"mode_radius", W_SCALAR, WHEN_VESICLE, 0, 1, SUM_NONE, -1, NULL, "a",
-                         "observe", OWNER, "mean radius R of the mode analysis, window means"},
+                         "observe", RED_OWNER, "mean radius R of the mode analysis, window means"},
     [OBS_MEMBRANE_POSITION] = {"position", W_BEADS, WHEN_VESICLE, 1, 0, SUM_NONE, -1, NULL,
-                               "a", "observe", OWNER,
+                               "a", "observe", RED_OWNER,
                                "bead positions [N_p][2] (H5MD particles/membrane)", "x unwrapped",
                                0},
 };
@@ -214,6 +221,8 @@ void obs_init(mpc_observables *o, const mpc_scene *sc, int nmodes)
             o->stat[id][k] = OBS_STAT_NONE;
         if (OBS[id].kept)
             o->series[id] = mpc_calloc((size_t)w, sizeof(mpc_series));
+        if (OBS[id].reduce == RED_SAMPLE)
+            o->local[id] = mpc_calloc((size_t)w, sizeof(double));
     }
     /* A window's mean wall stress is the channel's mean Irving-Kirkwood stress plus dM/dt /
      * (L_x L_y), M the momentum moment: a total derivative that the next windows pay back (the
@@ -238,6 +247,7 @@ void obs_destroy(mpc_observables *o)
                 series_destroy(&o->series[id][k]);
         free(o->series[id]);
         free(o->value[id]);
+        free(o->local[id]);
         free(o->stat[id]);
     }
     memset(o, 0, sizeof *o);
@@ -266,6 +276,30 @@ void obs_set(mpc_observables *o, mpc_obs_id id, const double *values)
 }
 
 void obs_set1(mpc_observables *o, mpc_obs_id id, double value) { obs_set(o, id, &value); }
+
+double *obs_local(mpc_observables *o, mpc_obs_id id) { return o->local[id]; }
+
+size_t obs_locals_pack(const mpc_observables *o, double *buf)
+{
+    size_t n = 0;
+    for (int id = 0; id < OBS_COUNT; id++)
+        if (o->local[id]) {
+            if (buf)
+                memcpy(buf + n, o->local[id], (size_t)o->width[id] * sizeof(double));
+            n += (size_t)o->width[id];
+        }
+    return n;
+}
+
+void obs_locals_set(mpc_observables *o, const double *sums)
+{
+    size_t n = 0;
+    for (int id = 0; id < OBS_COUNT; id++)
+        if (o->local[id]) {
+            obs_set(o, (mpc_obs_id)id, sums + n);
+            n += (size_t)o->width[id];
+        }
+}
 
 void obs_commit(mpc_observables *o, mpc_h5md *out, long step, double time)
 {
@@ -624,7 +658,7 @@ void obs_print_table(FILE *out)
         snprintf(unit, sizeof unit, "%s%s%s%s%s", *s->unit ? "`" : "-", s->unit, *s->unit ? "`" : "",
                  s->columns ? "; " : "", s->columns ? s->columns : "");
         fprintf(out, "| `%s` | %s | %s | %s | %s | %s | %s | %s | %s |\n", s->name, path,
-                WIDTH[s->width], unit, WHEN[s->when], s->stage, s->reduce,
+                WIDTH[s->width], unit, WHEN[s->when], s->stage, REDUCE_TEXT[s->reduce],
                 s->summary == SUM_NONE ? (s->kept ? "kept" : "-") : s->label, s->meaning);
     }
 }

@@ -7,7 +7,10 @@
  * observables` and docs/observables.md are all driven by that table, so adding an observable is one
  * entry plus the code that computes its value (in sample.c).
  *
- * At a sample, rank 0 fills each active observable's value with obs_set() and obs_commit() then
+ * An entry reduced "at the sample" is the registry's own: each rank fills its local value
+ * (obs_local, in sample.c's sample_locals), the registry packs them into the sample's reduction
+ * (obs_locals_pack) and sets rank 0's values from the sums (obs_locals_set). For the others, at a
+ * sample rank 0 fills each active observable's value with obs_set(); obs_commit() then
  * writes the active ones to the output and pushes the kept ones onto their series. The summary
  * leaves out the samples at steps <= run.discard * run.steps, so it does not depend on where a run
  * was restarted.
@@ -85,6 +88,7 @@ typedef struct {
     int active[OBS_COUNT];
     int width[OBS_COUNT];       /* values per sample (1 for a scalar) */
     double *value[OBS_COUNT];   /* this sample's values (rank 0) */
+    double *local[OBS_COUNT];   /* entries reduced at the sample: this rank's part (every rank) */
     mpc_series *series[OBS_COUNT]; /* kept observables: one series per component (rank 0) */
     mpc_obs_stat *stat[OBS_COUNT]; /* per component, after obs_summarize (every rank) */
     int out_id[OBS_COUNT];      /* H5MD series handle, or -1 */
@@ -109,6 +113,14 @@ void obs_open_output(mpc_observables *o, mpc_h5md *out);
 /* Rank 0, at a sample: sets the values of observable id (width values). */
 void obs_set(mpc_observables *o, mpc_obs_id id, const double *values);
 void obs_set1(mpc_observables *o, mpc_obs_id id, double value);
+/* Every rank: the local part of an entry reduced at the sample (width doubles, summed over ranks
+ * into its value); NULL where the scene does not measure it. */
+double *obs_local(mpc_observables *o, mpc_obs_id id);
+/* Every rank: copies the local parts, entry after entry, into buf (NULL: only counts them);
+ * returns their number of doubles. */
+size_t obs_locals_pack(const mpc_observables *o, double *buf);
+/* Rank 0: sets those entries' values from their sums over the ranks, laid out as packed. */
+void obs_locals_set(mpc_observables *o, const double *sums);
 /* Rank 0: writes this sample (out may be NULL) and pushes the kept values. */
 void obs_commit(mpc_observables *o, mpc_h5md *out, long step, double time);
 

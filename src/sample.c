@@ -22,13 +22,15 @@
 /* Rows next to each wall left out of the profile fits: the no-slip layer is a cell or two thick. */
 #define FIT_SKIP_ROWS 2
 
-/* The window table: each row is a field of mpc_window, its doubles at offset (a fixed count) or
- * behind the pointer at offset (count 0: one per cell row). A row is summed over the window (reduced
- * to rank 0 at each sample, kept in checkpoints, then cleared), taken at the sample (reduced only),
- * or summed over the run (kept in checkpoints only). The reduction and the checkpoint's window row
- * hold the rows in the table's order, so adding a reduced quantity is a field, a row and the code
- * that computes its value. */
-typedef enum { OVER_WINDOW, AT_SAMPLE, OVER_RUN } win_span;
+/* The window table: the sums the stages keep, from which rank 0 derives observables (the wall
+ * stress, viscosity and eta_I from the wall momentum, the temperature, the profile and its fits, the
+ * strip's stress). Each row is a field of mpc_window, its doubles at offset (a fixed count) or behind
+ * the pointer at offset (count 0: one per cell row). A row is summed over the window (reduced to
+ * rank 0 at each sample, kept in checkpoints, then cleared) or over the run (kept in checkpoints
+ * only). The reduction and the checkpoint's window row hold the rows in the table's order. An
+ * observable that is itself a sum over ranks at the sample needs no row: the registry reduces it
+ * (observables.h), and sample_locals fills its local value. */
+typedef enum { OVER_WINDOW, OVER_RUN } win_span;
 typedef struct {
     size_t offset;
     int count;
@@ -40,10 +42,6 @@ static const win_row WINDOW[] = {
     ROW(dp, 4, OVER_WINDOW),       /* wall momentum (bottom x, y, top x, y) */
     ROW(dp_total, 4, OVER_RUN),    /* ... of the sampled windows */
     ROW(tsum, 2, OVER_WINDOW),     /* thermal energy, degrees of freedom */
-    ROW(particles, 1, AT_SAMPLE),
-    ROW(momentum, 2, AT_SAMPLE),
-    ROW(leaks, 1, AT_SAMPLE),
-    ROW(moment, 1, AT_SAMPLE),     /* momentum moment */
     ROW(events, 1, OVER_RUN),      /* scattering events */
     ROW(strip, STRIP_PARTS, OVER_WINDOW),
     ROW(prof_mass, 0, OVER_WINDOW),
@@ -69,7 +67,7 @@ static size_t row_len(const win_row *r, const mpc_sim *s)
 /* Whether a row is in the reduction (saved 0) or in the checkpoint (saved 1). */
 static int row_in(const win_row *r, int saved)
 {
-    return saved ? r->span != AT_SAMPLE : r->span != OVER_RUN;
+    return saved || r->span != OVER_RUN;
 }
 
 /* Copies w's rows of the reduction or the checkpoint (saved) into a, from a, or adds a to them;
@@ -116,11 +114,13 @@ void sample_init(mpc_sim *s)
         w[k]->prof_mass = mpc_calloc((size_t)ly, sizeof(double));
         w[k]->prof_mom = mpc_calloc((size_t)ly, sizeof(double));
     }
-    s->reduce = mpc_calloc(2 * window_copy(s, &s->win, 0, NULL, TO_BUFFER), sizeof(double));
-    int nmodes = 0;
+    int nmodes = obs_nmodes(sc);
+    obs_init(&s->obs, sc, nmodes);
+    size_t reduced = window_copy(s, &s->win, 0, NULL, TO_BUFFER) + obs_locals_pack(&s->obs, NULL);
+    s->reduce = mpc_calloc(2 * reduced, sizeof(double));
     if (sc->has_vesicle) {
         mpc_mode_window *mw = &s->mw;
-        nmodes = mw->nmodes = obs_nmodes(sc);
+        mw->nmodes = nmodes;
         size_t nm = (size_t)nmodes + 1;
         mw->a = mpc_calloc(nm, sizeof(double));
         mw->b = mpc_calloc(nm, sizeof(double));
@@ -136,7 +136,6 @@ void sample_init(mpc_sim *s)
         s->mode_err = mpc_calloc(nm, sizeof(double));
     }
     s->profile_mean = mpc_calloc((size_t)ly, sizeof(double));
-    obs_init(&s->obs, sc, nmodes);
 }
 
 void sample_destroy(mpc_sim *s)
@@ -241,7 +240,7 @@ static void sample_strip_observables(mpc_sim *s, const double *part)
 }
 
 /* Rank 0 (the owner): the vesicle's observables at this step and the window's spectrum. */
-static void sample_vesicle(mpc_sim *s, double eta, double leaks)
+static void sample_vesicle(mpc_sim *s, double eta)
 {
     const mpc_scene *sc = &s->sc;
     const mpc_membrane *m = &s->ves.mem;
@@ -279,7 +278,6 @@ static void sample_vesicle(mpc_sim *s, double eta, double leaks)
     obs_set1(o, OBS_AREA_ERROR, sh.area / sc->derived.s0 - 1);
     obs_set1(o, OBS_LENGTH, sh.length);
     obs_set1(o, OBS_LENGTH_ERROR, sh.length / sc->derived.l0 - 1);
-    obs_set1(o, OBS_LEAKS, leaks);
     obs_set1(o, OBS_MEMBRANE_TEMPERATURE, kin / (2.0 * (m->n - 1)));
     obs_set1(o, OBS_BOND_VARIANCE, bvar);
     obs_set(o, OBS_MODE_SPECTRUM, mw->sum);
@@ -292,8 +290,9 @@ static void sample_vesicle(mpc_sim *s, double eta, double leaks)
         mw->pos[2 * i + 1] = m->y[i];
     }
     obs_set(o, OBS_MEMBRANE_POSITION, mw->pos);
-    if ((long long)leaks > s->leaks_max)
-        s->leaks_max = (long long)leaks;
+    long long leaks = (long long)o->value[OBS_LEAKS][0];
+    if (leaks > s->leaks_max)
+        s->leaks_max = leaks;
     memset(mw->sum, 0, 2 * (size_t)nm * sizeof(double));
     mw->count = 0;
     mw->radius = 0;
@@ -355,6 +354,19 @@ static double momentum_moment(const mpc_sim *s)
     return M;
 }
 
+/* Every rank: its part of each observable the registry sums over ranks at the sample. */
+static void sample_locals(mpc_sim *s)
+{
+    mpc_observables *o = &s->obs;
+    double *v;
+    obs_local(o, OBS_PARTICLES)[0] = (double)s->sol.n;
+    setup_total_momentum(s, obs_local(o, OBS_MOMENTUM));
+    if ((v = obs_local(o, OBS_MOMENTUM_MOMENT)))
+        v[0] = momentum_moment(s);
+    if ((v = obs_local(o, OBS_LEAKS)))
+        v[0] = (double)vesicle_leaks(&s->ves, &s->sol);
+}
+
 /* Collective: a ring that stopped being a vesicle stops every rank with its step. */
 static void sample_check_ring(mpc_sim *s)
 {
@@ -376,11 +388,10 @@ void sample_take(mpc_sim *s)
     const mpc_scene *sc = &s->sc;
     mpc_window *w = &s->win;
     int ly = sc->cells_y;
-    w->particles = (double)s->sol.n;
-    setup_total_momentum(s, w->momentum);
-    w->leaks = sc->has_vesicle ? (double)vesicle_leaks(&s->ves, &s->sol) : 0.0;
-    w->moment = momentum_moment(s);
-    size_t len = window_copy(s, w, 0, s->reduce, TO_BUFFER);
+    mpc_observables *o = &s->obs;
+    sample_locals(s);
+    size_t rows = window_copy(s, w, 0, s->reduce, TO_BUFFER);
+    size_t len = rows + obs_locals_pack(o, s->reduce + rows);
     comm_sum_double_root(&s->comm, s->reduce, s->reduce + len, len);
     const mpc_window *g = &s->win_sum;
     window_copy(s, &s->win_sum, 0, s->reduce + len, FROM_BUFFER);
@@ -392,7 +403,7 @@ void sample_take(mpc_sim *s)
     if (s->rank)
         return;
 
-    mpc_observables *o = &s->obs;
+    obs_locals_set(o, s->reduce + len + rows);
     double time = s->step * sc->derived.dt, norm = sc->cells_x * sc->derived.dt * (double)sc->sample_every;
     double stress[2] = {-g->dp.bottom[0] / norm, g->dp.top[0] / norm};
     double eta = sc->derived.gamma_dot != 0 ? 0.5 * (stress[0] + stress[1]) / sc->derived.gamma_dot : NAN;
@@ -406,11 +417,8 @@ void sample_take(mpc_sim *s)
         eta_p = sc->density * sc->body_force / (2.0 * A);
 
     obs_set1(o, OBS_TEMPERATURE, g->tsum.dof > 0 ? g->tsum.thermal_energy / g->tsum.dof : NAN);
-    obs_set1(o, OBS_PARTICLES, g->particles);
-    obs_set(o, OBS_MOMENTUM, g->momentum);
     if (sc->derived.gamma_dot != 0) {
         obs_set1(o, OBS_VISCOSITY, eta);
-        obs_set1(o, OBS_MOMENTUM_MOMENT, g->moment);
         obs_set1(o, OBS_PROFILE_SLOPE, C / sc->derived.gamma_dot);
     }
     if (sc->walls_enabled)
@@ -420,7 +428,7 @@ void sample_take(mpc_sim *s)
         obs_set1(o, OBS_PROFILE_CURVATURE, A);
     }
     if (sc->has_vesicle) {
-        sample_vesicle(s, eta, g->leaks);
+        sample_vesicle(s, eta);
         sample_strip_observables(s, g->strip);
     }
     obs_commit(o, s->have_output ? &s->out : NULL, s->step, time);

@@ -21,7 +21,6 @@ typedef struct {
     mpc_wall_momentum dp;       /* wall momentum of this window */
     mpc_wall_momentum dp_total; /* ... of the windows already sampled, for the momentum balance */
     mpc_temperature_sums tsum;
-    double particles, momentum[2], leaks, moment; /* taken at the sample */
     double events;                /* the scattering events, in checkpoints (mpc_vesicle counts them) */
     double strip[STRIP_PARTS];    /* vesicle scenes: the stress strip's parts (stressstrip.h) */
     double *prof_mass, *prof_mom; /* per cell row */
