@@ -376,8 +376,15 @@ static int run_point(const mpc_comm *m, const char *dir, const char *pdir, int m
         close(fd);
     }
     mpc_sim *sim = sim_create(m, &sc, text, nover, over, 2, restart ? "out.ckpt.h5" : NULL);
-    mpc_results res;
+    mpc_run_record res;
     sim_run(sim, &res);
+    const mpc_obs_id means[NMEANS] = {OBS_ETA_INTRINSIC_STRIP, OBS_ETA_INTRINSIC, OBS_INCLINATION,
+                                      OBS_ASPHERICITY, OBS_VISCOSITY};
+    for (int k = 0; k < NMEANS; k++) {
+        mpc_obs_stat st = sim_stat(sim, means[k], 0);
+        row[R_MEANS + 2 * k] = st.mean;
+        row[R_MEANS + 2 * k + 1] = obs_whole_error(st);
+    }
     sim_destroy(&sim);
     int stopped = 0;
     if (m->rank == 0) {
@@ -394,12 +401,6 @@ static int run_point(const mpc_comm *m, const char *dir, const char *pdir, int m
                  res.momentum_residual, pd);
     row[R_STEPS] = (double)res.step;
     row[R_SECONDS] = res.seconds;
-    const mpc_obs_id means[NMEANS] = {OBS_ETA_INTRINSIC_STRIP, OBS_ETA_INTRINSIC, OBS_INCLINATION,
-                                      OBS_ASPHERICITY, OBS_VISCOSITY};
-    for (int k = 0; k < NMEANS; k++) {
-        row[R_MEANS + 2 * k] = results_mean(&res, means[k], 0);
-        row[R_MEANS + 2 * k + 1] = results_error(&res, means[k], 0);
-    }
 back:
     if (moved && chdir(cwd))
         MPC_DIE("cannot return to %s", cwd);

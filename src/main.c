@@ -250,7 +250,7 @@ static int cmd_run(const mpc_comm *comm, int argc, char **argv)
     signal(SIGUSR1, sim_request_stop);
     signal(SIGTERM, sim_request_stop);
     mpc_sim *sim = sim_create(comm, &sc, text, o.nover, o.over, o.verbose, o.restart);
-    mpc_results res;
+    mpc_run_record res;
     sim_run(sim, &res);
     sim_destroy(&sim);
     if (comm_any(comm, h5io_failed())) /* the output's last flush or close */

@@ -18,6 +18,7 @@
 #ifndef MPC_OBSERVABLES_H
 #define MPC_OBSERVABLES_H
 
+#include <math.h>
 #include <stdio.h>
 
 #include "h5md.h"
@@ -71,6 +72,9 @@ typedef struct {
 } mpc_obs_stat;
 
 #define OBS_STAT_NONE ((mpc_obs_stat){NAN, NAN, NAN, NAN, NAN, NAN, 1, 0})
+
+/* The whole error of a mean: the run's and the reference eta_out's. */
+static inline double obs_whole_error(mpc_obs_stat st) { return hypot(st.err, st.ref); }
 
 /* A target of run.target_error: the block error of component k of observable id. */
 typedef struct {

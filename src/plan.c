@@ -109,20 +109,20 @@ static const char BENCH_VESICLE_PAPER[] =
     "radius = 3\nbeads = 96\nsubsteps = 16\narea_stiffness = 0.05\ncoupling = paper\n[run]\n"
     "steps = 1500\nsample_every = 100\noutput = none\n";
 
-static mpc_results bench_one(const mpc_comm *c, const char *name, const char *text)
+static mpc_run_record bench_one(const mpc_comm *c, const char *name, const char *text)
 {
     mpc_scene sc;
     char err[MPC_SCENE_ERRLEN];
     if (scene_parse(name, text, 0, NULL, &sc, err, sizeof err))
         MPC_DIE("built-in bench scene refused: %s", err);
     mpc_sim *sim = sim_create(c, &sc, text, 0, NULL, 0, NULL);
-    mpc_results r;
+    mpc_run_record r;
     sim_run(sim, &r);
     sim_destroy(&sim);
     return r;
 }
 
-static double solvent_seconds(const mpc_results *r)
+static double solvent_seconds(const mpc_run_record *r)
 {
     static const int ids[] = {TIMER_STREAM, TIMER_MIGRATE, TIMER_BIN, TIMER_COLLIDE, TIMER_OBSERVE,
                               TIMER_OUTPUT};
@@ -285,12 +285,12 @@ int plan_bench(const mpc_comm *c, const char *path)
         char text[sizeof BENCH_SOLVENT + 16], name[64];
         snprintf(text, sizeof text, BENCH_SOLVENT, RULES[k].rule);
         snprintf(name, sizeof name, "bench: solvent, %s", RULES[k].rule);
-        mpc_results sol = bench_one(c, name, text);
+        mpc_run_record sol = bench_one(c, name, text);
         /* per core: a rank holds particles_start / size particles */
         double per_rank = (double)sol.particles_start / c->size;
         cal.solvent_ns[k] = 1e9 * solvent_seconds(&sol) / (per_rank * (double)sol.step);
     }
-    mpc_results ves, paper;
+    mpc_run_record ves, paper;
     if (c->rank == 0) {
         mpc_comm self = comm_self();
         paper = bench_one(&self, "bench: vesicle, paper coupling", BENCH_VESICLE_PAPER);

@@ -208,9 +208,10 @@ static void leg_scene(const mpc_comm *comm, const char *text, long total, char *
         comm_fail_all(comm, "the solvent-only scene of the reference is invalid: %s", err);
 }
 
-/* Collective: one leg, from the checkpoint if resume, to total steps. */
+/* Collective: one leg, from the checkpoint if resume, to total steps; its record and the
+ * statistics of its viscosity. */
 static void run_leg(const mpc_comm *comm, const char *text, long total, int resume,
-                    const char *ckpt, mpc_results *res)
+                    const char *ckpt, mpc_run_record *res, mpc_obs_stat *eta)
 {
     char over[64];
     mpc_scene leg;
@@ -218,6 +219,7 @@ static void run_leg(const mpc_comm *comm, const char *text, long total, int resu
     char *overs[1] = {over};
     mpc_sim *sim = sim_create(comm, &leg, text, 1, overs, 0, resume ? ckpt : NULL);
     sim_run(sim, res);
+    *eta = sim_stat(sim, OBS_VISCOSITY, 0);
     sim_destroy(&sim);
 }
 
@@ -344,14 +346,15 @@ static int reference_legs(const mpc_comm *comm, ref_job *j, const char *text, co
                           long long resumed, ref_result *r)
 {
     const mpc_scene *sc = &j->sc;
-    mpc_results res;
+    mpc_run_record res;
+    mpc_obs_stat st;
     for (int leg = (int)plan[0];; leg++) {
         FILE *lf = comm->rank == 0 ? fopen(j->legfile, "w") : NULL;
         if (lf) {
             fprintf(lf, "leg %d steps %ld\n", leg, j->total);
             fclose(lf);
         }
-        run_leg(comm, text, j->total, leg > plan[0] || resumed >= 0, j->ckpt, &res);
+        run_leg(comm, text, j->total, leg > plan[0] || resumed >= 0, j->ckpt, &res, &st);
         if (res.stopped) {
             if (comm->rank == 0)
                 printf("reference: stopped by a signal at step %ld (leg %d); checkpoint %s; %s is "
@@ -362,7 +365,7 @@ static int reference_legs(const mpc_comm *comm, ref_job *j, const char *text, co
         }
         r->seconds += res.seconds;
         r->legs = leg;
-        double eta = results_mean(&res, OBS_VISCOSITY, 0), eta_err = results_error(&res, OBS_VISCOSITY, 0);
+        double eta = st.mean, eta_err = obs_whole_error(st);
         double rel = eta_err / eta;
         int done = rel <= j->target, capped = !done && j->total >= j->cap;
         long next = j->total;

@@ -81,7 +81,7 @@ void report_progress(mpc_sim *s, double now)
 }
 
 /* The kept time and this run's rate, for the cost of the error bars. */
-static mpc_obs_cost run_cost(const mpc_sim *s, const mpc_results *r)
+static mpc_obs_cost run_cost(const mpc_sim *s, const mpc_run_record *r)
 {
     const mpc_scene *sc = &s->sc;
     long done = s->step - s->start_step; /* this leg's steps: r->seconds is this leg's time */
@@ -96,7 +96,7 @@ static mpc_obs_cost run_cost(const mpc_sim *s, const mpc_results *r)
     return c;
 }
 
-void report_summary(const mpc_sim *s, const mpc_results *r)
+void report_summary(const mpc_sim *s, const mpc_run_record *r)
 {
     const mpc_scene *sc = &s->sc;
     mpc_obs_cost cost = run_cost(s, r);

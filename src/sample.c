@@ -566,7 +566,7 @@ static void derived_stats(mpc_sim *s)
     obs_set_stat(o, OBS_ETA_INTRINSIC_STRIP, 0, st);
 }
 
-void sample_summarize(mpc_sim *s, mpc_results *res, double seconds)
+void sample_summarize(mpc_sim *s, mpc_run_record *res, double seconds)
 {
     const mpc_scene *sc = &s->sc;
     memset(res, 0, sizeof *res);
@@ -597,12 +597,9 @@ void sample_summarize(mpc_sim *s, mpc_results *res, double seconds)
     res->found_across = comm_sum_ll_root(&s->comm, sc->has_vesicle ? s->ves.counts.wrong_side : 0);
     res->sent_back = comm_sum_ll_root(&s->comm, sc->has_vesicle ? s->ves.counts.returned : 0);
     comm_bcast(&s->comm, res, sizeof *res, 0);
-    for (int id = 0; id < OBS_COUNT; id++) {
+    for (int id = 0; id < OBS_COUNT; id++)
         if (o->active[id])
             comm_bcast(&s->comm, o->stat[id], (size_t)o->width[id] * sizeof(mpc_obs_stat), 0);
-        for (int k = 0; k < 2; k++)
-            res->stat[id][k] = obs_stat(o, (mpc_obs_id)id, k);
-    }
     for (int j = 0; j < sc->cells_y; j++)
         s->profile_mean[j] = obs_stat(o, OBS_VELOCITY_PROFILE, j).mean;
     if (sc->has_vesicle) {

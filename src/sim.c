@@ -304,7 +304,7 @@ static void step(mpc_sim *s)
 /* Collective (every STOP_CHECK steps): has a rank been signalled, or is the time limit near? */
 #define STOP_CHECK 10
 
-void sim_run(mpc_sim *s, mpc_results *res)
+void sim_run(mpc_sim *s, mpc_run_record *res)
 {
     const mpc_scene *sc = &s->sc;
     s->t0 = comm_time();
@@ -335,6 +335,8 @@ void sim_run(mpc_sim *s, mpc_results *res)
     if (s->verbose)
         timers_report(&s->timers, &s->comm, s->stages, s->nstages, res->updates, stdout);
 }
+
+mpc_obs_stat sim_stat(const mpc_sim *s, mpc_obs_id id, int k) { return obs_stat(&s->obs, id, k); }
 
 const double *sim_profile(const mpc_sim *s) { return s->profile_mean; }
 

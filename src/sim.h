@@ -32,8 +32,8 @@
 #include "stream.h"
 #include "timers.h"
 
-/* End of a run, identical on every rank: its self-check and timing, and the statistics of every
- * observable of the registry (observables.h). Means are over the samples after run.discard. */
+/* End of a run, identical on every rank: its self-check and timing. What it measured is the
+ * registry's (observables.h), read with sim_stat. */
 typedef struct {
     long long particles_start, particles_end;
     double momentum_residual; /* |P_end - P_start - wall impulse - body-force impulse| / sqrt(N kT) */
@@ -47,21 +47,7 @@ typedef struct {
     int stopped;      /* 1: stopped early by a signal or run.max_hours (a checkpoint was written) */
     double updates;   /* particle updates (particles x steps) */
     double stage_seconds[TIMER_COUNT]; /* per stage, mean over ranks */
-    /* components 0 and 1 of each observable (the profile and the spectrum whole: sim_profile,
-     * sim_mode_spectrum); OBS_STAT_NONE where the scene does not measure it */
-    mpc_obs_stat stat[OBS_COUNT][2];
-} mpc_results;
-
-/* The mean of component k (0 or 1) of observable id, and its whole error (the run's and, for
- * eta_I, the reference eta_out's). */
-static inline double results_mean(const mpc_results *r, mpc_obs_id id, int k)
-{
-    return r->stat[id][k].mean;
-}
-static inline double results_error(const mpc_results *r, mpc_obs_id id, int k)
-{
-    return hypot(r->stat[id][k].err, r->stat[id][k].ref);
-}
+} mpc_run_record;
 
 typedef struct mpc_sim mpc_sim;
 
@@ -76,8 +62,12 @@ mpc_sim *sim_create(const mpc_comm *comm, const mpc_scene *sc, const char *scene
 int sim_stages(const mpc_scene *sc, int ranks, int *ids);
 /* Asks the run to stop at the next check (every 10 steps): safe to call from a signal handler. */
 void sim_request_stop(int signal_number);
-/* Collective. Runs every step of the scene (or until told to stop) and fills *res. */
-void sim_run(mpc_sim *sim, mpc_results *res);
+/* Collective. Runs every step of the scene (or until told to stop) and fills *rec. */
+void sim_run(mpc_sim *sim, mpc_run_record *rec);
+/* The statistics of component k of observable id over the samples after run.discard
+ * (OBS_STAT_NONE where the scene does not measure it; its whole error: obs_whole_error); valid
+ * after sim_run, on every rank. */
+mpc_obs_stat sim_stat(const mpc_sim *sim, mpc_obs_id id, int k);
 /* Mean velocity profile u_x per cell row over the kept samples (length cells_y); valid after
  * sim_run, on every rank. */
 const double *sim_profile(const mpc_sim *sim);

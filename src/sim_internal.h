@@ -104,7 +104,7 @@ void sample_accumulate(mpc_sim *s); /* every profile_every steps */
 void sample_take(mpc_sim *s);       /* collective, every sample_every steps */
 void sample_save(mpc_sim *s, mpc_ckpt *ck);
 void sample_load(mpc_sim *s, mpc_ckpt *ck);
-void sample_summarize(mpc_sim *s, mpc_results *res, double seconds); /* collective */
+void sample_summarize(mpc_sim *s, mpc_run_record *res, double seconds); /* collective */
 
 /* state.c */
 void state_save(mpc_sim *s, mpc_ckpt *ck);
@@ -113,7 +113,7 @@ void state_load(mpc_sim *s, mpc_ckpt *ck);
 /* report.c (rank 0) */
 void report_banner(const mpc_sim *s);
 void report_progress(mpc_sim *s, double now);
-void report_summary(const mpc_sim *s, const mpc_results *r);
+void report_summary(const mpc_sim *s, const mpc_run_record *r);
 
 /* control.c; a stop is for a signal (its number), or: */
 enum { CONTROL_TIME_LIMIT = -1, CONTROL_TARGETS_MET = -2 };

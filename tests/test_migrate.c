@@ -63,7 +63,7 @@ START_TEST(periodic_run_conserves_particles_and_momentum)
     char *over[] = {"walls.enabled=false", NULL};
     mpc_scene sc = test_scene(BULK, over);
     mpc_sim *sim = sim_create((mpc_comm[]){comm_of(MPI_COMM_WORLD)}, &sc, BULK, 0, NULL, 0, NULL);
-    mpc_results r;
+    mpc_run_record r;
     sim_run(sim, &r);
     ck_assert(r.particles_end == r.particles_start);
     ck_assert_msg(r.momentum_residual < 1e-10, "momentum drift %g", r.momentum_residual);
@@ -76,7 +76,7 @@ START_TEST(channel_run_balances_momentum_with_the_walls)
     char *over[] = {"walls.velocity=0.2", "solvent.body_force=0.001", "solvent.dt=0.5", NULL};
     mpc_scene sc = test_scene(BULK, over);
     mpc_sim *sim = sim_create((mpc_comm[]){comm_of(MPI_COMM_WORLD)}, &sc, BULK, 0, NULL, 0, NULL);
-    mpc_results r;
+    mpc_run_record r;
     sim_run(sim, &r);
     ck_assert(r.particles_end == r.particles_start);
     ck_assert_msg(r.momentum_residual < 1e-10, "momentum balance off by %g", r.momentum_residual);

@@ -42,16 +42,18 @@ START_TEST(stresslet_vanishes_at_rest)
     mpc_scene sc = test_scene(REST, NULL);
     ck_assert(sc.derived.wall_velocity == 0);
     mpc_sim *sim = sim_create((mpc_comm[]){comm_of(MPI_COMM_WORLD)}, &sc, REST, 0, NULL, 0, NULL);
-    mpc_results r;
+    mpc_run_record r;
     sim_run(sim, &r);
+    mpc_obs_stat st = sim_stat(sim, OBS_STRESSLET, 0);
+    double mean = st.mean, err = obs_whole_error(st);
     int rank;
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     if (rank == 0)
         printf("ring at rest, lambda = 4, %ld steps: <S_xy> = %.3f +- %.3f (%+.2f sigma); leaks %lld\n",
-               sc.steps, results_mean(&r, OBS_STRESSLET, 0), results_error(&r, OBS_STRESSLET, 0), results_mean(&r, OBS_STRESSLET, 0) / results_error(&r, OBS_STRESSLET, 0), r.leaks_max);
-    ck_assert_msg(results_error(&r, OBS_STRESSLET, 0) > 0 && results_error(&r, OBS_STRESSLET, 0) < 3.5, "error bar %g: no power", results_error(&r, OBS_STRESSLET, 0));
-    ck_assert_msg(fabs(results_mean(&r, OBS_STRESSLET, 0)) < 3 * results_error(&r, OBS_STRESSLET, 0), "<S_xy> = %g +- %g at rest", results_mean(&r, OBS_STRESSLET, 0),
-                  results_error(&r, OBS_STRESSLET, 0));
+               sc.steps, mean, err, mean / err, r.leaks_max);
+    ck_assert_msg(err > 0 && err < 3.5, "error bar %g: no power", err);
+    ck_assert_msg(fabs(mean) < 3 * err, "<S_xy> = %g +- %g at rest", mean,
+                  err);
     ck_assert(r.leaks_max == 0);
     ck_assert(r.particles_end == r.particles_start);
     sim_destroy(&sim);

@@ -9,6 +9,7 @@
 #include "comm.h"
 
 #include "mpitest.h"
+#include "runs.h"
 #include "scenes.h"
 #include "sim.h"
 
@@ -36,8 +37,7 @@ START_TEST(equilibrium_spectrum_in_solvent)
     mpc_scene sc = test_scene(EQUILIBRIUM, NULL);
     ck_assert_int_eq(sc.derived.coupling_checks, 16); /* the default */
     mpc_sim *sim = sim_create((mpc_comm[]){comm_of(MPI_COMM_WORLD)}, &sc, EQUILIBRIUM, 0, NULL, 0, NULL);
-    mpc_results r;
-    sim_run(sim, &r);
+    test_run r = test_run_sim(sim);
     double R;
     const double *mean, *err;
     int nmax = sim_mode_spectrum(sim, &R, &mean, &err);
@@ -75,17 +75,17 @@ START_TEST(equilibrium_spectrum_in_solvent)
     double ks = sc.bond_stiffness * sc.kT / (sc.derived.r0 * sc.derived.r0);
     if (rank0())
         printf("  bond variance %.4f kT/k_s; bead kinetic temperature %.4f kT; leaks %lld\n",
-               results_mean(&r, OBS_BOND_VARIANCE, 0) * ks / sc.kT, results_mean(&r, OBS_MEMBRANE_TEMPERATURE, 0) / sc.kT, r.leaks_max);
+               run_mean(&r, OBS_BOND_VARIANCE, 0) * ks / sc.kT, run_mean(&r, OBS_MEMBRANE_TEMPERATURE, 0) / sc.kT, r.rec.leaks_max);
     /* The run's blocking errors at this length (a bead snapshot every 50 steps): 0.005 kT and
      * 0.9 % of kT/k_s. Measured (docs/model.md): beads 1.003-1.011 kT, bond variance 1.000-1.016
      * kT/k_s (1 and 2 ranks, 7 runs). Bounds: issue 8's 2 %, 2 error bars beyond the warmest run.
      * The paper's coupling (1.135 kT, bond variance 1.106), the normal one at K = 1 and 4 (1.106,
      * 1.054 kT) fail them; the normal one with the paper's skip (1.016-1.028 kT) sits at them. */
-    ck_assert(fabs(results_mean(&r, OBS_BOND_VARIANCE, 0) * ks / sc.kT - 1) < 0.02);
-    ck_assert(fabs(results_mean(&r, OBS_MEMBRANE_TEMPERATURE, 0) / sc.kT - 1) < 0.02);
-    ck_assert(r.leaks_max == 0);
-    ck_assert(r.particles_end == r.particles_start);
-    ck_assert(r.momentum_residual < 1e-10);
+    ck_assert(fabs(run_mean(&r, OBS_BOND_VARIANCE, 0) * ks / sc.kT - 1) < 0.02);
+    ck_assert(fabs(run_mean(&r, OBS_MEMBRANE_TEMPERATURE, 0) / sc.kT - 1) < 0.02);
+    ck_assert(r.rec.leaks_max == 0);
+    ck_assert(r.rec.particles_end == r.rec.particles_start);
+    ck_assert(r.rec.momentum_residual < 1e-10);
     sim_destroy(&sim);
 }
 END_TEST
@@ -98,14 +98,13 @@ START_TEST(paper_coupling_runs_hot)
     char *over[] = {"vesicle.coupling=paper", "run.steps=30000", NULL};
     mpc_scene sc = test_scene(EQUILIBRIUM, over);
     mpc_sim *sim = sim_create((mpc_comm[]){comm_of(MPI_COMM_WORLD)}, &sc, EQUILIBRIUM, 0, NULL, 0, NULL);
-    mpc_results r;
-    sim_run(sim, &r);
+    test_run r = test_run_sim(sim);
     sim_destroy(&sim);
     if (rank0())
         printf("paper coupling at rest, %ld steps: bead kinetic temperature %.4f kT\n", sc.steps,
-               results_mean(&r, OBS_MEMBRANE_TEMPERATURE, 0) / sc.kT);
-    ck_assert(results_mean(&r, OBS_MEMBRANE_TEMPERATURE, 0) / sc.kT > 1.08);
-    ck_assert(r.momentum_residual < 1e-10);
+               run_mean(&r, OBS_MEMBRANE_TEMPERATURE, 0) / sc.kT);
+    ck_assert(run_mean(&r, OBS_MEMBRANE_TEMPERATURE, 0) / sc.kT > 1.08);
+    ck_assert(r.rec.momentum_residual < 1e-10);
 }
 END_TEST
 
@@ -121,20 +120,19 @@ START_TEST(paper_case_holds_area_length_and_membrane)
         "[run]\nsteps = 6000\nsample_every = 200\ndiscard = 0\noutput = none\n";
     mpc_scene sc = test_scene(PAPER, NULL);
     mpc_sim *sim = sim_create((mpc_comm[]){comm_of(MPI_COMM_WORLD)}, &sc, PAPER, 0, NULL, 0, NULL);
-    mpc_results r;
-    sim_run(sim, &r);
+    test_run r = test_run_sim(sim);
     if (rank0())
         printf("paper case, %.2f tau_c: <S/S0-1> %+.2e (max %.2e), <L/L0-1> %+.2e (max %.2e), leaks "
                "%lld, %lld scattering events, residual %.1e\n",
-               sc.steps * sc.derived.dt / sc.derived.tau_c, results_mean(&r, OBS_AREA_ERROR, 0), r.stat[OBS_AREA_ERROR][0].max_abs, results_mean(&r, OBS_LENGTH_ERROR, 0),
-               r.stat[OBS_LENGTH_ERROR][0].max_abs, r.leaks_max, r.scatter_events, r.momentum_residual);
-    ck_assert(fabs(results_mean(&r, OBS_AREA_ERROR, 0)) < 0.01);
-    ck_assert(fabs(results_mean(&r, OBS_LENGTH_ERROR, 0)) < 0.01);
+               sc.steps * sc.derived.dt / sc.derived.tau_c, run_mean(&r, OBS_AREA_ERROR, 0), r.stat[OBS_AREA_ERROR][0].max_abs, run_mean(&r, OBS_LENGTH_ERROR, 0),
+               r.stat[OBS_LENGTH_ERROR][0].max_abs, r.rec.leaks_max, r.rec.scatter_events, r.rec.momentum_residual);
+    ck_assert(fabs(run_mean(&r, OBS_AREA_ERROR, 0)) < 0.01);
+    ck_assert(fabs(run_mean(&r, OBS_LENGTH_ERROR, 0)) < 0.01);
     ck_assert(r.stat[OBS_AREA_ERROR][0].max_abs < 0.02 && r.stat[OBS_LENGTH_ERROR][0].max_abs < 0.02);
-    ck_assert(r.leaks_max == 0);
-    ck_assert(r.scatter_events > 20000);
-    ck_assert(r.momentum_residual < 1e-10);
-    ck_assert(r.particles_end == r.particles_start);
+    ck_assert(r.rec.leaks_max == 0);
+    ck_assert(r.rec.scatter_events > 20000);
+    ck_assert(r.rec.momentum_residual < 1e-10);
+    ck_assert(r.rec.particles_end == r.rec.particles_start);
     sim_destroy(&sim);
 }
 END_TEST
@@ -151,10 +149,10 @@ START_TEST(one_and_two_ranks_agree_with_a_vesicle)
     MPI_Comm self;
     MPI_Comm_split(MPI_COMM_WORLD, rank == 0 ? 0 : MPI_UNDEFINED, 0, &self);
     mpc_scene sc = test_scene(DEMO, NULL);
-    mpc_results one = {0}, two;
+    test_run one = {0}, two;
     if (rank == 0) {
         mpc_sim *sim = sim_create((mpc_comm[]){comm_of(self)}, &sc, DEMO, 0, NULL, 0, NULL);
-        sim_run(sim, &one);
+        one = test_run_sim(sim);
         sim_destroy(&sim);
         MPI_Comm_free(&self);
     }
@@ -162,22 +160,22 @@ START_TEST(one_and_two_ranks_agree_with_a_vesicle)
     char *over[] = {"run.seed=2", NULL};
     mpc_scene sc2 = test_scene(DEMO, over);
     mpc_sim *sim = sim_create((mpc_comm[]){comm_of(MPI_COMM_WORLD)}, &sc2, DEMO, 0, NULL, 0, NULL);
-    sim_run(sim, &two);
+    two = test_run_sim(sim);
     sim_destroy(&sim);
-    double dA = fabs(results_mean(&one, OBS_ASPHERICITY, 0) - results_mean(&two, OBS_ASPHERICITY, 0)), eA = hypot(results_error(&one, OBS_ASPHERICITY, 0), results_error(&two, OBS_ASPHERICITY, 0));
-    double dT = fabs(results_mean(&one, OBS_INCLINATION, 0) - results_mean(&two, OBS_INCLINATION, 0)), eT = hypot(results_error(&one, OBS_INCLINATION, 0), results_error(&two, OBS_INCLINATION, 0));
+    double dA = fabs(run_mean(&one, OBS_ASPHERICITY, 0) - run_mean(&two, OBS_ASPHERICITY, 0)), eA = hypot(run_error(&one, OBS_ASPHERICITY, 0), run_error(&two, OBS_ASPHERICITY, 0));
+    double dT = fabs(run_mean(&one, OBS_INCLINATION, 0) - run_mean(&two, OBS_INCLINATION, 0)), eT = hypot(run_error(&one, OBS_INCLINATION, 0), run_error(&two, OBS_INCLINATION, 0));
     if (rank == 0)
         printf("1 rank: A %.4f +- %.4f, Theta %.4f +- %.4f, kT_m %.4f; 2 ranks: A %.4f +- %.4f, Theta "
                "%.4f +- %.4f, kT_m %.4f\n",
-               results_mean(&one, OBS_ASPHERICITY, 0), results_error(&one, OBS_ASPHERICITY, 0), results_mean(&one, OBS_INCLINATION, 0), results_error(&one, OBS_INCLINATION, 0), results_mean(&one, OBS_MEMBRANE_TEMPERATURE, 0),
-               results_mean(&two, OBS_ASPHERICITY, 0), results_error(&two, OBS_ASPHERICITY, 0), results_mean(&two, OBS_INCLINATION, 0), results_error(&two, OBS_INCLINATION, 0), results_mean(&two, OBS_MEMBRANE_TEMPERATURE, 0));
-    ck_assert(one.leaks_max == 0 && two.leaks_max == 0);
-    ck_assert(one.particles_end == one.particles_start && two.particles_end == two.particles_start);
+               run_mean(&one, OBS_ASPHERICITY, 0), run_error(&one, OBS_ASPHERICITY, 0), run_mean(&one, OBS_INCLINATION, 0), run_error(&one, OBS_INCLINATION, 0), run_mean(&one, OBS_MEMBRANE_TEMPERATURE, 0),
+               run_mean(&two, OBS_ASPHERICITY, 0), run_error(&two, OBS_ASPHERICITY, 0), run_mean(&two, OBS_INCLINATION, 0), run_error(&two, OBS_INCLINATION, 0), run_mean(&two, OBS_MEMBRANE_TEMPERATURE, 0));
+    ck_assert(one.rec.leaks_max == 0 && two.rec.leaks_max == 0);
+    ck_assert(one.rec.particles_end == one.rec.particles_start && two.rec.particles_end == two.rec.particles_start);
     ck_assert_msg(dA < 3 * eA, "asphericity differs by %.1f sigma", dA / eA);
     ck_assert_msg(dT < 3 * eT, "inclination differs by %.1f sigma", dT / eT);
     /* sharp enough to see a real difference (measured at this length: 0.032-0.041 on Theta per run) */
     ck_assert(eT < 0.06 && eA < 0.02);
-    ck_assert(fabs(results_mean(&one, OBS_MEMBRANE_TEMPERATURE, 0) - results_mean(&two, OBS_MEMBRANE_TEMPERATURE, 0)) < 0.05);
+    ck_assert(fabs(run_mean(&one, OBS_MEMBRANE_TEMPERATURE, 0) - run_mean(&two, OBS_MEMBRANE_TEMPERATURE, 0)) < 0.05);
 }
 END_TEST
 
@@ -193,22 +191,21 @@ static void check_hard_case(const char *label, char *const *over)
         "[run]\nsteps = 6000\nsample_every = 100\ndiscard = 0\noutput = none\n";
     mpc_scene sc = test_scene(SMALL, over);
     mpc_sim *sim = sim_create((mpc_comm[]){comm_of(MPI_COMM_WORLD)}, &sc, SMALL, 0, NULL, 0, NULL);
-    mpc_results r;
-    sim_run(sim, &r);
+    test_run r = test_run_sim(sim);
     sim_destroy(&sim);
     if (rank0())
         printf("hard case %-22s dt %.4g: A %.4f, Theta %.4f, y_cm %.3f, kT_m %.3f, <S/S0-1> %+.3f "
                "(max %.3f), leaks %lld\n",
-               label, sc.derived.dt, results_mean(&r, OBS_ASPHERICITY, 0), results_mean(&r, OBS_INCLINATION, 0), results_mean(&r, OBS_CENTER_OF_MASS, 1), results_mean(&r, OBS_MEMBRANE_TEMPERATURE, 0), results_mean(&r, OBS_AREA_ERROR, 0),
-               r.stat[OBS_AREA_ERROR][0].max_abs, r.leaks_max);
-    ck_assert_msg(isfinite(results_mean(&r, OBS_ASPHERICITY, 0)) && isfinite(results_mean(&r, OBS_INCLINATION, 0)) && isfinite(results_mean(&r, OBS_VISCOSITY, 0)) && isfinite(results_mean(&r, OBS_CENTER_OF_MASS, 1)),
+               label, sc.derived.dt, run_mean(&r, OBS_ASPHERICITY, 0), run_mean(&r, OBS_INCLINATION, 0), run_mean(&r, OBS_CENTER_OF_MASS, 1), run_mean(&r, OBS_MEMBRANE_TEMPERATURE, 0), run_mean(&r, OBS_AREA_ERROR, 0),
+               r.stat[OBS_AREA_ERROR][0].max_abs, r.rec.leaks_max);
+    ck_assert_msg(isfinite(run_mean(&r, OBS_ASPHERICITY, 0)) && isfinite(run_mean(&r, OBS_INCLINATION, 0)) && isfinite(run_mean(&r, OBS_VISCOSITY, 0)) && isfinite(run_mean(&r, OBS_CENTER_OF_MASS, 1)),
                   "%s: non-finite observables", label);
-    ck_assert_msg(results_mean(&r, OBS_MEMBRANE_TEMPERATURE, 0) < 1.5, "%s: membrane temperature %g", label, results_mean(&r, OBS_MEMBRANE_TEMPERATURE, 0));
-    ck_assert_msg(fabs(results_mean(&r, OBS_AREA_ERROR, 0)) < 0.02 && r.stat[OBS_AREA_ERROR][0].max_abs < 0.10, "%s: area off by %g (max %g)",
-                  label, results_mean(&r, OBS_AREA_ERROR, 0), r.stat[OBS_AREA_ERROR][0].max_abs);
-    ck_assert(results_mean(&r, OBS_CENTER_OF_MASS, 1) > 0 && results_mean(&r, OBS_CENTER_OF_MASS, 1) < sc.cells_y);
-    ck_assert(r.particles_end == r.particles_start);
-    ck_assert(r.momentum_residual < 1e-9);
+    ck_assert_msg(run_mean(&r, OBS_MEMBRANE_TEMPERATURE, 0) < 1.5, "%s: membrane temperature %g", label, run_mean(&r, OBS_MEMBRANE_TEMPERATURE, 0));
+    ck_assert_msg(fabs(run_mean(&r, OBS_AREA_ERROR, 0)) < 0.02 && r.stat[OBS_AREA_ERROR][0].max_abs < 0.10, "%s: area off by %g (max %g)",
+                  label, run_mean(&r, OBS_AREA_ERROR, 0), r.stat[OBS_AREA_ERROR][0].max_abs);
+    ck_assert(run_mean(&r, OBS_CENTER_OF_MASS, 1) > 0 && run_mean(&r, OBS_CENTER_OF_MASS, 1) < sc.cells_y);
+    ck_assert(r.rec.particles_end == r.rec.particles_start);
+    ck_assert(r.rec.momentum_residual < 1e-9);
 }
 
 START_TEST(hard_cases_stay_stable)
@@ -235,16 +232,15 @@ START_TEST(leaky_scene_holds_with_the_normal_coupling)
     mpc_scene sc = test_scene(LEAKY, NULL);
     ck_assert_int_eq(sc.coupling, 1); /* the default: normal */
     mpc_sim *sim = sim_create((mpc_comm[]){comm_of(MPI_COMM_WORLD)}, &sc, LEAKY, 0, NULL, 0, NULL);
-    mpc_results r;
-    sim_run(sim, &r);
+    test_run r = test_run_sim(sim);
     sim_destroy(&sim);
     if (rank0())
         printf("leaky scene (dt 0.05, r_v = r0), normal coupling, %ld steps: leaks %lld (largest at a "
                "sample), kT_m %.3f, %lld scattering events, residual %.1e\n",
-               sc.steps, r.leaks_max, results_mean(&r, OBS_MEMBRANE_TEMPERATURE, 0), r.scatter_events, r.momentum_residual);
-    ck_assert(r.leaks_max == 0);
-    ck_assert(r.particles_end == r.particles_start);
-    ck_assert(r.momentum_residual < 1e-10);
+               sc.steps, r.rec.leaks_max, run_mean(&r, OBS_MEMBRANE_TEMPERATURE, 0), r.rec.scatter_events, r.rec.momentum_residual);
+    ck_assert(r.rec.leaks_max == 0);
+    ck_assert(r.rec.particles_end == r.rec.particles_start);
+    ck_assert(r.rec.momentum_residual < 1e-10);
 }
 END_TEST
 
