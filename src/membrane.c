@@ -332,6 +332,22 @@ void membrane_center(const mpc_membrane *m, double *cx, double *cy)
     *cy = sy / m->n;
 }
 
+double membrane_rotation(const mpc_membrane *m)
+{
+    double cx, cy, ux = 0, uy = 0, lz = 0, r2 = 0;
+    membrane_center(m, &cx, &cy);
+    for (int i = 0; i < m->n; i++) {
+        ux += m->vx[i] / m->n;
+        uy += m->vy[i] / m->n;
+    }
+    for (int i = 0; i < m->n; i++) {
+        double dx = m->x[i] - cx, dy = m->y[i] - cy;
+        lz += dx * (m->vy[i] - uy) - dy * (m->vx[i] - ux);
+        r2 += dx * dx + dy * dy;
+    }
+    return lz / r2;
+}
+
 void membrane_shape(const mpc_membrane *m, mpc_shape *s)
 {
     const int n = m->n;

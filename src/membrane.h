@@ -60,6 +60,9 @@ typedef struct {
 } mpc_shape;
 
 void membrane_shape(const mpc_membrane *m, mpc_shape *s);
+/* The beads' angular velocity about their centre, sum r x v / sum r^2 (r, v relative to the centre
+ * and its velocity): omega for a rigid rotation, whatever the shape. */
+double membrane_rotation(const mpc_membrane *m);
 /* Centre of mass of the beads (equal masses; x unwrapped). */
 void membrane_center(const mpc_membrane *m, double *cx, double *cy);
 

@@ -63,6 +63,11 @@ static const obs_spec OBS[OBS_COUNT] = {
     [OBS_TEMPERATURE] = {"temperature", W_SCALAR, WHEN_ALWAYS, 1, 1, SUM_MEAN, -1, "temperature",
                          "m_out a+2 tau-2", "collide", RED_WINDOW,
                          "kinetic temperature relative to the cell velocities, uncut cells"},
+    [OBS_KINETIC_ENERGY] = {"kinetic_energy", W_SCALAR, WHEN_ALWAYS, 1, 1, SUM_MEAN, -1,
+                            "solvent kinetic energy E", "m_out a+2 tau-2", "observe", RED_SAMPLE,
+                            "E = sum of m v^2 / 2 over the solvent particles, flow and thermal (N kT "
+                            "at rest; the heat the thermostat takes out balances the viscous "
+                            "heating)"},
     [OBS_PARTICLES] = {"particles", W_SCALAR, WHEN_ALWAYS, 1, 0, SUM_NONE, -1, NULL, "",
                        "observe", RED_SAMPLE, "solvent particles in the box", NULL, 1},
     [OBS_MOMENTUM] = {"momentum", W_PAIR, WHEN_ALWAYS, 1, 0, SUM_NONE, -1, NULL, "m_out a tau-1",
@@ -132,6 +137,11 @@ static const obs_spec OBS[OBS_COUNT] = {
                              "<v_cm> (x, y)", "a tau-1", "observe", RED_OWNER,
                              "mean velocity of the beads: the vesicle's drift along the flow and "
                              "its lateral migration", "x, y", 0},
+    [OBS_MEMBRANE_ROTATION] = {"membrane_rotation", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_MEAN, -1,
+                               "<omega> (membrane rotation)", "tau-1", "observe", RED_OWNER,
+                               "the beads' angular velocity about their centre, sum r x v / sum "
+                               "r^2 (counter-clockwise > 0; shear with the top wall moving in +x "
+                               "turns it clockwise): tank-treading and tumbling"},
     [OBS_AREA] = {"area", W_SCALAR, WHEN_VESICLE, 1, 0, SUM_NONE, -1, NULL, "a+2", "observe",
                   RED_OWNER, "enclosed area S of the ring"},
     [OBS_AREA_ERROR] = {"area_error", W_SCALAR, WHEN_VESICLE, 0, 1, SUM_MAX, -1, "area S/S0 - 1",

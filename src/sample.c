@@ -274,6 +274,7 @@ static void sample_vesicle(mpc_sim *s, double eta)
     obs_set1(o, OBS_ASPHERICITY, sh.asphericity);
     obs_set(o, OBS_CENTER_OF_MASS, com);
     obs_set(o, OBS_CENTER_VELOCITY, (const double[2]){vcx, vcy});
+    obs_set1(o, OBS_MEMBRANE_ROTATION, membrane_rotation(m));
     obs_set1(o, OBS_AREA, sh.area);
     obs_set1(o, OBS_AREA_ERROR, sh.area / sc->derived.s0 - 1);
     obs_set1(o, OBS_LENGTH, sh.length);
@@ -360,6 +361,7 @@ static void sample_locals(mpc_sim *s)
     mpc_observables *o = &s->obs;
     double *v;
     obs_local(o, OBS_PARTICLES)[0] = (double)s->sol.n;
+    obs_local(o, OBS_KINETIC_ENERGY)[0] = solvent_kinetic_energy(&s->sol);
     setup_total_momentum(s, obs_local(o, OBS_MOMENTUM));
     if ((v = obs_local(o, OBS_MOMENTUM_MOMENT)))
         v[0] = momentum_moment(s);

@@ -127,3 +127,11 @@ void solvent_remove(mpc_solvent *s, size_t i)
     s->vy[i] = s->vy[last];
     s->species[i] = s->species[last];
 }
+
+double solvent_kinetic_energy(const mpc_solvent *s)
+{
+    double e = 0;
+    for (size_t i = 0; i < s->n; i++)
+        e += s->mass[s->species[i]] * (s->vx[i] * s->vx[i] + s->vy[i] * s->vy[i]);
+    return 0.5 * e;
+}

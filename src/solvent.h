@@ -41,5 +41,7 @@ void solvent_append(mpc_solvent *s, double x, double y, double vx, double vy, in
 void solvent_swap_spare(mpc_solvent *s);
 /* Removes particle i by moving the last particle into its slot (order is not kept). */
 void solvent_remove(mpc_solvent *s, size_t i);
+/* The kinetic energy sum of m v^2 / 2 of the particles held. */
+double solvent_kinetic_energy(const mpc_solvent *s);
 
 #endif

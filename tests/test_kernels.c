@@ -174,6 +174,19 @@ START_TEST(maxwell_boltzmann_draw_has_right_moments)
 }
 END_TEST
 
+/* The kinetic energy counts each particle with its species' mass. */
+START_TEST(kinetic_energy_weighs_the_species)
+{
+    mpc_solvent s;
+    solvent_init(&s, 4);
+    s.mass[1] = 3.0;
+    solvent_append(&s, 1.0, 1.0, 0.5, -1.0, 0);
+    solvent_append(&s, 2.0, 1.0, -2.0, 0.25, 1);
+    ck_assert_double_eq_tol(solvent_kinetic_energy(&s), 0.5 * (1.25 + 3.0 * 4.0625), 1e-14);
+    solvent_destroy(&s);
+}
+END_TEST
+
 START_TEST(bounce_back_reverses_velocity_and_counts_momentum)
 {
     mpc_solvent s;
@@ -596,6 +609,7 @@ int main(void)
     TCase *tc = tcase_create("kernels");
     tcase_set_timeout(tc, 120);
     tcase_add_test(tc, collision_conserves_momentum_and_angular_momentum);
+    tcase_add_test(tc, kinetic_energy_weighs_the_species);
     tcase_add_test(tc, at_minus_a_conserves_momentum_only);
     tcase_add_test(tc, single_particle_cell_is_unchanged);
     tcase_add_test(tc, maxwell_boltzmann_draw_has_right_moments);

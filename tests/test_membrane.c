@@ -852,6 +852,29 @@ START_TEST(ellipse_and_shape_observables)
 }
 END_TEST
 
+/* The rotation of a rigid ring: omega exactly, whatever its shape and drift. */
+START_TEST(rotation_of_a_rigid_ring)
+{
+    mpc_membrane m;
+    membrane_init(&m, 96);
+    membrane_ellipse(&m, 5, 0.7, 12, 8);
+    const double omega = -0.37, drift[2] = {0.8, -0.2};
+    double cx, cy;
+    membrane_center(&m, &cx, &cy);
+    for (int i = 0; i < m.n; i++) {
+        m.vx[i] = drift[0] - omega * (m.y[i] - cy);
+        m.vy[i] = drift[1] + omega * (m.x[i] - cx);
+    }
+    ck_assert_double_eq_tol(membrane_rotation(&m), omega, 1e-14);
+    for (int i = 0; i < m.n; i++) { /* a pure drift does not turn */
+        m.vx[i] = drift[0];
+        m.vy[i] = drift[1];
+    }
+    ck_assert_double_eq_tol(membrane_rotation(&m), 0, 1e-14);
+    membrane_destroy(&m);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("membrane");
@@ -874,6 +897,7 @@ int main(void)
     tcase_add_test(tc, look_ahead_changes_nothing);
     tcase_add_test(tc, modes_recover_a_known_shape);
     tcase_add_test(tc, ellipse_and_shape_observables);
+    tcase_add_test(tc, rotation_of_a_rigid_ring);
     tcase_add_test(tc, defer_mask_covers_the_reach);
     suite_add_tcase(s, tc);
     return unittest_run(s);
