@@ -118,6 +118,44 @@ void collide_cell(int n, const double *rx, const double *ry, double *vx, double 
     }
 }
 
+double collide_mean_virial(int n, const double *rx, const double *ry, const double *vx,
+                           const double *vy, const unsigned char *sp, const collide_species *t,
+                           const mpc_collision *rule)
+{
+    double M = 0, sx = 0, sy = 0, px = 0, py = 0;
+    for (int i = 0; i < n; i++) {
+        double m = t->mass[sp[i]];
+        M += m;
+        sx += m * rx[i];
+        sy += m * ry[i];
+        px += m * vx[i];
+        py += m * vy[i];
+    }
+    double X = sx / M, Y = sy / M, ux = px / M, uy = py / M;
+    /* a = sum m dy v_x (the virial of a draw that gives every particle u), l the angular momentum
+     * about the centre of mass, ixx + iyy its moment of inertia, e the energy sum m |v - u|^2 */
+    double a = 0, l = 0, ixx = 0, iyy = 0, e = 0;
+    for (int i = 0; i < n; i++) {
+        double m = t->mass[sp[i]], dx = rx[i] - X, dy = ry[i] - Y;
+        double wx = vx[i] - ux, wy = vy[i] - uy;
+        a += m * dy * vx[i];
+        l += m * (dx * vy[i] - dy * vx[i]);
+        ixx += m * dx * dx;
+        iyy += m * dy * dy;
+        e += m * (wx * wx + wy * wy);
+    }
+    if (rule->srd) {
+        /* <f> = <sqrt(2 G / e)>, G ~ Gamma(n - 1, kT): sqrt(2 kT / e) Gamma(n - 1/2) / Gamma(n - 1) */
+        double f = rule->srd_thermostat && e > 0
+                       ? sqrt(2 * rule->kT / e) * exp(lgamma(n - 0.5) - lgamma(n - 1.0))
+                       : 1.0;
+        return (1 - f * rule->srd_cos) * a;
+    }
+    if (!rule->angular || ixx + iyy <= 0)
+        return a;
+    return a + l / (ixx + iyy) * iyy;
+}
+
 static void scratch_reserve(mpc_cell_scratch *w, size_t n)
 {
     if (n <= w->capacity)
@@ -272,18 +310,16 @@ void collide_solvent(mpc_solvent *s, const mpc_cells *c, const mpc_geometry *geo
         double *vx = s->vx + b, *vy = s->vy + b;
         const unsigned char *spc = s->species + b;
         if (row != bottom && row != top) {
-            /* in the stress strip: the collision's virial, weighted at the cell's centre */
+            /* in the stress strip: the collision's mean virial, weighted at the cell's centre */
             double wc = strip && nreal >= 2 ? strip_cell_weight(c, cell, strip) : 0;
             scratch_reserve(w, (size_t)nreal);
             if (wc > 0 || (rule->angular && !rule->srd))
                 cells_offsets(c, cell, nreal, s->x + b, s->y + b, w->rx, w->ry);
-            if (wc > 0) /* scratch vx is free outside the cut cells */
-                memcpy(w->vx, vx, (size_t)nreal * sizeof *vx);
-            collide_cell(nreal, w->rx, w->ry, vx, vy, spc, &sp, rule, r,
-                         draw_x ? draw_x + (b - first) : NULL, draw_y ? draw_y + (b - first) : NULL);
             if (wc > 0)
                 strip_part[strip_mixed(nreal, spc) ? STRIP_COLLISION_BOTH : STRIP_COLLISION_ONE] +=
-                    wc * stress_strip_cell_virial(nreal, w->ry, 0, w->vx, vx, spc, sp.mass) / strip->dt;
+                    wc * collide_mean_virial(nreal, w->rx, w->ry, vx, vy, spc, &sp, rule) / strip->dt;
+            collide_cell(nreal, w->rx, w->ry, vx, vy, spc, &sp, rule, r,
+                         draw_x ? draw_x + (b - first) : NULL, draw_y ? draw_y + (b - first) : NULL);
             if (t && nreal >= 2) {
                 double M = 0, px = 0, py = 0, q = 0;
                 for (int j = 0; j < nreal; j++) {

@@ -78,6 +78,16 @@ void collide_cell(int n, const double *rx, const double *ry, double *vx, double 
                   const unsigned char *sp, const collide_species *t, const mpc_collision *rule,
                   gsl_rng *r, const double *gx, const double *gy);
 
+/* The collision virial -sum_i m_i (ry_i - Y) (vx_i' - vx_i) (Y any height: the impulses sum to
+ * zero) of collide_cell on these n >= 2 particles, averaged over the rule's random draws: given the
+ * particles before the collision, <v_i'> is u + (L/I) z x r_ic for AT+a (L their angular momentum
+ * about the centre of mass), u for AT-a, and u + <f> cos(alpha) (v_i - u) for SRD (<f> the mean
+ * of its thermostat's scale factor, 1 without it). The stress strip reads it instead of the drawn
+ * virial: the same mean, without the draws' noise. */
+double collide_mean_virial(int n, const double *rx, const double *ry, const double *vx,
+                           const double *vy, const unsigned char *sp, const collide_species *t,
+                           const mpc_collision *rule);
+
 /* Collides every cell of c (binned from s). Adds the momentum given by the walls to *dp, when t is
  * not NULL the temperature sums to *t, and when strip is not NULL the collision virials of its cells
  * to strip_part[STRIP_COLLISION_ONE], [STRIP_COLLISION_BOTH] (stressstrip.h). */

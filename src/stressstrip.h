@@ -13,8 +13,10 @@
  *     kinetic    -sum_i w m_i v_x v_y over each flight (the velocities after each collision, then
  *                 the corrections for the flights that a wall or the membrane broke)
  *     collision  -sum_cells w(cell) sum_i (y_i - Y) dp_x,i, Y any point of the cell (the impulses
- *                 sum to zero), in a cell cut by a wall Y on the wall (the virtual particles are the
- *                 wall: their impulse acts there)
+ *                 sum to zero): the mean over the rule's draws given the particles before the
+ *                 collision (collide_mean_virial: the same mean, less noise); in a cell cut by a wall
+ *                 the drawn impulses, Y on the wall (the virtual particles are the wall: their
+ *                 impulse acts there)
  *     events     -sum y dp_x over the three bodies of each scattering event, and the hops
  *     membrane   -sum_k [(x F_y + y F_x) / 2 + m_p v_x v_y] over the beads (w = 1 there)
  * and the velocity term from the particles in the ramps, sum_i v_y w'(x_i) / n. Over the whole

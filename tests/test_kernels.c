@@ -445,7 +445,9 @@ START_TEST(strip_is_the_momentum_balance)
     walled_two_species(&s, r);
     mpc_cells c;
     cells_init(&c, &geo, 0, 8);
-    mpc_collision rule = {.angular = 1, .kT = 1, .density = 10};
+    /* kT = 0: the collisions draw nothing, so the strip's mean collision virial is the one they
+     * make and the balance holds step by step (the mean against the draws: next test) */
+    mpc_collision rule = {.angular = 1, .kT = 0, .density = 10};
     mpc_cell_scratch w = {0};
     const double x = 4.0;
     mpc_stress_strip strip;
@@ -478,6 +480,46 @@ START_TEST(strip_is_the_momentum_balance)
     cell_scratch_destroy(&w);
     cells_destroy(&c);
     solvent_destroy(&s);
+    gsl_rng_free(r);
+}
+END_TEST
+
+/* The strip's collision virial is the mean over the rule's draws of the virial the collision makes:
+ * for one cell (two species, sheared and turning), the average of 2e5 drawn virials agrees with it
+ * within 4.5 of its standard errors, for every rule; leaving out AT+a's rotation fails it. */
+START_TEST(mean_collision_virial_is_the_draws_average)
+{
+    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    const mpc_collision rules[] = {
+        {.angular = 1, .kT = 1.3},
+        {.angular = 0, .kT = 1.3},
+        {.srd = 1, .srd_cos = cos(2.0), .srd_sin = sin(2.0), .kT = 1.3},
+        {.srd = 1, .srd_thermostat = 1, .srd_cos = cos(2.0), .srd_sin = sin(2.0), .kT = 1.3},
+    };
+    cell c0;
+    collide_species t = mixed_species(1.3);
+    random_cell(&c0, r, 6, &t);
+    for (int i = 0; i < c0.n; i++) { /* a shear and a rotation, so that every term counts */
+        c0.vx[i] += 2.0 * c0.ry[i] - 1.5 * (c0.ry[i] - 0.5);
+        c0.vy[i] += 1.5 * (c0.rx[i] - 0.5);
+    }
+    enum { DRAWS = 200000 };
+    for (size_t k = 0; k < sizeof rules / sizeof rules[0]; k++) {
+        double want = collide_mean_virial(c0.n, c0.rx, c0.ry, c0.vx, c0.vy, c0.sp, &t, &rules[k]);
+        double sum = 0, sq = 0;
+        for (int d = 0; d < DRAWS; d++) {
+            cell c = c0;
+            collide(&c, &t, &rules[k], r);
+            double v = stress_strip_cell_virial(c.n, c.ry, 0, c0.vx, c.vx, c.sp, t.mass);
+            sum += v;
+            sq += v * v;
+        }
+        double mean = sum / DRAWS, se = sqrt((sq / DRAWS - mean * mean) / DRAWS);
+        printf("rule %zu: mean virial %.5f, average of the draws %.5f +- %.5f\n", k, want, mean, se);
+        ck_assert_msg(fabs(mean - want) < 4.5 * se, "rule %zu: %g against the draws' %g +- %g", k,
+                      want, mean, se);
+        ck_assert(se < 0.02 * fabs(want)); /* a test that can tell */
+    }
     gsl_rng_free(r);
 }
 END_TEST
@@ -619,6 +661,7 @@ int main(void)
     tcase_add_test(tc, deferred_binning_matches_one_pass);
     tcase_add_test(tc, wall_collision_momentum_is_accounted);
     tcase_add_test(tc, strip_is_the_momentum_balance);
+    tcase_add_test(tc, mean_collision_virial_is_the_draws_average);
     tcase_add_test(tc, profile_fit_recovers_a_parabola);
     tcase_add_test(tc, mean_error_of_ar1_series);
     tcase_add_test(tc, wall_stress_error_leaves_out_the_moment);
