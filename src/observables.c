@@ -238,6 +238,15 @@ void obs_init(mpc_observables *o, const mpc_scene *sc, int nmodes)
      * (L_x L_y), M the momentum moment: a total derivative that the next windows pay back (the
      * windows' values anticorrelate). The means keep it (it adds (M_end - M_start) / (L_x L_y T)),
      * their errors are those of the window values without it. */
+    /* The eta_I estimators (and the wall-stress eta they come from) follow the vesicle's
+     * orientation and shape, which change over tau_c: their error's window spans at least 1 tau_c,
+     * or a weak slow part hides behind the white noise (8 seeds of the paper case: the strip's
+     * error 0.29 with the automatic window, 0.38 with this one, against a scatter of 0.43;
+     * docs/plan.md). */
+    if (sc->has_vesicle)
+        for (int id = 0; id < OBS_COUNT; id++)
+            if (o->active[id] && (OBS[id].summary == SUM_ETA_I || OBS[id].balanced))
+                o->min_window[id] = (size_t)lround(sc->derived.tau_c / (sc->derived.dt * (double)sc->sample_every));
     if (o->active[OBS_MOMENTUM_MOMENT]) {
         double per_eta = 1.0 / ((double)sc->cells_x * sc->cells_y * sc->derived.dt * (double)sc->sample_every *
                                 sc->derived.gamma_dot);
@@ -339,16 +348,17 @@ static mpc_mean_error kept_error(const mpc_observables *o, mpc_obs_id id, int k)
     const mpc_series *v = &o->series[id][k];
     size_t k0 = obs_discarded(o, v->n), n = v->n - k0;
     const mpc_series *m = o->balance[id] > 0 ? &o->series[OBS_MOMENTUM_MOMENT][0] : NULL;
+    size_t w = o->min_window[id];
     if (!m || m->n != v->n || k0 + (k0 == 0) >= v->n)
-        return stats_mean_error(v->v + k0, n);
+        return stats_mean_error_window(v->v + k0, n, w);
     size_t j0 = k0 ? k0 : 1;
     for (size_t j = j0 - 1; j < v->n; j++)
         if (!isfinite(m->v[j]))
-            return stats_mean_error(v->v + k0, n);
+            return stats_mean_error_window(v->v + k0, n, w);
     double *x = mpc_malloc((v->n - j0) * sizeof *x);
     for (size_t j = j0; j < v->n; j++)
         x[j - j0] = v->v[j] - o->balance[id] * (m->v[j] - m->v[j - 1]);
-    mpc_mean_error e = stats_mean_error(x, v->n - j0);
+    mpc_mean_error e = stats_mean_error_window(x, v->n - j0, w);
     free(x);
     return e;
 }

@@ -100,6 +100,8 @@ typedef struct {
     int out_id[OBS_COUNT];      /* H5MD series handle, or -1 */
     double balance[OBS_COUNT];  /* > 0: the mean's error is taken with balance * (M_k - M_k-1) taken
                                    off each window (M the momentum moment); see obs_init */
+    size_t min_window[OBS_COUNT]; /* the error's autocorrelation window spans at least this many
+                                     samples (1 tau_c for the eta_I estimators; obs_init) */
     int nmodes;
     mpc_obs_target target[OBS_MAX_TARGETS];
     int ntargets;

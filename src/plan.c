@@ -47,18 +47,19 @@ static const struct {
     const char *name, *from;
     double rate;
 } RATES[] = {
-    {"eta_intrinsic_stresslet", "paper case, 8 seeds, 7.84 tau_c: 0.146", 0.146 * 2.801},
+    {"eta_intrinsic_stresslet", "paper case, 8 seeds, 7.84 tau_c: 0.170", 0.170 * 2.801},
     /* tank-treading; near and past lambda_c the rate is about 4 times this (input/paper_pe82.sweep:
      * 0.13 rad after 14.5 tau_c at lambda = 3, 0.16 after 7.9 at lambda = 7) */
     {"inclination", "paper case, 8 seeds, 7.84 tau_c: 0.0549 rad", 0.0549 * 2.801},
     {"asphericity", "paper case, 8 seeds, 7.84 tau_c: 0.00214", 0.00214 * 2.801},
 };
 
-/* What the runs quote over the Green-Kubo bound of their area: the wall-stress eta 0.403 against
- * 0.393, its error taken without the change of the channel's momentum moment (8 seeds of the
- * same point, which scatter by 0.364; docs/plan.md); the strip's eta_I 0.38 against 0.343 for its
- * area (the first 8 seeds, which scatter by 0.45). */
-#define WALL_NOISE 1.03
+/* What the runs quote over the Green-Kubo bound of their area (8 seeds of the same point, errors
+ * with a window of at least 1 tau_c; docs/plan.md): the wall-stress eta 0.465 against 0.393, its
+ * error taken without the change of the channel's momentum moment (the seeds scatter by 0.364);
+ * the strip's eta_I, with the collisions' mean virial, 0.38 against 0.343 for its area (they
+ * scatter by 0.425). */
+#define WALL_NOISE 1.18
 #define STRIP_NOISE 1.11
 
 /* The area of the vesicle's stress strip: the channel's height times the weight's width around the

@@ -29,7 +29,9 @@ double stats_mean(const double *v, size_t n)
     return n ? sum / (double)n : NAN;
 }
 
-mpc_mean_error stats_mean_error(const double *v, size_t n)
+mpc_mean_error stats_mean_error(const double *v, size_t n) { return stats_mean_error_window(v, n, 0); }
+
+mpc_mean_error stats_mean_error_window(const double *v, size_t n, size_t min_window)
 {
     mpc_mean_error e = {NAN, NAN, NAN, 1};
     if (n < 2)
@@ -49,7 +51,7 @@ mpc_mean_error stats_mean_error(const double *v, size_t n)
         for (size_t i = 0; i + t < n; i++)
             c += (v[i] - mean) * (v[i + t] - mean);
         tau += c / ((double)n * var);
-        if ((double)t >= STATS_WINDOW_C * tau)
+        if ((double)t >= STATS_WINDOW_C * tau && t >= min_window)
             w = t;
     }
     int found = w > 0;

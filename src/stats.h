@@ -34,6 +34,9 @@ typedef struct {
     int too_short; /* fewer than STATS_MIN_INDEPENDENT independent samples, or no window */
 } mpc_mean_error;
 mpc_mean_error stats_mean_error(const double *v, size_t n);
+/* The same with a window of at least min_window samples: for a series whose white noise hides a
+ * weak slow part (the automatic window then stops within a few samples and misses it). */
+mpc_mean_error stats_mean_error_window(const double *v, size_t n, size_t min_window);
 /* Standard error at blocking level k (blocks of 2^k samples); returns 0 if fewer than 2 blocks. */
 double stats_block_error_level(const double *v, size_t n, int k);
 

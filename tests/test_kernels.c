@@ -629,6 +629,39 @@ START_TEST(mean_error_of_ar1_series)
 }
 END_TEST
 
+/* White noise hiding a weak slow part (an AR(1) of tau 15 samples with 6 % of the variance, as a
+ * vesicle's orientation modulates its eta_I): at the 160 samples of a paper-case point the
+ * automatic window stops within a few samples and quotes 23 % too little (the paper case's seeds:
+ * 0.29 against 0.38 with the window below); a window of at least 20 samples (1 tau_c there) is
+ * within 20 % of the exact error (0.90 of it). */
+START_TEST(mean_error_sees_a_slow_part_with_a_minimum_window)
+{
+    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    enum { REPS = 2000, N = 160, BURN = 200 };
+    static double v[N + BURN];
+    const double tau = 15, phi = (2 * tau - 1) / (2 * tau + 1), slow = 0.06;
+    double sum = 0;
+    for (size_t k = 1; k < N; k++)
+        sum += (1 - (double)k / N) * pow(phi, (double)k);
+    double exact = sqrt((1 + slow * (1 + 2 * sum)) / N), q0 = 0, q20 = 0;
+    for (int rep = 0; rep < REPS; rep++) {
+        double s = gsl_ran_gaussian(r, 1);
+        for (size_t i = 0; i < N + BURN; i++) {
+            s = phi * s + sqrt(1 - phi * phi) * gsl_ran_gaussian(r, 1);
+            v[i] = gsl_ran_gaussian(r, 1) + sqrt(slow) * s;
+        }
+        double e0 = stats_mean_error(v + BURN, N).err, e20 = stats_mean_error_window(v + BURN, N, 20).err;
+        q0 += e0 * e0;
+        q20 += e20 * e20;
+    }
+    double r0 = sqrt(q0 / REPS) / exact, r20 = sqrt(q20 / REPS) / exact;
+    printf("white + slow part: quoted/exact %.3f (automatic window), %.3f (at least 20 samples)\n", r0, r20);
+    ck_assert(r0 < 0.8);
+    ck_assert(fabs(r20 - 1) < 0.2);
+    gsl_rng_free(r);
+}
+END_TEST
+
 START_TEST(theory_values)
 {
     /* paper eq. (3) at n = 10, dt = 0.1: 0.01 (100/9 - 5)/0.1 + 8.6/2.4 */
@@ -664,6 +697,7 @@ int main(void)
     tcase_add_test(tc, mean_collision_virial_is_the_draws_average);
     tcase_add_test(tc, profile_fit_recovers_a_parabola);
     tcase_add_test(tc, mean_error_of_ar1_series);
+    tcase_add_test(tc, mean_error_sees_a_slow_part_with_a_minimum_window);
     tcase_add_test(tc, wall_stress_error_leaves_out_the_moment);
     tcase_add_test(tc, theory_values);
     suite_add_tcase(s, tc);

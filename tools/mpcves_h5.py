@@ -63,11 +63,12 @@ def block_error_level(v, k):
     return float(np.sqrt(var / (nb - 1))) if var > 0 else 0.0
 
 
-def mean_error(v):
+def mean_error(v, min_window=0):
     """(error of the mean, tau_int in samples, independent samples, too_short), as
-    stats_mean_error() in src/stats.c: Sokal's automatic window (the smallest W >= WINDOW_C
-    tau(W)), corrected by (1 + (2W + 1)/n) for subtracting the sample mean; too short when fewer
-    than MIN_INDEPENDENT independent samples or no window within half the series."""
+    stats_mean_error_window() in src/stats.c: Sokal's automatic window (the smallest W >= WINDOW_C
+    tau(W), and W >= min_window), corrected by (1 + (2W + 1)/n) for subtracting the sample mean;
+    too short when fewer than MIN_INDEPENDENT independent samples or no window within half the
+    series."""
     v = np.asarray(v, dtype=float)
     n = len(v)
     if n < 2:
@@ -79,7 +80,7 @@ def mean_error(v):
     tau, w = 0.5, 0
     for t in range(1, n // 2):
         tau += float(x[:-t] @ x[t:]) / (n * var)
-        if t >= WINDOW_C * tau:
+        if t >= WINDOW_C * tau and t >= min_window:
             w = t
             break
     found = w > 0
@@ -291,6 +292,16 @@ class Run:
 
     # the wall-stress means' errors (src/observables.c, obs_init)
     BALANCED = ("viscosity", "eta_intrinsic")
+    # with a vesicle, the errors of the eta_I estimators and of the wall-stress eta take a window of
+    # at least 1 tau_c (obs_init)
+    ETA_I = ("viscosity", "eta_intrinsic", "eta_intrinsic_strip", "eta_intrinsic_stresslet")
+
+    def min_window(self, name):
+        """The smallest autocorrelation window (samples) of the error of name's mean."""
+        s = self.series(name)
+        if name not in self.ETA_I or not self.has_vesicle or len(s) < 2:
+            return 0
+        return int(round(self.tau_c / (s.time[1] - s.time[0])))
 
     def error_values(self, name, column=None):
         """The kept values whose autocorrelation gives the error of the kept mean of name: for the
@@ -322,7 +333,8 @@ class Run:
         v = self.series(name, column).kept_value()
         mean, _, n = mean_err(v)
         e = self.error_values(name, column)
-        return mean, mean_error(e[np.isfinite(e)])[0] if n else float("nan"), n
+        w = self.min_window(name)
+        return mean, mean_error(e[np.isfinite(e)], w)[0] if n else float("nan"), n
 
     def positions(self):
         """particles/membrane/position as a Series whose value is the h5py dataset

@@ -54,7 +54,7 @@ def main():
             v = r.series(name, col).kept_value()
             v = v[np.isfinite(v)]
             e = r.error_values(name, col)
-            err, tau, ind, too_short = m.mean_error(e[np.isfinite(e)])
+            err, tau, ind, too_short = m.mean_error(e[np.isfinite(e)], r.min_window(name))
             means.append(v.mean() if len(v) else np.nan)
             errs.append(err)
             taus.append(tau)
