@@ -420,6 +420,7 @@ def plot_dir(rows, outdir, strip_only=False):
         fig, axes = plt.subplots(1, len(panels), figsize=(5.0 * len(panels), 4.2), squeeze=False)
         for pi, s_star in enumerate(panels):
             ax = axes[0][pi]
+            marked = False
             for gi, (sv, kappa) in enumerate((sv, k) for sv in s_values for k in kappas):
                 if s_star is not None and sv != s_star:
                     continue
@@ -439,6 +440,15 @@ def plot_dir(rows, outdir, strip_only=False):
                     ax.errorbar(lams, [p[0] for p in pts], [p[1] for p in pts],
                                 fmt=("o-", "s--", "^:")[si % 3], ms=4, capsize=3, color=color,
                                 mfc=color if si == 0 else "none", label=label)
+                    # a point still running: an open marker over its mean so far
+                    running = [(lam, p[0]) for lam, p in zip(lams, pts)
+                               if all(r["status"] != "finished" for r in rs
+                                      if r["viscosity_contrast"] == lam)]
+                    if running and si == 0:
+                        ax.plot([x for x, _ in running], [y for _, y in running], "o", ms=7,
+                                mfc="white", mec=color, zorder=5,
+                                label=None if marked else "open: still running")
+                        marked = True
                     rms = RMS_OF.get(q)
                     if rms:  # the paper's error bars: the rms fluctuation, drawn thin and light
                         sd = [[r[rms] for r in rs if r["viscosity_contrast"] == lam and
