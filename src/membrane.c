@@ -345,7 +345,7 @@ double membrane_rotation(const mpc_membrane *m)
         lz += dx * (m->vy[i] - uy) - dy * (m->vx[i] - ux);
         r2 += dx * dx + dy * dy;
     }
-    return lz / r2;
+    return r2 > 0 ? lz / r2 : NAN;
 }
 
 void membrane_shape(const mpc_membrane *m, mpc_shape *s)

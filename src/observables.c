@@ -238,15 +238,19 @@ void obs_init(mpc_observables *o, const mpc_scene *sc, int nmodes)
      * (L_x L_y), M the momentum moment: a total derivative that the next windows pay back (the
      * windows' values anticorrelate). The means keep it (it adds (M_end - M_start) / (L_x L_y T)),
      * their errors are those of the window values without it. */
-    /* The eta_I estimators (and the wall-stress eta they come from) follow the vesicle's
+    /* The eta_I estimators (and the stresses they come from: one error per quantity) follow the vesicle's
      * orientation and shape, which change over tau_c: their error's window spans at least 1 tau_c,
      * or a weak slow part hides behind the white noise (8 seeds of the paper case: the strip's
      * error 0.29 with the automatic window, 0.38 with this one, against a scatter of 0.43;
      * docs/plan.md). */
+    static const mpc_obs_id SLOW_WINDOW[] = {OBS_VISCOSITY, OBS_WALL_STRESS, OBS_ETA_INTRINSIC,
+                                             OBS_STRESSLET, OBS_ETA_INTRINSIC_STRESSLET,
+                                             OBS_STRIP_STRESS, OBS_ETA_INTRINSIC_STRIP};
     if (sc->has_vesicle)
-        for (int id = 0; id < OBS_COUNT; id++)
-            if (o->active[id] && (OBS[id].summary == SUM_ETA_I || OBS[id].balanced))
-                o->min_window[id] = (size_t)lround(sc->derived.tau_c / (sc->derived.dt * (double)sc->sample_every));
+        for (size_t k = 0; k < sizeof SLOW_WINDOW / sizeof SLOW_WINDOW[0]; k++)
+            if (o->active[SLOW_WINDOW[k]])
+                o->min_window[SLOW_WINDOW[k]] =
+                    (size_t)lround(sc->derived.tau_c / (sc->derived.dt * (double)sc->sample_every));
     if (o->active[OBS_MOMENTUM_MOMENT]) {
         double per_eta = 1.0 / ((double)sc->cells_x * sc->cells_y * sc->derived.dt * (double)sc->sample_every *
                                 sc->derived.gamma_dot);

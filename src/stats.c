@@ -40,6 +40,8 @@ mpc_mean_error stats_mean_error_window(const double *v, size_t n, size_t min_win
     for (size_t i = 0; i < n; i++)
         var += (v[i] - mean) * (v[i] - mean);
     var /= (double)n;
+    if (!isfinite(var)) /* NaN samples (a series newer than the checkpoint it restarted from) */
+        return e;
     if (!(var > 0)) {
         e = (mpc_mean_error){0, 0.5, (double)n, n < 2 * STATS_MIN_INDEPENDENT};
         return e;

@@ -2,7 +2,7 @@
  *
  * The error bar of a mean of n correlated samples is sqrt(var 2 tau / n), tau the integrated
  * autocorrelation time (in samples) from Sokal's automatic window: tau(W) = 1/2 + sum_{t<=W} rho(t)
- * at the smallest W >= STATS_WINDOW_C tau(W), corrected by (1 + (2W + 1)/n) for the bias of
+ * at the smallest W >= STATS_WINDOW_C tau(W) (and W >= a minimum window, where one is given), corrected by (1 + (2W + 1)/n) for the bias of
  * subtracting the sample mean (Madras & Sokal, J. Stat. Phys. 50, 109, 1988). On AR(1) series of
  * 100-300 samples its rms is within 7 % of the exact error wherever n / (2 tau) >= 10
  * (tests/test_kernels.c). A series with fewer independent samples than STATS_MIN_INDEPENDENT (or

@@ -445,9 +445,13 @@ START_TEST(strip_is_the_momentum_balance)
     walled_two_species(&s, r);
     mpc_cells c;
     cells_init(&c, &geo, 0, 8);
-    /* kT = 0: the collisions draw nothing, so the strip's mean collision virial is the one they
-     * make and the balance holds step by step (the mean against the draws: next test) */
-    mpc_collision rule = {.angular = 1, .kT = 0, .density = 10};
+    /* kT = 0: the collisions draw nothing (AT+a, AT-a, and SRD whose thermostat then stops every
+     * cell), so the strip's mean collision virial is the one they make and the balance holds step
+     * by step (the mean against the draws: next test) */
+    const mpc_collision rules[] = {{.angular = 1, .kT = 0, .density = 10},
+                                   {.angular = 0, .kT = 0, .density = 10},
+                                   {.srd = 1, .srd_thermostat = 1, .srd_cos = cos(2.0),
+                                    .srd_sin = sin(2.0), .kT = 0, .density = 10}};
     mpc_cell_scratch w = {0};
     const double x = 4.0;
     mpc_stress_strip strip;
@@ -463,7 +467,7 @@ START_TEST(strip_is_the_momentum_balance)
         ck_assert_int_eq(stream_solvent_checked(&s, &geo, dt, &dp, NULL, &strip,
                                                 &part[STRIP_CORRECTIONS]), 0);
         cells_bin(&c, &s, &geo, gsl_rng_uniform(r) - 0.5, gsl_rng_uniform(r) - 0.5, NULL);
-        collide_solvent(&s, &c, &geo, &rule, r, &w, &dp, NULL, &strip, part);
+        collide_solvent(&s, &c, &geo, &rules[step % 3], r, &w, &dp, NULL, &strip, part);
         for (size_t i = 0; i < s.n; i++)
             g1 += s.mass[s.species[i]] * s.vx[i] * s.y[i];
         double inside = 0;

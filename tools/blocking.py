@@ -79,7 +79,8 @@ def analyse(run, names, png):
                                                "+-", ">= %d blocks" % m.MIN_BLOCKS))
         for k, b, nb, e, de, used in rows:
             print("  %5d %10d %8d %14.6g %12.3g  %s" % (k, b, nb, e, de, "yes" if used else "-"))
-        _, tau, independent, short = m.mean_error(v)
+        e = run.error_values(s.name, s.column)  # the values and window the summary's error uses
+        err, tau, independent, short = m.mean_error(e[np.isfinite(e)], run.min_window(s.name))
         print("  error of the mean: %s   (tau_int %.3g samples from Sokal's window, %.0f "
               "independent samples; err/naive = %.3g)"
               % (m.fmt(mean, err), tau, independent, err / naive if naive > 0 else float("nan")))

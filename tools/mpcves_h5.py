@@ -161,8 +161,9 @@ def monotonic_rows(step):
 class Series:
     """One observables/<name> group: step [T], time [T], value [T] or [T][k]."""
 
-    def __init__(self, name, step, time, value, unit, kept, rows=None):
+    def __init__(self, name, step, time, value, unit, kept, rows=None, column=None):
         self.name, self.step, self.time, self.value, self.unit = name, step, time, value, unit
+        self.column = column  # the value's column of observables/<name>, or None
         self.kept = kept  # boolean mask: sample used for statistics
         # for a lazily read value (an h5py dataset): its row of each sample
         self.rows = np.arange(len(step)) if rows is None else rows
@@ -288,20 +289,24 @@ class Run:
             return Series(name, step, time, g["value"], unit, self.kept_mask(step), rows)
         value = g["value"][:n] if column is None else g["value"][:n, column]
         return Series(name, step, time, np.asarray(value, dtype=float)[rows], unit,
-                      self.kept_mask(step))
+                      self.kept_mask(step), column=column)
 
     # the wall-stress means' errors (src/observables.c, obs_init)
     BALANCED = ("viscosity", "eta_intrinsic")
-    # with a vesicle, the errors of the eta_I estimators and of the wall-stress eta take a window of
-    # at least 1 tau_c (obs_init)
-    ETA_I = ("viscosity", "eta_intrinsic", "eta_intrinsic_strip", "eta_intrinsic_stresslet")
+    # with a vesicle, the errors of the eta_I estimators and of the stresses they come from take a
+    # window of at least 1 tau_c (SLOW_WINDOW in src/observables.c)
+    SLOW_WINDOW = ("viscosity", "wall_stress", "eta_intrinsic", "stresslet",
+                   "eta_intrinsic_stresslet", "strip_stress", "eta_intrinsic_strip")
 
     def min_window(self, name):
         """The smallest autocorrelation window (samples) of the error of name's mean."""
-        s = self.series(name)
-        if name not in self.ETA_I or not self.has_vesicle or len(s) < 2:
+        if name not in self.SLOW_WINDOW or not self.has_vesicle or not self.has(name):
             return 0
-        return int(round(self.tau_c / (s.time[1] - s.time[0])))
+        s = self.series(name)
+        every = s.time[1] - s.time[0] if len(s) >= 2 else float("nan")
+        if not (np.isfinite(self.tau_c) and every > 0):
+            return 0
+        return int(np.floor(self.tau_c / every + 0.5))  # as lround in C
 
     def error_values(self, name, column=None):
         """The kept values whose autocorrelation gives the error of the kept mean of name: for the

@@ -440,14 +440,14 @@ def plot_dir(rows, outdir, strip_only=False):
                     ax.errorbar(lams, [p[0] for p in pts], [p[1] for p in pts],
                                 fmt=("o-", "s--", "^:")[si % 3], ms=4, capsize=3, color=color,
                                 mfc=color if si == 0 else "none", label=label)
-                    # a point still running: an open marker over its mean so far
+                    # a point not finished (running or stopped): an open marker over its mean so far
                     running = [(lam, p[0]) for lam, p in zip(lams, pts)
                                if all(r["status"] != "finished" for r in rs
                                       if r["viscosity_contrast"] == lam)]
                     if running and si == 0:
                         ax.plot([x for x, _ in running], [y for _, y in running], "o", ms=7,
                                 mfc="white", mec=color, zorder=5,
-                                label=None if marked else "open: still running")
+                                label=None if marked else "open: not finished")
                         marked = True
                     rms = RMS_OF.get(q)
                     if rms:  # the paper's error bars: the rms fluctuation, drawn thin and light

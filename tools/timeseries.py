@@ -79,7 +79,8 @@ def analyse(run, png):
         t, tlabel = run.time_axis(s.time)
         v = s.value * scale
         kv = v[s.kept]
-        mean, err, ns = m.mean_err(kv)
+        mean, err, ns = run.mean_err(s.name, s.column)  # as the summary: error model and window
+        mean, err = mean * scale, err * abs(scale)
         print("%-16s %28s %8d" % (name, m.fmt(mean, err), ns))
         ax.plot(t, v, "-", color="0.55", lw=0.7)
         ok = np.isfinite(kv)
