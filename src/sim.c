@@ -96,6 +96,7 @@ mpc_sim *sim_create(const mpc_comm *comm, const mpc_scene *sc, const char *scene
     s->noverrides = noverrides;
     s->overrides = overrides;
     s->wall_start = comm_time();
+    s->targets_checked_at = -1;
 
     /* the memory first, before anything is allocated or any file touched: the ranks sharing a
      * node share its memory (a node with the most ranks decides) */

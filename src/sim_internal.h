@@ -73,6 +73,8 @@ struct mpc_sim {
     /* End-of-run means every rank can read (sim_profile, sim_mode_spectrum). */
     double *profile_mean, *mode_mean, *mode_err, radius_mean;
     char target_line[512]; /* rank 0: the target errors at the last check */
+    long targets_checked_at; /* rank 0: the sample step of that check (-1: none yet) */
+    int targets_met;         /* ... and its outcome */
 
     char run_id[17]; /* 16 hex digits, in the output and every checkpoint of the run (control.c) */
 
