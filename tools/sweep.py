@@ -261,21 +261,48 @@ def rms_err(v, centre=None):
 
 
 def log_core_hours(path):
-    """Core-hours of the legs in a run.log: ranks (banner) x the loop's seconds (timer line)."""
+    """Core-hours of the legs in a run.log: ranks (banner) x the loop's seconds (timer line). A leg
+    killed without a summary (no SIGTERM) counts from its last progress line: its steps since the
+    leg began, times the particles, over the rate that line gives."""
     try:
         with open(path, errors="replace") as fh:
             text = fh.read()
     except OSError:
         return float("nan"), 0
-    ranks, total, legs = None, 0.0, 0
+    total, legs = 0.0, 0
+    leg = None  # the open leg: ranks, particles, first step, last progress (step, rate)
+    start = 0
+
+    def close_killed():
+        nonlocal total, legs
+        if leg and leg["rate"] and leg["particles"]:
+            total += leg["ranks"] * (leg["step"] - leg["start"]) * leg["particles"] / leg["rate"]
+            legs += 1
+
     for line in text.splitlines():
+        r = re.match(r"restarted from .* at step (\d+)", line)
+        if r:
+            start = int(r.group(1))
         b = re.match(r"mpcves \S+: .* on (\d+) ranks?,", line)
         if b:
-            ranks = int(b.group(1))
+            close_killed()
+            leg = dict(ranks=int(b.group(1)), particles=0, start=start, step=start, rate=0.0)
+            start = 0
+            continue
+        if leg is None:
+            continue
+        n = re.match(r"\s+box .*, (\d+) particles", line)
+        if n:
+            leg["particles"] = int(n.group(1))
+        g = re.match(r"step (\d+)/\d+ .* ([0-9.eE+-]+) updates/s", line)
+        if g:
+            leg["step"], leg["rate"] = int(g.group(1)), float(g.group(2))
         u = re.match(r"\S+ particle updates in ([0-9.eE+-]+) s", line)
-        if u and ranks:
-            total += ranks * float(u.group(1))
+        if u:
+            total += leg["ranks"] * float(u.group(1))
             legs += 1
+            leg = None
+    close_killed()
     return (total / 3600.0 if legs else float("nan")), legs
 
 
