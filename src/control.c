@@ -58,12 +58,12 @@ int control_must_stop(mpc_sim *s, int *why)
     }
     /* the targets' errors change only with a new sample: checked once per sample */
     long sampled = s->step - s->step % s->sc.sample_every;
-    if (s->rank == 0 && s->obs.ntargets && s->step >= s->sc.min_steps &&
-        sampled != s->targets_checked_at) {
+    int targets = s->rank == 0 && s->obs.ntargets && s->step >= s->sc.min_steps;
+    if (targets && sampled != s->targets_checked_at) {
         s->targets_met = obs_targets_met(&s->obs, s->target_line, sizeof s->target_line);
         s->targets_checked_at = sampled;
     }
-    flags[2] = s->rank == 0 && s->obs.ntargets && s->step >= s->sc.min_steps && s->targets_met;
+    flags[2] = targets && s->targets_met;
     comm_max_int(&s->comm, flags, 4);
     if (flags[3])
         control_fault_stop(s);
