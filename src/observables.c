@@ -111,7 +111,7 @@ static const obs_spec OBS[OBS_COUNT] = {
                           "its parts /(eta_out gamma_dot S0):", "m_out a+2 tau-2",
                           "stream, couple, collide, observe", RED_WINDOW,
                           "the parts of the vesicle's extra stress Delta S_xy from the Irving-Kirkwood "
-                          "stress of a strip of the channel around it (docs/stresslet.md), window "
+                          "stress of a strip (or box) of the channel around it (docs/stresslet.md), window "
                           "means; their sum is Delta S_xy",
                           "kinetic, broken flights, collision one species, collision both species, "
                           "events, membrane, viscous", 0},

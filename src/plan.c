@@ -18,8 +18,8 @@
  *   eta:      WALL_NOISE times the Green-Kubo bound of a T-long mean of the wall stress of the
  *             channel (area V), Var = 2 eta kT / (V T), divided by the shear rate;
  *   eta_I (wall stress): that error over eta_out phi;
- *   eta_I (strip): STRIP_NOISE times the same bound for the strip's area A (Var = 2 eta kT A / T
- *             of its integrated stress), over eta_out gamma_dot S0;
+ *   eta_I (strip): STRIP_NOISE (BOX_NOISE for the box) times the same bound for the region's
+ *             area A (Var = 2 eta kT A / T of its integrated stress), over eta_out gamma_dot S0;
  *   eta_I (stresslet), Theta, A: err = rate / sqrt(T / tau_c), the rates measured on shipped
  *             scenes (RATES below names the run each comes from).
  */
@@ -61,18 +61,28 @@ static const struct {
  * scatter by 0.425). */
 #define WALL_NOISE 1.18
 #define STRIP_NOISE 1.11
+/* the box (vesicle.strip_box), 6 seeds of the same point: 0.321 against 0.279 for the box's area as
+ * strip_area below counts it (they scatter by 0.284) */
+#define BOX_NOISE 1.15
 
-/* The area of the vesicle's stress strip: the channel's height times the weight's width around the
- * initial ellipse, which lies along x, the widest the vesicle gets. */
-static double strip_area(const mpc_scene *sc)
+/* The area of the vesicle's stress strip: the weight's width and height around the initial ellipse,
+ * its long axis taken along x for the width and along y for the height (a tumbling vesicle stands
+ * up), the widest the vesicle gets each way. */
+static double strip_area(const mpc_scene *sc, int *box)
 {
     mpc_membrane m;
     membrane_init(&m, sc->beads);
     membrane_ellipse(&m, sc->radius, sc->reduced_area, 0.5 * sc->cells_x, 0.5 * sc->cells_y);
+    double *upright = mpc_malloc((size_t)m.n * sizeof *upright);
+    for (int i = 0; i < m.n; i++)
+        upright[i] = m.x[i] - 0.5 * sc->cells_x + 0.5 * sc->cells_y;
     mpc_stress_strip b;
-    stress_strip_around(&b, m.n, m.x, sc->strip_margin, sc->strip_ramp, sc->cells_x, sc->derived.dt);
+    stress_strip_around(&b, m.n, m.x, upright, sc->strip_margin, sc->strip_ramp, sc->cells_x,
+                        sc->walls_enabled ? sc->cells_y : 0, sc->strip_box, sc->derived.dt);
+    free(upright);
     membrane_destroy(&m);
-    return stress_strip_width(&b) * sc->cells_y;
+    *box = !b.full_y;
+    return stress_strip_width(&b) * stress_strip_height(&b, sc->cells_y);
 }
 
 /* The collision rules in mpc_collision_rule order: the bench scene's key and the calibration's. */
@@ -375,7 +385,9 @@ static void predict_errors(const mpc_scene *sc, double area, double tstep, int r
     }
     if (sc->has_vesicle && d->gamma_dot != 0) {
         /* the strip's noise is the Green-Kubo bound of its area's stress, as the wall's of the channel */
-        double noise = STRIP_NOISE * sqrt(2 * d->eta_out * sc->kT * strip_area(sc) / T);
+        int box;
+        double A = strip_area(sc, &box);
+        double noise = (box ? BOX_NOISE : STRIP_NOISE) * sqrt(2 * d->eta_out * sc->kT * A / T);
         predict("<eta_I> (strip)", "eta_intrinsic_strip", noise / (d->eta_out * d->gamma_dot * d->s0),
                 T, tstep, sc->derived.dt, ranks, ntargets, targets);
     }

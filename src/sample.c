@@ -176,7 +176,8 @@ void sample_place_strip(mpc_sim *s)
 {
     const mpc_scene *sc = &s->sc;
     const mpc_membrane *m = &s->ves.mem;
-    stress_strip_around(&s->strip, m->n, m->x, sc->strip_margin, sc->strip_ramp, sc->cells_x, sc->derived.dt);
+    stress_strip_around(&s->strip, m->n, m->x, m->y, sc->strip_margin, sc->strip_ramp, sc->cells_x,
+                        sc->walls_enabled ? sc->cells_y : 0, sc->strip_box, sc->derived.dt);
 }
 
 /* Every rank: the parts of the stress strip's stress this step. The step's collisions, events and

@@ -176,12 +176,17 @@ static const key_spec KEYS[] = {
     {"vesicle", "disk_radius", K_REAL, "1", 0.5, 5, 0, 0, NULL, "r0",
      "r_v, radius of the beads' rough disks (the paper: r_v = r0)", OFF(disk_radius)},
     {"vesicle", "strip_margin", K_REAL, "1.5", 0, 1e4, 0, 0, NULL, "cells",
-     "strip estimator of eta_I (eta_intrinsic_strip): how far beyond the beads' x-range its weight "
+     "strip estimator of eta_I (eta_intrinsic_strip): how far beyond the beads' x- (and y-) range its weight "
      "stays 1; it must hold the layer where the solvent meets the membrane (the cells that straddle "
      "it), outside which the solvent is the Newtonian outer fluid", OFF(strip_margin)},
     {"vesicle", "strip_ramp", K_REAL, "2", 0.5, 1e4, 0, 0, NULL, "cells",
      "strip estimator of eta_I: the width over which its weight falls from 1 to 0 on each side",
      OFF(strip_ramp)},
+    {"vesicle", "strip_box", K_BOOL, "false", 0, 0, 0, 0, NULL, "-",
+     "strip estimator of eta_I: bound its region in y as in x, plus a band along each wall, where "
+     "the box's ramps do not meet the bands' (less area, less noise; on the rigid ring 0.07 +- 0.05 "
+     "below the strip: docs/stresslet.md); false: wall to wall",
+     OFF(strip_box)},
     {"vesicle", "skip_collision", K_BOOL, "false", 0, 0, 0, 0, NULL, "-",
      "solvent particles that scattered off the membrane skip that step's collision (the paper's "
      "rule: left unset, coupling = paper sets it; with the normal coupling it heats the beads)",

@@ -78,6 +78,7 @@ typedef struct {
     double bond_stiffness, area_stiffness, x0, y0, eta_out_given; /* as given, NaN = auto */
     double disk_radius; /* r_v / r0 */
     double strip_margin, strip_ramp; /* the stress strip's (stressstrip.h), cells */
+    int strip_box;                  /* bound it in y too (stressstrip.h) */
     double eta_out_error; /* error bar of a scene-given eta_out (or of the reference file's) */
     char eta_out_file[512]; /* the reference file vesicle.eta_out names, "" for auto or a number */
     int beads, substeps, modes, accept_limits, skip_collision;

@@ -96,7 +96,8 @@ long stream_solvent_checked(mpc_solvent *s, const mpc_geometry *geo, double dt,
             continue;
         }
         if (strip) {
-            double slope, w = stress_strip_weight(strip, xi + 0.5 * dt * ux0, &slope);
+            double dwdx, dwdy;
+            double w = stress_strip_weight(strip, xi + 0.5 * dt * ux0, yi + 0.5 * dt * uy0, &dwdx, &dwdy);
             flights -= w * (flux - m * ux0 * uy0 * dt) / strip->dt;
         }
         x[i] = xn;

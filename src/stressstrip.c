@@ -3,19 +3,26 @@
 
 #include <math.h>
 
-void stress_strip_around(mpc_stress_strip *b, int n, const double *x, double margin, double ramp,
-                         double lx, double dt)
+void stress_strip_around(mpc_stress_strip *b, int n, const double *x, const double *y, double margin,
+                         double ramp, double lx, double ly, int box, double dt)
 {
-    double xmin = x[0], xmax = x[0];
+    double xmin = x[0], xmax = x[0], ymin = y[0], ymax = y[0];
     for (int i = 1; i < n; i++) {
         xmin = x[i] < xmin ? x[i] : xmin;
         xmax = x[i] > xmax ? x[i] : xmax;
+        ymin = y[i] < ymin ? y[i] : ymin;
+        ymax = y[i] > ymax ? y[i] : ymax;
     }
     double c = 0.5 * (xmin + xmax);
     *b = (mpc_stress_strip){.lx = lx, .dt = dt, .cx = c - lx * floor(c / lx), .r = ramp};
     b->x0 = xmin - c - margin;
     b->x1 = xmax - c + margin;
     b->full = b->x1 - b->x0 + 2 * ramp >= lx;
+    b->y0 = ymin - margin;
+    b->y1 = ymax + margin;
+    b->ly = ly;
+    b->full_y = !box || !(ly > 0) || b->y0 - ramp < STRIP_WALL_BAND + ramp ||
+                b->y1 + ramp > ly - STRIP_WALL_BAND - ramp;
 }
 
 void stress_strip_particles(const mpc_stress_strip *b, const mpc_solvent *s, double eta_out,
@@ -24,9 +31,10 @@ void stress_strip_particles(const mpc_stress_strip *b, const mpc_solvent *s, dou
     const double h = 0.5 * b->dt, c = eta_out / n;
     double kin = 0, visc = 0;
     for (size_t i = 0; i < s->n; i++) {
-        double vx = s->vx[i], vy = s->vy[i], slope, w = stress_strip_weight(b, s->x[i] + h * vx, &slope);
+        double vx = s->vx[i], vy = s->vy[i], dwdx, dwdy;
+        double w = stress_strip_weight(b, s->x[i] + h * vx, s->y[i] + h * vy, &dwdx, &dwdy);
         kin -= w * s->mass[s->species[i]] * vx * vy;
-        visc += c * vy * slope;
+        visc += c * (vy * dwdx + vx * dwdy);
     }
     part[STRIP_KINETIC] += kin;
     part[STRIP_VISCOUS] += visc;

@@ -1,14 +1,16 @@
-/* stressstrip.h — the vesicle's extra shear stress from the Irving–Kirkwood stress of a strip of
+/* stressstrip.h — the vesicle's extra shear stress from the Irving–Kirkwood stress of a region of
  * the channel around it (plain arrays, no MPI); docs/stresslet.md derives it.
  *
  * Batchelor's extra stress of a suspended body is the area integral of sigma - 2 eta_out E, zero
  * wherever the fluid is the Newtonian outer fluid; so any region that holds the body and the layer
- * where the solvent meets it gives all of it. The region here is a strip across the channel, wall
- * to wall, with a weight w(x) that is 1 over the beads' x-range widened by a margin and falls
- * linearly to 0 over a ramp on each side (1 everywhere when that is wider than the period).
- * Integrating the strain by parts (u_x = +-v_wall at the walls, as the wall stress's nominal shear
- * rate assumes):
- *     Delta S_xy = int w sigma_xy dA - eta_out (2 v_wall int w dx - int u_y w'(x) dA),
+ * where the solvent meets it gives all of it. The region here has a weight w = w_x(x) w_y(y): w_x is
+ * 1 over the beads' x-range widened by a margin and falls linearly to 0 over a ramp on each side (1
+ * everywhere when that is wider than the period); w_y likewise over their y-range and over a band
+ * along each wall (a box: the bands hold the walls' response to the vesicle, which the bulk between
+ * does not carry), or 1 from wall to wall (a strip) where the box's ramps would meet the bands'.
+ * w_y = 1 at the walls either way, so integrating the strain by parts (u_x = +-v_wall at the walls,
+ * as the wall stress's nominal shear rate assumes) gives
+ *     Delta S_xy = int w sigma_xy dA - eta_out (2 v_wall int w_x dx - int (u_x dw/dy + u_y dw/dx) dA),
  * with sigma_xy (sign: the wall's shear stress; impulses per step divided by dt) made of
  *     kinetic    -sum_i w m_i v_x v_y over each flight (the velocities after each collision, then
  *                 the corrections for the flights that a wall or the membrane broke)
@@ -19,10 +21,11 @@
  *                 impulse acts there)
  *     events     -sum y dp_x over the three bodies of each scattering event, and the hops
  *     membrane   -sum_k [(x F_y + y F_x) / 2 + m_p v_x v_y] over the beads (w = 1 there)
- * and the velocity term from the particles in the ramps, sum_i v_y w'(x_i) / n. Over the whole
- * period this is the momentum balance of the channel: its mean is the wall stress's exactly, for any
- * bead layer. Every rule conserves angular momentum, so each part equals its symmetric form. The
- * noise is that of the strip's area, not the channel's, and eta_out enters over the strip's area.
+ * and the velocity term from the particles in the ramps, sum_i (v_x dw/dy + v_y dw/dx) / n. Over the
+ * whole period (a strip with w = 1) this is the momentum balance of the channel: its mean is the wall
+ * stress's exactly, for any bead layer. Every rule conserves angular momentum, so each part equals
+ * its symmetric form. The noise is that of the region's area, not the channel's, and eta_out enters
+ * over the region's area.
  */
 #ifndef MPC_STRESSSTRIP_H
 #define MPC_STRESSSTRIP_H
@@ -42,19 +45,45 @@ enum {
 };
 
 typedef struct {
-    int full;          /* the strip covers the period: w = 1 */
+    int full;          /* the strip covers the period: w does not depend on x */
+    int full_y;        /* it runs wall to wall: w does not depend on y */
     double cx, lx;     /* centre, in [0, lx), and the period */
-    double x0, x1, r;  /* w = 1 on [x0, x1] relative to cx, ramps of width r */
+    double x0, x1, r;  /* w_x = 1 on [x0, x1] relative to cx, ramps of width r */
+    double y0, y1;     /* w_y = 1 on [y0, y1] (lab y), ramps of width r (unless full_y) ... */
+    double ly;         /* ... and on the wall bands [0, STRIP_WALL_BAND], [ly - STRIP_WALL_BAND, ly] */
     double dt;         /* collision step, for the impulse virials */
 } mpc_stress_strip;
 
-/* The strip around beads x (n of them): their x-range widened by margin, ramps of width ramp; lx
- * the period. */
-void stress_strip_around(mpc_stress_strip *b, int n, const double *x, double margin, double ramp,
-                         double lx, double dt);
+/* The wall bands' plateau: the cells a wall cuts lie within a cell of it. */
+#define STRIP_WALL_BAND 1.0
 
-/* w at x (any image) and its slope. */
-static inline double stress_strip_weight(const mpc_stress_strip *b, double x, double *slope)
+/* The region around beads x, y (n of them): their x-range widened by margin, ramps of width ramp;
+ * lx the period. With box set and walls at 0 and ly (ly > 0), the y-range too, with a band along
+ * each wall (where the walls' response to the vesicle lies), where the box's ramps do not meet the
+ * bands'; else wall to wall. */
+void stress_strip_around(mpc_stress_strip *b, int n, const double *x, const double *y, double margin,
+                         double ramp, double lx, double ly, int box, double dt);
+
+/* A piecewise-linear weight of coordinate d: 1 on [a, b], 0 beyond ramps of width r; its slope. */
+static inline double stress_strip_ramp(double d, double a, double b, double r, double *slope)
+{
+    *slope = 0;
+    if (d >= a && d <= b)
+        return 1;
+    if (d < a) {
+        if (d <= a - r)
+            return 0;
+        *slope = 1 / r;
+        return (d - (a - r)) / r;
+    }
+    if (d >= b + r)
+        return 0;
+    *slope = -1 / r;
+    return (b + r - d) / r;
+}
+
+/* w_x at x (any image) and its slope. */
+static inline double stress_strip_weight_x(const mpc_stress_strip *b, double x, double *slope)
 {
     *slope = 0;
     if (b->full)
@@ -62,18 +91,31 @@ static inline double stress_strip_weight(const mpc_stress_strip *b, double x, do
     /* x and cx in [0, lx) (x may stray by a flight): the nearest image by two comparisons */
     double d = x - b->cx;
     d += d < -0.5 * b->lx ? b->lx : d >= 0.5 * b->lx ? -b->lx : 0;
-    if (d >= b->x0 && d <= b->x1)
+    return stress_strip_ramp(d, b->x0, b->x1, b->r, slope);
+}
+
+/* w_y at y and its slope: the box's ramp, or a wall band's where y is nearer a wall than the
+ * middle between them (the two never overlap: stress_strip_around) */
+static inline double stress_strip_weight_y(const mpc_stress_strip *b, double y, double *slope)
+{
+    *slope = 0;
+    if (b->full_y)
         return 1;
-    if (d < b->x0) {
-        if (d <= b->x0 - b->r)
-            return 0;
-        *slope = 1 / b->r;
-        return (d - (b->x0 - b->r)) / b->r;
-    }
-    if (d >= b->x1 + b->r)
-        return 0;
-    *slope = -1 / b->r;
-    return (b->x1 + b->r - d) / b->r;
+    if (y < b->y0 - b->r)
+        return stress_strip_ramp(y, -1e300, STRIP_WALL_BAND, b->r, slope);
+    if (y > b->y1 + b->r)
+        return stress_strip_ramp(y, b->ly - STRIP_WALL_BAND, 1e300, b->r, slope);
+    return stress_strip_ramp(y, b->y0, b->y1, b->r, slope);
+}
+
+/* w = w_x w_y at (x, y) and its gradient. */
+static inline double stress_strip_weight(const mpc_stress_strip *b, double x, double y,
+                                         double *dwdx, double *dwdy)
+{
+    double sx, sy, wx = stress_strip_weight_x(b, x, &sx), wy = stress_strip_weight_y(b, y, &sy);
+    *dwdx = sx * wy;
+    *dwdy = wx * sy;
+    return wx * wy;
 }
 
 /* int w dx */
@@ -82,8 +124,15 @@ static inline double stress_strip_width(const mpc_stress_strip *b)
     return b->full ? b->lx : b->x1 - b->x0 + b->r;
 }
 
+/* int w_y dy over the channel's height ly */
+static inline double stress_strip_height(const mpc_stress_strip *b, double ly)
+{
+    return b->full_y ? ly : b->y1 - b->y0 + b->r + 2 * (STRIP_WALL_BAND + 0.5 * b->r);
+}
+
 /* Adds the kinetic and velocity parts of the particles of s to part[STRIP_KINETIC] and
- * part[STRIP_VISCOUS] (its particle sum; the wall term is added once per step by the caller),
+ * part[STRIP_VISCOUS] (its particle sum; the wall term of a strip that runs wall to wall is added
+ * once per step by the caller),
  * the weight taken at the middle of each particle's next flight of dt; eta_out and the number
  * density n scale the velocity term. */
 void stress_strip_particles(const mpc_stress_strip *b, const mpc_solvent *s, double eta_out,

@@ -94,7 +94,7 @@ set_tests_properties(sweep PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS shell)
 mpc_mpi_test(test_stresslet_rest 1)
 # The rigid ring at R0 = 3.1 in the paper's confinement against the resolution series (issue 19).
 add_test(NAME rigid_ring COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rigid_ring.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR})
-set_tests_properties(rigid_ring PROPERTIES TIMEOUT 600 LABELS shell)
+set_tests_properties(rigid_ring PROPERTIES TIMEOUT 600 PROCESSORS 2 LABELS shell)
 add_test(NAME eta_agreement COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/eta_agreement.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE})
 set_tests_properties(eta_agreement PROPERTIES TIMEOUT 900 PROCESSORS 2 LABELS shell)
 # Hostile input and faults, second round (issue 22): the ensemble's faults (a failing and a crashed

@@ -3,27 +3,40 @@
 # strip's eta_I against the resolution series of docs/stresslet.md ("A rigid ring"). A freely
 # rotating no-slip disk has eta_I = 2.51 at 2 R0 / L_y = 0.345 (2 unconfined); the model's ring
 # slips in its bead layer, and at this resolution the 200 k-step run gave 1.364 +- 0.082. This run
-# (100 k steps, ~2 minutes of one core, error ~0.12) must give
+# (100 k steps, ~2 minutes of one core, error ~0.05) must give
 #   * the strip within 3 combined errors of 1.364 (a change of the coupling or of the estimator
 #     moves it),
 #   * the wall stress within 2.5 combined errors of the strip,
 #   * and the strip more than 3 errors below 2.51: the slip the series measures at R0 = 3.1.
+# Beside it, the same run (same seed, so the same trajectory) measures with the box
+# (vesicle.strip_box, ramps of 1 cell so that the box and its wall bands fit the 18 cells). The box
+# lies 0.07 +- 0.05 below the strip on 200 k steps (0.09 on these 100 k), and 0.27 below without its
+# wall bands (docs/stresslet.md): it must lie within 0.18 of the strip, between the two.
 # Usage: rigid_ring.sh MPCVES MPIEXEC SOURCE_DIR
 set -u
 mpcves=$1 mpiexec=$2 src=$3
 . "$(dirname "$0")/lib.sh"
-timeout 600 "$mpiexec" -n 1 "$mpcves" run "$src/input/rigid_ring.ini" --set run.steps=100000 \
-    --set run.output=none --set run.checkpoint=none > run.txt 2>&1
-rc=$?
+# the strip and the box side by side, unbound (two `mpirun -n 1` bound by default share core 0)
+ring() { timeout 600 "$mpiexec" -n 1 --bind-to none "$mpcves" run "$src/input/rigid_ring.ini" \
+             --set run.steps=100000 --set run.output=none --set run.checkpoint=none "$@"; }
+ring --set vesicle.strip_box=false > run.txt 2>&1 &
+strip_pid=$!
+ring --set vesicle.strip_box=true --set vesicle.strip_ramp=1 > box.txt 2>&1 &
+box_pid=$!
+wait $strip_pid; rc=$?
+wait $box_pid; rcb=$?
 grep -E "^  (<eta_I>|Re = )|^self-check" run.txt
-value() { sed -n "s/^  <eta_I> ($1) = \([^ ]*\) +- \([^ ]*\) after .*/\1 \2/p" run.txt; }
+echo "with the box (ramps of 1 cell):"
+grep -E "^  <eta_I> \(strip\)" box.txt
+value() { sed -n "s/^  <eta_I> ($1) = \([^ ]*\) +- \([^ ]*\) after .*/\1 \2/p" "${2:-run.txt}"; }
 read -r s ss <<< "$(value strip)"
 read -r w sw <<< "$(value 'wall stress')"
-if [ $rc -ne 0 ] || [ -z "${s:-}" ] || [ -z "${w:-}" ]; then
-    bad "the run: rc $rc, no eta_I lines"; cat run.txt
+read -r b sb <<< "$(value strip box.txt)"
+if [ $rc -ne 0 ] || [ $rcb -ne 0 ] || [ -z "${s:-}" ] || [ -z "${w:-}" ] || [ -z "${b:-}" ]; then
+    bad "the runs: rc $rc and $rcb, no eta_I lines"; cat run.txt box.txt
 else
-    # check CONDITION: awk's verdict on it, with s, ss, w, sw set
-    check() { awk -v s="$s" -v ss="$ss" -v w="$w" -v sw="$sw" \
+    # check CONDITION: awk's verdict on it, with s, ss, w, sw, b, sb set
+    check() { awk -v s="$s" -v ss="$ss" -v w="$w" -v sw="$sw" -v b="$b" -v sb="$sb" \
                   "function abs(x) { return x < 0 ? -x : x } BEGIN { exit ($1) ? 0 : 1 }"; }
     if check 'abs(s - 1.364) <= 3 * sqrt(ss * ss + 0.082 * 0.082)'; then
         ok "strip eta_I $s +- $ss within 3 errors of the series' 1.364 +- 0.082"
@@ -33,6 +46,9 @@ else
     else bad "the wall stress's $w +- $sw and the strip's $s +- $ss differ by more than 2.5 errors"; fi
     if check 's + 3 * ss < 2.51'; then ok "below the no-slip disk's 2.51 by more than 3 errors"
     else bad "strip eta_I $s +- $ss is not below the no-slip 2.51 by 3 errors"; fi
+    if check 'abs(b - s) < 0.18'; then
+        ok "the box's $b +- $sb lies within 0.18 of the strip (its wall bands count)"
+    else bad "the box's $b +- $sb and the strip's $s +- $ss differ by 0.18 or more (without its wall bands: 0.27)"; fi
 fi
 echo "rigid_ring: $fails failed"
 [ $fails -eq 0 ]

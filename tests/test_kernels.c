@@ -455,7 +455,7 @@ START_TEST(strip_is_the_momentum_balance)
     mpc_cell_scratch w = {0};
     const double x = 4.0;
     mpc_stress_strip strip;
-    stress_strip_around(&strip, 1, &x, 100, 1, geo.lx, dt); /* wider than the period: w = 1 */
+    stress_strip_around(&strip, 1, &x, &x, 100, 1, geo.lx, geo.ly, 0, dt); /* wider than the period: w = 1 */
     ck_assert(strip.full);
     double worst = 0, parts = 0;
     for (int step = 0; step < 30; step++) {
@@ -485,6 +485,49 @@ START_TEST(strip_is_the_momentum_balance)
     cells_destroy(&c);
     solvent_destroy(&s);
     gsl_rng_free(r);
+}
+END_TEST
+
+/* A strip bounded in y (a box, with a band along each wall) takes the strain of its region from the
+ * particles in its ramps and the walls: -eta int w 2 E_xy dA = eta int (u_x dw/dy + u_y dw/dx) dA
+ * - eta W (u_x(L_y) - u_x(0)), W = int w dx. On a lattice of particles in a uniform shear
+ * u_x = g (y - 12) and in u_y = h (x - 20), the particles' part gives eta (g W L_y - (g + h) A),
+ * A = int w dA, to round-off (the lattice's midpoints integrate the piecewise-linear weight
+ * exactly), and the kinetic part -sum w m v_x v_y is the lattice's too. A box whose ramps would
+ * meet the bands' runs wall to wall. A wrong sign or a left-out ramp breaks the first by the
+ * region's area. */
+START_TEST(strip_box_takes_the_strain_from_its_ramps)
+{
+    const double bx[] = {16, 24}, by[] = {10, 14}, eta = 3.0, g = 0.2, h = 0.05, a = 0.25;
+    mpc_stress_strip b;
+    stress_strip_around(&b, 2, bx, by, 1.5, 2, 40, 24, 1, 0);
+    ck_assert(!b.full && !b.full_y);
+    double area = stress_strip_width(&b) * stress_strip_height(&b, 24);
+    ck_assert_double_eq_tol(area, (8 + 3 + 2) * (4 + 3 + 2 + 2 * (STRIP_WALL_BAND + 1)), 1e-12);
+    mpc_solvent s;
+    solvent_init(&s, 16000);
+    double kin_want = 0;
+    for (double x = 0.5 * a; x < 40; x += a)
+        for (double y = 0.5 * a; y < 24; y += a) {
+            size_t i = s.n++;
+            s.x[i] = x;
+            s.y[i] = y;
+            s.vx[i] = g * (y - 12);
+            s.vy[i] = h * (x - 20);
+            s.species[i] = 0;
+            double dx, dy;
+            kin_want -= stress_strip_weight(&b, x, y, &dx, &dy) * s.mass[0] * s.vx[i] * s.vy[i];
+        }
+    double part[STRIP_PARTS] = {0};
+    stress_strip_particles(&b, &s, eta, 1 / (a * a), part);
+    double want = eta * (g * stress_strip_width(&b) * 24 - (g + h) * area);
+    printf("strip box: strain part %.12f, want %.12f\n", part[STRIP_VISCOUS], want);
+    ck_assert_double_eq_tol(part[STRIP_VISCOUS], want, 1e-9);
+    ck_assert_double_eq_tol(part[STRIP_KINETIC], kin_want, 1e-9);
+    stress_strip_around(&b, 2, bx, by, 1.5, 2, 40, 18, 1, 0); /* 6.5 ... 17.5 meets the top band */
+    ck_assert(b.full_y);
+    ck_assert_double_eq(stress_strip_height(&b, 18), 18);
+    solvent_destroy(&s);
 }
 END_TEST
 
@@ -698,6 +741,7 @@ int main(void)
     tcase_add_test(tc, deferred_binning_matches_one_pass);
     tcase_add_test(tc, wall_collision_momentum_is_accounted);
     tcase_add_test(tc, strip_is_the_momentum_balance);
+    tcase_add_test(tc, strip_box_takes_the_strain_from_its_ramps);
     tcase_add_test(tc, mean_collision_virial_is_the_draws_average);
     tcase_add_test(tc, profile_fit_recovers_a_parabola);
     tcase_add_test(tc, mean_error_of_ar1_series);
