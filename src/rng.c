@@ -61,27 +61,35 @@ uint64_t rng_key(gsl_rng *r)
     return hi << 32 | (lo & 0xffffffffULL);
 }
 
-/* Two loops so that each vectorizes: the hash and the radius, then the two projections, sin taken
- * as a shifted cos (GCC fuses sin(a) and cos(a) into sincos, which has no vector form). The AVX2
- * clone calls glibc's 4-wide log and cos (libmvec, declared to the vectorizer under -ffast-math,
- * set for this file only), the default clone the 2-wide SSE2 ones; the two may differ in the last
- * bits. n is rounded up to RNG_PAIR_BLOCK so that no pair falls to the loops' scalar remainder,
- * which would round its log or cos differently from the vector body. */
+/* In blocks of RNG_FLOAT_BLOCK pairs, two loops so that each vectorizes: the hash into the two
+ * uniforms, then the transform in single precision, 8 to an AVX2 register where double fits 4 (the
+ * uniforms have 32 bits, so the radius and angle keep all of them a float can; the Gaussians are
+ * good to 1e-7 relative, far below what any collision can tell). Sin is taken as a shifted cos
+ * (GCC fuses sinf and cosf into sincosf, which has no vector form). The AVX2 clone calls glibc's
+ * 8-wide logf and cosf (libmvec, declared to the vectorizer under -ffast-math, set for this file
+ * only), the default clone the 4-wide SSE2 ones; the two may differ in the last bits. n is rounded
+ * up to RNG_PAIR_BLOCK so that no pair falls to the loops' scalar remainder, which would round its
+ * logf or cosf differently from the vector body. */
+#define RNG_FLOAT_BLOCK 256 /* a multiple of RNG_PAIR_BLOCK */
 __attribute__((target_clones("avx2", "default")))
 void rng_gaussian_pairs(uint64_t key, size_t first, size_t n, double *restrict gx,
                         double *restrict gy)
 {
-    const double scale = 1.0 / 4294967296.0, turn = 2.0 * M_PI / 4294967296.0;
+    const float scale = 1.0f / 4294967296.0f, turn = 2.0f * (float)M_PI / 4294967296.0f;
+    const float quarter = 0.5f * (float)M_PI;
+    float u[RNG_FLOAT_BLOCK], a[RNG_FLOAT_BLOCK];
     n = rng_pairs_rounded(n);
-    for (size_t i = 0; i < n; i++) {
-        uint64_t z = mix64(key + (first + i) * GOLDEN);
-        double u = ((double)(uint32_t)(z >> 32) + 0.5) * scale; /* in (0, 1) */
-        gx[i] = sqrt(-2.0 * log(u));
-        gy[i] = ((double)(uint32_t)z + 0.5) * turn; /* the angle, for now */
-    }
-    for (size_t i = 0; i < n; i++) {
-        double a = gy[i];
-        gy[i] = gx[i] * cos(a - 0.5 * M_PI);
-        gx[i] = gx[i] * cos(a);
+    for (size_t b = 0; b < n; b += RNG_FLOAT_BLOCK) {
+        size_t m = n - b < RNG_FLOAT_BLOCK ? n - b : RNG_FLOAT_BLOCK;
+        for (size_t i = 0; i < m; i++) {
+            uint64_t z = mix64(key + (first + b + i) * GOLDEN);
+            u[i] = ((float)(uint32_t)(z >> 32) + 0.5f) * scale; /* in (0, 1] */
+            a[i] = ((float)(uint32_t)z + 0.5f) * turn;
+        }
+        for (size_t i = 0; i < m; i++) {
+            float r = sqrtf(-2.0f * logf(u[i]));
+            gx[b + i] = r * cosf(a[i]);
+            gy[b + i] = r * cosf(a[i] - quarter);
+        }
     }
 }
