@@ -143,7 +143,7 @@ START_TEST(one_and_two_ranks_agree_with_a_vesicle)
     static const char DEMO[] =
         "[box]\ncells_x = 32\ncells_y = 16\n[solvent]\ndt = 0.015\n"
         "[vesicle]\nradius = 3\nbeads = 96\nsubsteps = 16\narea_stiffness = 0.006\n"
-        "[run]\nsteps = 60000\nsample_every = 100\ndiscard = 0.2\noutput = none\n";
+        "[run]\nsteps = 120000\nsample_every = 100\ndiscard = 0.2\noutput = none\n";
     int rank;
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     MPI_Comm self;
@@ -173,8 +173,10 @@ START_TEST(one_and_two_ranks_agree_with_a_vesicle)
     ck_assert(one.rec.particles_end == one.rec.particles_start && two.rec.particles_end == two.rec.particles_start);
     ck_assert_msg(dA < 3 * eA, "asphericity differs by %.1f sigma", dA / eA);
     ck_assert_msg(dT < 3 * eT, "inclination differs by %.1f sigma", dT / eT);
-    /* sharp enough to see a real difference (measured at this length: 0.032-0.041 on Theta per run) */
-    ck_assert(eT < 0.06 && eA < 0.02);
+    /* sharp enough to see a real difference: at 60000 steps the runs quoted 0.032 and 0.047 on Theta
+     * with one random stream and 0.051 and 0.064 with the next (0.057 and 0.082 combined), so the
+     * runs are twice as long: about 0.04-0.06 combined */
+    ck_assert_msg(eT < 0.08 && eA < 0.02, "combined errors: Theta %.3f, A %.4f", eT, eA);
     ck_assert(fabs(run_mean(&one, OBS_MEMBRANE_TEMPERATURE, 0) - run_mean(&two, OBS_MEMBRANE_TEMPERATURE, 0)) < 0.05);
 }
 END_TEST
