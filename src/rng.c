@@ -87,7 +87,7 @@ void rng_gaussian_pairs(uint64_t key, size_t first, size_t n, double *restrict g
             a[i] = ((float)(uint32_t)z + 0.5f) * turn;
         }
         for (size_t i = 0; i < m; i++) {
-            float r = sqrtf(-2.0f * logf(u[i]));
+            float r = sqrtf(fmaxf(-2.0f * logf(u[i]), 0.0f)); /* u = 1 after rounding: 0 */
             gx[b + i] = r * cosf(a[i]);
             gy[b + i] = r * cosf(a[i] - quarter);
         }

@@ -94,8 +94,9 @@ static inline double stress_strip_weight_x(const mpc_stress_strip *b, double x, 
     return stress_strip_ramp(d, b->x0, b->x1, b->r, slope);
 }
 
-/* w_y at y and its slope: the box's ramp, or a wall band's where y is nearer a wall than the
- * middle between them (the two never overlap: stress_strip_around) */
+/* w_y at y and its slope: a wall band's below the box's lower ramp (y < y0 - r) and above its upper
+ * one (y > y1 + r), the box's between (the bands' ramps end before the box's begin:
+ * stress_strip_around) */
 static inline double stress_strip_weight_y(const mpc_stress_strip *b, double y, double *slope)
 {
     *slope = 0;
@@ -131,8 +132,8 @@ static inline double stress_strip_height(const mpc_stress_strip *b, double ly)
 }
 
 /* Adds the kinetic and velocity parts of the particles of s to part[STRIP_KINETIC] and
- * part[STRIP_VISCOUS] (its particle sum; the wall term of a strip that runs wall to wall is added
- * once per step by the caller),
+ * part[STRIP_VISCOUS] (its particle sum; the wall term, w_y = 1 at both walls, is added once per
+ * step by the caller),
  * the weight taken at the middle of each particle's next flight of dt; eta_out and the number
  * density n scale the velocity term. */
 void stress_strip_particles(const mpc_stress_strip *b, const mpc_solvent *s, double eta_out,

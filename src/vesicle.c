@@ -304,7 +304,7 @@ static size_t owner_checks(mpc_vesicle *v, const mpc_geometry *geo, mpc_wall_mom
     /* their kinetic stress: the strip counted it with the velocities they started with, over the
      * whole step (stressstrip.h); they lie where its weight is 1 */
     double flux0 = momentum_flux_xy(near), flux = 0;
-    const mpc_stress_strip whole = {.full = 1, .lx = v->lx, .dt = v->dt};
+    const mpc_stress_strip whole = {.full = 1, .full_y = 1, .lx = v->lx, .dt = v->dt};
     for (int q = 0; q < K; q++) {
         /* substeps q n_sub / K ... (q + 1) n_sub / K: equal parts when K divides n_sub */
         int sub = (int)((long)(q + 1) * v->nsub / K - (long)q * v->nsub / K);

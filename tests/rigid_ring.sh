@@ -3,15 +3,18 @@
 # strip's eta_I against the resolution series of docs/stresslet.md ("A rigid ring"). A freely
 # rotating no-slip disk has eta_I = 2.51 at 2 R0 / L_y = 0.345 (2 unconfined); the model's ring
 # slips in its bead layer, and at this resolution the 200 k-step run gave 1.364 +- 0.082. This run
-# (100 k steps, ~2 minutes of one core, error ~0.05) must give
+# (100 k steps, ~2 minutes of one core, quoted errors 0.02-0.13 with one random stream and another)
+# must give
 #   * the strip within 3 combined errors of 1.364 (a change of the coupling or of the estimator
 #     moves it),
 #   * the wall stress within 2.5 combined errors of the strip,
 #   * and the strip more than 3 errors below 2.51: the slip the series measures at R0 = 3.1.
 # Beside it, the same run (same seed, so the same trajectory) measures with the box
-# (vesicle.strip_box, ramps of 1 cell so that the box and its wall bands fit the 18 cells). The box
-# lies 0.07 +- 0.05 below the strip on 200 k steps (0.09 on these 100 k), and 0.27 below without its
-# wall bands (docs/stresslet.md): it must lie within 0.18 of the strip, between the two.
+# (vesicle.strip_box, ramps of 1 cell so that the box and its wall bands fit the 18 cells): a check
+# of the box's path in a real run, within 0.5 of the strip. A wrong sign or a lost part of its strain
+# term moves it by 2-4 here (the box and bands over S0); the finer differences (0.06 +- 0.02 below
+# the strip with its bands, 0.27 without them, on 200 k steps: docs/stresslet.md) need paired runs
+# longer than a test.
 # Usage: rigid_ring.sh MPCVES MPIEXEC SOURCE_DIR
 set -u
 mpcves=$1 mpiexec=$2 src=$3
@@ -46,9 +49,9 @@ else
     else bad "the wall stress's $w +- $sw and the strip's $s +- $ss differ by more than 2.5 errors"; fi
     if check 's + 3 * ss < 2.51'; then ok "below the no-slip disk's 2.51 by more than 3 errors"
     else bad "strip eta_I $s +- $ss is not below the no-slip 2.51 by 3 errors"; fi
-    if check 'abs(b - s) < 0.18'; then
-        ok "the box's $b +- $sb lies within 0.18 of the strip (its wall bands count)"
-    else bad "the box's $b +- $sb and the strip's $s +- $ss differ by 0.18 or more (without its wall bands: 0.27)"; fi
+    if check 'abs(b - s) < 0.5'; then
+        ok "the box's $b +- $sb lies within 0.5 of the strip"
+    else bad "the box's $b +- $sb and the strip's $s +- $ss differ by 0.5 or more"; fi
 fi
 echo "rigid_ring: $fails failed"
 [ $fails -eq 0 ]

@@ -491,11 +491,12 @@ END_TEST
 /* A strip bounded in y (a box, with a band along each wall) takes the strain of its region from the
  * particles in its ramps and the walls: -eta int w 2 E_xy dA = eta int (u_x dw/dy + u_y dw/dx) dA
  * - eta W (u_x(L_y) - u_x(0)), W = int w dx. On a lattice of particles in a uniform shear
- * u_x = g (y - 12) and in u_y = h (x - 20), the particles' part gives eta (g W L_y - (g + h) A),
- * A = int w dA, to round-off (the lattice's midpoints integrate the piecewise-linear weight
- * exactly), and the kinetic part -sum w m v_x v_y is the lattice's too. A box whose ramps would
- * meet the bands' runs wall to wall. A wrong sign or a left-out ramp breaks the first by the
- * region's area. */
+ * u_x = g (y - 10) and in u_y = h (x - 17), the particles' part gives eta (g W L_y - (g + h) A),
+ * A = int w dA, and the kinetic part -sum w m v_x v_y = -m g h (int w_x (x - 17) dx)
+ * (int w_y (y - 10) dy) = -m g h (3 W)(2 H) (the region is symmetric about (20, 12); H = int w_y dy),
+ * both to round-off (the lattice's midpoints integrate the piecewise-linear weight exactly, and the
+ * quadratic pieces' errors cancel between the two sides). A box whose ramps would meet the bands'
+ * runs wall to wall. A wrong sign or a left-out ramp breaks the first by the region's area. */
 START_TEST(strip_box_takes_the_strain_from_its_ramps)
 {
     const double bx[] = {16, 24}, by[] = {10, 14}, eta = 3.0, g = 0.2, h = 0.05, a = 0.25;
@@ -506,22 +507,21 @@ START_TEST(strip_box_takes_the_strain_from_its_ramps)
     ck_assert_double_eq_tol(area, (8 + 3 + 2) * (4 + 3 + 2 + 2 * (STRIP_WALL_BAND + 1)), 1e-12);
     mpc_solvent s;
     solvent_init(&s, 16000);
-    double kin_want = 0;
     for (double x = 0.5 * a; x < 40; x += a)
         for (double y = 0.5 * a; y < 24; y += a) {
             size_t i = s.n++;
             s.x[i] = x;
             s.y[i] = y;
-            s.vx[i] = g * (y - 12);
-            s.vy[i] = h * (x - 20);
+            s.vx[i] = g * (y - 10);
+            s.vy[i] = h * (x - 17);
             s.species[i] = 0;
-            double dx, dy;
-            kin_want -= stress_strip_weight(&b, x, y, &dx, &dy) * s.mass[0] * s.vx[i] * s.vy[i];
         }
+    double kin_want = -s.mass[0] * g * h * (3 * stress_strip_width(&b)) * (2 * stress_strip_height(&b, 24)) / (a * a);
     double part[STRIP_PARTS] = {0};
     stress_strip_particles(&b, &s, eta, 1 / (a * a), part);
     double want = eta * (g * stress_strip_width(&b) * 24 - (g + h) * area);
-    printf("strip box: strain part %.12f, want %.12f\n", part[STRIP_VISCOUS], want);
+    printf("strip box: strain part %.12f, want %.12f; kinetic %.12f, want %.12f\n", part[STRIP_VISCOUS],
+           want, part[STRIP_KINETIC], kin_want);
     ck_assert_double_eq_tol(part[STRIP_VISCOUS], want, 1e-9);
     ck_assert_double_eq_tol(part[STRIP_KINETIC], kin_want, 1e-9);
     stress_strip_around(&b, 2, bx, by, 1.5, 2, 40, 18, 1, 0); /* 6.5 ... 17.5 meets the top band */
