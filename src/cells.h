@@ -52,14 +52,21 @@ size_t cells_bin_deferred(mpc_cells *c, mpc_solvent *s, const mpc_geometry *geo,
 size_t cells_bin_tail(mpc_cells *c, mpc_solvent *s, const mpc_geometry *geo, size_t first,
                       const unsigned char *skip, const unsigned char *defer, size_t *misplaced);
 
+/* The lab position of cell `cell`'s lower left corner (x not wrapped into the period). */
+static inline void cells_corner(const mpc_cells *c, size_t cell, double *x0, double *y0)
+{
+    const int row = (int)(cell % (size_t)c->nrows);
+    *x0 = c->col0 + (double)(cell / (size_t)c->nrows) - c->sx;
+    *y0 = row - (c->walls ? 1 : 0) - c->sy;
+}
+
 /* Offsets in [0, 1) (to round-off) inside cell `cell` of its n particles at lab positions x, y (the
  * solvent's arrays from start[cell] on, after cells_bin), written to rx, ry. */
 static inline void cells_offsets(const mpc_cells *c, size_t cell, int n, const double *x,
                                  const double *y, double *rx, double *ry)
 {
-    const int row = (int)(cell % (size_t)c->nrows);
-    const double x0 = c->col0 + (double)(cell / (size_t)c->nrows) - c->sx;
-    const double y0 = row - (c->walls ? 1 : 0) - c->sy;
+    double x0, y0;
+    cells_corner(c, cell, &x0, &y0);
     for (int i = 0; i < n; i++) {
         double dx = x[i] - x0, dy = y[i] - y0;
         /* across the periodic seam the offset is off by a period; the margins keep round-off at a

@@ -219,9 +219,9 @@ static int add_virtual(mpc_cell_scratch *w, int n, double lo, double hi, double 
 /* The stress strip's weight at the centre of a cell. */
 static double strip_cell_weight(const mpc_cells *c, size_t cell, const mpc_stress_strip *strip)
 {
-    double dwdx, dwdy, row = (double)(cell % (size_t)c->nrows) - (c->walls ? 1 : 0);
-    return stress_strip_weight(strip, c->col0 + (double)(cell / (size_t)c->nrows) - c->sx + 0.5,
-                               row - c->sy + 0.5, &dwdx, &dwdy);
+    double x0, y0, dwdx, dwdy;
+    cells_corner(c, cell, &x0, &y0);
+    return stress_strip_weight(strip, x0 + 0.5, y0 + 0.5, &dwdx, &dwdy);
 }
 
 /* Whether a cell holds inner and outer particles together. */
