@@ -28,7 +28,10 @@ kill -USR1 $pid
 wait $pid
 rc=$?
 hint=$(sed -n 's/^stopped at step .*; continue with: //p' r1.txt)
-short=${hint/run.steps=30000/run.steps=3000} # the rest of the run, shortened
+at=$(sed -n 's/^stopped at step \([0-9]*\) .*/\1/p' r1.txt)
+# the rest of the run, shortened to 2000 steps past where it stopped (a fast host passes 3000
+# steps in the second before the signal)
+short=${hint/run.steps=30000/run.steps=$(( ${at:-0} + 2000 ))}
 PATH=$(dirname "$mpcves"):$PATH eval "$short" > r2.txt 2>&1
 rc2=$?
 if [ $rc -eq 0 ] && [ -n "$hint" ] && [ $rc2 -eq 0 ] && grep -q "^restarted from out put.ckpt.h5 at step" r2.txt &&
