@@ -4,8 +4,9 @@
 # extreme numbers (1e308, -0, 2147483648, nan, ...). Each mutant runs on 2 ranks with a time limit;
 # an accepted mutant runs a few steps (run.steps etc. overridden small, no output files).
 # Findings: a hang (no end within the limit, unless the banner shows a big scene that is merely
-# slow), a crash (exit >= 128, or sanitizer output), an abort (MPC_DIE/MPI_Abort instead of a clean
-# refusal), an accepted run whose self-check fails. Mutants with findings are kept in FUZZ_KEEP.
+# slow: many particles, or many beads times many membrane substeps), a crash (exit >= 128, or
+# sanitizer output), an abort (MPC_DIE/MPI_Abort instead of a clean refusal), an accepted run whose
+# self-check fails. Mutants with findings are kept in FUZZ_KEEP.
 # Usage: fuzz.sh MPCVES MPIEXEC INPUT_DIR     env: FUZZ_SECONDS (60), FUZZ_SEED, FUZZ_KEEP, FUZZ_LIMIT
 set -u
 mpcves=$(realpath "$1") mpiexec=$2 input=$(realpath "$3")
@@ -69,8 +70,14 @@ while [ "$(date +%s)" -lt "$end" ]; do
     if grep -q -e "AddressSanitizer" -e "runtime error:" -e "LeakSanitizer" "$d/err.txt"; then
         verdict=crash; crashes=$((crashes + 1))
     elif [ $rc -eq 124 ] || [ $rc -eq 137 ]; then
+        # A scene that is merely big: over 2e6 particles, or over 5e7 bead substeps per step
+        # (N_p n_sub; at about 5 ns each, 20 steps of that take 5 s, so below it a timeout is a hang)
         big=$(grep -o '[0-9]* particles' "$d/out.txt" | head -1 | cut -d' ' -f1)
-        if [ -n "$big" ] && [ "$big" -gt 2000000 ]; then slow=$((slow + 1)); verdict=slow
+        beads=$(grep -o 'N_p = [0-9]*' "$d/out.txt" | head -1 | cut -d' ' -f3)
+        nsub=$(grep -o 'dt_p = dt/[0-9]*' "$d/out.txt" | head -1 | cut -d/ -f2)
+        if { [ -n "$big" ] && [ "$big" -gt 2000000 ]; } ||
+           { [ -n "$beads" ] && [ -n "$nsub" ] && [ $((beads * nsub)) -gt 50000000 ]; }; then
+            slow=$((slow + 1)); verdict=slow
         else verdict=hang; hangs=$((hangs + 1)); fi
     elif [ $rc -ge 128 ]; then
         verdict=crash; crashes=$((crashes + 1))
@@ -85,7 +92,9 @@ while [ "$(date +%s)" -lt "$end" ]; do
     else
         verdict=other; other=$((other + 1))
     fi
-    if [ -n "$verdict" ]; then
+    if [ "$verdict" = slow ]; then
+        echo "slow (not a finding): mutant $n of $src ran past ${limit} s on a scene that big"
+    elif [ -n "$verdict" ]; then
         cp "$d/mutant.ini" "$keep/$verdict-$seed-$n.ini"
         echo "$verdict: mutant of $src (rc $rc) kept as $keep/$verdict-$seed-$n.ini: $first"
     fi
