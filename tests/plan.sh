@@ -72,5 +72,21 @@ if grep -q "60 ns per particle step (at+a)" srd0.txt && grep -q "20 ns per parti
 else
     bad "per-rule solvent cost"; cat srd0.txt srd.txt srd_old.txt | grep cost
 fi
+# tools/grid_cost: a sweep without targets costs run.steps per point at plan's time per step
+cat > nt.sweep <<SWEEP
+[sweep]
+base = $src/input/vesicle_demo.ini
+ranks = 1
+[vary]
+run.steps = 3000, 6000
+SWEEP
+MPCVES=$mpcves timeout 120 "$src/tools/grid_cost" nt.sweep cal.ini > gc.txt 2>&1
+if awk '/^[0-9]/ { n++; if ($3 + 0 != (n == 1 ? 3000 : 6000)) bad = 1
+                   if (($3 * $4 / 3.6e6 - $5) ^ 2 > 1e-4) bad = 1 }
+        /^total: 2 points/ { t = 1 } END { exit !(n == 2 && t && !bad) }' gc.txt; then
+    ok "grid_cost: without targets, run.steps per point"
+else
+    bad "grid_cost without targets"; cat gc.txt
+fi
 [ $fails -eq 0 ] && echo "plan: all passed" || echo "plan: $fails failed"
 [ $fails -eq 0 ]
