@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # mpcves plan: prints its figures for every shipped scene and exits 0; refuses what `run` refuses,
 # with the same first line; the paper case's Pe is 82.7; a calibration gives time predictions and
-# a target gives the run it needs. Usage: plan.sh MPCVES MPIEXEC SRC
+# a target gives the run it needs; tools/grid_cost prices a sweep. Usage: plan.sh MPCVES MPIEXEC SRC
 set -u
 mpcves=$1 mpiexec=$2 src=$3
 . "$(dirname "$0")/lib.sh"
