@@ -29,10 +29,19 @@ void stress_strip_particles(const mpc_stress_strip *b, const mpc_solvent *s, dou
                             double n, double *part)
 {
     const double h = 0.5 * b->dt, c = eta_out / n;
+    /* beyond the x-ramps w and its gradient are 0: those particles (most of them) add exactly
+     * nothing, so they are passed over before the weight and the mass are looked at */
+    const double lo = b->x0 - b->r, hi = b->x1 + b->r;
     double kin = 0, visc = 0;
     for (size_t i = 0; i < s->n; i++) {
-        double vx = s->vx[i], vy = s->vy[i], dwdx, dwdy;
-        double w = stress_strip_weight(b, s->x[i] + h * vx, s->y[i] + h * vy, &dwdx, &dwdy);
+        double vx = s->vx[i], mx = s->x[i] + h * vx, dwdx, dwdy;
+        if (!b->full) {
+            double d = stress_strip_dx(b, mx);
+            if (d <= lo || d >= hi)
+                continue;
+        }
+        double vy = s->vy[i];
+        double w = stress_strip_weight(b, mx, s->y[i] + h * vy, &dwdx, &dwdy);
         kin -= w * s->mass[s->species[i]] * vx * vy;
         visc += c * (vy * dwdx + vx * dwdy);
     }

@@ -82,16 +82,21 @@ static inline double stress_strip_ramp(double d, double a, double b, double r, d
     return (b + r - d) / r;
 }
 
+/* x relative to the centre, nearest image (x and cx in [0, lx), x may stray by a flight: two
+ * comparisons) */
+static inline double stress_strip_dx(const mpc_stress_strip *b, double x)
+{
+    double d = x - b->cx;
+    return d + (d < -0.5 * b->lx ? b->lx : d >= 0.5 * b->lx ? -b->lx : 0);
+}
+
 /* w_x at x (any image) and its slope. */
 static inline double stress_strip_weight_x(const mpc_stress_strip *b, double x, double *slope)
 {
     *slope = 0;
     if (b->full)
         return 1;
-    /* x and cx in [0, lx) (x may stray by a flight): the nearest image by two comparisons */
-    double d = x - b->cx;
-    d += d < -0.5 * b->lx ? b->lx : d >= 0.5 * b->lx ? -b->lx : 0;
-    return stress_strip_ramp(d, b->x0, b->x1, b->r, slope);
+    return stress_strip_ramp(stress_strip_dx(b, x), b->x0, b->x1, b->r, slope);
 }
 
 /* w_y at y and its slope: a wall band's below the box's lower ramp (y < y0 - r) and above its upper
