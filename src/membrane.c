@@ -30,12 +30,13 @@ void membrane_destroy(mpc_membrane *m)
     memset(m, 0, sizeof *m);
 }
 
-/* Perimeter of the ellipse with semi-axes a, b, by a fine polygon (k points). */
-static double ellipse_perimeter(double a, double b, int k)
+/* Perimeter of the ellipse with semi-axes a, b, by a fine polygon: its k points (a c[i], b s[i]),
+ * c[i] and s[i] the cos and sin of 2 pi i / k, i = 1 ... k (the first point is (a, 0)). */
+static double ellipse_perimeter(double a, double b, int k, const double *c, const double *s)
 {
     double p = 0, px = a, py = 0;
     for (int i = 1; i <= k; i++) {
-        double t = 2 * M_PI * i / k, x = a * cos(t), y = b * sin(t);
+        double x = a * c[i], y = b * s[i];
         p += hypot(x - px, y - py);
         px = x;
         py = y;
@@ -47,17 +48,27 @@ void membrane_ellipse(mpc_membrane *m, double radius, double s_star, double x0, 
 {
     const double l0 = 2 * M_PI * radius, ab = s_star * radius * radius;
     const int fine = 64 * m->n;
-    /* Semi-major axis a (b = ab / a) such that the perimeter is l0: bisection, P grows with a. */
+    /* the fine polygon's angles, once for the ~55 perimeters of the bisection */
+    double *c = mpc_malloc(2 * ((size_t)fine + 1) * sizeof *c), *s = c + fine + 1;
+    for (int i = 1; i <= fine; i++) {
+        double t = 2 * M_PI * i / fine;
+        c[i] = cos(t);
+        s[i] = sin(t);
+    }
+    /* Semi-major axis a (b = ab / a) such that the perimeter is l0: bisection, P grows with a,
+     * until lo and hi are neighbouring doubles (about 55 halvings; more would change nothing) */
     double lo = sqrt(ab), hi = 4 * radius;
     for (int it = 0; it < 200; it++) {
         double mid = 0.5 * (lo + hi);
-        if (ellipse_perimeter(mid, ab / mid, fine) < l0)
+        if (!(mid > lo && mid < hi))
+            break;
+        if (ellipse_perimeter(mid, ab / mid, fine, c, s) < l0)
             lo = mid;
         else
             hi = mid;
     }
     double a = 0.5 * (lo + hi), b = ab / a;
-    double perim = ellipse_perimeter(a, b, fine);
+    double perim = ellipse_perimeter(a, b, fine, c, s);
     /* Walk the fine polygon and drop a bead every perim / n of arc length. */
     double step = perim / m->n, walked = 0, px = a, py = 0;
     int placed = 0;
@@ -65,7 +76,7 @@ void membrane_ellipse(mpc_membrane *m, double radius, double s_star, double x0, 
     m->y[placed] = y0;
     placed++;
     for (int i = 1; i <= fine && placed < m->n; i++) {
-        double t = 2 * M_PI * i / fine, x = a * cos(t), y = b * sin(t);
+        double x = a * c[i], y = b * s[i];
         double seg = hypot(x - px, y - py);
         while (placed < m->n && walked + seg >= placed * step) {
             double f = (placed * step - walked) / seg;
@@ -77,6 +88,7 @@ void membrane_ellipse(mpc_membrane *m, double radius, double s_star, double x0, 
         px = x;
         py = y;
     }
+    free(c);
     m->r0 = l0 / m->n;
 }
 
