@@ -48,7 +48,8 @@ void membrane_ellipse(mpc_membrane *m, double radius, double s_star, double x0, 
 {
     const double l0 = 2 * M_PI * radius, ab = s_star * radius * radius;
     const int fine = 64 * m->n;
-    /* the fine polygon's angles, once for the ~55 perimeters of the bisection */
+    /* the fine polygon's angles, once for the ~55 perimeters of the bisection (16 bytes x 64 N_p:
+     * 0.5 MB for the paper's 480 beads) */
     double *c = mpc_malloc(2 * ((size_t)fine + 1) * sizeof *c), *s = c + fine + 1;
     for (int i = 1; i <= fine; i++) {
         double t = 2 * M_PI * i / fine;

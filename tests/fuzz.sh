@@ -71,12 +71,13 @@ while [ "$(date +%s)" -lt "$end" ]; do
         verdict=crash; crashes=$((crashes + 1))
     elif [ $rc -eq 124 ] || [ $rc -eq 137 ]; then
         # A scene that is merely big: over 2e6 particles, or over 5e7 bead substeps per step
-        # (N_p n_sub; at about 5 ns each, 20 steps of that take 5 s, so below it a timeout is a hang)
+        # (N_p n_sub; at about 5 ns each, 20 steps of that take 5 s, so below it a timeout is a
+        # hang), both for the 30 s limit and in proportion to another
         big=$(grep -o '[0-9]* particles' "$d/out.txt" | head -1 | cut -d' ' -f1)
         beads=$(grep -o 'N_p = [0-9]*' "$d/out.txt" | head -1 | cut -d' ' -f3)
         nsub=$(grep -o 'dt_p = dt/[0-9]*' "$d/out.txt" | head -1 | cut -d/ -f2)
-        if { [ -n "$big" ] && [ "$big" -gt 2000000 ]; } ||
-           { [ -n "$beads" ] && [ -n "$nsub" ] && [ $((beads * nsub)) -gt 50000000 ]; }; then
+        if { [ -n "$big" ] && [ $((big * 30)) -gt $((2000000 * limit)) ]; } ||
+           { [ -n "$beads" ] && [ -n "$nsub" ] && [ $((beads * nsub * 30)) -gt $((50000000 * limit)) ]; }; then
             slow=$((slow + 1)); verdict=slow
         else verdict=hang; hangs=$((hangs + 1)); fi
     elif [ $rc -ge 128 ]; then

@@ -78,11 +78,12 @@ cat > nt.sweep <<SWEEP
 base = $src/input/vesicle_demo.ini
 ranks = 1
 [vary]
-run.steps = 3000, 6000
+run.steps = 30000000, 60000000
 SWEEP
 MPCVES=$mpcves timeout 120 "$src/tools/grid_cost" nt.sweep cal.ini > gc.txt 2>&1
-if awk '/^[0-9]/ { n++; if ($3 + 0 != (n == 1 ? 3000 : 6000)) bad = 1
-                   if (($3 * $4 / 3.6e6 - $5) ^ 2 > 1e-4) bad = 1 }
+if awk '/^[0-9]/ { n++; if ($3 + 0 != (n == 1 ? 3e7 : 6e7) || !($4 > 0)) bad = 1
+                   want = $3 * $4 / 3.6e6; d = want - $5; if (d < 0) d = -d
+                   if (d > 0.01 * want + 0.006) bad = 1 }
         /^total: 2 points/ { t = 1 } END { exit !(n == 2 && t && !bad) }' gc.txt; then
     ok "grid_cost: without targets, run.steps per point"
 else
