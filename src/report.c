@@ -111,6 +111,9 @@ void report_summary(const mpc_sim *s, const mpc_run_record *r)
             printf("; %lld particles found across their bond, %lld flown back", r->found_across,
                    r->sent_back);
         printf("\n");
+        if (sc->strip_box)
+            printf("  strip box: wall to wall on %lld of the %lld steps of this leg (where the box's "
+                   "ramps would meet the walls' bands)\n", r->box_wall_to_wall, r->box_steps);
     }
     printf("self-check: particles %lld -> %lld (%s); momentum balance residual %.2e sqrt(N kT) (%s)",
            r->particles_start, r->particles_end,
