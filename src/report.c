@@ -113,7 +113,7 @@ void report_summary(const mpc_sim *s, const mpc_run_record *r)
         printf("\n");
         if (sc->strip_box)
             printf("  strip box: wall to wall on %lld of the %lld steps of this leg (where the box's "
-                   "ramps would meet the walls' bands)\n", r->box_wall_to_wall, r->box_steps);
+                   "ramps would meet the walls' bands)\n", r->box_wall_to_wall, (long long)(r->step - s->start_step));
     }
     printf("self-check: particles %lld -> %lld (%s); momentum balance residual %.2e sqrt(N kT) (%s)",
            r->particles_start, r->particles_end,

@@ -192,10 +192,8 @@ static void sample_strip(mpc_sim *s, const mpc_stresslet *p)
     part[STRIP_CORRECTIONS] += v->near_kinetic;
     v->counts.virial = v->near_kinetic = 0;
     sample_place_strip(s);
-    if (sc->strip_box) {
-        s->box_steps++;
+    if (sc->strip_box)
         s->box_wall_to_wall += s->strip.full_y;
-    }
     stress_strip_particles(&s->strip, &s->sol, sc->derived.eta_out, sc->density, part);
     if (p) { /* the owner: the membrane, and the walls' part of the velocity term */
         part[STRIP_MEMBRANE] += p->virial + p->kinetic;
@@ -603,7 +601,6 @@ void sample_summarize(mpc_sim *s, mpc_run_record *res, double seconds)
     res->scatter_events = comm_sum_ll_root(&s->comm, sc->has_vesicle ? s->ves.events : 0);
     res->found_across = comm_sum_ll_root(&s->comm, sc->has_vesicle ? s->ves.counts.wrong_side : 0);
     res->sent_back = comm_sum_ll_root(&s->comm, sc->has_vesicle ? s->ves.counts.returned : 0);
-    res->box_steps = s->box_steps;
     res->box_wall_to_wall = s->box_wall_to_wall;
     comm_bcast(&s->comm, res, sizeof *res, 0);
     for (int id = 0; id < OBS_COUNT; id++)

@@ -479,12 +479,10 @@ void vesicle_defer_mask(const mpc_vesicle *v, const mpc_cells *c, double sx, dou
 
 int vesicle_inside(const mpc_vesicle *v, double x, double y)
 {
-    const mpc_bead_grid *g = &v->grid;
-    x = bead_grid_image(g, x);
     /* the grid's box holds every bead: a point outside it is outside the ring (most of them) */
-    if (x < g->x0 || x >= g->x0 + g->nx * g->h || y < g->y0 || y >= g->y0 + g->ny * g->h)
+    if (bead_grid_bin(&v->grid, x, y) < 0)
         return 0;
-    return polygon_contains(v->mem.n, v->mem.x, v->mem.y, x, y);
+    return polygon_contains(v->mem.n, v->mem.x, v->mem.y, bead_grid_image(&v->grid, x), y);
 }
 
 int vesicle_overlaps(const mpc_vesicle *v, double x, double y)
