@@ -120,7 +120,7 @@ void collide_cell(int n, const double *rx, const double *ry, double *vx, double 
 
 double collide_mean_virial(int n, const double *rx, const double *ry, const double *vx,
                            const double *vy, const unsigned char *sp, const collide_species *t,
-                           const mpc_collision *rule)
+                           const mpc_collision *rule, const double *lever)
 {
     double M = 0, sx = 0, sy = 0, px = 0, py = 0;
     for (int i = 0; i < n; i++) {
@@ -144,6 +144,16 @@ double collide_mean_virial(int n, const double *rx, const double *ry, const doub
         iyy += m * dy * dy;
         e += m * (wx * wx + wy * wy);
     }
+    /* the rotation's part: sum m dy L, iyy with the lever for dy */
+    double rot = iyy;
+    if (lever) { /* and a as sum m L (v_x - u_x) */
+        a = rot = 0;
+        for (int i = 0; i < n; i++) {
+            double m = t->mass[sp[i]];
+            a += m * lever[i] * (vx[i] - ux);
+            rot += m * (ry[i] - Y) * lever[i];
+        }
+    }
     if (rule->srd) {
         /* <f> = <sqrt(2 G / e)>, G ~ Gamma(n - 1, kT): sqrt(2 kT / e) Gamma(n - 1/2) / Gamma(n - 1) */
         double f = rule->srd_thermostat && e > 0
@@ -153,7 +163,7 @@ double collide_mean_virial(int n, const double *rx, const double *ry, const doub
     }
     if (!rule->angular || ixx + iyy <= 0)
         return a;
-    return a + l / (ixx + iyy) * iyy;
+    return a + l / (ixx + iyy) * rot;
 }
 
 static void scratch_reserve(mpc_cell_scratch *w, size_t n)
@@ -161,7 +171,7 @@ static void scratch_reserve(mpc_cell_scratch *w, size_t n)
     if (n <= w->capacity)
         return;
     size_t cap = n + 32;
-    double **arrays[] = {&w->rx, &w->ry, &w->vx, &w->vy};
+    double **arrays[] = {&w->rx, &w->ry, &w->vx, &w->vy, &w->lever};
     for (size_t k = 0; k < sizeof arrays / sizeof arrays[0]; k++)
         *arrays[k] = mpc_realloc(*arrays[k], cap * sizeof(double));
     w->gx = mpc_realloc(w->gx, cap * sizeof(double));
@@ -193,6 +203,7 @@ void cell_scratch_destroy(mpc_cell_scratch *w)
     free(w->vy);
     free(w->gx);
     free(w->gy);
+    free(w->lever);
     free(w->sp);
     free(w->draw_x);
     free(w->draw_y);
@@ -222,6 +233,28 @@ static double strip_cell_weight(const mpc_cells *c, size_t cell, const mpc_stres
     double x0, y0, dwdx, dwdy;
     cells_corner(c, cell, &x0, &y0);
     return stress_strip_weight(strip, x0 + 0.5, y0 + 0.5, &dwdx, &dwdy);
+}
+
+/* A bulk cell's weight for its collision virial, 0 if it is outside the region. In a box (w_y not
+ * 1 from wall to wall) the weight is w_x at the cell's centre and the levers of its n particles
+ * (offsets ry in w->ry) are W_y(y_i) - W_y(centre) in w->lever, *lever set to it: exact across the
+ * ramps' ends, where the centre's w_y is not (stress_strip_weight_y_integral). */
+static double strip_bulk_cell_weight(const mpc_cells *c, size_t cell, const mpc_stress_strip *strip,
+                                     int n, mpc_cell_scratch *w, const double **lever)
+{
+    *lever = NULL;
+    if (strip->full_y)
+        return strip_cell_weight(c, cell, strip);
+    double x0, y0, slope;
+    cells_corner(c, cell, &x0, &y0);
+    double wx = stress_strip_weight_x(strip, x0 + 0.5, &slope);
+    double centre = stress_strip_weight_y_integral(strip, y0 + 0.5);
+    if (!(wx > 0) || stress_strip_weight_y_integral(strip, y0 + 1) == stress_strip_weight_y_integral(strip, y0))
+        return 0; /* w_y = 0 across the whole cell */
+    for (int j = 0; j < n; j++)
+        w->lever[j] = stress_strip_weight_y_integral(strip, y0 + w->ry[j]) - centre;
+    *lever = w->lever;
+    return wx;
 }
 
 /* Whether a cell holds inner and outer particles together. */
@@ -310,14 +343,17 @@ void collide_solvent(mpc_solvent *s, const mpc_cells *c, const mpc_geometry *geo
         double *vx = s->vx + b, *vy = s->vy + b;
         const unsigned char *spc = s->species + b;
         if (row != bottom && row != top) {
-            /* in the stress strip: the collision's mean virial, weighted at the cell's centre */
-            double wc = strip && nreal >= 2 ? strip_cell_weight(c, cell, strip) : 0;
+            /* in the stress region: the collision's mean virial, weighted at the cell's centre
+             * (in a box, w_y along each impulse's path) */
             scratch_reserve(w, (size_t)nreal);
-            if (wc > 0 || (rule->angular && !rule->srd))
+            int in_strip = strip && nreal >= 2;
+            if (in_strip || (rule->angular && !rule->srd))
                 cells_offsets(c, cell, nreal, s->x + b, s->y + b, w->rx, w->ry);
+            const double *lever = NULL;
+            double wc = in_strip ? strip_bulk_cell_weight(c, cell, strip, nreal, w, &lever) : 0;
             if (wc > 0)
                 strip_part[strip_mixed(nreal, spc) ? STRIP_COLLISION_BOTH : STRIP_COLLISION_ONE] +=
-                    wc * collide_mean_virial(nreal, w->rx, w->ry, vx, vy, spc, &sp, rule) / strip->dt;
+                    wc * collide_mean_virial(nreal, w->rx, w->ry, vx, vy, spc, &sp, rule, lever) / strip->dt;
             collide_cell(nreal, w->rx, w->ry, vx, vy, spc, &sp, rule, r,
                          draw_x ? draw_x + (b - first) : NULL, draw_y ? draw_y + (b - first) : NULL);
             if (t && nreal >= 2) {

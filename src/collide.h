@@ -64,7 +64,7 @@ typedef struct {
  * draws with the virtual ones added (capacity); the pass's Gaussian pairs (draw_capacity). */
 typedef struct {
     size_t capacity, draw_capacity;
-    double *rx, *ry, *vx, *vy, *gx, *gy;
+    double *rx, *ry, *vx, *vy, *gx, *gy, *lever;
     unsigned char *sp;
     double *draw_x, *draw_y;
 } mpc_cell_scratch;
@@ -83,10 +83,11 @@ void collide_cell(int n, const double *rx, const double *ry, double *vx, double 
  * particles before the collision, <v_i'> is u + (L/I) z x r_ic for AT+a (L their angular momentum
  * about the centre of mass), u for AT-a, and u + <f> cos(alpha) (v_i - u) for SRD (<f> the mean
  * of its thermostat's scale factor, 1 without it). The stress strip reads it instead of the drawn
- * virial: the same mean, without the draws' noise. */
+ * virial: the same mean, without the draws' noise. With lever (not NULL), -sum_i m_i lever_i
+ * (vx_i' - vx_i) instead: the box's W_y(y_i) (stressstrip.h) for ry_i. */
 double collide_mean_virial(int n, const double *rx, const double *ry, const double *vx,
                            const double *vy, const unsigned char *sp, const collide_species *t,
-                           const mpc_collision *rule);
+                           const mpc_collision *rule, const double *lever);
 
 /* Collides every cell of c (binned from s). Adds the momentum given by the walls to *dp, when t is
  * not NULL the temperature sums to *t, and when strip is not NULL the collision virials of its cells

@@ -15,8 +15,10 @@
  *     kinetic    -sum_i w m_i v_x v_y over each flight (the velocities after each collision, then
  *                 the corrections for the flights that a wall or the membrane broke)
  *     collision  -sum_cells w(cell) sum_i (y_i - Y) dp_x,i, Y any point of the cell (the impulses
- *                 sum to zero): the mean over the rule's draws given the particles before the
- *                 collision (collide_mean_virial: the same mean, less noise); in a cell cut by a wall
+ *                 sum to zero), in a box -sum_cells w_x(cell) sum_i W_y(y_i) dp_x,i, W_y the integral
+ *                 of w_y (exact where w_y bends inside a cell): the mean over the rule's draws given
+ *                 the particles before the collision (collide_mean_virial: the same mean, less
+ *                 noise); in a cell cut by a wall
  *                 the drawn impulses, Y on the wall (the virtual particles are the wall: their
  *                 impulse acts there)
  *     events     -sum y dp_x over the three bodies of each scattering event, and the hops
@@ -112,6 +114,37 @@ static inline double stress_strip_weight_y(const mpc_stress_strip *b, double y, 
     if (y > b->y1 + b->r)
         return stress_strip_ramp(y, b->ly - STRIP_WALL_BAND, 1e300, b->r, slope);
     return stress_strip_ramp(y, b->y0, b->y1, b->r, slope);
+}
+
+/* int_{a - r}^{d} of stress_strip_ramp(., a, b, r): 0 before the ramp, (b - a + r) after it. */
+static inline double stress_strip_ramp_integral(double d, double a, double b, double r)
+{
+    if (d <= a - r)
+        return 0;
+    if (d < a)
+        return (d - (a - r)) * (d - (a - r)) / (2 * r);
+    if (d <= b)
+        return 0.5 * r + (d - a);
+    if (d < b + r)
+        return b - a + r - (b + r - d) * (b + r - d) / (2 * r);
+    return b - a + r;
+}
+
+/* W_y(y) = int_0^y w_y dy' (y in the channel, [0, ly]): the lever of a collision's impulses in the
+ * Irving-Kirkwood stress of a weight that varies in y. An impulse dp_x carried from height y_a to
+ * y_b crosses every line between, each weighted by w_y: w_y over that path is W_y(y_b) - W_y(y_a),
+ * exact for any w_y, where w_y(cell centre) (y_b - y_a) is exact only where w_y is linear across
+ * the cell (not at a ramp's ends). The box's three ramps do not meet (stress_strip_around), so
+ * their integrals add. */
+static inline double stress_strip_weight_y_integral(const mpc_stress_strip *b, double y)
+{
+    if (b->full_y)
+        return y;
+    const double B = STRIP_WALL_BAND, r = b->r;
+    double d = y - B; /* the bottom band: 1 up to B, then its ramp down */
+    double bottom = d <= 0 ? y : d < r ? B + d - d * d / (2 * r) : B + 0.5 * r;
+    return bottom + stress_strip_ramp_integral(y, b->y0, b->y1, r) +
+           stress_strip_ramp_integral(y, b->ly - B, 1e300, r);
 }
 
 /* w = w_x w_y at (x, y) and its gradient. */

@@ -531,9 +531,38 @@ START_TEST(strip_box_takes_the_strain_from_its_ramps)
 }
 END_TEST
 
+/* The box's lever W_y is the integral of its w_y: a fine midpoint sum over the channel agrees with
+ * it to 1e-9 at every height, across the bands, the ramps and their ends; in a strip it is y. */
+START_TEST(box_lever_is_the_integral_of_its_weight)
+{
+    const double bx[] = {16, 24}, by[] = {10, 14}, ly = 24;
+    mpc_stress_strip b;
+    stress_strip_around(&b, 2, bx, by, 1.5, 2, 40, ly, 1, 0);
+    ck_assert(!b.full_y);
+    enum { STEPS = 240000 };
+    const double h = ly / STEPS;
+    double sum = 0, worst = 0, slope;
+    for (int k = 0; k < STEPS; k++) {
+        sum += h * stress_strip_weight_y(&b, (k + 0.5) * h, &slope);
+        if ((k + 1) % 100 == 0) {
+            double d = fabs(sum - stress_strip_weight_y_integral(&b, (k + 1) * h));
+            worst = d > worst ? d : worst;
+        }
+    }
+    printf("box lever: largest difference from the weight's integral %.3g; total %.12f, height %.12f\n",
+           worst, sum, stress_strip_height(&b, ly));
+    ck_assert(worst < 1e-9);
+    ck_assert_double_eq_tol(stress_strip_weight_y_integral(&b, ly), stress_strip_height(&b, ly), 1e-12);
+    stress_strip_around(&b, 2, bx, by, 1.5, 2, 40, ly, 0, 0);
+    ck_assert_double_eq(stress_strip_weight_y_integral(&b, 7.25), 7.25);
+}
+END_TEST
+
 /* The strip's collision virial is the mean over the rule's draws of the virial the collision makes:
  * for one cell (two species, sheared and turning), the average of 2e5 drawn virials agrees with it
- * within 4.5 of its standard errors, for every rule; leaving out AT+a's rotation fails it. */
+ * within 4.5 of its standard errors, for every rule; leaving out AT+a's rotation fails it. So does
+ * the box's, with a lever that is not linear in y (a ramp's end inside the cell); and with a linear
+ * lever it is the plain virial to round-off. */
 START_TEST(mean_collision_virial_is_the_draws_average)
 {
     gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
@@ -551,21 +580,42 @@ START_TEST(mean_collision_virial_is_the_draws_average)
         c0.vy[i] += 1.5 * (c0.rx[i] - 0.5);
     }
     enum { DRAWS = 200000 };
+    double kinked[MAXN], linear[MAXN];
+    for (int i = 0; i < c0.n; i++) {
+        double d = c0.ry[i] - 0.4; /* w_y = 1, then a ramp of 0.5 from y = 0.4 */
+        kinked[i] = d <= 0 ? d : d < 0.5 ? d - d * d : 0.25;
+        linear[i] = c0.ry[i] - 0.3;
+    }
     for (size_t k = 0; k < sizeof rules / sizeof rules[0]; k++) {
-        double want = collide_mean_virial(c0.n, c0.rx, c0.ry, c0.vx, c0.vy, c0.sp, &t, &rules[k]);
-        double sum = 0, sq = 0;
+        double want = collide_mean_virial(c0.n, c0.rx, c0.ry, c0.vx, c0.vy, c0.sp, &t, &rules[k], NULL);
+        double want_kinked =
+            collide_mean_virial(c0.n, c0.rx, c0.ry, c0.vx, c0.vy, c0.sp, &t, &rules[k], kinked);
+        ck_assert_double_eq_tol(
+            collide_mean_virial(c0.n, c0.rx, c0.ry, c0.vx, c0.vy, c0.sp, &t, &rules[k], linear), want,
+            1e-12 * fabs(want));
+        double sum = 0, sq = 0, sum_k = 0, sq_k = 0;
         for (int d = 0; d < DRAWS; d++) {
             cell c = c0;
             collide(&c, &t, &rules[k], r);
-            double v = stress_strip_cell_virial(c.n, c.ry, 0, c0.vx, c.vx, c.sp, t.mass);
+            double v = stress_strip_cell_virial(c.n, c.ry, 0, c0.vx, c.vx, c.sp, t.mass), vk = 0;
+            for (int i = 0; i < c.n; i++)
+                vk -= t.mass[c.sp[i]] * kinked[i] * (c.vx[i] - c0.vx[i]);
             sum += v;
             sq += v * v;
+            sum_k += vk;
+            sq_k += vk * vk;
         }
         double mean = sum / DRAWS, se = sqrt((sq / DRAWS - mean * mean) / DRAWS);
-        printf("rule %zu: mean virial %.5f, average of the draws %.5f +- %.5f\n", k, want, mean, se);
+        double mean_k = sum_k / DRAWS, se_k = sqrt((sq_k / DRAWS - mean_k * mean_k) / DRAWS);
+        printf("rule %zu: mean virial %.5f, average of the draws %.5f +- %.5f; with the kinked lever "
+               "%.5f, %.5f +- %.5f\n", k, want, mean, se, want_kinked, mean_k, se_k);
         ck_assert_msg(fabs(mean - want) < 4.5 * se, "rule %zu: %g against the draws' %g +- %g", k,
                       want, mean, se);
+        ck_assert_msg(fabs(mean_k - want_kinked) < 4.5 * se_k,
+                      "rule %zu, kinked lever: %g against the draws' %g +- %g", k, want_kinked, mean_k, se_k);
         ck_assert(se < 0.02 * fabs(want)); /* a test that can tell */
+        ck_assert(se_k < 0.02 * fabs(want_kinked));
+        ck_assert(fabs(want_kinked - want) > 10 * se_k); /* the lever matters */
     }
     gsl_rng_free(r);
 }
@@ -742,6 +792,7 @@ int main(void)
     tcase_add_test(tc, wall_collision_momentum_is_accounted);
     tcase_add_test(tc, strip_is_the_momentum_balance);
     tcase_add_test(tc, strip_box_takes_the_strain_from_its_ramps);
+    tcase_add_test(tc, box_lever_is_the_integral_of_its_weight);
     tcase_add_test(tc, mean_collision_virial_is_the_draws_average);
     tcase_add_test(tc, profile_fit_recovers_a_parabola);
     tcase_add_test(tc, mean_error_of_ar1_series);
