@@ -1,6 +1,7 @@
 /* The strip estimator's region in a pure sheared channel (30 x 18 cells, the rigid ring's solvent):
  * Delta S must vanish in mean, for the strip and for the box (docs/stresslet.md).
- * usage: purebox BOX STEPS [MARGIN]; prints per window of 2000 steps: step, eta from the wall
+ * usage: purebox BOX STEPS [MARGIN [XLO XHI YLO YHI [RAMP]]] (the beads' ranges, default 10 20 6 12,
+ * ramp 2); prints per window of 2000 steps: step, eta from the wall
  * stress, the parts but the viscous one, the viscous part for eta = 1 (without the wall term where
  * the region is bounded in y: add -2 v_wall W for the box with bands).
  * build: mpicc -O2 -std=c11 -Isrc docs/data/strip_box/purebox.c build/libmpccore.a -lhdf5_openmpi \
@@ -35,9 +36,12 @@ int main(int argc, char **argv)
     cells_init(&c, &geo, 0, (int)LX);
     mpc_collision rule = {.angular = 1, .kT = 1, .density = n};
     mpc_cell_scratch w = {0};
-    const double bx[] = {10, 20}, by[] = {6, 12};
+    const int ranges = argc > 7;
+    const double bx[] = {ranges ? atof(argv[4]) : 10, ranges ? atof(argv[5]) : 20};
+    const double by[] = {ranges ? atof(argv[6]) : 6, ranges ? atof(argv[7]) : 12};
+    const double ramp = argc > 8 ? atof(argv[8]) : 2;
     mpc_stress_strip b;
-    stress_strip_around(&b, 2, bx, by, margin, 2, LX, LY, box, dt);
+    stress_strip_around(&b, 2, bx, by, margin, ramp, LX, LY, box, dt);
     fprintf(stderr, "box %d full_y %d width %g height %g\n", box, b.full_y, stress_strip_width(&b),
             stress_strip_height(&b, LY));
     long equil = steps / 5, win = 2000;
