@@ -235,26 +235,32 @@ static double strip_cell_weight(const mpc_cells *c, size_t cell, const mpc_stres
     return stress_strip_weight(strip, x0 + 0.5, y0 + 0.5, &dwdx, &dwdy);
 }
 
-/* A bulk cell's weight for its collision virial, 0 if it is outside the region. In a box (w_y not
- * 1 from wall to wall) the weight is w_x at the cell's centre and the levers of its n particles
- * (offsets ry in w->ry) are W_y(y_i) - W_y(centre) in w->lever, *lever set to it: exact across the
- * ramps' ends, where the centre's w_y is not (stress_strip_weight_y_integral). */
-static double strip_bulk_cell_weight(const mpc_cells *c, size_t cell, const mpc_stress_strip *strip,
-                                     int n, mpc_cell_scratch *w, const double **lever)
+/* A bulk cell's weight for its collision virial, 0 if it is outside the region: in a box (w_y not
+ * 1 from wall to wall) w_x at the cell's centre, the y-part going to the levers below. */
+static double strip_bulk_cell_weight(const mpc_cells *c, size_t cell, const mpc_stress_strip *strip)
 {
-    *lever = NULL;
     if (strip->full_y)
         return strip_cell_weight(c, cell, strip);
     double x0, y0, slope;
     cells_corner(c, cell, &x0, &y0);
     double wx = stress_strip_weight_x(strip, x0 + 0.5, &slope);
-    double centre = stress_strip_weight_y_integral(strip, y0 + 0.5);
     if (!(wx > 0) || stress_strip_weight_y_integral(strip, y0 + 1) == stress_strip_weight_y_integral(strip, y0))
         return 0; /* w_y = 0 across the whole cell */
+    return wx;
+}
+
+/* A box's levers of a cell's n particles (offsets ry in w->ry), in w->lever: W_y(y_i) -
+ * W_y(centre), exact across the ramps' ends, where the centre's w_y is not
+ * (stress_strip_weight_y_integral). */
+static const double *strip_box_levers(const mpc_cells *c, size_t cell, const mpc_stress_strip *strip,
+                                      int n, mpc_cell_scratch *w)
+{
+    double x0, y0;
+    cells_corner(c, cell, &x0, &y0);
+    double centre = stress_strip_weight_y_integral(strip, y0 + 0.5);
     for (int j = 0; j < n; j++)
         w->lever[j] = stress_strip_weight_y_integral(strip, y0 + w->ry[j]) - centre;
-    *lever = w->lever;
-    return wx;
+    return w->lever;
 }
 
 /* Whether a cell holds inner and outer particles together. */
@@ -345,12 +351,12 @@ void collide_solvent(mpc_solvent *s, const mpc_cells *c, const mpc_geometry *geo
         if (row != bottom && row != top) {
             /* in the stress region: the collision's mean virial, weighted at the cell's centre
              * (in a box, w_y along each impulse's path) */
+            double wc = strip && nreal >= 2 ? strip_bulk_cell_weight(c, cell, strip) : 0;
             scratch_reserve(w, (size_t)nreal);
-            int in_strip = strip && nreal >= 2;
-            if (in_strip || (rule->angular && !rule->srd))
+            if (wc > 0 || (rule->angular && !rule->srd))
                 cells_offsets(c, cell, nreal, s->x + b, s->y + b, w->rx, w->ry);
-            const double *lever = NULL;
-            double wc = in_strip ? strip_bulk_cell_weight(c, cell, strip, nreal, w, &lever) : 0;
+            const double *lever =
+                wc > 0 && !strip->full_y ? strip_box_levers(c, cell, strip, nreal, w) : NULL;
             if (wc > 0)
                 strip_part[strip_mixed(nreal, spc) ? STRIP_COLLISION_BOTH : STRIP_COLLISION_ONE] +=
                     wc * collide_mean_virial(nreal, w->rx, w->ry, vx, vy, spc, &sp, rule, lever) / strip->dt;
