@@ -184,8 +184,9 @@ static const key_spec KEYS[] = {
      OFF(strip_ramp)},
     {"vesicle", "strip_box", K_BOOL, "false", 0, 0, 0, 0, NULL, "-",
      "strip estimator of eta_I: bound its region in y as in x, plus a band along each wall, where "
-     "the box's ramps do not meet the bands' (less area, less noise, but biased: on the rigid ring "
-     "0.065 +- 0.022 (4.7 %) below the strip, docs/stresslet.md); false: wall to wall",
+     "the box's ramps do not meet the bands' (less area, less noise, but biased by the walls' slip: "
+     "on the rigid ring 0.023 +- 0.013 (1.7 %) below the strip, docs/stresslet.md); false: wall "
+     "to wall",
      OFF(strip_box)},
     {"vesicle", "skip_collision", K_BOOL, "false", 0, 0, 0, 0, NULL, "-",
      "solvent particles that scattered off the membrane skip that step's collision (the paper's "
