@@ -48,6 +48,7 @@ static const char USAGE[] =
 /* What a reference file holds, as rank 0 read it (broadcast as bytes). */
 typedef struct {
     double eta, err, density, kT, dt, srd_angle, wall_velocity;
+    double bulk_slope; /* NaN in a file written before it was measured */
     long long steps, cells_x, cells_y, srd_thermostat, grid_shift;
     char collision[16];
     char why[600]; /* "" when read */
@@ -144,7 +145,7 @@ static long long checkpoint_step(const char *ckpt, const mpc_scene *leg)
 }
 
 typedef struct {
-    double eta, err, v, target, seconds, time;
+    double eta, err, slope, slope_err, v, target, seconds, time;
     long steps;
     int legs, ranks;
 } ref_result;
@@ -164,6 +165,8 @@ static void write_reference(const char *out, const mpc_scene *sc, const char *sc
     h5io_attr_string(f, "solvent_scene", text);
     h5io_attr_double(f, "eta_out", r->eta);
     h5io_attr_double(f, "eta_out_error", r->err);
+    h5io_attr_double(f, "bulk_slope", r->slope);
+    h5io_attr_double(f, "bulk_slope_error", r->slope_err);
     h5io_attr_double(f, "target_error", r->target);
     h5io_attr_llong(f, "steps", r->steps);
     h5io_attr_double(f, "time", r->time);
@@ -211,7 +214,7 @@ static void leg_scene(const mpc_comm *comm, const char *text, long total, char *
 /* Collective: one leg, from the checkpoint if resume, to total steps; its record and the
  * statistics of its viscosity. */
 static void run_leg(const mpc_comm *comm, const char *text, long total, int resume,
-                    const char *ckpt, mpc_run_record *res, mpc_obs_stat *eta)
+                    const char *ckpt, mpc_run_record *res, mpc_obs_stat *eta, mpc_obs_stat *slope)
 {
     char over[64];
     mpc_scene leg;
@@ -220,6 +223,7 @@ static void run_leg(const mpc_comm *comm, const char *text, long total, int resu
     mpc_sim *sim = sim_create(comm, &leg, text, 1, overs, 0, resume ? ckpt : NULL);
     sim_run(sim, res);
     *eta = sim_stat(sim, OBS_VISCOSITY, 0);
+    *slope = sim_stat(sim, OBS_PROFILE_SLOPE, 0);
     sim_destroy(&sim);
 }
 
@@ -347,14 +351,14 @@ static int reference_legs(const mpc_comm *comm, ref_job *j, const char *text, co
 {
     const mpc_scene *sc = &j->sc;
     mpc_run_record res;
-    mpc_obs_stat st;
+    mpc_obs_stat st, slope;
     for (int leg = (int)plan[0];; leg++) {
         FILE *lf = comm->rank == 0 ? fopen(j->legfile, "w") : NULL;
         if (lf) {
             fprintf(lf, "leg %d steps %ld\n", leg, j->total);
             fclose(lf);
         }
-        run_leg(comm, text, j->total, leg > plan[0] || resumed >= 0, j->ckpt, &res, &st);
+        run_leg(comm, text, j->total, leg > plan[0] || resumed >= 0, j->ckpt, &res, &st, &slope);
         if (res.stopped) {
             if (comm->rank == 0)
                 printf("reference: stopped by a signal at step %ld (leg %d); checkpoint %s; %s is "
@@ -390,6 +394,8 @@ static int reference_legs(const mpc_comm *comm, ref_job *j, const char *text, co
                           res.particles_start, res.particles_end, res.momentum_residual);
         r->eta = eta;
         r->err = eta_err;
+        r->slope = slope.mean;
+        r->slope_err = obs_whole_error(slope);
         if (done || capped)
             return 0;
         j->total = next;
@@ -416,6 +422,8 @@ static void reference_finish(const mpc_comm *comm, const ref_job *j, const char 
            r->eta, r->err, 100 * r->err / r->eta, j->eta0, 100 * (r->eta / j->eta0 - 1), j->v,
            r->steps, r->time, r->legs, r->legs > 1 ? "s" : "", r->seconds * comm->size / 3600,
            comm->size, comm->size > 1 ? "s" : "", j->out);
+    printf("reference: bulk slope / nominal shear rate = %.5f +- %.2g (the walls' slip; "
+           "vesicle.bulk_slope of a run that reads this file)\n", r->slope, r->slope_err);
     fflush(stdout);
 }
 
@@ -509,6 +517,9 @@ static void read_reference(const char *file, ref_values *rv)
             missing = ints[k].name;
     if (!missing && h5io_read_attr_string(f, "collision", &coll))
         missing = "collision";
+    double slope;
+    rv->bulk_slope = !missing && !h5io_read_attr_double(f, "bulk_slope", &slope) && slope > 0.5 &&
+                             slope < 1.5 ? slope : NAN;
     if (missing)
         snprintf(rv->why, sizeof rv->why, "it is not a reference file of `mpcves reference` (no "
                                           "attribute '%s' = ...)", missing);
@@ -581,7 +592,7 @@ int reference_resolve(const mpc_comm *comm, const char *path, const char *text, 
                  ratio, sc->derived.eta_formula, path);
         return -1;
     }
-    mpc_eta_reference ref = {rv.eta, rv.err};
+    mpc_eta_reference ref = {rv.eta, rv.err, rv.bulk_slope};
     char err[MPC_SCENE_ERRLEN];
     if (scene_parse_reference(path, text, strlen(text), noverrides, overrides, &ref, sc, err,
                               sizeof err)) {

@@ -194,7 +194,7 @@ static void sample_strip(mpc_sim *s, const mpc_stresslet *p)
     sample_place_strip(s);
     if (sc->strip_box)
         s->box_wall_to_wall += s->strip.full_y;
-    stress_strip_particles(&s->strip, &s->sol, sc->derived.eta_out, sc->density, part);
+    stress_strip_particles(&s->strip, &s->sol, sc->derived.eta_out, sc->bulk_slope, sc->density, part);
     if (p) { /* the owner: the membrane, and the walls' part of the velocity term */
         part[STRIP_MEMBRANE] += p->virial + p->kinetic;
         part[STRIP_VISCOUS] -= sc->derived.eta_out * 2 * sc->derived.wall_velocity * stress_strip_width(&s->strip);

@@ -184,10 +184,15 @@ static const key_spec KEYS[] = {
      OFF(strip_ramp)},
     {"vesicle", "strip_box", K_BOOL, "false", 0, 0, 0, 0, NULL, "-",
      "strip estimator of eta_I: bound its region in y as in x, plus a band along each wall, where "
-     "the box's ramps do not meet the bands' (less area, less noise, but biased by the walls' slip: "
-     "on the rigid ring 0.023 +- 0.013 (1.7 %) below the strip, docs/stresslet.md); false: wall "
-     "to wall",
+     "the box's ramps do not meet the bands' (less area, less noise; exact with the walls' slip in "
+     "vesicle.bulk_slope, which a reference file gives, 1.7 % low on the rigid ring without it: "
+     "docs/stresslet.md); false: wall to wall",
      OFF(strip_box)},
+    {"vesicle", "bulk_slope", K_REAL, "1", 0.5, 1.5, 0, 0, NULL, "-",
+     "the pure channel's bulk shear rate over the nominal one (`mpcves reference` measures it, and a "
+     "vesicle.eta_out file gives it unless this key is set): the box's y-ramps (vesicle.strip_box) "
+     "take the bulk fluid's viscosity eta_out / bulk_slope, which removes the walls' slip from the "
+     "box (docs/stresslet.md); 1: eta_out", OFF(bulk_slope)},
     {"vesicle", "skip_collision", K_BOOL, "false", 0, 0, 0, 0, NULL, "-",
      "solvent particles that scattered off the membrane skip that step's collision (the paper's "
      "rule: left unset, coupling = paper sets it; with the normal coupling it heats the beads)",
@@ -716,6 +721,8 @@ static void vesicle_shear(parse_state *ps, mpc_scene *sc)
                         "[vesicle] eta_out_error", p, sc->eta_out_file);
     if (sc->eta_out_file[0] && ps->ref)
         sc->eta_out_error = ps->ref->err;
+    if (sc->eta_out_file[0] && ps->ref && isfinite(ps->ref->bulk_slope) && !given(ps, "vesicle", "bulk_slope"))
+        sc->bulk_slope = ps->ref->bulk_slope;
     /* a reference file was measured at the dt the formula gives here, so mach may derive it */
     if (!isnan(sc->mach_target)) {
         if (!isnan(sc->eta_out_given) && !sc->eta_out_file[0])

@@ -79,6 +79,7 @@ typedef struct {
     double disk_radius; /* r_v / r0 */
     double strip_margin, strip_ramp; /* the stress strip's (stressstrip.h), cells */
     int strip_box;                  /* bound it in y too (stressstrip.h) */
+    double bulk_slope; /* the pure channel's bulk shear rate over the nominal one: the box's ramps */
     double eta_out_error; /* error bar of a scene-given eta_out (or of the reference file's) */
     char eta_out_file[512]; /* the reference file vesicle.eta_out names, "" for auto or a number */
     int beads, substeps, modes, accept_limits, skip_collision;
@@ -101,9 +102,10 @@ int scene_parse(const char *path, const char *text, int noverrides, char *const 
 int scene_parse_text(const char *path, const char *text, size_t len, int noverrides,
                      char *const *overrides, mpc_scene *scene, char *err, size_t errlen);
 
-/* A measured outer viscosity and its error bar, as read from a reference file. */
+/* A measured outer viscosity and its error bar, as read from a reference file, and its bulk slope
+ * (the bulk shear rate over the nominal one; NaN where an older file does not hold it). */
 typedef struct {
-    double eta, err;
+    double eta, err, bulk_slope;
 } mpc_eta_reference;
 /* When vesicle.eta_out names a file (scene->eta_out_file), scene_parse cannot read it (no I/O
  * here): eta_out and what follows from it (gamma_dot, v_wall, tau_c, Re, Ma) are then the

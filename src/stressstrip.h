@@ -173,9 +173,11 @@ static inline double stress_strip_height(const mpc_stress_strip *b, double ly)
  * part[STRIP_VISCOUS] (its particle sum; the wall term, w_y = 1 at both walls, is added once per
  * step by the caller),
  * the weight taken at the middle of each particle's next flight of dt; eta_out and the number
- * density n scale the velocity term. */
+ * density n scale the velocity term, and its part across y-ramps (a box's) is divided by
+ * bulk_slope: the outer fluid's stress over its strain is eta_out / bulk_slope where the walls
+ * slip (vesicle.bulk_slope; 1 leaves it eta_out, bitwise). */
 void stress_strip_particles(const mpc_stress_strip *b, const mpc_solvent *s, double eta_out,
-                            double n, double *part);
+                            double bulk_slope, double n, double *part);
 
 /* The collision virial of one cell: -sum m_i (ry_i - y0) (vx_i - vx0_i) over its n particles,
  * offsets ry inside the cell, velocities before (vx0) and after (vx). */

@@ -462,7 +462,7 @@ START_TEST(strip_is_the_momentum_balance)
         double g0 = 0, g1 = 0, part[STRIP_PARTS] = {0};
         for (size_t i = 0; i < s.n; i++)
             g0 += s.mass[s.species[i]] * s.vx[i] * s.y[i];
-        stress_strip_particles(&strip, &s, 0, 10, part);
+        stress_strip_particles(&strip, &s, 0, 1, 10, part);
         mpc_wall_momentum dp = {{0, 0}, {0, 0}};
         ck_assert_int_eq(stream_solvent_checked(&s, &geo, dt, &dp, NULL, &strip,
                                                 &part[STRIP_CORRECTIONS]), 0);
@@ -518,12 +518,19 @@ START_TEST(strip_box_takes_the_strain_from_its_ramps)
         }
     double kin_want = -s.mass[0] * g * h * (3 * stress_strip_width(&b)) * (2 * stress_strip_height(&b, 24)) / (a * a);
     double part[STRIP_PARTS] = {0};
-    stress_strip_particles(&b, &s, eta, 1 / (a * a), part);
+    stress_strip_particles(&b, &s, eta, 1, 1 / (a * a), part);
     double want = eta * (g * stress_strip_width(&b) * 24 - (g + h) * area);
     printf("strip box: strain part %.12f, want %.12f; kinetic %.12f, want %.12f\n", part[STRIP_VISCOUS],
            want, part[STRIP_KINETIC], kin_want);
     ck_assert_double_eq_tol(part[STRIP_VISCOUS], want, 1e-9);
     ck_assert_double_eq_tol(part[STRIP_KINETIC], kin_want, 1e-9);
+    /* the bulk slope (vesicle.bulk_slope) divides the u_x dw/dy part alone, eta (g W L_y - g A) /
+     * slope, and leaves the x-ramps' u_y dw/dx part, -eta h A */
+    double part2[STRIP_PARTS] = {0}, slope = 0.5;
+    stress_strip_particles(&b, &s, eta, slope, 1 / (a * a), part2);
+    double want2 = eta / slope * g * (stress_strip_width(&b) * 24 - area) - eta * h * area;
+    printf("strip box: with a bulk slope of 0.5 the strain part %.12f, want %.12f\n", part2[STRIP_VISCOUS], want2);
+    ck_assert_double_eq_tol(part2[STRIP_VISCOUS], want2, 1e-9);
     stress_strip_around(&b, 2, bx, by, 1.5, 2, 40, 18, 1, 0); /* 6.5 ... 17.5 meets the top band */
     ck_assert(b.full_y);
     ck_assert_double_eq(stress_strip_height(&b, 18), 18);

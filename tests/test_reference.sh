@@ -8,6 +8,8 @@
 #    feeds the demo: the banner shows the file's eta_out; a reference whose dt or channel differs,
 #    a file that is no reference and an eta_out_error beside a file are refused with one line that
 #    names the key; with solvent.mach the effective dt is compared.
+# 3. The reference's bulk slope (the walls' slip) is printed and kept in the file, and the demo
+#    reading the file takes it as vesicle.bulk_slope unless the key is given.
 # Usage: test_reference.sh MPCVES MPIEXEC SOURCE_DIR
 set -u
 mpcves=$1 mpiexec=$2 src=$3
@@ -79,6 +81,22 @@ if [ $rc -eq 0 ] && [ -n "$eta_run" ] &&
     pass
 else
     fail "demo with eta_out = demo.h5: rc $rc, eta_out $eta_run in the banner, reference $eta_ref:"; cat v.txt
+fi
+
+# the walls' slip: the reference measures the bulk slope (printed, and an attribute of the file),
+# and a run that reads the file takes it as vesicle.bulk_slope unless the key is given
+attr() { h5dump -a "$2" "$1" 2>/dev/null | sed -n 's/^ *(0): \(.*\)$/\1/p'; }
+slope_file=$(attr demo.h5 /bulk_slope) slope_run=$(attr v.h5 /parameters/vesicle/bulk_slope)
+if grep -q "^reference: bulk slope / nominal shear rate = " demo.txt && [ -n "$slope_file" ] &&
+   [ "$slope_file" = "$slope_run" ] && awk -v s="$slope_file" 'BEGIN { exit s > 0.9 && s < 1.1 ? 0 : 1 }'; then
+    pass
+else
+    fail "bulk slope: file $slope_file, the run's vesicle.bulk_slope $slope_run (want the same, in 0.9-1.1)"
+fi
+run run "$demo" --set vesicle.eta_out=demo.h5 --set vesicle.accept_limits=true --set run.steps=200 \
+    --set vesicle.bulk_slope=0.99 -o v2.h5 > v2.txt 2>&1
+if [ "$(attr v2.h5 /parameters/vesicle/bulk_slope)" = 0.99 ]; then pass; else
+    fail "vesicle.bulk_slope = 0.99 beside a reference file: the run has $(attr v2.h5 /parameters/vesicle/bulk_slope)"; cat v2.txt
 fi
 
 # expect_fail NAME 'PATTERN' ARGS...: non-zero exit, PATTERN in the output exactly once

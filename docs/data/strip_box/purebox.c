@@ -48,7 +48,7 @@ int main(int argc, char **argv)
     double acc[STRIP_PARTS] = {0}, top = 0, wacc = 0;
     for (long step = 0; step < steps; step++) {
         double part[STRIP_PARTS] = {0};
-        stress_strip_particles(&b, &s, 1.0, n, part); /* viscous with eta = 1 */
+        stress_strip_particles(&b, &s, 1.0, 1.0, n, part); /* viscous with eta = 1, slope 1 */
         mpc_wall_momentum dp = {{0, 0}, {0, 0}};
         stream_solvent_checked(&s, &geo, dt, &dp, NULL, &b, &part[STRIP_CORRECTIONS]);
         cells_bin(&c, &s, &geo, gsl_rng_uniform(r) - 0.5, gsl_rng_uniform(r) - 0.5, NULL);
