@@ -48,7 +48,7 @@ static const char USAGE[] =
 /* What a reference file holds, as rank 0 read it (broadcast as bytes). */
 typedef struct {
     double eta, err, density, kT, dt, srd_angle, wall_velocity;
-    double bulk_slope; /* NaN in a file written before it was measured */
+    double bulk_slope; /* NaN where the file does not hold it (written before it was measured) */
     long long steps, cells_x, cells_y, srd_thermostat, grid_shift;
     char collision[16];
     char why[600]; /* "" when read */
@@ -212,7 +212,7 @@ static void leg_scene(const mpc_comm *comm, const char *text, long total, char *
 }
 
 /* Collective: one leg, from the checkpoint if resume, to total steps; its record and the
- * statistics of its viscosity. */
+ * statistics of its viscosity (*eta) and of its bulk slope over the nominal shear rate (*slope). */
 static void run_leg(const mpc_comm *comm, const char *text, long total, int resume,
                     const char *ckpt, mpc_run_record *res, mpc_obs_stat *eta, mpc_obs_stat *slope)
 {
@@ -517,15 +517,22 @@ static void read_reference(const char *file, ref_values *rv)
             missing = ints[k].name;
     if (!missing && h5io_read_attr_string(f, "collision", &coll))
         missing = "collision";
-    double slope;
-    rv->bulk_slope = !missing && !h5io_read_attr_double(f, "bulk_slope", &slope) && slope > 0.5 &&
-                             slope < 1.5 ? slope : NAN;
+    /* the bulk slope is optional (a file written before it was measured); one that is there must
+     * be a slope, the key's range */
+    double slope = NAN;
+    int slope_rc = missing ? H5IO_MISSING : h5io_read_attr_double(f, "bulk_slope", &slope);
+    rv->bulk_slope = slope_rc == 0 ? slope : NAN;
+    int bad_slope = slope_rc == H5IO_READ || (slope_rc == 0 && !(slope >= 0.5 && slope <= 1.5));
     if (missing)
         snprintf(rv->why, sizeof rv->why, "it is not a reference file of `mpcves reference` (no "
                                           "attribute '%s' = ...)", missing);
     else
         snprintf(rv->collision, sizeof rv->collision, "%s", coll);
-    if (!missing && !(isfinite(rv->eta) && rv->eta > 0 && isfinite(rv->err) && rv->err >= 0 &&
+    if (!missing && bad_slope)
+        snprintf(rv->why, sizeof rv->why, "its bulk_slope = %g is not a bulk slope (a number in "
+                                          "[0.5, 1.5]); measure it again with `mpcves reference`",
+                 slope);
+    else if (!missing && !(isfinite(rv->eta) && rv->eta > 0 && isfinite(rv->err) && rv->err >= 0 &&
                       rv->err < rv->eta))
         snprintf(rv->why, sizeof rv->why, "its eta_out = %g +- %g is not a measured viscosity (a "
                                           "finite value above 0, its error finite and smaller)",

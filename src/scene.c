@@ -721,7 +721,8 @@ static void vesicle_shear(parse_state *ps, mpc_scene *sc)
                         "[vesicle] eta_out_error", p, sc->eta_out_file);
     if (sc->eta_out_file[0] && ps->ref)
         sc->eta_out_error = ps->ref->err;
-    if (sc->eta_out_file[0] && ps->ref && isfinite(ps->ref->bulk_slope) && !given(ps, "vesicle", "bulk_slope"))
+    if (sc->eta_out_file[0] && ps->ref && ps->ref->bulk_slope >= 0.5 && ps->ref->bulk_slope <= 1.5 &&
+        !given(ps, "vesicle", "bulk_slope"))
         sc->bulk_slope = ps->ref->bulk_slope;
     /* a reference file was measured at the dt the formula gives here, so mach may derive it */
     if (!isnan(sc->mach_target)) {

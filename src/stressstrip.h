@@ -10,20 +10,22 @@
  * does not carry), or 1 from wall to wall (a strip) where the box's ramps would meet the bands'.
  * w_y = 1 at the walls either way, so integrating the strain by parts (u_x = +-v_wall at the walls,
  * as the wall stress's nominal shear rate assumes) gives
- *     Delta S_xy = int w sigma_xy dA - eta_out (2 v_wall int w_x dx - int (u_x dw/dy + u_y dw/dx) dA),
+ *     Delta S_xy = int w sigma_xy dA - eta_out (2 v_wall int w_x dx - int (u_x dw/dy / s + u_y dw/dx) dA),
+ * s the bulk slope over the nominal shear rate (vesicle.bulk_slope): across a box's y-ramps the
+ * outer fluid's stress over its strain is eta_out / s where the walls slip,
  * with sigma_xy (sign: the wall's shear stress; impulses per step divided by dt) made of
  *     kinetic    -sum_i w m_i v_x v_y over each flight (the velocities after each collision, then
  *                 the corrections for the flights that a wall or the membrane broke)
  *     collision  -sum_cells w(cell) sum_i (y_i - Y) dp_x,i, Y any point of the cell (the impulses
  *                 sum to zero), in a box -sum_cells w_x(cell) sum_i W_y(y_i) dp_x,i, W_y the integral
- *                 of w_y (exact where w_y bends inside a cell): the mean over the rule's draws given
+ *                 of w_y (exact in y where w_y bends inside a cell): the mean over the rule's draws given
  *                 the particles before the collision (collide_mean_virial: the same mean, less
  *                 noise); in a cell cut by a wall
  *                 the drawn impulses, Y on the wall (the virtual particles are the wall: their
  *                 impulse acts there)
  *     events     -sum y dp_x over the three bodies of each scattering event, and the hops
  *     membrane   -sum_k [(x F_y + y F_x) / 2 + m_p v_x v_y] over the beads (w = 1 there)
- * and the velocity term from the particles in the ramps, sum_i (v_x dw/dy + v_y dw/dx) / n. Over the
+ * and the velocity term from the particles in the ramps, sum_i (v_x dw/dy / s + v_y dw/dx) / n. Over the
  * whole period (a strip with w = 1) this is the momentum balance of the channel: its mean is the wall
  * stress's exactly, for any bead layer. Every rule conserves angular momentum, so each part equals
  * its symmetric form. The noise is that of the region's area, not the channel's, and eta_out enters

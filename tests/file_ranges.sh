@@ -40,6 +40,12 @@ for c in "eta_out inf not" "eta_out nan not" "eta_out -1 not" "eta_out_error inf
     refused "reference with $1 = $2" "[vesicle] eta_out = bad.h5" run --set vesicle.eta_out=bad.h5 -o x.h5
     grep -qF "$want" out.txt || bad "reference with $1 = $2: the line lacks '$want'"
 done
+# its bulk slope (the walls' slip), when the file holds one, must be a slope
+for v in nan inf 0.2 1.6; do
+    cp ref.h5 bad.h5
+    "$h5attr" bad.h5 bulk_slope double "$v"
+    refused "reference with bulk_slope = $v" "is not a bulk slope (a number in [0.5, 1.5])" run --set vesicle.eta_out=bad.h5 -o x.h5
+done
 
 # --- calibration files ---
 cal() { # cal SOLVENT BEAD: a calibration with these two costs
