@@ -522,7 +522,8 @@ static void read_reference(const char *file, ref_values *rv)
     double slope = NAN;
     int slope_rc = missing ? H5IO_MISSING : h5io_read_attr_double(f, "bulk_slope", &slope);
     rv->bulk_slope = slope_rc == 0 ? slope : NAN;
-    int bad_slope = slope_rc == H5IO_READ || (slope_rc == 0 && !(slope >= 0.5 && slope <= 1.5));
+    int bad_slope = slope_rc == H5IO_READ ||
+                    (slope_rc == 0 && !(slope >= MPC_BULK_SLOPE_MIN && slope <= MPC_BULK_SLOPE_MAX));
     if (missing)
         snprintf(rv->why, sizeof rv->why, "it is not a reference file of `mpcves reference` (no "
                                           "attribute '%s' = ...)", missing);
@@ -530,8 +531,8 @@ static void read_reference(const char *file, ref_values *rv)
         snprintf(rv->collision, sizeof rv->collision, "%s", coll);
     if (!missing && bad_slope)
         snprintf(rv->why, sizeof rv->why, "its bulk_slope = %g is not a bulk slope (a number in "
-                                          "[0.5, 1.5]); measure it again with `mpcves reference`",
-                 slope);
+                                          "[%g, %g]); measure it again with `mpcves reference`",
+                 slope, MPC_BULK_SLOPE_MIN, MPC_BULK_SLOPE_MAX);
     else if (!missing && !(isfinite(rv->eta) && rv->eta > 0 && isfinite(rv->err) && rv->err >= 0 &&
                       rv->err < rv->eta))
         snprintf(rv->why, sizeof rv->why, "its eta_out = %g +- %g is not a measured viscosity (a "

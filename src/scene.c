@@ -188,7 +188,7 @@ static const key_spec KEYS[] = {
      "vesicle.bulk_slope, which a reference file gives, 1.7 % low on the rigid ring without it: "
      "docs/stresslet.md); false: wall to wall",
      OFF(strip_box)},
-    {"vesicle", "bulk_slope", K_REAL, "1", 0.5, 1.5, 0, 0, NULL, "-",
+    {"vesicle", "bulk_slope", K_REAL, "1", MPC_BULK_SLOPE_MIN, MPC_BULK_SLOPE_MAX, 0, 0, NULL, "-",
      "the pure channel's bulk shear rate over the nominal one (`mpcves reference` measures it, and a "
      "vesicle.eta_out file gives it unless this key is set): the box's y-ramps (vesicle.strip_box) "
      "take the bulk fluid's viscosity eta_out / bulk_slope, which removes the walls' slip from the "
@@ -721,8 +721,7 @@ static void vesicle_shear(parse_state *ps, mpc_scene *sc)
                         "[vesicle] eta_out_error", p, sc->eta_out_file);
     if (sc->eta_out_file[0] && ps->ref)
         sc->eta_out_error = ps->ref->err;
-    if (sc->eta_out_file[0] && ps->ref && ps->ref->bulk_slope >= 0.5 && ps->ref->bulk_slope <= 1.5 &&
-        !given(ps, "vesicle", "bulk_slope"))
+    if (sc->eta_out_file[0] && ps->ref && !isnan(ps->ref->bulk_slope) && !given(ps, "vesicle", "bulk_slope"))
         sc->bulk_slope = ps->ref->bulk_slope;
     /* a reference file was measured at the dt the formula gives here, so mach may derive it */
     if (!isnan(sc->mach_target)) {

@@ -102,8 +102,12 @@ int scene_parse(const char *path, const char *text, int noverrides, char *const 
 int scene_parse_text(const char *path, const char *text, size_t len, int noverrides,
                      char *const *overrides, mpc_scene *scene, char *err, size_t errlen);
 
+/* The range of vesicle.bulk_slope, and of a reference file's bulk_slope. */
+#define MPC_BULK_SLOPE_MIN 0.5
+#define MPC_BULK_SLOPE_MAX 1.5
+
 /* A measured outer viscosity and its error bar, as read from a reference file, and its bulk slope
- * (the bulk shear rate over the nominal one; NaN where an older file does not hold it). */
+ * (the bulk shear rate over the nominal one, in the range above; NaN where the file lacks it). */
 typedef struct {
     double eta, err, bulk_slope;
 } mpc_eta_reference;

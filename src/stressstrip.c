@@ -28,7 +28,7 @@ void stress_strip_around(mpc_stress_strip *b, int n, const double *x, const doub
 void stress_strip_particles(const mpc_stress_strip *b, const mpc_solvent *s, double eta_out,
                             double bulk_slope, double n, double *part)
 {
-    const double h = 0.5 * b->dt, c = eta_out / n;
+    const double h = 0.5 * b->dt, c = eta_out / n, per_slope = 1 / bulk_slope;
     /* beyond the x-ramps w and its gradient are 0: those particles (most of them) add exactly
      * nothing, so they are passed over before the weight and the mass are looked at */
     const double lo = b->x0 - b->r, hi = b->x1 + b->r;
@@ -43,7 +43,7 @@ void stress_strip_particles(const mpc_stress_strip *b, const mpc_solvent *s, dou
         double vy = s->vy[i];
         double w = stress_strip_weight(b, mx, s->y[i] + h * vy, &dwdx, &dwdy);
         kin -= w * s->mass[s->species[i]] * vx * vy;
-        visc += c * (vy * dwdx + vx * dwdy / bulk_slope);
+        visc += c * (vy * dwdx + vx * dwdy * per_slope);
     }
     part[STRIP_KINETIC] += kin;
     part[STRIP_VISCOUS] += visc;
