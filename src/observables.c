@@ -433,6 +433,11 @@ void obs_cost_text(const mpc_obs_cost *c, double err, double factor, char *buf, 
 void obs_error_text(const mpc_obs_stat *st, const mpc_obs_cost *cost, double factor, char *buf,
                     size_t len)
 {
+    if (st->too_short && isnan(st->tau)) { /* too few samples to estimate tau_int at all */
+        snprintf(buf, len, "after %.4g %s; too short for an error bar: fewer than %.0f independent "
+                 "samples; run longer", cost->time, cost->unit, STATS_MIN_INDEPENDENT);
+        return;
+    }
     if (st->too_short) {
         snprintf(buf, len, "after %.4g %s; too short for an error bar: tau_int >= %.3g samples, "
                  "fewer than %.0f independent ones; run longer", cost->time, cost->unit, st->tau,

@@ -55,6 +55,15 @@ void report_banner(const mpc_sim *s)
         else
             printf("  coupling: normal (nearest bond, %d checks per step)", sc->derived.coupling_checks);
         printf(", scattered particles %s the collision\n", sc->derived.skip_collision ? "skip" : "join");
+        if (sc->strip_box && sc->derived.bulk_slope_source)
+            printf("  eta_I (strip): a box around the beads where it fits, bulk slope %.5g from the %s\n", sc->bulk_slope,
+                   sc->derived.bulk_slope_source);
+        else if (sc->strip_box)
+            printf("  eta_I (strip): a box around the beads where it fits, bulk slope 1: no reference file gives it, so the "
+                   "box reads about 1 %% low where the walls slip (docs/stresslet.md; vesicle.eta_out = REF.h5 "
+                   "from mpcves reference)\n");
+        else
+            printf("  eta_I (strip): wall to wall (vesicle.strip_box = false)\n");
         printf("  run: %.4g tau_c\n", sc->steps * sc->derived.dt / sc->derived.tau_c);
     }
     printf("  stages:");

@@ -182,11 +182,12 @@ static const key_spec KEYS[] = {
     {"vesicle", "strip_ramp", K_REAL, "2", 0.5, 1e4, 0, 0, NULL, "cells",
      "strip estimator of eta_I: the width over which its weight falls from 1 to 0 on each side",
      OFF(strip_ramp)},
-    {"vesicle", "strip_box", K_BOOL, "false", 0, 0, 0, 0, NULL, "-",
-     "strip estimator of eta_I: bound its region in y as in x, plus a band along each wall, where "
-     "the box's ramps do not meet the bands' (less area, less noise; exact with the walls' slip in "
+    {"vesicle", "strip_box", K_BOOL, "true", 0, 0, 0, 0, NULL, "-",
+     "strip estimator of eta_I: bound its region in y as in x, plus a band along each wall, on the "
+     "steps where the box's ramps do not meet the bands' (less area, less noise: 2.9 times below the "
+     "wall stress's error on the paper case, against 2.7 wall to wall; right with the walls' slip in "
      "vesicle.bulk_slope, which a reference file gives, 1.7 % low on the rigid ring without it: "
-     "docs/stresslet.md); false: wall to wall",
+     "docs/stresslet.md); false: wall to wall on every step",
      OFF(strip_box)},
     {"vesicle", "bulk_slope", K_REAL, "1", MPC_BULK_SLOPE_MIN, MPC_BULK_SLOPE_MAX, 0, 0, NULL, "-",
      "the pure channel's bulk shear rate over the nominal one (`mpcves reference` measures it, and a "
@@ -721,8 +722,12 @@ static void vesicle_shear(parse_state *ps, mpc_scene *sc)
                         "[vesicle] eta_out_error", p, sc->eta_out_file);
     if (sc->eta_out_file[0] && ps->ref)
         sc->eta_out_error = ps->ref->err;
-    if (sc->eta_out_file[0] && ps->ref && !isnan(ps->ref->bulk_slope) && !given(ps, "vesicle", "bulk_slope"))
+    if (given(ps, "vesicle", "bulk_slope"))
+        sc->derived.bulk_slope_source = "key";
+    else if (sc->eta_out_file[0] && ps->ref && !isnan(ps->ref->bulk_slope)) {
         sc->bulk_slope = ps->ref->bulk_slope;
+        sc->derived.bulk_slope_source = "reference";
+    }
     /* a reference file was measured at the dt the formula gives here, so mach may derive it */
     if (!isnan(sc->mach_target)) {
         if (!isnan(sc->eta_out_given) && !sc->eta_out_file[0])

@@ -34,6 +34,7 @@ typedef struct {
     double kappa;       /* bending rigidity, bending * kT * R0 */
     double eta_out;     /* outer viscosity used for gamma_dot and eta_I */
     int eta_out_from_formula;
+    const char *bulk_slope_source; /* "key", "reference" or NULL: vesicle.bulk_slope's default, 1 */
     double tau_c, reynolds, peclet, phi; /* tau_c = eta_out R0^3/kappa; phi = S0/(L_x L_y) */
     double r0, rv, s0, l0; /* bond length L0/N_p, disk radius r_v, area S0, contour L0 */
     double omega_max, omega_dtp; /* fastest membrane mode and omega * dt_p */
