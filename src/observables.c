@@ -118,8 +118,9 @@ static const obs_spec OBS[OBS_COUNT] = {
     [OBS_ETA_INTRINSIC_STRIP] = {"eta_intrinsic_strip", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_ETA_I,
                                  -1, "<eta_I> (strip)", "", "stream, couple, collide, observe",
                                  RED_DERIVED,
-                                 "Delta S_xy / (eta_out gamma_dot S0) from the strip's stress, window "
-                                 "mean: the eta_I to read", NULL, 0, 0,
+                                 "Delta S_xy / (eta_out gamma_dot S0) from the stress of the region "
+                                 "around the vesicle (its box, or the strip wall to wall where the "
+                                 "box does not fit), window mean: the eta_I to read", NULL, 0, 0,
                                  "the Irving-Kirkwood stress of a strip around the vesicle: "
                                  "complete, read this one; docs/stresslet.md"},
     [OBS_INCLINATION] = {"inclination", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_MEAN_SD, -1,

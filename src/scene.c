@@ -184,8 +184,8 @@ static const key_spec KEYS[] = {
      OFF(strip_ramp)},
     {"vesicle", "strip_box", K_BOOL, "true", 0, 0, 0, 0, NULL, "-",
      "strip estimator of eta_I: bound its region in y as in x, plus a band along each wall, on the "
-     "steps where the box's ramps do not meet the bands' (less area, less noise: 2.9 times below the "
-     "wall stress's error on the paper case, against 2.7 wall to wall; right with the walls' slip in "
+     "steps where the box's ramps do not meet the bands' (less area, less noise: 2.7-3.0 times below "
+     "the wall stress's error on the paper case, 1.6 times below the strip's by the seeds; right with the walls' slip in "
      "vesicle.bulk_slope, which a reference file gives, 1.7 % low on the rigid ring without it: "
      "docs/stresslet.md); false: wall to wall on every step",
      OFF(strip_box)},
