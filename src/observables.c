@@ -118,9 +118,8 @@ static const obs_spec OBS[OBS_COUNT] = {
     [OBS_ETA_INTRINSIC_STRIP] = {"eta_intrinsic_strip", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_ETA_I,
                                  -1, "<eta_I> (strip)", "", "stream, couple, collide, observe",
                                  RED_DERIVED,
-                                 "Delta S_xy / (eta_out gamma_dot S0) from the stress of the region "
-                                 "around the vesicle (its box, or the strip wall to wall where the "
-                                 "box does not fit), window mean: the eta_I to read", NULL, 0, 0,
+                                 "Delta S_xy / (eta_out gamma_dot S0) from the strip's stress (or its "
+                                 "box's: vesicle.strip_box), window mean: the eta_I to read", NULL, 0, 0,
                                  "the Irving-Kirkwood stress of a strip around the vesicle: "
                                  "complete, read this one; docs/stresslet.md"},
     [OBS_INCLINATION] = {"inclination", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_MEAN_SD, -1,
@@ -434,9 +433,10 @@ void obs_cost_text(const mpc_obs_cost *c, double err, double factor, char *buf, 
 void obs_error_text(const mpc_obs_stat *st, const mpc_obs_cost *cost, double factor, char *buf,
                     size_t len)
 {
-    if (st->too_short && isnan(st->tau)) { /* too few samples to estimate tau_int at all */
-        snprintf(buf, len, "after %.4g %s; too short for an error bar: fewer than %.0f independent "
-                 "samples; run longer", cost->time, cost->unit, STATS_MIN_INDEPENDENT);
+    if (st->too_short && isnan(st->tau)) { /* no tau_int: under 2 samples, or NaN ones (stats.c) */
+        snprintf(buf, len, "after %.4g %s; no error bar: too few samples to estimate tau_int (or "
+                 "NaN samples, from a series newer than the checkpoint); run longer", cost->time,
+                 cost->unit);
         return;
     }
     if (st->too_short) {

@@ -35,7 +35,7 @@ check() {
     fi
     sed -n '/^summary over/,/^self-check/p' "$out" | sed '1d;$d' | sed 's/^ *//' > lines.txt
     while IFS= read -r line; do
-        case $line in "("*|"vesicle:"*) continue ;; esac
+        case $line in "("*|"vesicle:"*|"strip box:"*) continue ;; esac
         from_registry "$line" && continue
         echo "  not from the registry: $line"; stray=$((stray + 1))
     done < lines.txt
