@@ -1,0 +1,32 @@
+#!/usr/bin/python3
+"""Strip, box and wall stress over seeds, each run's kept mean, and the differences of the two
+regional estimators from the wall stress (which leaves nothing out) on the same trajectory.
+usage: wall_decides.py STRIP_DIR BOX_DIR LY  (sN.h5 and cN.h5 of seed N, differing only in
+vesicle.strip_box, with their stdout in sN.txt and cN.txt: only finished pairs count)"""
+import os, sys, numpy as np
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "../../../tools"))
+import mpcves_h5 as m
+sdir, bdir, ly = sys.argv[1], sys.argv[2], float(sys.argv[3])
+def finished(d, name):  # the run's stdout (NAME.txt beside NAME.h5) ends in its self-check
+    t = os.path.join(d, name + ".txt")
+    return os.path.exists(t) and any(l.startswith("self-check") for l in open(t))
+seeds = [s for s in range(1, 100) if finished(sdir, "s%d" % s) and finished(bdir, "c%d" % s)]
+r = []
+for s in seeds:
+    a = m.Run(os.path.join(sdir, "s%d.h5" % s)); b = m.Run(os.path.join(bdir, "c%d.h5" % s))
+    st = a.series("eta_intrinsic_strip").kept_value().mean()
+    bx = b.series("eta_intrinsic_strip").kept_value().mean()
+    w = a.series("eta_intrinsic").kept_value().mean()
+    dy = np.abs(a.series("center_of_mass").kept_value()[:, 1] - 0.5 * ly).mean()
+    r.append((s, st, bx, w, dy))
+    print("seed %2d  strip %+.3f  box %+.3f  wall %+.3f  <|y_cm - L_y/2|> %.2f" % (s, st, bx, w, dy))
+r = np.array(r); n = len(r)
+sem = lambda x: x.std(ddof=1) / np.sqrt(len(x))
+print("%d seeds (errors: scatter / sqrt N)" % n)
+for k, name in ((1, "strip"), (2, "box"), (3, "wall stress")):
+    print("  %-12s %.3f +- %.3f" % (name, r[:, k].mean(), sem(r[:, k])))
+for k, name in ((1, "strip - wall"), (2, "box - wall")):
+    d = r[:, k] - r[:, 3]
+    print("  %-12s %+.3f +- %.3f" % (name, d.mean(), sem(d)))
+d = r[:, 2] - r[:, 1]
+print("  box - strip  %+.3f +- %.3f; mean distance from the centre line %.2f cells" % (d.mean(), sem(d), r[:, 4].mean()))
