@@ -185,8 +185,8 @@ static const key_spec KEYS[] = {
     {"vesicle", "strip_box", K_BOOL, "false", 0, 0, 0, 0, NULL, "-",
      "strip estimator of eta_I: bound its region in y as in x, plus a band along each wall, on the "
      "steps where the box's ramps do not meet the bands' (less area, less noise: 2.7-3.0 times below "
-     "the wall stress's error on the paper case; but it reads above the strip when the vesicle "
-     "is off the centre line, by 0.63 +- 0.15 in one paper-case seed, unexplained: docs/stresslet.md); "
+     "the wall stress's error on the paper case; but it reads 0.10 +- 0.05 above the strip over 18 "
+     "paper-case seeds, unexplained: docs/stresslet.md); "
      "false: the strip, wall to wall on every step",
      OFF(strip_box)},
     {"vesicle", "bulk_slope", K_REAL, "1", MPC_BULK_SLOPE_MIN, MPC_BULK_SLOPE_MAX, 0, 0, NULL, "-",
