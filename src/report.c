@@ -58,19 +58,21 @@ void report_banner(const mpc_sim *s)
         /* the slope matters only where the box fits; the strip is placed before the banner */
         if (!sc->strip_box)
             printf("  eta_I (strip): wall to wall (vesicle.strip_box = false)\n");
-        else if (s->strip.full_y)
-            printf("  eta_I (strip): a box around the beads where it fits; it does not at the start, "
-                   "where the strip runs wall to wall (the summary counts the steps)\n");
-        else if (sc->derived.bulk_slope_source)
-            printf("  eta_I (strip): a box around the beads where it fits, bulk slope %.5g from the %s\n",
-                   sc->bulk_slope, sc->derived.bulk_slope_source);
-        else
-            printf("  eta_I (strip): a box around the beads where it fits, bulk slope 1: %s, so the box "
-                   "reads 1-2 %% low where the walls slip (1.7 %% on the rigid ring; docs/stresslet.md)\n",
-                   sc->eta_out_file[0] ? "the reference file predates the slope (remeasure it with mpcves "
-                                         "reference)"
-                                       : "no reference file gives it (vesicle.eta_out = REF.h5 from mpcves "
-                                         "reference does)");
+        else {
+            printf("  eta_I (strip): a box around the beads where it fits");
+            if (s->strip.full_y)
+                printf("; it does not at the start, where the strip runs wall to wall (the summary "
+                       "counts the steps)\n");
+            else if (sc->derived.bulk_slope_source)
+                printf(", bulk slope %.5g from the %s\n", sc->bulk_slope, sc->derived.bulk_slope_source);
+            else
+                printf(", bulk slope 1: %s, so the box reads 1-2 %% low where the walls slip (1.7 %% on "
+                       "the rigid ring; docs/stresslet.md)\n",
+                       sc->eta_out_file[0] ? "the reference file predates the slope (remeasure it with "
+                                             "mpcves reference)"
+                                           : "no reference file gives it (vesicle.eta_out = REF.h5 from "
+                                             "mpcves reference does)");
+        }
         printf("  run: %.4g tau_c\n", sc->steps * sc->derived.dt / sc->derived.tau_c);
     }
     printf("  stages:");
