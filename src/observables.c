@@ -474,7 +474,7 @@ static void print_mean_line(const mpc_observables *o, int id, FILE *out, const m
         int k0 = s->component >= 0 ? s->component : 0;
         int one = s->component >= 0 || o->width[id] == 1;
         char c[400];
-        if (one)
+        if (one || o->stat[id][k0].too_short)
             obs_error_text(&o->stat[id][k0], cost, 4, c, sizeof c);
         else
             obs_cost_text(cost, NAN, 4, c, sizeof c);
@@ -490,7 +490,13 @@ static void print_formula_line(const mpc_observables *o, int id, FILE *out, cons
 {
     const mpc_obs_stat *st = &o->stat[id][0];
     double f = o->sc->derived.eta_formula;
-    char c[240];
+    char c[400];
+    if (st->too_short) {
+        obs_error_text(st, cost, 4, c, sizeof c);
+        fprintf(out, "  %s = %.5g (too short a run for an error bar) %s; formula %.5g, deviation %+.2f%%\n",
+                OBS[id].label, st->mean, c, f, 100 * (st->mean / f - 1));
+        return;
+    }
     obs_cost_text(cost, st->err, 4, c, sizeof c);
     fprintf(out, "  %s = %.5g +- %.2g %s; formula %.5g, deviation %+.2f%% (+- %.2f%%)\n",
             OBS[id].label, st->mean, st->err, c, f, 100 * (st->mean / f - 1), 100 * st->err / f);

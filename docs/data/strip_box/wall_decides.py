@@ -1,9 +1,12 @@
 #!/usr/bin/python3
 """Strip, box and wall stress over seeds, each run's kept mean, and the differences of the two
 regional estimators from the wall stress (which leaves nothing out) on the same trajectory.
-usage: wall_decides.py STRIP_DIR BOX_DIR LY  (sN.h5 and cN.h5 of seed N, differing only in
-vesicle.strip_box, with their stdout in sN.txt and cN.txt: only finished pairs count)"""
-import os, sys, numpy as np
+usage: wall_decides.py STRIP_DIR BOX_DIR LY [REF.h5]  (sN.h5 and cN.h5 of seed N, differing only
+in vesicle.strip_box, with their stdout in sN.txt and cN.txt: only finished pairs count)
+REF.h5, a better reference of the same channel, replaces the eta_out that the runs read: the wall's
+eta_I = (eta/eta_out - 1)/phi is recomputed from its window eta, and the regional estimators, which
+are stresses over eta_out, are rescaled by the ratio of the two eta_out."""
+import os, sys, h5py, numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "../../../tools"))
 import mpcves_h5 as m
 sdir, bdir, ly = sys.argv[1], sys.argv[2], float(sys.argv[3])
@@ -11,12 +14,22 @@ def finished(d, name):  # the run's stdout (NAME.txt beside NAME.h5) ends in its
     t = os.path.join(d, name + ".txt")
     return os.path.exists(t) and any(l.startswith("self-check") for l in open(t))
 seeds = [s for s in range(1, 100) if finished(sdir, "s%d" % s) and finished(bdir, "c%d" % s)]
+new_eta_out = None
+if len(sys.argv) > 4:
+    with h5py.File(sys.argv[4], "r") as f:
+        new_eta_out, err = float(f.attrs["eta_out"]), float(f.attrs["eta_out_error"])
+    print("eta_out from %s: %.5g +- %.2g (%.3f %%)" % (sys.argv[4], new_eta_out, err, 100 * err / new_eta_out))
 r = []
 for s in seeds:
     a = m.Run(os.path.join(sdir, "s%d.h5" % s)); b = m.Run(os.path.join(bdir, "c%d.h5" % s))
     st = a.series("eta_intrinsic_strip").kept_value().mean()
     bx = b.series("eta_intrinsic_strip").kept_value().mean()
     w = a.series("eta_intrinsic").kept_value().mean()
+    if new_eta_out is not None:
+        old, phi = a.pnum("derived", "eta_out"), a.pnum("derived", "phi")
+        assert abs(b.pnum("derived", "eta_out") - old) < 1e-9 * old, "the pair read different references"
+        w = ((1 + phi * w) * old / new_eta_out - 1) / phi
+        st, bx = st * old / new_eta_out, bx * old / new_eta_out
     dy = np.abs(a.series("center_of_mass").kept_value()[:, 1] - 0.5 * ly).mean()
     r.append((s, st, bx, w, dy))
     print("seed %2d  strip %+.3f  box %+.3f  wall %+.3f  <|y_cm - L_y/2|> %.2f" % (s, st, bx, w, dy))
