@@ -186,7 +186,8 @@ static const key_spec KEYS[] = {
      "strip estimator of eta_I: bound its region in y as in x, plus a band along each wall, on the "
      "steps where the box's ramps do not meet the bands' (less area, less noise: 2.7-3.0 times below "
      "the wall stress's error on the paper case; but it reads 0.10 +- 0.05 above the strip over 18 "
-     "paper-case seeds, unexplained: docs/stresslet.md); "
+     "paper-case seeds, and 0.15 +- 0.09 above the wall stress, where the strip agrees with it: "
+     "docs/stresslet.md); "
      "false: the strip, wall to wall on every step",
      OFF(strip_box)},
     {"vesicle", "bulk_slope", K_REAL, "1", MPC_BULK_SLOPE_MIN, MPC_BULK_SLOPE_MAX, 0, 0, NULL, "-",
