@@ -540,6 +540,10 @@ static void derived_stats(mpc_sim *s)
         st = OBS_STAT_NONE;
         st.mean = eta.mean / slope.mean;
         st.err = fabs(st.mean) * hypot(eta.err / eta.mean, slope.err / slope.mean);
+        /* as long-lived as the longer-correlated of the two, and too short where either is */
+        st.too_short = eta.too_short || slope.too_short;
+        st.tau = fmax(eta.tau, slope.tau);
+        st.independent = fmin(eta.independent, slope.independent);
         obs_set_stat(o, OBS_VISCOSITY_BULK, 0, st);
     }
     if (sc->body_force != 0) {
@@ -548,6 +552,9 @@ static void derived_stats(mpc_sim *s)
         st = OBS_STAT_NONE;
         st.mean = sc->density * sc->body_force / (2.0 * A.mean);
         st.err = fabs(st.mean) * A.err / fabs(A.mean);
+        st.too_short = A.too_short;
+        st.tau = A.tau;
+        st.independent = A.independent;
         obs_set_stat(o, OBS_POISEUILLE_VISCOSITY, 0, st);
     }
     if (!sc->has_vesicle)

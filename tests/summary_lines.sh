@@ -4,6 +4,7 @@
 # measures has its line. The registry is read from `mpcves observables` (its summary and "written
 # when" columns); a Couette, a Poiseuille and a vesicle scene are run on one rank. The notes under
 # a line start with "(", the vesicle's facts line with "vesicle:" (the coupling's counts, no mean).
+# A line derived from other means (the bulk-slope viscosity) has an error bar exactly when they do.
 # Usage: summary_lines.sh MPCVES MPIEXEC SOURCE_DIR
 set -u
 mpcves=$1 mpiexec=$2 src=$3
@@ -58,5 +59,28 @@ check couette always "walls in motion" walls -- "$src/input/demo.ini" --set run.
 check poiseuille always walls "body force" -- "$src/input/demo.ini" --set run.steps=2000 \
     --set walls.velocity=0 --set solvent.body_force=0.001 --set run.output=none
 check vesicle always "walls in motion" walls vesicle -- "$src/input/vesicle_demo.ini" \
+    --set run.steps=2000 --set run.output=none
+# derived NAME DERIVED INPUTS... -- RUN ARGS: a line derived from others' means (a ratio of means)
+# has an error bar exactly when every line it comes from has one
+derived() {
+    local name=$1 label=$2 inputs=() have=1 line
+    shift 2
+    while [ "$1" != "--" ]; do inputs+=("$1"); shift; done
+    shift
+    if ! timeout 300 "$mpiexec" -n 1 "$mpcves" run "$@" > "$name.txt" 2>&1; then
+        bad "$name: the run failed"; tail -5 "$name.txt"; return
+    fi
+    for l in "${inputs[@]}"; do grep -F -- "$l" "$name.txt" | grep -q -- " +- " || have=0; done
+    line=$(grep -F -- "$label" "$name.txt")
+    if [ -z "$line" ]; then bad "$name: no line for $label"
+    elif [ $have = 1 ] && [ "${line#*" +- "}" = "$line" ]; then bad "$name: its inputs have error bars, it has none: $line"
+    elif [ $have = 0 ] && [ "${line#*"too short"}" = "$line" ]; then bad "$name: an input has no error bar, it has one: $line"
+    else ok "$name: $label has an error bar exactly when its inputs do ($([ $have = 1 ] && echo with || echo without))"
+    fi
+}
+bulk="viscosity (wall stress / bulk slope) eta"
+derived bulk_long "$bulk" "viscosity (wall stress)  eta" "profile slope" -- "$src/input/demo.ini" \
+    --set run.steps=20000 --set run.output=none
+derived bulk_short "$bulk" "viscosity (wall stress)  eta" "profile slope" -- "$src/input/demo.ini" \
     --set run.steps=2000 --set run.output=none
 exit $((fails > 0))
