@@ -3,7 +3,8 @@
 (the channel's internal stress, the series whose error the summary quotes), pooled over runs of one
 scene: for a series without long-time correlations, b x Var(mean of b windows) stays at its b = 1
 value, and a fall at large b is noise that the error model does not see. Each run's kept windows are
-used, about the runs' common mean (the scene's; not each run's own, which would bias long blocks).
+used, about the runs' common mean (the scene's; not each run's own, which would bias long blocks;
+with one run, its own).
 usage: blocks.py RUN.h5 [RUN.h5 ...]"""
 import os, sys, numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "../../../tools"))
@@ -27,4 +28,5 @@ while b <= n:
     r = ((B - mu) ** 2).mean() * b / v1
     print("%4d  %6d  %10.3f     [%.2f, %.2f]" % (b, k, r, wh(-1.96, k), wh(1.96, k)))
     b *= 2
-print("sd of the runs' means %.4f; white noise from b = 1 would give %.4f" % (S.mean(axis=1).std(ddof=1), np.sqrt(v1 / n)))
+if len(S) > 1:
+    print("sd of the runs' means %.4f; white noise from b = 1 would give %.4f" % (S.mean(axis=1).std(ddof=1), np.sqrt(v1 / n)))
