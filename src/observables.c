@@ -471,11 +471,14 @@ static void print_mean_line(const mpc_observables *o, int id, FILE *out, const m
     }
     if (s->summary != SUM_MAX) {
         /* one mean: its own half error; several: "half the errors" */
-        int k0 = s->component >= 0 ? s->component : 0;
+        int k0 = s->component >= 0 ? s->component : 0, ke = k0;
         int one = s->component >= 0 || o->width[id] == 1;
+        for (int k = 0; !one && k < o->width[id]; k++)
+            if (o->stat[id][k].too_short) /* several: the first that has no error bar says why */
+                ke = k, one = 1;
         char c[400];
-        if (one || o->stat[id][k0].too_short)
-            obs_error_text(&o->stat[id][k0], cost, 4, c, sizeof c);
+        if (one)
+            obs_error_text(&o->stat[id][ke], cost, 4, c, sizeof c);
         else
             obs_cost_text(cost, NAN, 4, c, sizeof c);
         fprintf(out, " %s", c);

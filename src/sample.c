@@ -542,8 +542,8 @@ static void derived_stats(mpc_sim *s)
         st.err = fabs(st.mean) * hypot(eta.err / eta.mean, slope.err / slope.mean);
         /* as long-lived as the longer-correlated of the two, and too short where either is */
         st.too_short = eta.too_short || slope.too_short;
-        st.tau = fmax(eta.tau, slope.tau);
-        st.independent = fmin(eta.independent, slope.independent);
+        st.tau = isnan(eta.tau) || isnan(slope.tau) ? NAN : fmax(eta.tau, slope.tau);
+        st.independent = isnan(st.tau) ? NAN : fmin(eta.independent, slope.independent);
         obs_set_stat(o, OBS_VISCOSITY_BULK, 0, st);
     }
     if (sc->body_force != 0) {

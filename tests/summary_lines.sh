@@ -60,27 +60,34 @@ check poiseuille always walls "body force" -- "$src/input/demo.ini" --set run.st
     --set walls.velocity=0 --set solvent.body_force=0.001 --set run.output=none
 check vesicle always "walls in motion" walls vesicle -- "$src/input/vesicle_demo.ini" \
     --set run.steps=2000 --set run.output=none
-# derived NAME DERIVED INPUTS... -- RUN ARGS: a line derived from others' means (a ratio of means)
-# has an error bar exactly when every line it comes from has one
+# derived NAME with|without DERIVED INPUTS... -- RUN ARGS: a line derived from others' means (a
+# ratio of means) has an error bar exactly when every line it comes from has one; the run is long
+# enough for them (with) or too short (without), so that both cases are seen
 derived() {
-    local name=$1 label=$2 inputs=() have=1 line
-    shift 2
+    local name=$1 expect=$2 label=$3 inputs=() have=1 line
+    shift 3
     while [ "$1" != "--" ]; do inputs+=("$1"); shift; done
     shift
     if ! timeout 300 "$mpiexec" -n 1 "$mpcves" run "$@" > "$name.txt" 2>&1; then
         bad "$name: the run failed"; tail -5 "$name.txt"; return
     fi
-    for l in "${inputs[@]}"; do grep -F -- "$l" "$name.txt" | grep -q -- " +- " || have=0; done
-    line=$(grep -F -- "$label" "$name.txt")
-    if [ -z "$line" ]; then bad "$name: no line for $label"
+    sed -n '/^summary over/,/^self-check/p' "$name.txt" > "$name.summary"
+    for l in "${inputs[@]}"; do
+        grep -qF -- "$l" "$name.summary" || { bad "$name: no line for $l"; return; }
+        grep -F -- "$l" "$name.summary" | grep -q -- " +- " || have=0
+    done
+    line=$(grep -F -- "$label" "$name.summary")
+    if [ "$expect" = with ] && [ $have = 0 ]; then bad "$name: its inputs have no error bars; lengthen the run"
+    elif [ "$expect" = without ] && [ $have = 1 ]; then bad "$name: its inputs have error bars; shorten the run"
+    elif [ -z "$line" ]; then bad "$name: no line for $label"
     elif [ $have = 1 ] && [ "${line#*" +- "}" = "$line" ]; then bad "$name: its inputs have error bars, it has none: $line"
     elif [ $have = 0 ] && [ "${line#*"too short"}" = "$line" ]; then bad "$name: an input has no error bar, it has one: $line"
     else ok "$name: $label has an error bar exactly when its inputs do ($([ $have = 1 ] && echo with || echo without))"
     fi
 }
 bulk="viscosity (wall stress / bulk slope) eta"
-derived bulk_long "$bulk" "viscosity (wall stress)  eta" "profile slope" -- "$src/input/demo.ini" \
+derived bulk_long with "$bulk" "viscosity (wall stress)  eta" "profile slope" -- "$src/input/demo.ini" \
     --set run.steps=20000 --set run.output=none
-derived bulk_short "$bulk" "viscosity (wall stress)  eta" "profile slope" -- "$src/input/demo.ini" \
+derived bulk_short without "$bulk" "viscosity (wall stress)  eta" "profile slope" -- "$src/input/demo.ini" \
     --set run.steps=2000 --set run.output=none
 exit $((fails > 0))

@@ -4,8 +4,10 @@ regional estimators from the wall stress (which leaves nothing out) on the same 
 usage: wall_decides.py STRIP_DIR BOX_DIR LY [REF.h5]  (sN.h5 and cN.h5 of seed N, differing only
 in vesicle.strip_box, with their stdout in sN.txt and cN.txt: only finished pairs count)
 REF.h5, a better reference of the same channel, replaces the eta_out that the runs read: the wall's
-eta_I = (eta/eta_out - 1)/phi is recomputed from its window eta, and the regional estimators, which
-are stresses over eta_out, are rescaled by the ratio of the two eta_out."""
+eta_I = (eta/eta_out - 1)/phi is recomputed from its window eta; a regional estimator is
+(T + eta_out Q)/(eta_out gamma_dot S0), T its parts but the viscous one (observables/strip_stress),
+so only T/(eta_out gamma_dot S0) scales with the ratio of the two eta_out (the run's shear rate is
+its own). Its bulk slope is left as the runs read it."""
 import os, sys, h5py, numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "../../../tools"))
 import mpcves_h5 as m
@@ -19,6 +21,10 @@ if len(sys.argv) > 4:
     with h5py.File(sys.argv[4], "r") as f:
         new_eta_out, err = float(f.attrs["eta_out"]), float(f.attrs["eta_out_error"])
     print("eta_out from %s: %.5g +- %.2g (%.3f %%)" % (sys.argv[4], new_eta_out, err, 100 * err / new_eta_out))
+def not_viscous(run):  # the kept mean of T / (eta_out gamma_dot S0): all parts but the viscous one
+    parts = run.series("strip_stress").kept_value().mean(axis=0)
+    unit = run.pnum("derived", "eta_out") * run.pnum("derived", "gamma_dot") * run.pnum("derived", "s0")
+    return parts[:-1].sum() / unit
 r = []
 for s in seeds:
     a = m.Run(os.path.join(sdir, "s%d.h5" % s)); b = m.Run(os.path.join(bdir, "c%d.h5" % s))
@@ -29,7 +35,7 @@ for s in seeds:
         old, phi = a.pnum("derived", "eta_out"), a.pnum("derived", "phi")
         assert abs(b.pnum("derived", "eta_out") - old) < 1e-9 * old, "the pair read different references"
         w = ((1 + phi * w) * old / new_eta_out - 1) / phi
-        st, bx = st * old / new_eta_out, bx * old / new_eta_out
+        st, bx = [e + not_viscous(run) * (old / new_eta_out - 1) for e, run in ((st, a), (bx, b))]
     dy = np.abs(a.series("center_of_mass").kept_value()[:, 1] - 0.5 * ly).mean()
     r.append((s, st, bx, w, dy))
     print("seed %2d  strip %+.3f  box %+.3f  wall %+.3f  <|y_cm - L_y/2|> %.2f" % (s, st, bx, w, dy))
