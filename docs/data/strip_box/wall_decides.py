@@ -2,7 +2,8 @@
 """Strip, box and wall stress over seeds, each run's kept mean, and the differences of the two
 regional estimators from the wall stress (which leaves nothing out) on the same trajectory.
 usage: wall_decides.py STRIP_DIR BOX_DIR LY [REF.h5]  (sN.h5 and cN.h5 of seed N, differing only
-in vesicle.strip_box, with their stdout in sN.txt and cN.txt: only finished pairs count)
+in vesicle.strip_box, with their stdout in sN.txt and cN.txt: only finished pairs count; BOX_DIR
+"-": the strip alone)
 REF.h5, a better reference of the same channel, replaces the eta_out that the runs read: the wall's
 eta_I = (eta/eta_out - 1)/phi is recomputed from its window eta; a regional estimator is
 (T + eta_out Q)/(eta_out gamma_dot S0), T its parts but the viscous one (observables/strip_stress),
@@ -15,7 +16,8 @@ sdir, bdir, ly = sys.argv[1], sys.argv[2], float(sys.argv[3])
 def finished(d, name):  # the run's stdout (NAME.txt beside NAME.h5) ends in its self-check
     t = os.path.join(d, name + ".txt")
     return os.path.exists(t) and any(l.startswith("self-check") for l in open(t))
-seeds = [s for s in range(1, 100) if finished(sdir, "s%d" % s) and finished(bdir, "c%d" % s)]
+box = bdir != "-"
+seeds = [s for s in range(1, 100) if finished(sdir, "s%d" % s) and (not box or finished(bdir, "c%d" % s))]
 new_eta_out = None
 if len(sys.argv) > 4:
     with h5py.File(sys.argv[4], "r") as f:
@@ -27,9 +29,9 @@ def not_viscous(run):  # the kept mean of T / (eta_out gamma_dot S0): all parts 
     return parts[:-1].sum() / unit
 r = []
 for s in seeds:
-    a = m.Run(os.path.join(sdir, "s%d.h5" % s)); b = m.Run(os.path.join(bdir, "c%d.h5" % s))
+    a = m.Run(os.path.join(sdir, "s%d.h5" % s)); b = m.Run(os.path.join(bdir, "c%d.h5" % s)) if box else a
     st = a.series("eta_intrinsic_strip").kept_value().mean()
-    bx = b.series("eta_intrinsic_strip").kept_value().mean()
+    bx = b.series("eta_intrinsic_strip").kept_value().mean() if box else np.nan
     w = a.series("eta_intrinsic").kept_value().mean()
     if new_eta_out is not None:
         old, phi = a.pnum("derived", "eta_out"), a.pnum("derived", "phi")
@@ -38,14 +40,16 @@ for s in seeds:
         st, bx = [e + not_viscous(run) * (old / new_eta_out - 1) for e, run in ((st, a), (bx, b))]
     dy = np.abs(a.series("center_of_mass").kept_value()[:, 1] - 0.5 * ly).mean()
     r.append((s, st, bx, w, dy))
-    print("seed %2d  strip %+.3f  box %+.3f  wall %+.3f  <|y_cm - L_y/2|> %.2f" % (s, st, bx, w, dy))
+    print("seed %2d  strip %+.3f  %swall %+.3f  <|y_cm - L_y/2|> %.2f"
+          % (s, st, "box %+.3f  " % bx if box else "", w, dy))
 r = np.array(r); n = len(r)
 sem = lambda x: x.std(ddof=1) / np.sqrt(len(x))
 print("%d seeds (errors: scatter / sqrt N)" % n)
-for k, name in ((1, "strip"), (2, "box"), (3, "wall stress")):
+for k, name in ((1, "strip"), (2, "box"), (3, "wall stress"))[::2 if not box else 1]:
     print("  %-12s %.3f +- %.3f" % (name, r[:, k].mean(), sem(r[:, k])))
-for k, name in ((1, "strip - wall"), (2, "box - wall")):
+for k, name in ((1, "strip - wall"), (2, "box - wall"))[:2 if box else 1]:
     d = r[:, k] - r[:, 3]
     print("  %-12s %+.3f +- %.3f" % (name, d.mean(), sem(d)))
 d = r[:, 2] - r[:, 1]
-print("  box - strip  %+.3f +- %.3f; mean distance from the centre line %.2f cells" % (d.mean(), sem(d), r[:, 4].mean()))
+print("  %smean distance from the centre line %.2f cells"
+      % ("box - strip  %+.3f +- %.3f; " % (d.mean(), sem(d)) if box else "", r[:, 4].mean()))
