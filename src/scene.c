@@ -185,9 +185,8 @@ static const key_spec KEYS[] = {
     {"vesicle", "strip_box", K_BOOL, "false", 0, 0, 0, 0, NULL, "-",
      "strip estimator of eta_I: bound its region in y as in x, plus a band along each wall, on the "
      "steps where the box's ramps do not meet the bands' (less area, less noise: 2.7-3.0 times below "
-     "the wall stress's error on the paper case, the strip 2.5; over 18 paper-case seeds, with eta_out "
-     "to 0.1 %, it reads 0.17 +- 0.09 above the wall stress and 0.06 +- 0.05 above the strip: "
-     "docs/stresslet.md); "
+     "the wall stress's error on the paper case, the strip 2.5; over 18 paper-case seeds it reads "
+     "0.06 +- 0.05 above the strip: docs/stresslet.md); "
      "false: the strip, wall to wall on every step",
      OFF(strip_box)},
     {"vesicle", "bulk_slope", K_REAL, "1", MPC_BULK_SLOPE_MIN, MPC_BULK_SLOPE_MAX, 0, 0, NULL, "-",
