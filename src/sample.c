@@ -527,6 +527,17 @@ void sample_load(mpc_sim *s, mpc_ckpt *ck)
 
 /* ---- end of run ---- */
 
+/* A mean derived from others' means has no series of its own: it is as long-lived as the
+ * longer-correlated of them, and too short for an error bar where any is (b may be NULL). */
+static void inherit_error_model(mpc_obs_stat *st, const mpc_obs_stat *a, const mpc_obs_stat *b)
+{
+    if (!b)
+        b = a;
+    st->too_short = a->too_short || b->too_short;
+    st->tau = isnan(a->tau) || isnan(b->tau) ? NAN : fmax(a->tau, b->tau);
+    st->independent = isnan(st->tau) ? NAN : fmin(a->independent, b->independent);
+}
+
 /* Rank 0, after obs_summarize: the entries derived from other means, and the part of each eta_I's
  * error that the reference eta_out adds. */
 static void derived_stats(mpc_sim *s)
@@ -540,10 +551,7 @@ static void derived_stats(mpc_sim *s)
         st = OBS_STAT_NONE;
         st.mean = eta.mean / slope.mean;
         st.err = fabs(st.mean) * hypot(eta.err / eta.mean, slope.err / slope.mean);
-        /* as long-lived as the longer-correlated of the two, and too short where either is */
-        st.too_short = eta.too_short || slope.too_short;
-        st.tau = isnan(eta.tau) || isnan(slope.tau) ? NAN : fmax(eta.tau, slope.tau);
-        st.independent = isnan(st.tau) ? NAN : fmin(eta.independent, slope.independent);
+        inherit_error_model(&st, &eta, &slope);
         obs_set_stat(o, OBS_VISCOSITY_BULK, 0, st);
     }
     if (sc->body_force != 0) {
@@ -552,9 +560,7 @@ static void derived_stats(mpc_sim *s)
         st = OBS_STAT_NONE;
         st.mean = sc->density * sc->body_force / (2.0 * A.mean);
         st.err = fabs(st.mean) * A.err / fabs(A.mean);
-        st.too_short = A.too_short;
-        st.tau = A.tau;
-        st.independent = A.independent;
+        inherit_error_model(&st, &A, NULL);
         obs_set_stat(o, OBS_POISEUILLE_VISCOSITY, 0, st);
     }
     if (!sc->has_vesicle)

@@ -23,18 +23,25 @@ from_registry() {
     return 1
 }
 
+# summarize NAME RUN ARGS: runs the scene on one rank; NAME.summary gets its summary's lines
+summarize() {
+    local name=$1
+    shift
+    if ! timeout 300 "$mpiexec" -n 1 "$mpcves" run "$@" > "$name.txt" 2>&1; then
+        bad "$name: the run failed"; tail -5 "$name.txt"; return 1
+    fi
+    sed -n '/^summary over/,/^self-check/p' "$name.txt" | sed '1d;$d' | sed 's/^ *//' > "$name.summary"
+}
+
 # check NAME FEATURES... -- RUN ARGS: FEATURES are the "written when" values the scene has
 check() {
     local name=$1 line label when missing=0 stray=0
-    local out=$name.txt
     shift
     local features=()
     while [ "$1" != "--" ]; do features+=("$1"); shift; done
     shift
-    if ! timeout 300 "$mpiexec" -n 1 "$mpcves" run "$@" > "$out" 2>&1; then
-        bad "$name: the run failed"; tail -5 "$out"; return
-    fi
-    sed -n '/^summary over/,/^self-check/p' "$out" | sed '1d;$d' | sed 's/^ *//' > lines.txt
+    summarize "$name" "$@" || return
+    cp "$name.summary" lines.txt
     while IFS= read -r line; do
         case $line in "("*|"vesicle:"*|"strip box:"*) continue ;; esac
         from_registry "$line" && continue
@@ -68,10 +75,7 @@ derived() {
     shift 3
     while [ "$1" != "--" ]; do inputs+=("$1"); shift; done
     shift
-    if ! timeout 300 "$mpiexec" -n 1 "$mpcves" run "$@" > "$name.txt" 2>&1; then
-        bad "$name: the run failed"; tail -5 "$name.txt"; return
-    fi
-    sed -n '/^summary over/,/^self-check/p' "$name.txt" > "$name.summary"
+    summarize "$name" "$@" || return
     for l in "${inputs[@]}"; do
         grep -qF -- "$l" "$name.summary" || { bad "$name: no line for $l"; return; }
         grep -F -- "$l" "$name.summary" | grep -q -- " +- " || have=0
