@@ -30,27 +30,48 @@ def areas(r, h=0.05):
         a_strip.append(ix * ly); a_box.append(ix * (wy ** 2).sum() * h)
     return np.mean(a_strip), np.mean(a_box), lx * ly
 
-sdir, bdir = sys.argv[1], sys.argv[2]
-seeds = [s for s in range(1, 100) if os.path.exists(os.path.join(sdir, "s%d.h5" % s))
-         and os.path.exists(os.path.join(bdir, "c%d.h5" % s))]
-rows = []
-for s in seeds:
-    a = m.Run(os.path.join(sdir, "s%d.h5" % s)); b = m.Run(os.path.join(bdir, "c%d.h5" % s))
-    eta, kT = a.pnum("derived", "eta_out"), a.pnum("solvent", "kT")
-    unit = eta * a.pnum("derived", "gamma_dot") * a.pnum("derived", "s0")
-    t = a.series("eta_intrinsic").time; kept = a.series("eta_intrinsic").kept
-    T = t[kept][-1] - t[kept][0] + (t[1] - t[0])                  # the kept windows' span
-    floor = [np.sqrt(2 * eta * kT * A / T) / unit for A in areas(a)]
-    w = a.min_window("eta_intrinsic_strip")
-    q = [m.mean_error(a.error_values("eta_intrinsic_strip"), w)[0],
-         m.mean_error(b.error_values("eta_intrinsic_strip"), w)[0],
-         m.mean_error(a.error_values("eta_intrinsic"), a.min_window("eta_intrinsic"))[0]]
-    rows.append(floor + q)
-    print("seed %2d  floor strip %.3f box %.3f wall %.3f   quoted %.3f %.3f %.3f" % tuple([s] + floor + q))
-r = np.array(rows)
-rms = lambda k: np.sqrt(np.mean(r[:, k] ** 2))
-print("%d seeds, rms            floor    quoted   quoted/floor" % len(seeds))
-for k, name in enumerate(("strip", "box", "wall stress")):
-    print("  %-12s          %6.3f   %6.3f   %6.2f" % (name, rms(k), rms(k + 3), rms(k + 3) / rms(k)))
-print("wall / strip: floor %.2f, quoted %.2f;  wall / box: floor %.2f, quoted %.2f"
-      % (rms(2) / rms(0), rms(5) / rms(3), rms(2) / rms(1), rms(5) / rms(4)))
+def contour_area(r, rays=128):
+    """<int w^2 dA> of a region that would follow the contour: w = 1 out to the beads' set widened by the margin
+    (along rays from their centroid), then the ramp, plus the box's walls' bands (not built: docs/stresslet.md)."""
+    lx = r.pnum("box", "cells_x")
+    mg, rp = r.pnum("vesicle", "strip_margin"), r.pnum("vesicle", "strip_ramp")
+    th = 2 * np.pi * np.arange(rays) / rays
+    g = r.f["particles/membrane/position"]
+    step = g["step"][()]
+    keep = step >= r.discard * step.max()
+    a = []
+    for p in g["value"][np.flatnonzero(keep)]:
+        x = p[:, 0] - np.round((p[:, 0] - p[0, 0]) / lx) * lx
+        dx, dy = x - x.mean(), p[:, 1] - p[:, 1].mean()
+        along = np.outer(np.cos(th), dx) + np.outer(np.sin(th), dy)
+        across = np.outer(-np.sin(th), dx) + np.outer(np.cos(th), dy)
+        R = np.where(np.abs(across) < mg, along + np.sqrt(np.maximum(mg ** 2 - across ** 2, 0)), 0).max(1)
+        ix = x.max() - x.min() + 2 * mg + 2 * rp / 3                # the bands' int w_x^2 dx
+        a.append(np.mean(R ** 2 / 2 + R * rp / 3 + rp ** 2 / 12) * 2 * np.pi + 2 * ix * (1 + rp / 3))
+    return np.mean(a)
+
+if __name__ == "__main__":
+    sdir, bdir = sys.argv[1], sys.argv[2]
+    seeds = [s for s in range(1, 100) if os.path.exists(os.path.join(sdir, "s%d.h5" % s))
+             and os.path.exists(os.path.join(bdir, "c%d.h5" % s))]
+    rows = []
+    for s in seeds:
+        a = m.Run(os.path.join(sdir, "s%d.h5" % s)); b = m.Run(os.path.join(bdir, "c%d.h5" % s))
+        eta, kT = a.pnum("derived", "eta_out"), a.pnum("solvent", "kT")
+        unit = eta * a.pnum("derived", "gamma_dot") * a.pnum("derived", "s0")
+        t = a.series("eta_intrinsic").time; kept = a.series("eta_intrinsic").kept
+        T = t[kept][-1] - t[kept][0] + (t[1] - t[0])                  # the kept windows' span
+        floor = [np.sqrt(2 * eta * kT * A / T) / unit for A in areas(a)]
+        w = a.min_window("eta_intrinsic_strip")
+        q = [m.mean_error(a.error_values("eta_intrinsic_strip"), w)[0],
+             m.mean_error(b.error_values("eta_intrinsic_strip"), w)[0],
+             m.mean_error(a.error_values("eta_intrinsic"), a.min_window("eta_intrinsic"))[0]]
+        rows.append(floor + q)
+        print("seed %2d  floor strip %.3f box %.3f wall %.3f   quoted %.3f %.3f %.3f" % tuple([s] + floor + q))
+    r = np.array(rows)
+    rms = lambda k: np.sqrt(np.mean(r[:, k] ** 2))
+    print("%d seeds, rms            floor    quoted   quoted/floor" % len(seeds))
+    for k, name in enumerate(("strip", "box", "wall stress")):
+        print("  %-12s          %6.3f   %6.3f   %6.2f" % (name, rms(k), rms(k + 3), rms(k + 3) / rms(k)))
+    print("wall / strip: floor %.2f, quoted %.2f;  wall / box: floor %.2f, quoted %.2f"
+          % (rms(2) / rms(0), rms(5) / rms(3), rms(2) / rms(1), rms(5) / rms(4)))
