@@ -235,14 +235,29 @@ static double strip_cell_weight(const mpc_cells *c, size_t cell, const mpc_stres
     return stress_strip_weight(strip, x0 + 0.5, y0 + 0.5, &dwdx, &dwdy);
 }
 
+/* Whether a cell meets the contour region's zone (the box's y-range, where it replaces the box). */
+static int strip_contour_cell(const mpc_cells *c, size_t cell, const mpc_stress_strip *strip)
+{
+    if (!strip->contour || strip->full_y)
+        return 0;
+    double x0, y0;
+    cells_corner(c, cell, &x0, &y0);
+    return y0 + 1 > strip->y0 - strip->r && y0 < strip->y1 + strip->r;
+}
+
 /* A bulk cell's weight for its collision virial, 0 if it is outside the region: in a box (w_y not
- * 1 from wall to wall) w_x at the cell's centre, the y-part going to the levers below. */
+ * 1 from wall to wall) w_x at the cell's centre, the y-part going to the levers below; in the
+ * contour's zone 1 where the cell meets its x-range, all of w going to the levers. */
 static double strip_bulk_cell_weight(const mpc_cells *c, size_t cell, const mpc_stress_strip *strip)
 {
     if (strip->full_y)
         return strip_cell_weight(c, cell, strip);
     double x0, y0, slope;
     cells_corner(c, cell, &x0, &y0);
+    if (strip_contour_cell(c, cell, strip)) {
+        double d = stress_strip_dx(strip, x0 + 0.5);
+        return d + 0.5 > strip->x0 - strip->r && d - 0.5 < strip->x1 + strip->r;
+    }
     double wx = stress_strip_weight_x(strip, x0 + 0.5, &slope);
     if (!(wx > 0) || stress_strip_weight_y_integral(strip, y0 + 1) == stress_strip_weight_y_integral(strip, y0))
         return 0; /* w_y = 0 across the whole cell */
@@ -260,6 +275,19 @@ static const double *strip_box_levers(const mpc_cells *c, size_t cell, const mpc
     double centre = stress_strip_weight_y_integral(strip, y0 + 0.5);
     for (int j = 0; j < n; j++)
         w->lever[j] = stress_strip_weight_y_integral(strip, y0 + w->ry[j]) - centre;
+    return w->lever;
+}
+
+/* The contour's levers: w at the middle of each particle's path from the cell's centre times its
+ * offset ry - 1/2 (the midpoint rule of w along the path the impulse takes). */
+static const double *strip_contour_levers(const mpc_cells *c, size_t cell, const mpc_stress_strip *strip,
+                                          int n, mpc_cell_scratch *w)
+{
+    double x0, y0, gx, gy;
+    cells_corner(c, cell, &x0, &y0);
+    for (int j = 0; j < n; j++)
+        w->lever[j] = (w->ry[j] - 0.5) * stress_strip_weight(strip, x0 + 0.5 * (0.5 + w->rx[j]),
+                                                              y0 + 0.5 * (0.5 + w->ry[j]), &gx, &gy);
     return w->lever;
 }
 
@@ -355,8 +383,10 @@ void collide_solvent(mpc_solvent *s, const mpc_cells *c, const mpc_geometry *geo
             scratch_reserve(w, (size_t)nreal);
             if (wc > 0 || (rule->angular && !rule->srd))
                 cells_offsets(c, cell, nreal, s->x + b, s->y + b, w->rx, w->ry);
-            const double *lever =
-                wc > 0 && !strip->full_y ? strip_box_levers(c, cell, strip, nreal, w) : NULL;
+            const double *lever = NULL;
+            if (wc > 0 && !strip->full_y)
+                lever = strip_contour_cell(c, cell, strip) ? strip_contour_levers(c, cell, strip, nreal, w)
+                                                           : strip_box_levers(c, cell, strip, nreal, w);
             if (wc > 0)
                 strip_part[strip_mixed(nreal, spc) ? STRIP_COLLISION_BOTH : STRIP_COLLISION_ONE] +=
                     wc * collide_mean_virial(nreal, w->rx, w->ry, vx, vy, spc, &sp, rule, lever) / strip->dt;

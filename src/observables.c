@@ -119,7 +119,7 @@ static const obs_spec OBS[OBS_COUNT] = {
                                  -1, "<eta_I> (strip)", "", "stream, couple, collide, observe",
                                  RED_DERIVED,
                                  "Delta S_xy / (eta_out gamma_dot S0) from the strip's stress (or its "
-                                 "box's: vesicle.strip_box), window mean: the eta_I to read", NULL, 0, 0,
+                                 "box's or contour's: vesicle.strip_region), window mean: the eta_I to read", NULL, 0, 0,
                                  "the Irving-Kirkwood stress of a strip around the vesicle: "
                                  "complete, read this one; docs/stresslet.md"},
     [OBS_INCLINATION] = {"inclination", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_MEAN_SD, -1,

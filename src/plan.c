@@ -20,6 +20,7 @@
  *   eta_I (wall stress): that error over eta_out phi;
  *   eta_I (strip): STRIP_NOISE (BOX_NOISE for the box) times the same bound for the region's
  *             area A (Var = 2 eta kT A / T of its integrated stress), over eta_out gamma_dot S0;
+ *             the contour CONTOUR_OVER_STRIP times the strip's;
  *   eta_I (stresslet), Theta, A: err = rate / sqrt(T / tau_c), the rates measured on shipped
  *             scenes (RATES below names the run each comes from).
  */
@@ -61,14 +62,17 @@ static const struct {
  * scatter by 0.425). */
 #define WALL_NOISE 1.18
 #define STRIP_NOISE 1.11
-/* the box (vesicle.strip_box), 6 seeds of the same point: 0.321 against 0.279 for the box's area as
- * strip_area below counts it (they scatter by 0.284) */
+/* the box (vesicle.strip_region = box), 6 seeds of the same point: 0.321 against 0.279 for the box's
+ * area as strip_area below counts it (they scatter by 0.284) */
 #define BOX_NOISE 1.15
+/* the contour (vesicle.strip_region = contour): its error over the strip's on the same trajectories,
+ * 17 seeds of the paper case (0.297 against 0.343, docs/stresslet.md) */
+#define CONTOUR_OVER_STRIP 0.866
 
 /* The area of the vesicle's stress strip: the weight's width and height around the initial ellipse,
  * its long axis taken along x for the width and along y for the height (a tumbling vesicle stands
  * up), the widest the vesicle gets each way. */
-static double strip_area(const mpc_scene *sc, int *box)
+static double strip_area(const mpc_scene *sc, mpc_strip_region region, int *box)
 {
     mpc_membrane m;
     membrane_init(&m, sc->beads);
@@ -78,7 +82,7 @@ static double strip_area(const mpc_scene *sc, int *box)
         upright[i] = m.x[i] - 0.5 * sc->cells_x + 0.5 * sc->cells_y;
     mpc_stress_strip b;
     stress_strip_around(&b, m.n, m.x, upright, sc->strip_margin, sc->strip_ramp, sc->cells_x,
-                        sc->walls_enabled ? sc->cells_y : 0, sc->strip_box, sc->derived.dt);
+                        sc->walls_enabled ? sc->cells_y : 0, region, sc->derived.dt);
     free(upright);
     membrane_destroy(&m);
     *box = !b.full_y;
@@ -385,9 +389,12 @@ static void predict_errors(const mpc_scene *sc, double area, double tstep, int r
     }
     if (sc->has_vesicle && d->gamma_dot != 0) {
         /* the strip's noise is the Green-Kubo bound of its area's stress, as the wall's of the channel */
-        int box;
-        double A = strip_area(sc, &box);
+        int box, contour = sc->strip_region == STRIP_REGION_CONTOUR;
+        double A = strip_area(sc, contour ? STRIP_REGION_BOX : (mpc_strip_region)sc->strip_region, &box);
         double noise = (box ? BOX_NOISE : STRIP_NOISE) * sqrt(2 * d->eta_out * sc->kT * A / T);
+        if (contour && box) /* the contour, where it fits, against the strip */
+            noise = CONTOUR_OVER_STRIP * STRIP_NOISE *
+                    sqrt(2 * d->eta_out * sc->kT * strip_area(sc, STRIP_REGION_STRIP, &box) / T);
         predict("<eta_I> (strip)", "eta_intrinsic_strip", noise / (d->eta_out * d->gamma_dot * d->s0),
                 T, tstep, sc->derived.dt, ranks, ntargets, targets);
     }

@@ -56,10 +56,12 @@ void report_banner(const mpc_sim *s)
             printf("  coupling: normal (nearest bond, %d checks per step)", sc->derived.coupling_checks);
         printf(", scattered particles %s the collision\n", sc->derived.skip_collision ? "skip" : "join");
         /* the slope matters only where the box fits; the strip is placed before the banner */
-        if (!sc->strip_box)
-            printf("  eta_I (strip): wall to wall (vesicle.strip_box = false)\n");
+        if (sc->strip_region == STRIP_REGION_STRIP)
+            printf("  eta_I (strip): wall to wall (vesicle.strip_region = strip)\n");
         else {
-            printf("  eta_I (strip): a box around the beads where it fits");
+            printf("  eta_I (strip): %s where it fits", sc->strip_region == STRIP_REGION_BOX
+                                                            ? "a box around the beads"
+                                                            : "a region that follows the beads' contour");
             if (s->strip.full_y)
                 printf("; it does not at the start, where the strip runs wall to wall (the summary "
                        "counts the steps)\n");
@@ -129,7 +131,7 @@ void report_summary(const mpc_sim *s, const mpc_run_record *r)
             printf("; %lld particles found across their bond, %lld flown back", r->found_across,
                    r->sent_back);
         printf("\n");
-        if (sc->strip_box)
+        if (sc->strip_region != STRIP_REGION_STRIP)
             printf("  strip box: wall to wall on %lld of the %lld steps of this leg (where the box's "
                    "ramps would meet the walls' bands)\n", r->box_wall_to_wall, (long long)(r->step - s->start_step));
     }

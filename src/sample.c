@@ -177,7 +177,7 @@ void sample_place_strip(mpc_sim *s)
     const mpc_scene *sc = &s->sc;
     const mpc_membrane *m = &s->ves.mem;
     stress_strip_around(&s->strip, m->n, m->x, m->y, sc->strip_margin, sc->strip_ramp, sc->cells_x,
-                        sc->walls_enabled ? sc->cells_y : 0, sc->strip_box, sc->derived.dt);
+                        sc->walls_enabled ? sc->cells_y : 0, (mpc_strip_region)sc->strip_region, sc->derived.dt);
 }
 
 /* Every rank: the parts of the stress strip's stress this step. The step's collisions, events and
@@ -192,7 +192,7 @@ static void sample_strip(mpc_sim *s, const mpc_stresslet *p)
     part[STRIP_CORRECTIONS] += v->near_kinetic;
     v->counts.virial = v->near_kinetic = 0;
     sample_place_strip(s);
-    if (sc->strip_box)
+    if (sc->strip_region != STRIP_REGION_STRIP)
         s->box_wall_to_wall += s->strip.full_y;
     stress_strip_particles(&s->strip, &s->sol, sc->derived.eta_out, sc->bulk_slope, sc->density, part);
     if (p) { /* the owner: the membrane, and the walls' part of the velocity term */

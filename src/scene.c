@@ -182,18 +182,20 @@ static const key_spec KEYS[] = {
     {"vesicle", "strip_ramp", K_REAL, "2", 0.5, 1e4, 0, 0, NULL, "cells",
      "strip estimator of eta_I: the width over which its weight falls from 1 to 0 on each side",
      OFF(strip_ramp)},
-    {"vesicle", "strip_box", K_BOOL, "false", 0, 0, 0, 0, NULL, "-",
-     "strip estimator of eta_I: bound its region in y as in x, plus a band along each wall, on the "
-     "steps where the box's ramps do not meet the bands' (less area, less noise: 2.7-3.0 times below "
-     "the wall stress's error on the paper case, the strip 2.5; over 18 paper-case seeds it reads "
-     "0.06 +- 0.05 above the strip: docs/stresslet.md); "
-     "false: the strip, wall to wall on every step",
-     OFF(strip_box)},
+    {"vesicle", "strip_region", K_ENUM, "strip", 0, 0, 0, 0, "strip|box|contour", "-",
+     "strip estimator of eta_I: its region. strip: wall to wall on every step (exact for any layer "
+     "by the channel's momentum balance); box: bounded in y as in x, plus a band along each wall; "
+     "contour: in the box's place a region that follows the beads (their set widened by "
+     "vesicle.strip_margin along each ray from their centroid), the bands kept. Box and contour run "
+     "as the strip on the steps where the box's ramps would meet the walls' bands. On the paper case "
+     "the strip's error is 2.5 times below the wall stress's, the box's 2.7, the contour's 2.7 "
+     "(docs/stresslet.md)",
+     OFF(strip_region)},
     {"vesicle", "bulk_slope", K_REAL, "1", MPC_BULK_SLOPE_MIN, MPC_BULK_SLOPE_MAX, 0, 0, NULL, "-",
      "the pure channel's bulk shear rate over the nominal one (`mpcves reference` measures it, and a "
-     "vesicle.eta_out file gives it unless this key is set): the box's y-ramps (vesicle.strip_box) "
-     "take the bulk fluid's viscosity eta_out / bulk_slope, which removes the walls' slip from the "
-     "box (docs/stresslet.md); 1: eta_out", OFF(bulk_slope)},
+     "vesicle.eta_out file gives it unless this key is set): the y-ramps of a box or a contour "
+     "(vesicle.strip_region) take the bulk fluid's viscosity eta_out / bulk_slope, which removes the "
+     "walls' slip from them (docs/stresslet.md); 1: eta_out", OFF(bulk_slope)},
     {"vesicle", "skip_collision", K_BOOL, "false", 0, 0, 0, 0, NULL, "-",
      "solvent particles that scattered off the membrane skip that step's collision (the paper's "
      "rule: left unset, coupling = paper sets it; with the normal coupling it heats the beads)",

@@ -79,7 +79,7 @@ typedef struct {
     double bond_stiffness, area_stiffness, x0, y0, eta_out_given; /* as given, NaN = auto */
     double disk_radius; /* r_v / r0 */
     double strip_margin, strip_ramp; /* the stress strip's (stressstrip.h), cells */
-    int strip_box;                  /* bound it in y too (stressstrip.h) */
+    int strip_region;               /* mpc_strip_region: the strip, a box, the contour */
     double bulk_slope; /* the pure channel's bulk shear rate over the nominal one: the box's ramps */
     double eta_out_error; /* error bar of a scene-given eta_out (or of the reference file's) */
     char eta_out_file[512]; /* the reference file vesicle.eta_out names, "" for auto or a number */

@@ -3,8 +3,49 @@
 
 #include <math.h>
 
+/* The farthest point along each ray from the beads' centroid of the disks of radius margin around
+ * them: each bead covers the rays within asin(margin / rho) of its own. */
+static void contour_reach(mpc_stress_strip *b, int n, const double *x, const double *y, double c,
+                          double margin)
+{
+    double ox = 0, oy = 0;
+    for (int i = 0; i < n; i++) {
+        ox += (x[i] - c) / n;
+        oy += y[i] / n;
+    }
+    b->ox = ox;
+    b->oy = oy;
+    static double ray_cos[STRIP_RAYS], ray_sin[STRIP_RAYS];
+    const double per = STRIP_RAYS / (2 * M_PI);
+    if (ray_cos[0] == 0)
+        for (int j = 0; j < STRIP_RAYS; j++) {
+            ray_cos[j] = cos(j / per);
+            ray_sin[j] = sin(j / per);
+        }
+    for (int j = 0; j < STRIP_RAYS; j++)
+        b->reach[j] = 0;
+    for (int i = 0; i < n; i++) {
+        double dx = x[i] - c - ox, dy = y[i] - oy, rho = hypot(dx, dy);
+        int lo = 0, hi = STRIP_RAYS - 1;
+        if (rho > margin) {
+            double t = atan2(dy, dx) * per, half = asin(margin / rho) * per;
+            lo = (int)floor(t - half);
+            hi = (int)ceil(t + half);
+        }
+        for (int q = lo; q <= hi; q++) {
+            int j = ((q % STRIP_RAYS) + STRIP_RAYS) % STRIP_RAYS;
+            double ct = ray_cos[j], st = ray_sin[j];
+            double along = ct * dx + st * dy, across = ct * dy - st * dx;
+            if (fabs(across) < margin) {
+                double r = along + sqrt(margin * margin - across * across);
+                b->reach[j] = r > b->reach[j] ? r : b->reach[j];
+            }
+        }
+    }
+}
+
 void stress_strip_around(mpc_stress_strip *b, int n, const double *x, const double *y, double margin,
-                         double ramp, double lx, double ly, int box, double dt)
+                         double ramp, double lx, double ly, mpc_strip_region region, double dt)
 {
     double xmin = x[0], xmax = x[0], ymin = y[0], ymax = y[0];
     for (int i = 1; i < n; i++) {
@@ -21,8 +62,11 @@ void stress_strip_around(mpc_stress_strip *b, int n, const double *x, const doub
     b->y0 = ymin - margin;
     b->y1 = ymax + margin;
     b->ly = ly;
-    b->full_y = !box || !(ly > 0) || b->y0 - ramp < STRIP_WALL_BAND + ramp ||
+    b->full_y = region == STRIP_REGION_STRIP || !(ly > 0) || b->y0 - ramp < STRIP_WALL_BAND + ramp ||
                 b->y1 + ramp > ly - STRIP_WALL_BAND - ramp;
+    b->contour = region == STRIP_REGION_CONTOUR;
+    if (b->contour && !b->full_y)
+        contour_reach(b, n, x, y, c, margin);
 }
 
 void stress_strip_particles(const mpc_stress_strip *b, const mpc_solvent *s, double eta_out,

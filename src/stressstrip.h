@@ -8,6 +8,8 @@
  * everywhere when that is wider than the period); w_y likewise over their y-range and over a band
  * along each wall (a box: the bands hold the walls' response to the vesicle, which the bulk between
  * does not carry), or 1 from wall to wall (a strip) where the box's ramps would meet the bands'.
+ * A contour keeps the box's bands and, in its y-range, follows the beads instead: w = 1 out to
+ * their set widened by the margin along each of STRIP_RAYS rays from their centroid, then the ramp.
  * w_y = 1 at the walls either way, so integrating the strain by parts (u_x = +-v_wall at the walls,
  * as the wall stress's nominal shear rate assumes) gives
  *     Delta S_xy = int w sigma_xy dA - eta_out (2 v_wall int w_x dx - int (u_x dw/dy / s + u_y dw/dx) dA),
@@ -18,7 +20,8 @@
  *                 the corrections for the flights that a wall or the membrane broke)
  *     collision  -sum_cells w(cell) sum_i (y_i - Y) dp_x,i, Y any point of the cell (the impulses
  *                 sum to zero), in a box -sum_cells w_x(cell) sum_i W_y(y_i) dp_x,i, W_y the integral
- *                 of w_y (exact in y where w_y bends inside a cell): the mean over the rule's draws given
+ *                 of w_y (exact in y where w_y bends inside a cell), in a contour's zone
+ *                 -sum_i w(middle of the path from the cell's centre) (y_i - Y) dp_x,i: the mean over the rule's draws given
  *                 the particles before the collision (collide_mean_virial: the same mean, less
  *                 noise); in a cell cut by a wall
  *                 the drawn impulses, Y on the wall (the virtual particles are the wall: their
@@ -34,6 +37,8 @@
 #ifndef MPC_STRESSSTRIP_H
 #define MPC_STRESSSTRIP_H
 
+#include <math.h>
+
 #include "solvent.h"
 
 /* The parts of Delta S_xy, in the observable's column order. */
@@ -48,6 +53,13 @@ enum {
     STRIP_PARTS
 };
 
+#define STRIP_RAYS 128
+
+/* vesicle.strip_region: wall to wall; bounded in y as in x, with a band along each wall; or, in the
+ * box's place, a region that follows the beads' contour (the bands stay). The last two fall back
+ * to the strip on the steps where the box's ramps would meet the bands'. */
+typedef enum { STRIP_REGION_STRIP, STRIP_REGION_BOX, STRIP_REGION_CONTOUR } mpc_strip_region;
+
 typedef struct {
     int full;          /* the strip covers the period: w does not depend on x */
     int full_y;        /* it runs wall to wall: w does not depend on y */
@@ -56,17 +68,22 @@ typedef struct {
     double y0, y1;     /* w_y = 1 on [y0, y1] (lab y), ramps of width r (unless full_y) ... */
     double ly;         /* ... and on the wall bands [0, STRIP_WALL_BAND], [ly - STRIP_WALL_BAND, ly] */
     double dt;         /* collision step, for the impulse virials */
+    int contour;       /* in the box's y-range, a region that follows the beads instead (the bands
+                          stay): w = 1 out to reach[j] along ray j from (ox, oy), then the ramp */
+    double ox, oy;     /* the beads' centroid, ox relative to cx */
+    double reach[STRIP_RAYS];
 } mpc_stress_strip;
 
 /* The wall bands' plateau: the cells a wall cuts lie within a cell of it. */
 #define STRIP_WALL_BAND 1.0
 
 /* The region around beads x, y (n of them): their x-range widened by margin, ramps of width ramp;
- * lx the period. With box set and walls at 0 and ly (ly > 0), the y-range too, with a band along
- * each wall (where the walls' response to the vesicle lies), where the box's ramps do not meet the
- * bands'; else wall to wall. */
+ * lx the period. A box (region, walls at 0 and ly > 0): the y-range too, with a band along each
+ * wall (where the walls' response to the vesicle lies), where the box's ramps do not meet the
+ * bands'; else wall to wall. A contour: the box, with w in its y-range 1 out to the beads widened
+ * by margin along each ray from their centroid, then the ramp. */
 void stress_strip_around(mpc_stress_strip *b, int n, const double *x, const double *y, double margin,
-                         double ramp, double lx, double ly, int box, double dt);
+                         double ramp, double lx, double ly, mpc_strip_region region, double dt);
 
 /* A piecewise-linear weight of coordinate d: 1 on [a, b], 0 beyond ramps of width r; its slope. */
 static inline double stress_strip_ramp(double d, double a, double b, double r, double *slope)
@@ -149,10 +166,37 @@ static inline double stress_strip_weight_y_integral(const mpc_stress_strip *b, d
            stress_strip_ramp_integral(y, b->ly - B, 1e300, r);
 }
 
-/* w = w_x w_y at (x, y) and its gradient. */
+/* The contour region's weight at (x, y) and its gradient: 1 - (rho - R(theta)) / r on its ramp,
+ * R linear in theta between the rays. */
+static inline double stress_strip_contour_weight(const mpc_stress_strip *b, double x, double y,
+                                                 double *dwdx, double *dwdy)
+{
+    double dx = stress_strip_dx(b, x) - b->ox, dy = y - b->oy, rho2 = dx * dx + dy * dy;
+    *dwdx = *dwdy = 0;
+    double t = atan2(dy, dx) * (STRIP_RAYS / (2 * M_PI));
+    t += t < 0 ? STRIP_RAYS : 0;
+    int j = (int)t;
+    double f = t - j;
+    j = j < STRIP_RAYS ? j : STRIP_RAYS - 1;
+    int k = j + 1 < STRIP_RAYS ? j + 1 : 0;
+    double R = b->reach[j] + f * (b->reach[k] - b->reach[j]);
+    if (rho2 <= R * R)
+        return 1;
+    double rho = sqrt(rho2);
+    if (rho >= R + b->r)
+        return 0;
+    double dRdth = (b->reach[k] - b->reach[j]) * (STRIP_RAYS / (2 * M_PI));
+    *dwdx = -(dx / rho + dRdth * dy / rho2) / b->r;
+    *dwdy = -(dy / rho - dRdth * dx / rho2) / b->r;
+    return 1 - (rho - R) / b->r;
+}
+
+/* w = w_x w_y at (x, y) and its gradient (the contour's weight in its place). */
 static inline double stress_strip_weight(const mpc_stress_strip *b, double x, double y,
                                          double *dwdx, double *dwdy)
 {
+    if (b->contour && !b->full_y && y >= b->y0 - b->r && y <= b->y1 + b->r)
+        return stress_strip_contour_weight(b, x, y, dwdx, dwdy);
     double sx, sy, wx = stress_strip_weight_x(b, x, &sx), wy = stress_strip_weight_y(b, y, &sy);
     *dwdx = sx * wy;
     *dwdy = wx * sy;

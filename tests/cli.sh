@@ -132,27 +132,32 @@ if grep -q "cost model built in" plan.txt && grep -q "predicted: .* ms per step"
    [ "$(tail -c 1 plan.txt | od -An -tx1 | tr -d ' ')" = 0a ]; then passes=$((passes + 1))
 else echo "FAIL plan without a calibration:"; cat plan.txt; fails=$((fails + 1)); fi
 
-# vesicle.strip_box = true: the summary counts the steps on which the box did not fit (the
+# vesicle.strip_region = box: the summary counts the steps on which the box did not fit (the
 # demo's 16-cell channel, ramps of 2: every step) and on which it did (the paper's 44 cells, the vesicle at the
 # centre: none); the banner says the box does not fit at the start, warns where it fits that no
-# reference file gives the walls' slip, or names the key that does; the default (strip_box = false)
-# runs wall to wall, and says so
-B="--set vesicle.strip_box=true"
+# reference file gives the walls' slip, or names the key that does; the contour says it follows the
+# beads; the default (strip_region = strip) runs wall to wall, and says so
+B="--set vesicle.strip_region=box"
 timeout 120 "$mpcves" run "$src/input/vesicle_demo.ini" --set run.steps=200 $B -o none > box_demo.txt 2>&1
 timeout 120 "$mpcves" run "$src/input/paper_S0.80_k6.58.ini" --set run.steps=200 --set run.sample_every=100 \
     --set vesicle.accept_limits=true --set vesicle.bulk_slope=0.99 $B -o none > box_paper.txt 2>&1
 timeout 120 "$mpcves" run "$src/input/vesicle_demo.ini" --set run.steps=200 -o none > strip_demo.txt 2>&1
 timeout 120 "$mpcves" run "$src/input/paper_S0.80_k6.58.ini" --set run.steps=200 --set run.sample_every=100 \
     --set vesicle.accept_limits=true $B -o none > box_noslope.txt 2>&1
+timeout 120 "$mpcves" run "$src/input/paper_S0.80_k6.58.ini" --set run.steps=200 --set run.sample_every=100 \
+    --set vesicle.accept_limits=true --set vesicle.bulk_slope=0.99 --set vesicle.strip_region=contour \
+    -o none > contour_paper.txt 2>&1
 if grep -q "strip box: wall to wall on 200 of the 200 steps of this leg" box_demo.txt &&
    grep -q "^  eta_I (strip): a box around the beads where it fits; it does not at the start" box_demo.txt &&
    grep -q "strip box: wall to wall on 0 of the 200 steps of this leg" box_paper.txt &&
    grep -q "^  eta_I (strip): a box around the beads where it fits, bulk slope 0.99 from the key" box_paper.txt &&
-   grep -q "^  eta_I (strip): wall to wall (vesicle.strip_box = false)" strip_demo.txt &&
+   grep -q "^  eta_I (strip): wall to wall (vesicle.strip_region = strip)" strip_demo.txt &&
+   grep -q "^  eta_I (strip): a region that follows the beads' contour where it fits, bulk slope 0.99" contour_paper.txt &&
+   grep -q "strip box: wall to wall on 0 of the 200 steps of this leg" contour_paper.txt &&
    grep -q "^  eta_I (strip): a box around the beads where it fits, bulk slope 1: no reference file gives it" box_noslope.txt &&
    ! grep -q "strip box:" strip_demo.txt; then
     passes=$((passes + 1))
-else echo "FAIL strip box count:"; grep -h "strip box\|eta_I (strip):\|error" box_demo.txt box_paper.txt strip_demo.txt; fails=$((fails + 1)); fi
+else echo "FAIL strip box count:"; grep -h "strip box\|eta_I (strip):\|error" box_demo.txt box_paper.txt strip_demo.txt contour_paper.txt; fails=$((fails + 1)); fi
 
 echo "cli: $passes passed, $fails failed"
 [ $fails -eq 0 ]

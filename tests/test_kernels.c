@@ -501,7 +501,7 @@ START_TEST(strip_box_takes_the_strain_from_its_ramps)
 {
     const double bx[] = {16, 24}, by[] = {10, 14}, eta = 3.0, g = 0.2, h = 0.05, a = 0.25;
     mpc_stress_strip b;
-    stress_strip_around(&b, 2, bx, by, 1.5, 2, 40, 24, 1, 0);
+    stress_strip_around(&b, 2, bx, by, 1.5, 2, 40, 24, STRIP_REGION_BOX, 0);
     ck_assert(!b.full && !b.full_y);
     double area = stress_strip_width(&b) * stress_strip_height(&b, 24);
     ck_assert_double_eq_tol(area, (8 + 3 + 2) * (4 + 3 + 2 + 2 * (STRIP_WALL_BAND + 1)), 1e-12);
@@ -531,9 +531,61 @@ START_TEST(strip_box_takes_the_strain_from_its_ramps)
     double want2 = eta / slope * g * (stress_strip_width(&b) * 24 - area) - eta * h * area;
     printf("strip box: with a bulk slope of 0.5 the strain part %.12f, want %.12f\n", part2[STRIP_VISCOUS], want2);
     ck_assert_double_eq_tol(part2[STRIP_VISCOUS], want2, 1e-9);
-    stress_strip_around(&b, 2, bx, by, 1.5, 2, 40, 18, 1, 0); /* 6.5 ... 17.5 meets the top band */
+    stress_strip_around(&b, 2, bx, by, 1.5, 2, 40, 18, STRIP_REGION_BOX, 0); /* 6.5 ... 17.5 meets the top band */
     ck_assert(b.full_y);
     ck_assert_double_eq(stress_strip_height(&b, 18), 18);
+    solvent_destroy(&s);
+}
+END_TEST
+
+/* The contour region takes the strain from its ramps: on a fine lattice in a uniform shear
+ * u = (g (y - 10), h (x - 17)) its velocity term equals eta (g W L_y - (g + h) int w dA), W the
+ * bands' width at the walls, int w dA the lattice's own sum of w (the integration by parts that
+ * makes the strip exact holds for its curved ramps too, to the lattice's resolution); and the
+ * weight is continuous where the contour's zone meets the bands'. */
+START_TEST(strip_contour_takes_the_strain_from_its_ramps)
+{
+    enum { N = 400 };
+    double bx[N], by[N];
+    for (int i = 0; i < N; i++) { /* an inclined ellipse, 5 x 2.5 cells */
+        double t = 2 * M_PI * i / N, c = cos(0.4), sn = sin(0.4);
+        bx[i] = 20 + 5 * cos(t) * c - 2.5 * sin(t) * sn;
+        by[i] = 12 + 5 * cos(t) * sn + 2.5 * sin(t) * c;
+    }
+    const double eta = 3.0, g = 0.2, h = 0.05, a = 0.05, lx = 40, ly = 24;
+    mpc_stress_strip b;
+    stress_strip_around(&b, N, bx, by, 1.5, 2, lx, ly, STRIP_REGION_CONTOUR, 0);
+    ck_assert(b.contour && !b.full && !b.full_y);
+    mpc_solvent s;
+    solvent_init(&s, 400000);
+    double area = 0, gx, gy;
+    for (double x = 0.5 * a; x < lx; x += a)
+        for (double y = 0.5 * a; y < ly; y += a) {
+            size_t i = s.n++;
+            s.x[i] = x;
+            s.y[i] = y;
+            s.vx[i] = g * (y - 10);
+            s.vy[i] = h * (x - 17);
+            s.species[i] = 0;
+            area += a * a * stress_strip_weight(&b, x, y, &gx, &gy);
+        }
+    double part[STRIP_PARTS] = {0};
+    stress_strip_particles(&b, &s, eta, 1, 1 / (a * a), part);
+    double want = eta * (g * stress_strip_width(&b) * ly - (g + h) * area);
+    printf("strip contour: int w dA %.4f, strain part %.6f, want %.6f\n", area, part[STRIP_VISCOUS], want);
+    ck_assert_double_eq_tol(part[STRIP_VISCOUS], want, 2e-3 * fabs(want));
+    /* every bead lies where w = 1, the margin beyond it too */
+    for (int i = 0; i < N; i++)
+        ck_assert(stress_strip_weight(&b, bx[i] + 1.4 * cos(i), by[i] + 1.4 * sin(i), &gx, &gy) == 1);
+    /* w is continuous: no jump along lines across the region */
+    for (double y = 0.01; y < ly; y += 0.37) {
+        double prev = stress_strip_weight(&b, 0.005, y, &gx, &gy);
+        for (double x = 0.01; x < lx; x += 0.01) {
+            double w = stress_strip_weight(&b, x, y, &gx, &gy);
+            ck_assert_msg(fabs(w - prev) < 0.01, "w jumps by %g at (%g, %g)", w - prev, x, y);
+            prev = w;
+        }
+    }
     solvent_destroy(&s);
 }
 END_TEST
@@ -544,7 +596,7 @@ START_TEST(box_lever_is_the_integral_of_its_weight)
 {
     const double bx[] = {16, 24}, by[] = {10, 14}, ly = 24;
     mpc_stress_strip b;
-    stress_strip_around(&b, 2, bx, by, 1.5, 2, 40, ly, 1, 0);
+    stress_strip_around(&b, 2, bx, by, 1.5, 2, 40, ly, STRIP_REGION_BOX, 0);
     ck_assert(!b.full_y);
     enum { STEPS = 240000 };
     const double h = ly / STEPS;
@@ -800,6 +852,7 @@ int main(void)
     tcase_add_test(tc, strip_is_the_momentum_balance);
     tcase_add_test(tc, strip_box_takes_the_strain_from_its_ramps);
     tcase_add_test(tc, box_lever_is_the_integral_of_its_weight);
+    tcase_add_test(tc, strip_contour_takes_the_strain_from_its_ramps);
     tcase_add_test(tc, mean_collision_virial_is_the_draws_average);
     tcase_add_test(tc, profile_fit_recovers_a_parabola);
     tcase_add_test(tc, mean_error_of_ar1_series);

@@ -31,8 +31,8 @@ def areas(r, h=0.05):
     return np.mean(a_strip), np.mean(a_box), lx * ly
 
 def contour_area(r, rays=128):
-    """<int w^2 dA> of a region that would follow the contour: w = 1 out to the beads' set widened by the margin
-    (along rays from their centroid), then the ramp, plus the box's walls' bands (not built: docs/stresslet.md)."""
+    """<int w^2 dA> of the contour region: w = 1 out to the beads' set widened by the margin
+    (along rays from their centroid), then the ramp, plus the box's walls' bands (vesicle.strip_region = contour)."""
     lx = r.pnum("box", "cells_x")
     mg, rp = r.pnum("vesicle", "strip_margin"), r.pnum("vesicle", "strip_ramp")
     th = 2 * np.pi * np.arange(rays) / rays

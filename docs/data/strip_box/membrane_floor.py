@@ -5,7 +5,7 @@ column 'membrane': its virial and bead kinetic term, also the stresslet's at lam
 solvent's parts in the region, with the viscous term). Their seed-to-seed variances and covariance, pooled
 over the sets (each about its own mean: the sets differ in start and eta_out), set the floor: every complete
 estimator, the wall stress included, holds the membrane's part, so no region can quote less than its scatter.
-It also prints the mean int w^2 dA of the strip, the box and a region that would follow the contour (gk_floor.py).
+It also prints the mean int w^2 dA of the strip, the box and the contour region (gk_floor.py).
 usage: membrane_floor.py SET [SET ...]   (SET: a quoted glob of a set's runs, e.g. 'strip/s*.h5')"""
 import glob, os, sys, numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "../../../tools"))
@@ -27,7 +27,7 @@ for pattern in sys.argv[1:]:
         area.append(areas(r)[:2] + (contour_area(r),))
     sets.append(np.array(rows))
     print("%-40s %2d runs" % (pattern, len(rows)))
-print("<int w^2 dA> over the runs' kept shapes: strip %.0f, box %.0f, a contour-following region (not built) %.0f cells^2"
+print("<int w^2 dA> over the runs' kept shapes: strip %.0f, box %.0f, the contour (vesicle.strip_region = contour) %.0f cells^2"
       % tuple(np.mean(area, axis=0)))
 dev = np.vstack([s - s.mean(0) for s in sets])
 dof = sum(len(s) - 1 for s in sets)

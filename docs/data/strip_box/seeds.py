@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The box against the strip and the wall stress over seeds of one scene (docs/stresslet.md).
 usage: seeds.py STRIP_DIR BOX_DIR  (sN.h5 in the first, cN.h5 in the second: runs of seed N that
-differ only in vesicle.strip_box, so the same trajectory)"""
+differ only in vesicle.strip_region, so the same trajectory)"""
 import os, sys, numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "../../../tools"))
 import mpcves_h5 as m

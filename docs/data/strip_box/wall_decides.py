@@ -2,7 +2,7 @@
 """Strip, box and wall stress over seeds, each run's kept mean, and the differences of the two
 regional estimators from the wall stress (which leaves nothing out) on the same trajectory.
 usage: wall_decides.py STRIP_DIR BOX_DIR LY [REF.h5]  (sN.h5 and cN.h5 of seed N, differing only
-in vesicle.strip_box, with their stdout in sN.txt and cN.txt: only finished pairs count; BOX_DIR
+in vesicle.strip_region, with their stdout in sN.txt and cN.txt: only finished pairs count; BOX_DIR
 "-": the strip alone)
 REF.h5, a better reference of the same channel, replaces the eta_out that the runs read: the wall's
 eta_I = (eta/eta_out - 1)/phi is recomputed from its window eta; a regional estimator is
