@@ -238,11 +238,11 @@ static double strip_cell_weight(const mpc_cells *c, size_t cell, const mpc_stres
 /* Whether a cell meets the contour region's zone (the box's y-range, where it replaces the box). */
 static int strip_contour_cell(const mpc_cells *c, size_t cell, const mpc_stress_strip *strip)
 {
-    if (!strip->contour || strip->full_y)
+    if (!strip->contour)
         return 0;
-    double x0, y0;
+    double x0, y0, pad = STRIP_CONTOUR_PAD;
     cells_corner(c, cell, &x0, &y0);
-    return y0 + 1 > strip->y0 - strip->r && y0 < strip->y1 + strip->r;
+    return y0 + 1 > strip->y0 - strip->r - pad && y0 < strip->y1 + strip->r + pad;
 }
 
 /* A bulk cell's weight for its collision virial, 0 if it is outside the region: in a box (w_y not
@@ -255,8 +255,8 @@ static double strip_bulk_cell_weight(const mpc_cells *c, size_t cell, const mpc_
     double x0, y0, slope;
     cells_corner(c, cell, &x0, &y0);
     if (strip_contour_cell(c, cell, strip)) {
-        double d = stress_strip_dx(strip, x0 + 0.5);
-        return d + 0.5 > strip->x0 - strip->r && d - 0.5 < strip->x1 + strip->r;
+        double d = stress_strip_dx(strip, x0 + 0.5), pad = STRIP_CONTOUR_PAD;
+        return d + 0.5 > strip->x0 - strip->r - pad && d - 0.5 < strip->x1 + strip->r + pad;
     }
     double wx = stress_strip_weight_x(strip, x0 + 0.5, &slope);
     if (!(wx > 0) || stress_strip_weight_y_integral(strip, y0 + 1) == stress_strip_weight_y_integral(strip, y0))
@@ -378,7 +378,7 @@ void collide_solvent(mpc_solvent *s, const mpc_cells *c, const mpc_geometry *geo
         const unsigned char *spc = s->species + b;
         if (row != bottom && row != top) {
             /* in the stress region: the collision's mean virial, weighted at the cell's centre
-             * (in a box, w_y along each impulse's path) */
+             * (in a box, w_y along each impulse's path; in a contour's zone, w at its middle) */
             double wc = strip && nreal >= 2 ? strip_bulk_cell_weight(c, cell, strip) : 0;
             scratch_reserve(w, (size_t)nreal);
             if (wc > 0 || (rule->angular && !rule->srd))

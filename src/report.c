@@ -132,8 +132,10 @@ void report_summary(const mpc_sim *s, const mpc_run_record *r)
                    r->sent_back);
         printf("\n");
         if (sc->strip_region != STRIP_REGION_STRIP)
-            printf("  strip box: wall to wall on %lld of the %lld steps of this leg (where the box's "
-                   "ramps would meet the walls' bands)\n", r->box_wall_to_wall, (long long)(r->step - s->start_step));
+            printf("  strip %s: wall to wall on %lld of the %lld steps of this leg (where the box's "
+                   "ramps would meet the walls' bands)\n",
+                   sc->strip_region == STRIP_REGION_BOX ? "box" : "contour", r->box_wall_to_wall,
+                   (long long)(r->step - s->start_step));
     }
     printf("self-check: particles %lld -> %lld (%s); momentum balance residual %.2e sqrt(N kT) (%s)",
            r->particles_start, r->particles_end,

@@ -343,11 +343,25 @@ void scene_strip_line(char *s)
     memmove(s, s + lead, strlen(s + lead) + 1);
 }
 
+/* Keys that a later key replaced: the error names the one to use. */
+static const struct {
+    const char *section, *name, *instead;
+} replaced_keys[] = {
+    {"vesicle", "strip_box", "vesicle.strip_region (strip | box | contour; strip_box = true was box, "
+                             "false strip)"},
+};
+
 static void set_value(parse_state *ps, const char *section, const char *name, const char *value,
                       const char *origin)
 {
     int k = find_key(section, name);
     char sname[80], hint[80];
+    for (size_t r = 0; k < 0 && r < sizeof replaced_keys / sizeof replaced_keys[0]; r++)
+        if (!strcmp(section, replaced_keys[r].section) && !strcmp(name, replaced_keys[r].name)) {
+            fail(ps, "%s: key '%s' in [%s] was replaced by %s", origin, name, section,
+                 replaced_keys[r].instead);
+            return;
+        }
     if (k < 0) {
         char known[512];
         if (section_known(section)) {

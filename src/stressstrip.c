@@ -4,8 +4,9 @@
 #include <math.h>
 
 /* The farthest point along each ray from the beads' centroid of the disks of radius margin around
- * them: each bead covers the rays within asin(margin / rho) of its own. */
-static void contour_reach(mpc_stress_strip *b, int n, const double *x, const double *y, double c,
+ * them: each bead covers the rays within asin(margin / rho) of its own. 0 if a ray meets none (a
+ * margin too small for the beads' spacing): the caller falls back to the box. */
+static int contour_reach(mpc_stress_strip *b, int n, const double *x, const double *y, double c,
                           double margin)
 {
     double ox = 0, oy = 0;
@@ -42,6 +43,10 @@ static void contour_reach(mpc_stress_strip *b, int n, const double *x, const dou
             }
         }
     }
+    for (int j = 0; j < STRIP_RAYS; j++)
+        if (!(b->reach[j] > 0))
+            return 0;
+    return 1;
 }
 
 void stress_strip_around(mpc_stress_strip *b, int n, const double *x, const double *y, double margin,
@@ -62,11 +67,14 @@ void stress_strip_around(mpc_stress_strip *b, int n, const double *x, const doub
     b->y0 = ymin - margin;
     b->y1 = ymax + margin;
     b->ly = ly;
-    b->full_y = region == STRIP_REGION_STRIP || !(ly > 0) || b->y0 - ramp < STRIP_WALL_BAND + ramp ||
-                b->y1 + ramp > ly - STRIP_WALL_BAND - ramp;
-    b->contour = region == STRIP_REGION_CONTOUR;
-    if (b->contour && !b->full_y)
-        contour_reach(b, n, x, y, c, margin);
+    const double pad = region == STRIP_REGION_CONTOUR ? STRIP_CONTOUR_PAD : 0;
+    b->full_y = region == STRIP_REGION_STRIP || !(ly > 0) ||
+                b->y0 - ramp - pad < STRIP_WALL_BAND + ramp ||
+                b->y1 + ramp + pad > ly - STRIP_WALL_BAND - ramp;
+    /* a contour as wide as the period would be cut at its seam: there the box (w_x = 1) */
+    b->contour = region == STRIP_REGION_CONTOUR && !b->full && !b->full_y;
+    if (b->contour)
+        b->contour = contour_reach(b, n, x, y, c, margin);
 }
 
 void stress_strip_particles(const mpc_stress_strip *b, const mpc_solvent *s, double eta_out,
@@ -75,7 +83,8 @@ void stress_strip_particles(const mpc_stress_strip *b, const mpc_solvent *s, dou
     const double h = 0.5 * b->dt, c = eta_out / n, per_slope = 1 / bulk_slope;
     /* beyond the x-ramps w and its gradient are 0: those particles (most of them) add exactly
      * nothing, so they are passed over before the weight and the mass are looked at */
-    const double lo = b->x0 - b->r, hi = b->x1 + b->r;
+    const double pad = b->contour ? STRIP_CONTOUR_PAD : 0;
+    const double lo = b->x0 - b->r - pad, hi = b->x1 + b->r + pad;
     double kin = 0, visc = 0;
     for (size_t i = 0; i < s->n; i++) {
         double vx = s->vx[i], mx = s->x[i] + h * vx, dwdx, dwdy;

@@ -19,7 +19,7 @@
  *     kinetic    -sum_i w m_i v_x v_y over each flight (the velocities after each collision, then
  *                 the corrections for the flights that a wall or the membrane broke)
  *     collision  -sum_cells w(cell) sum_i (y_i - Y) dp_x,i, Y any point of the cell (the impulses
- *                 sum to zero), in a box -sum_cells w_x(cell) sum_i W_y(y_i) dp_x,i, W_y the integral
+ *                 sum to zero; in a contour's zone the cell's centre), in a box -sum_cells w_x(cell) sum_i W_y(y_i) dp_x,i, W_y the integral
  *                 of w_y (exact in y where w_y bends inside a cell), in a contour's zone
  *                 -sum_i w(middle of the path from the cell's centre) (y_i - Y) dp_x,i: the mean over the rule's draws given
  *                 the particles before the collision (collide_mean_virial: the same mean, less
@@ -54,6 +54,9 @@ enum {
 };
 
 #define STRIP_RAYS 128
+/* The contour's zone reaches this far beyond the box's ramps (cells): between rays its edge may
+ * bulge past them by a few thousandths of a cell. */
+#define STRIP_CONTOUR_PAD 0.5
 
 /* vesicle.strip_region: wall to wall; bounded in y as in x, with a band along each wall; or, in the
  * box's place, a region that follows the beads' contour (the bands stay). The last two fall back
@@ -175,9 +178,9 @@ static inline double stress_strip_contour_weight(const mpc_stress_strip *b, doub
     *dwdx = *dwdy = 0;
     double t = atan2(dy, dx) * (STRIP_RAYS / (2 * M_PI));
     t += t < 0 ? STRIP_RAYS : 0;
+    t -= t >= STRIP_RAYS ? STRIP_RAYS : 0; /* a tiny negative angle rounds up to the full turn */
     int j = (int)t;
     double f = t - j;
-    j = j < STRIP_RAYS ? j : STRIP_RAYS - 1;
     int k = j + 1 < STRIP_RAYS ? j + 1 : 0;
     double R = b->reach[j] + f * (b->reach[k] - b->reach[j]);
     if (rho2 <= R * R)
@@ -195,7 +198,7 @@ static inline double stress_strip_contour_weight(const mpc_stress_strip *b, doub
 static inline double stress_strip_weight(const mpc_stress_strip *b, double x, double y,
                                          double *dwdx, double *dwdy)
 {
-    if (b->contour && !b->full_y && y >= b->y0 - b->r && y <= b->y1 + b->r)
+    if (b->contour && y >= b->y0 - b->r - STRIP_CONTOUR_PAD && y <= b->y1 + b->r + STRIP_CONTOUR_PAD)
         return stress_strip_contour_weight(b, x, y, dwdx, dwdy);
     double sx, sy, wx = stress_strip_weight_x(b, x, &sx), wy = stress_strip_weight_y(b, y, &sy);
     *dwdx = sx * wy;
@@ -219,7 +222,7 @@ static inline double stress_strip_height(const mpc_stress_strip *b, double ly)
  * part[STRIP_VISCOUS] (its particle sum; the wall term, w_y = 1 at both walls, is added once per
  * step by the caller),
  * the weight taken at the middle of each particle's next flight of dt; eta_out and the number
- * density n scale the velocity term, and its part across y-ramps (a box's) is divided by
+ * density n scale the velocity term, and its u_x dw/dy part (a box's or a contour's) is divided by
  * bulk_slope: the outer fluid's stress over its strain is eta_out / bulk_slope where the walls
  * slip (vesicle.bulk_slope; 1 leaves it eta_out, bitwise). */
 void stress_strip_particles(const mpc_stress_strip *b, const mpc_solvent *s, double eta_out,

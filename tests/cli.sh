@@ -50,6 +50,7 @@ printf '[box]\ncells_x = 24\n' > missing.ini
 expect_fail missing-file 2 'cannot read scene file nope.ini' run nope.ini
 expect_fail missing-key 2 "missing.ini: required key 'cells_y' is missing from \[box\]" run missing.ini
 expect_fail unknown-key 2 "unknown key 'dtt' in \[solvent\]" run good.ini --set solvent.dtt=1
+expect_fail replaced-key 2 "key 'strip_box' in \[vesicle\] was replaced by vesicle.strip_region" run good.ini --set vesicle.strip_box=true
 expect_fail bad-number 2 "solvent.dt: \[solvent\] dt = '0.1.2' is not a number" run good.ini --set solvent.dt=0.1.2
 expect_fail out-of-range 2 "density = -3 is out of range" run good.ini --set solvent.density=-3
 expect_fail bad-enum 2 "collision = 'dpd' is not allowed" run good.ini --set solvent.collision=dpd
@@ -153,7 +154,7 @@ if grep -q "strip box: wall to wall on 200 of the 200 steps of this leg" box_dem
    grep -q "^  eta_I (strip): a box around the beads where it fits, bulk slope 0.99 from the key" box_paper.txt &&
    grep -q "^  eta_I (strip): wall to wall (vesicle.strip_region = strip)" strip_demo.txt &&
    grep -q "^  eta_I (strip): a region that follows the beads' contour where it fits, bulk slope 0.99" contour_paper.txt &&
-   grep -q "strip box: wall to wall on 0 of the 200 steps of this leg" contour_paper.txt &&
+   grep -q "strip contour: wall to wall on 0 of the 200 steps of this leg" contour_paper.txt &&
    grep -q "^  eta_I (strip): a box around the beads where it fits, bulk slope 1: no reference file gives it" box_noslope.txt &&
    ! grep -q "strip box:" strip_demo.txt; then
     passes=$((passes + 1))

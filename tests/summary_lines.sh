@@ -43,7 +43,7 @@ check() {
     summarize "$name" "$@" || return
     cp "$name.summary" lines.txt
     while IFS= read -r line; do
-        case $line in "("*|"vesicle:"*|"strip box:"*) continue ;; esac
+        case $line in "("*|"vesicle:"*|"strip box:"*|"strip contour:"*) continue ;; esac
         from_registry "$line" && continue
         echo "  not from the registry: $line"; stray=$((stray + 1))
     done < lines.txt

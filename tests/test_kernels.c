@@ -577,15 +577,28 @@ START_TEST(strip_contour_takes_the_strain_from_its_ramps)
     /* every bead lies where w = 1, the margin beyond it too */
     for (int i = 0; i < N; i++)
         ck_assert(stress_strip_weight(&b, bx[i] + 1.4 * cos(i), by[i] + 1.4 * sin(i), &gx, &gy) == 1);
-    /* w is continuous: no jump along lines across the region */
-    for (double y = 0.01; y < ly; y += 0.37) {
-        double prev = stress_strip_weight(&b, 0.005, y, &gx, &gy);
-        for (double x = 0.01; x < lx; x += 0.01) {
-            double w = stress_strip_weight(&b, x, y, &gx, &gy);
-            ck_assert_msg(fabs(w - prev) < 0.01, "w jumps by %g at (%g, %g)", w - prev, x, y);
-            prev = w;
+    /* w is continuous: no jump along lines across the region, in x and in y (across the edges of
+     * the contour's zone and the bands'); steps of 0.01 move a ramp of 2 by 0.005 */
+    for (double c = 0.01; c < lx; c += 0.37) {
+        double prev_x = stress_strip_weight(&b, 0.005, c < ly ? c : ly - 0.01, &gx, &gy);
+        double prev_y = stress_strip_weight(&b, c, 0.005, &gx, &gy);
+        for (double t = 0.01; t < lx; t += 0.01) {
+            double w = stress_strip_weight(&b, t, c < ly ? c : ly - 0.01, &gx, &gy);
+            ck_assert_msg(fabs(w - prev_x) < 0.01, "w jumps by %g at x = %g", w - prev_x, t);
+            prev_x = w;
+            if (t < ly) {
+                w = stress_strip_weight(&b, c, t, &gx, &gy);
+                ck_assert_msg(fabs(w - prev_y) < 0.01, "w jumps by %g at y = %g", w - prev_y, t);
+                prev_y = w;
+            }
         }
     }
+    /* a contour as wide as the period would be cut at its seam, and a margin below the beads'
+     * spacing leaves rays without reach: both are the box */
+    stress_strip_around(&b, N, bx, by, 1.5, 2, 16, ly, STRIP_REGION_CONTOUR, 0);
+    ck_assert(b.full && !b.full_y && !b.contour);
+    stress_strip_around(&b, N, bx, by, 0, 2, lx, ly, STRIP_REGION_CONTOUR, 0);
+    ck_assert(!b.full_y && !b.contour);
     solvent_destroy(&s);
 }
 END_TEST
