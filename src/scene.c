@@ -177,8 +177,9 @@ static const key_spec KEYS[] = {
      "r_v, radius of the beads' rough disks (the paper: r_v = r0)", OFF(disk_radius)},
     {"vesicle", "strip_margin", K_REAL, "1.5", 0, 1e4, 0, 0, NULL, "cells",
      "strip estimator of eta_I (eta_intrinsic_strip): how far beyond the beads' x- (and y-) range its weight "
-     "stays 1; it must hold the layer where the solvent meets the membrane (the cells that straddle "
-     "it), outside which the solvent is the Newtonian outer fluid", OFF(strip_margin)},
+     "stays 1 (for the contour: beyond the beads themselves); it must hold the layer where the "
+     "solvent meets the membrane (the cells that straddle it), outside which the solvent is the "
+     "Newtonian outer fluid", OFF(strip_margin)},
     {"vesicle", "strip_ramp", K_REAL, "2", 0.5, 1e4, 0, 0, NULL, "cells",
      "strip estimator of eta_I: the width over which its weight falls from 1 to 0 on each side",
      OFF(strip_ramp)},
