@@ -240,9 +240,9 @@ static int strip_contour_cell(const mpc_cells *c, size_t cell, const mpc_stress_
 {
     if (!strip->contour)
         return 0;
-    double x0, y0, pad = STRIP_CONTOUR_PAD;
+    double x0, y0;
     cells_corner(c, cell, &x0, &y0);
-    return y0 + 1 > strip->y0 - strip->r - pad && y0 < strip->y1 + strip->r + pad;
+    return y0 + 1 > strip->zy0 && y0 < strip->zy1;
 }
 
 /* A bulk cell's weight for its collision virial, 0 if it is outside the region: in a box (w_y not
@@ -255,8 +255,8 @@ static double strip_bulk_cell_weight(const mpc_cells *c, size_t cell, const mpc_
     double x0, y0, slope;
     cells_corner(c, cell, &x0, &y0);
     if (strip_contour_cell(c, cell, strip)) {
-        double d = stress_strip_dx(strip, x0 + 0.5), pad = STRIP_CONTOUR_PAD;
-        return d + 0.5 > strip->x0 - strip->r - pad && d - 0.5 < strip->x1 + strip->r + pad;
+        double d = stress_strip_dx(strip, x0 + 0.5), reach = stress_strip_x_reach(strip);
+        return d + 0.5 > strip->x0 - reach && d - 0.5 < strip->x1 + reach;
     }
     double wx = stress_strip_weight_x(strip, x0 + 0.5, &slope);
     if (!(wx > 0) || stress_strip_weight_y_integral(strip, y0 + 1) == stress_strip_weight_y_integral(strip, y0))

@@ -42,8 +42,8 @@ typedef struct {
     long long scatter_events; /* ... in this leg of the run */
     long long found_across, sent_back; /* normal coupling, this leg: particles found on the wrong
                                           side of their nearest bond, and those flown back */
-    long long box_wall_to_wall; /* vesicle.strip_region box or contour, this leg: the steps on which the box did not
-                                   fit and the strip ran wall to wall */
+    long long box_wall_to_wall; /* vesicle.strip_region box or contour, this leg: the steps on
+                                   which the box did not fit and the strip ran wall to wall */
     double seconds;   /* wall-clock time of the loop */
     long step;        /* step reached */
     int stopped;      /* 1: stopped early by a signal or run.max_hours (a checkpoint was written) */

@@ -43,9 +43,15 @@ static int contour_reach(mpc_stress_strip *b, int n, const double *x, const doub
             }
         }
     }
-    for (int j = 0; j < STRIP_RAYS; j++)
+    b->rin = b->reach[0];
+    b->rout = 0;
+    for (int j = 0; j < STRIP_RAYS; j++) {
         if (!(b->reach[j] > 0))
             return 0;
+        b->rin = fmin(b->rin, b->reach[j]);
+        b->rout = fmax(b->rout, b->reach[j]);
+    }
+    b->rout += b->r; /* R is linear between rays: it never exceeds the larger of the two */
     return 1;
 }
 
@@ -73,6 +79,8 @@ void stress_strip_around(mpc_stress_strip *b, int n, const double *x, const doub
                 b->y1 + ramp + pad > ly - STRIP_WALL_BAND - ramp;
     /* a contour as wide as the period would be cut at its seam: there the box (w_x = 1) */
     b->contour = region == STRIP_REGION_CONTOUR && !b->full && !b->full_y;
+    b->zy0 = b->y0 - ramp - pad;
+    b->zy1 = b->y1 + ramp + pad;
     if (b->contour)
         b->contour = contour_reach(b, n, x, y, c, margin);
 }
@@ -83,8 +91,7 @@ void stress_strip_particles(const mpc_stress_strip *b, const mpc_solvent *s, dou
     const double h = 0.5 * b->dt, c = eta_out / n, per_slope = 1 / bulk_slope;
     /* beyond the x-ramps w and its gradient are 0: those particles (most of them) add exactly
      * nothing, so they are passed over before the weight and the mass are looked at */
-    const double pad = b->contour ? STRIP_CONTOUR_PAD : 0;
-    const double lo = b->x0 - b->r - pad, hi = b->x1 + b->r + pad;
+    const double lo = b->x0 - stress_strip_x_reach(b), hi = b->x1 + stress_strip_x_reach(b);
     double kin = 0, visc = 0;
     for (size_t i = 0; i < s->n; i++) {
         double vx = s->vx[i], mx = s->x[i] + h * vx, dwdx, dwdy;

@@ -19,12 +19,12 @@
  *     kinetic    -sum_i w m_i v_x v_y over each flight (the velocities after each collision, then
  *                 the corrections for the flights that a wall or the membrane broke)
  *     collision  -sum_cells w(cell) sum_i (y_i - Y) dp_x,i, Y any point of the cell (the impulses
- *                 sum to zero; in a contour's zone the cell's centre), in a box -sum_cells w_x(cell) sum_i W_y(y_i) dp_x,i, W_y the integral
- *                 of w_y (exact in y where w_y bends inside a cell), in a contour's zone
- *                 -sum_i w(middle of the path from the cell's centre) (y_i - Y) dp_x,i: the mean over the rule's draws given
- *                 the particles before the collision (collide_mean_virial: the same mean, less
- *                 noise); in a cell cut by a wall
- *                 the drawn impulses, Y on the wall (the virtual particles are the wall: their
+ *                 sum to zero); in a box -sum_cells w_x(cell) sum_i W_y(y_i) dp_x,i, W_y the
+ *                 integral of w_y (exact in y where w_y bends inside a cell); in a contour's zone
+ *                 -sum_i w(middle of the path from the cell's centre) (y_i - Y) dp_x,i, Y the
+ *                 centre: the mean over the rule's draws given the particles before the collision
+ *                 (collide_mean_virial: the same mean, less noise); in a cell cut by a wall the
+ *                 drawn impulses, Y on the wall (the virtual particles are the wall: their
  *                 impulse acts there)
  *     events     -sum y dp_x over the three bodies of each scattering event, and the hops
  *     membrane   -sum_k [(x F_y + y F_x) / 2 + m_p v_x v_y] over the beads (w = 1 there)
@@ -75,6 +75,8 @@ typedef struct {
                           stay): w = 1 out to reach[j] along ray j from (ox, oy), then the ramp */
     double ox, oy;     /* the beads' centroid, ox relative to cx */
     double reach[STRIP_RAYS];
+    double zy0, zy1;   /* the contour's zone in y: the box's y-range, its ramps and the pad */
+    double rin, rout;  /* w = 1 within rin of (ox, oy), 0 beyond rout: no angle needed there */
 } mpc_stress_strip;
 
 /* The wall bands' plateau: the cells a wall cuts lie within a cell of it. */
@@ -176,6 +178,10 @@ static inline double stress_strip_contour_weight(const mpc_stress_strip *b, doub
 {
     double dx = stress_strip_dx(b, x) - b->ox, dy = y - b->oy, rho2 = dx * dx + dy * dy;
     *dwdx = *dwdy = 0;
+    if (rho2 <= b->rin * b->rin)
+        return 1;
+    if (rho2 >= b->rout * b->rout)
+        return 0;
     double t = atan2(dy, dx) * (STRIP_RAYS / (2 * M_PI));
     t += t < 0 ? STRIP_RAYS : 0;
     t -= t >= STRIP_RAYS ? STRIP_RAYS : 0; /* a tiny negative angle rounds up to the full turn */
@@ -198,12 +204,18 @@ static inline double stress_strip_contour_weight(const mpc_stress_strip *b, doub
 static inline double stress_strip_weight(const mpc_stress_strip *b, double x, double y,
                                          double *dwdx, double *dwdy)
 {
-    if (b->contour && y >= b->y0 - b->r - STRIP_CONTOUR_PAD && y <= b->y1 + b->r + STRIP_CONTOUR_PAD)
+    if (b->contour && y >= b->zy0 && y <= b->zy1)
         return stress_strip_contour_weight(b, x, y, dwdx, dwdy);
     double sx, sy, wx = stress_strip_weight_x(b, x, &sx), wy = stress_strip_weight_y(b, y, &sy);
     *dwdx = sx * wy;
     *dwdy = wx * sy;
     return wx * wy;
+}
+
+/* How far beyond [x0, x1] (relative to cx) w or its gradient may be nonzero. */
+static inline double stress_strip_x_reach(const mpc_stress_strip *b)
+{
+    return b->r + (b->contour ? STRIP_CONTOUR_PAD : 0);
 }
 
 /* int w dx */
