@@ -89,5 +89,14 @@ if awk '/^[0-9]/ { n++; if ($3 + 0 != (n == 1 ? 3e7 : 6e7) || !($4 > 0)) bad = 1
 else
     bad "grid_cost without targets"; cat gc.txt
 fi
+# without a calibration file: plan's built-in costs, the time per step plan prints for the scene
+builtin=$("$mpcves" plan "$src/input/vesicle_demo.ini" --ranks 1 2>&1 | awk '/predicted:/ { print $2 }')
+MPCVES=$mpcves timeout 120 "$src/tools/grid_cost" nt.sweep > gc0.txt 2>&1
+if [ -n "$builtin" ] && awk -v b="$builtin" '/^[0-9]/ { n++; if ($4 != b) bad = 1 }
+        END { exit !(n == 2 && !bad) }' gc0.txt; then
+    ok "grid_cost: without a calibration, plan's built-in $builtin ms per step"
+else
+    bad "grid_cost without a calibration (plan: '$builtin' ms per step)"; cat gc0.txt
+fi
 [ $fails -eq 0 ] && echo "plan: all passed" || echo "plan: $fails failed"
 [ $fails -eq 0 ]

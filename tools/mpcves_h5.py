@@ -7,10 +7,10 @@ code (src/stats.c, src/sim.c):
 
 * a sample is kept for statistics when its step > discard * steps (parameters/run), as in the
   end-of-run summary;
-* the error bar of a mean is the Flyvbjerg-Petersen blocking estimate: the series is halved into
-  blocks of 2^k samples, the standard error of the block means is computed at each level, and the
-  largest value among the levels that still have at least 8 blocks is reported (with fewer than 8
-  samples, the naive standard error).
+* the error bar of a mean comes from the series' integrated autocorrelation time with Sokal's
+  automatic window, as src/stats.c computes it for the summary (mean_error); too short a series
+  for one is flagged, as the summary's "too short a run for an error bar". The Flyvbjerg-Petersen
+  blocking table (blocking_table) is kept for tools/blocking.py, which shows the plateau.
 
 The scripts in this directory import it after putting their own directory on sys.path.
 """
@@ -40,7 +40,7 @@ if hasattr(signal, "SIGPIPE"):  # quiet exit when the output goes to e.g. head
 
 
 # ----------------------------------------------------------------------------------------------
-# Blocking (Flyvbjerg & Petersen), identical to src/stats.c
+# Blocking (Flyvbjerg & Petersen): the plateau table of tools/blocking.py
 
 def block_levels(n):
     """Number of blocking levels k (blocks of 2^k samples) with at least MIN_BLOCKS blocks."""
@@ -106,7 +106,8 @@ def blocking_table(v):
 
 
 def mean_err(v):
-    """(mean, block error, number of samples) of the finite values of v."""
+    """(mean, error of the mean as the summary quotes it, number of samples) of the finite values
+    of v."""
     v = np.asarray(v, dtype=float)
     v = v[np.isfinite(v)]
     if len(v) == 0:

@@ -6,8 +6,8 @@ asphericity A and the centre height y_cm/L_y against t/tau_c (as the paper's fig
 Without one: the wall-stress viscosity (with the formula value) and the temperature (with kT)
 against the simulation time.  The running mean starts after the discarded leading fraction (shaded).
 
-Writes timeseries.png; prints mean +- block error (Flyvbjerg-Petersen, as the C summary) of each
-quantity over the samples after the discard fraction.
+Writes timeseries.png; prints mean +- error (from the integrated autocorrelation time, Sokal's
+window, as the C summary) of each quantity over the samples after the discard fraction.
 
 example:  tools/timeseries.py run.h5 -o plots/
 """
@@ -73,7 +73,7 @@ def analyse(run, png):
     fig, axes = plt.subplots(n, 1, figsize=(7.5, height), sharex=True, squeeze=False)
     axes = axes[:, 0]
     t_discard, _ = run.time_axis(run.discard_step() * run.dt)
-    print("%-16s %28s %8s" % ("quantity", "mean +- block error", "samples"))
+    print("%-16s %28s %8s" % ("quantity", "mean +- error", "samples"))
     tlabel = ""
     for ax, (name, ylabel, sym, s, scale, ref, refname) in zip(axes, rows):
         t, tlabel = run.time_axis(s.time)
