@@ -22,6 +22,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "checkpoint.h"
 #include "error.h"
 #include "h5io.h"
 #include "sim.h"
@@ -150,13 +151,16 @@ typedef struct {
     int legs, ranks;
 } ref_result;
 
-/* Rank 0: REF.h5, every value a typed attribute of the root group. */
-static void write_reference(const char *out, const mpc_scene *sc, const char *scene_path,
-                            const char *text, const ref_result *r)
+/* Rank 0: REF.h5, every value a typed attribute of the root group; -1 if it cannot be created (a
+ * failed write is recorded by h5io). */
+static int write_reference(const char *out, const mpc_scene *sc, const char *scene_path,
+                           const char *text, const ref_result *r)
 {
-    hid_t f = H5Fcreate(out, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    hid_t f;
+    H5E_BEGIN_TRY { f = H5Fcreate(out, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT); }
+    H5E_END_TRY;
     if (f < 0)
-        MPC_DIE("cannot create %s", out);
+        return -1;
     char coll[16];
     key_text(sc, "solvent", "collision", coll, sizeof coll);
     h5io_attr_string(f, "kind", REFERENCE_KIND);
@@ -185,6 +189,7 @@ static void write_reference(const char *out, const mpc_scene *sc, const char *sc
     h5io_attr_int(f, "srd_thermostat", sc->srd_thermostat);
     h5io_attr_int(f, "grid_shift", sc->grid_shift);
     H5IO_CHECK(f, H5Fclose(f));
+    return 0;
 }
 
 /* The value of option opt, a number in [min, max] (whole with integer); example: a valid one. */
@@ -402,14 +407,30 @@ static int reference_legs(const mpc_comm *comm, ref_job *j, const char *text, co
     }
 }
 
-/* Rank 0: the reference file (through its .tmp) and the closing lines. */
+/* The reference file, written by rank 0 through its .tmp, and the closing lines. A write that
+ * fails (a full disk) stops every rank with one line and leaves an earlier REF.h5 as it was; the
+ * last leg's checkpoint stays, so the same command writes the file without running again.
+ * Collective. */
 static void reference_finish(const mpc_comm *comm, const ref_job *j, const char *text,
                              const ref_result *r)
 {
     int reached = r->err / r->eta <= j->target;
-    write_reference(j->tmp, &j->sc, j->path, text, r);
-    if (rename(j->tmp, j->out))
-        MPC_DIE("cannot rename %s to %s: %s", j->tmp, j->out, strerror(errno));
+    int created = comm->rank != 0 || !write_reference(j->tmp, &j->sc, j->path, text, r);
+    if (comm_any(comm, !created))
+        comm_fail_all(comm, "cannot create %s (check that its directory still exists and is "
+                            "writable); %s is left as it was and the measurement is kept in %s: "
+                            "run the same command again to write it", j->tmp, j->out, j->ckpt);
+    if (comm_any(comm, h5io_failed())) {
+        if (comm->rank == 0)
+            remove(j->tmp);
+        ckpt_fault_exit(comm, NULL); /* names the file and the checkpoint that holds the legs */
+    }
+    int renamed = comm->rank != 0 || !rename(j->tmp, j->out), why = errno;
+    if (comm_any(comm, !renamed))
+        comm_fail_all(comm, "cannot rename %s to %s: %s; the measurement is kept in %s: run the "
+                            "same command again to write it", j->tmp, j->out, strerror(why), j->ckpt);
+    if (comm->rank != 0)
+        return;
     remove(j->ckpt);
     remove(j->legfile);
     if (!reached)
@@ -471,8 +492,7 @@ int reference_command(const mpc_comm *comm, int argc, char **argv, reference_rea
     if (rc == 0) {
         r.steps = j.total;
         r.time = j.total * sc->derived.dt;
-        if (comm->rank == 0)
-            reference_finish(comm, &j, text, &r);
+        reference_finish(comm, &j, text, &r);
         rc = r.err / r.eta <= j.target ? 0 : 3;
     }
     free(text);

@@ -63,6 +63,33 @@ if { [ $rc -eq 0 ] || [ $rc -eq 3 ]; } && ! cmp -s keep.h5 keep.h5.before && [ !
 else
     bad "reference over a reference (rc $rc)"; show ref2.txt
 fi
+# The reference file cannot be written at the end (its .tmp's name taken by a directory once the
+# run has started): one line, the old reference as it was, the legs kept in the checkpoint; the
+# same command then writes it from the checkpoint without running the legs again.
+cp -a keep.h5 keep.h5.before
+R=(reference chan.ini -o keep.h5 --target-error 0.01 --max-steps 400000 --set run.seed=3)
+"$mpcves" "${R[@]}" > ref3.txt 2>&1 &
+pid=$!
+for _ in $(seq 1 600); do grep -q "^reference for" ref3.txt && break; sleep 0.05; done
+mkdir keep.h5.tmp
+wait $pid
+rc=$?
+if [ $rc -eq 1 ] && cmp -s keep.h5 keep.h5.before && [ -s keep.ckpt.h5 ] &&
+   grep -q "^mpcves: error: cannot create keep.h5.tmp .*keep.h5 is left as it was and the measurement is kept in keep.ckpt.h5" ref3.txt &&
+   [ "$(grep -c 'error' ref3.txt)" = 1 ]; then
+    ok "a reference that cannot be written: one line, the old one kept, the legs in the checkpoint"
+else
+    bad "reference that cannot be written (rc $rc)"; show ref3.txt
+fi
+rmdir keep.h5.tmp
+"$mpcves" "${R[@]}" > ref4.txt 2>&1
+rc=$?
+if [ $rc -eq 0 ] && grep -q "continuing from keep.ckpt.h5" ref4.txt && [ "$(grep -c '^  leg' ref4.txt)" = 1 ] &&
+   ! cmp -s keep.h5 keep.h5.before && [ ! -e keep.ckpt.h5 ] && [ ! -e keep.h5.tmp ]; then
+    ok "the same command then writes it from the checkpoint"
+else
+    bad "rerun after a failed reference write (rc $rc)"; show ref4.txt
+fi
 
 cp "$src/input/vesicle_demo.ini" demo.ini
 printf '[sweep]\nbase = demo.ini\nreference = false\n[vary]\nrun.steps run.sample_every = 200 50\n' > s.sweep
