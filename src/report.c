@@ -126,16 +126,21 @@ void report_summary(const mpc_sim *s, const mpc_run_record *r)
     if (sc->has_vesicle) {
         printf("  vesicle: eta_out %.5g from the %s; bond variance kT/k_s = %.3g; %lld scattering "
                "events", sc->derived.eta_out, eta_out_source(sc),
-               sc->kT * sc->derived.r0 * sc->derived.r0 / sc->bond_stiffness, r->scatter_events);
+               sc->derived.r0 * sc->derived.r0 / sc->bond_stiffness, r->scatter_events); /* k_s = kappa_h / r0^2 */
         if (sc->coupling == MPC_COUPLING_NORMAL)
             printf("; %lld particles found across their bond, %lld flown back", r->found_across,
                    r->sent_back);
         printf("\n");
         if (sc->strip_region != STRIP_REGION_STRIP)
             printf("  strip %s: wall to wall on %lld of the %lld steps of this leg (where the box's "
-                   "ramps would meet the walls' bands)\n",
+                   "ramps would meet the walls' bands)",
                    sc->strip_region == STRIP_REGION_BOX ? "box" : "contour", r->box_wall_to_wall,
                    (long long)(r->step - s->start_step));
+        if (sc->strip_region == STRIP_REGION_CONTOUR)
+            printf("; the box on %lld (where the box spans the period, or a ray from the beads' "
+                   "centroid meets no bead's disk)", r->contour_as_box);
+        if (sc->strip_region != STRIP_REGION_STRIP)
+            printf("\n");
     }
     printf("self-check: particles %lld -> %lld (%s); momentum balance residual %.2e sqrt(N kT) (%s)",
            r->particles_start, r->particles_end,

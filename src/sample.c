@@ -194,6 +194,8 @@ static void sample_strip(mpc_sim *s, const mpc_stresslet *p)
     sample_place_strip(s);
     if (sc->strip_region != STRIP_REGION_STRIP)
         s->box_wall_to_wall += s->strip.full_y;
+    if (sc->strip_region == STRIP_REGION_CONTOUR)
+        s->contour_as_box += !s->strip.full_y && !s->strip.contour;
     stress_strip_particles(&s->strip, &s->sol, sc->derived.eta_out, sc->bulk_slope, sc->density, part);
     if (p) { /* the owner: the membrane, and the walls' part of the velocity term */
         part[STRIP_MEMBRANE] += p->virial + p->kinetic;
@@ -615,6 +617,7 @@ void sample_summarize(mpc_sim *s, mpc_run_record *res, double seconds)
     res->found_across = comm_sum_ll_root(&s->comm, sc->has_vesicle ? s->ves.counts.wrong_side : 0);
     res->sent_back = comm_sum_ll_root(&s->comm, sc->has_vesicle ? s->ves.counts.returned : 0);
     res->box_wall_to_wall = s->box_wall_to_wall;
+    res->contour_as_box = s->contour_as_box;
     comm_bcast(&s->comm, res, sizeof *res, 0);
     for (int id = 0; id < OBS_COUNT; id++)
         if (o->active[id])

@@ -179,7 +179,8 @@ static const key_spec KEYS[] = {
      "strip estimator of eta_I (eta_intrinsic_strip): how far beyond the beads' x- (and y-) range its weight "
      "stays 1 (for the contour: beyond the beads themselves); it must hold the layer where the "
      "solvent meets the membrane (the cells that straddle it), outside which the solvent is the "
-     "Newtonian outer fluid", OFF(strip_margin)},
+     "Newtonian outer fluid; a margin inside the layer of particles the membrane scatters (1.5 r_v + "
+     "r0/2 + a step's flight) is refused", OFF(strip_margin)},
     {"vesicle", "strip_ramp", K_REAL, "2", 0.5, 1e4, 0, 0, NULL, "cells",
      "strip estimator of eta_I: the width over which its weight falls from 1 to 0 on each side",
      OFF(strip_ramp)},
@@ -828,6 +829,16 @@ static void vesicle_checks(parse_state *ps, mpc_scene *sc)
         FAIL_RETURN(ps, "%s: [vesicle] coupling_checks = %d exceeds substeps = %d (each check follows "
                         "at least one Verlet substep); use coupling_checks <= %d or more substeps",
                     p, sc->derived.coupling_checks, sc->substeps, sc->substeps);
+    /* The particles the membrane's owner scatters lie within about COUPLE_RETURN_REACH r_v + r0/2
+     * of the beads, plus a step's flight (6 thermal speeds of the lighter species): the strip's
+     * weight must be 1 there, as its corrections for them assume (stressstrip.h). */
+    double flight = 6 * sqrt(sc->kT / fmin(1.0, sc->viscosity_contrast)) * sc->derived.dt;
+    double layer = COUPLE_RETURN_REACH * sc->derived.rv + 0.5 * sc->derived.r0 + flight;
+    if (sc->strip_margin < layer)
+        FAIL_RETURN(ps, "%s: [vesicle] strip_margin = %g cells lies inside the layer of particles the "
+                        "membrane scatters (%.3g cells from the beads: 1.5 r_v + r0/2 + a step's "
+                        "flight), where the strip's weight must be 1; use strip_margin >= %.2f "
+                        "(default 1.5)", p, sc->strip_margin, layer, ceil(layer * 100) / 100);
     /* the paper's algorithm whole: its coupling skips the collision of scattered particles */
     if (sc->coupling == MPC_COUPLING_PAPER && !given(ps, "vesicle", "skip_collision"))
         sc->derived.skip_collision = 1;

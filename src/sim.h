@@ -44,6 +44,9 @@ typedef struct {
                                           side of their nearest bond, and those flown back */
     long long box_wall_to_wall; /* vesicle.strip_region box or contour, this leg: the steps on
                                    which the box did not fit and the strip ran wall to wall */
+    long long contour_as_box;   /* vesicle.strip_region contour, this leg: the steps on which it
+                                   ran as the box (the box spanned the period, or a ray from the
+                                   beads' centroid met no bead's disk) */
     double seconds;   /* wall-clock time of the loop */
     long step;        /* step reached */
     int stopped;      /* 1: stopped early by a signal or run.max_hours (a checkpoint was written) */

@@ -61,6 +61,7 @@ struct mpc_sim {
     double shift[2];                  /* this step's grid shift */
     mpc_stress_strip strip;           /* vesicle scenes: the stress strip of the coming step */
     long long box_wall_to_wall; /* see mpc_run_record (the same on every rank) */
+    long long contour_as_box;   /* see mpc_run_record (the same on every rank) */
 
     /* Start values (every rank): the self-check compares the end with them. */
     long long n_start;

@@ -148,17 +148,26 @@ timeout 120 "$mpcves" run "$src/input/paper_S0.80_k6.58.ini" --set run.steps=200
 timeout 120 "$mpcves" run "$src/input/paper_S0.80_k6.58.ini" --set run.steps=200 --set run.sample_every=100 \
     --set vesicle.accept_limits=true --set vesicle.bulk_slope=0.99 --set vesicle.strip_region=contour \
     -o none > contour_paper.txt 2>&1
+# a box as wide as the period: the contour runs as the box, and says so
+timeout 120 "$mpcves" run "$src/input/vesicle_demo.ini" --set run.steps=200 --set box.cells_x=13 \
+    --set box.cells_y=24 --set vesicle.accept_limits=true --set vesicle.strip_region=contour \
+    -o none > contour_narrow.txt 2>&1
+# a margin inside the layer the membrane scatters: refused with one line
+timeout 60 "$mpcves" run "$src/input/vesicle_demo.ini" --set vesicle.strip_margin=0.3 -o none > margin_small.txt 2>&1
 if grep -q "strip box: wall to wall on 200 of the 200 steps of this leg" box_demo.txt &&
    grep -q "^  eta_I (strip): a box around the beads where it fits; it does not at the start" box_demo.txt &&
    grep -q "strip box: wall to wall on 0 of the 200 steps of this leg" box_paper.txt &&
    grep -q "^  eta_I (strip): a box around the beads where it fits, bulk slope 0.99 from the key" box_paper.txt &&
    grep -q "^  eta_I (strip): wall to wall (vesicle.strip_region = strip)" strip_demo.txt &&
    grep -q "^  eta_I (strip): a region that follows the beads' contour where it fits, bulk slope 0.99" contour_paper.txt &&
-   grep -q "strip contour: wall to wall on 0 of the 200 steps of this leg" contour_paper.txt &&
+   grep -q "strip contour: wall to wall on 0 of the 200 steps of this leg.*; the box on 0 " contour_paper.txt &&
+   grep -q "strip contour: wall to wall on 0 of the 200 steps of this leg.*; the box on 200 " contour_narrow.txt &&
+   [ "$(grep -c . margin_small.txt)" = 1 ] &&
+   grep -q "^mpcves: error: .*\[vesicle\] strip_margin = 0.3 cells lies inside the layer of particles the membrane scatters (0.483 cells .*use strip_margin >= 0.49" margin_small.txt &&
    grep -q "^  eta_I (strip): a box around the beads where it fits, bulk slope 1: no reference file gives it" box_noslope.txt &&
    ! grep -q "strip box:" strip_demo.txt; then
     passes=$((passes + 1))
-else echo "FAIL strip box count:"; grep -h "strip box\|eta_I (strip):\|error" box_demo.txt box_paper.txt strip_demo.txt contour_paper.txt; fails=$((fails + 1)); fi
+else echo "FAIL strip box count:"; grep -h "strip box\|strip contour\|eta_I (strip):\|error" box_demo.txt box_paper.txt strip_demo.txt contour_paper.txt contour_narrow.txt margin_small.txt; fails=$((fails + 1)); fi
 
 echo "cli: $passes passed, $fails failed"
 [ $fails -eq 0 ]
