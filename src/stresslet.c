@@ -28,6 +28,16 @@ mpc_stresslet stresslet_parts(const mpc_membrane *m)
     return p;
 }
 
+double stresslet_strip_part(const mpc_membrane *m, const mpc_stresslet *p)
+{
+    double ux = 0, uy = 0;
+    for (int i = 0; i < m->n; i++) {
+        ux += m->vx[i];
+        uy += m->vy[i];
+    }
+    return p->virial + p->kinetic - m->mass * ux * uy / m->n;
+}
+
 double stresslet_xy(const mpc_stresslet *p, double eta_difference)
 {
     return p->virial + p->kinetic + eta_difference * p->contour;

@@ -26,5 +26,9 @@ typedef struct {
 mpc_stresslet stresslet_parts(const mpc_membrane *m);
 /* S_xy for a viscosity difference eta_in - eta_out. */
 double stresslet_xy(const mpc_stresslet *p, double eta_difference);
+/* The membrane's part of the strip's Irving-Kirkwood stress (stressstrip.h): its virial and the
+ * beads' kinetic term in the lab frame, as the solvent's; p = stresslet_parts(m), whose kinetic
+ * term is relative to the ring's mean velocity U and so lacks -N m U_x U_y. */
+double stresslet_strip_part(const mpc_membrane *m, const mpc_stresslet *p);
 
 #endif

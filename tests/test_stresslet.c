@@ -60,6 +60,29 @@ START_TEST(kinetic_term_of_a_pure_strain)
 }
 END_TEST
 
+START_TEST(strip_part_keeps_the_drift)
+{
+    /* The strip sums lab-frame momentum fluxes: a ring drifting at U with a strain on top adds
+     * -N m U_x U_y to the stresslet's kinetic term, which is relative to the drift. */
+    mpc_membrane m;
+    ring(&m, 1);
+    const double c = 0.3, ux = 4.0, uy = -1.5, k = 0.7;
+    for (int i = 0; i < N; i++) {
+        m.vx[i] = ux + c * (m.y[i] - C0Y);
+        m.vy[i] = uy + c * (m.x[i] - C0X);
+        m.fx[i] = -k * (m.x[i] - C0X);
+        m.fy[i] = -k * (m.y[i] - C0Y);
+    }
+    mpc_stresslet p = stresslet_parts(&m);
+    double lab = 0;
+    for (int i = 0; i < N; i++)
+        lab -= m.mass * m.vx[i] * m.vy[i];
+    ck_assert_double_eq_tol(stresslet_strip_part(&m, &p), p.virial + lab, 1e-10);
+    ck_assert_double_eq_tol(stresslet_strip_part(&m, &p) - p.virial - p.kinetic, -N * m.mass * ux * uy, 1e-10);
+    membrane_destroy(&m);
+}
+END_TEST
+
 START_TEST(contour_term_is_twice_the_area_for_a_pure_strain)
 {
     /* u = (y, x): oint (u_x n_y + u_y n_x) dl = oint r.n dl = 2 S, on either orientation */
@@ -100,6 +123,7 @@ int main(void)
     TCase *t = tcase_create("closed forms");
     tcase_add_test(t, virial_of_a_central_pull);
     tcase_add_test(t, kinetic_term_of_a_pure_strain);
+    tcase_add_test(t, strip_part_keeps_the_drift);
     tcase_add_test(t, contour_term_is_twice_the_area_for_a_pure_strain);
     tcase_add_test(t, rigid_rotation_has_no_contour_term);
     suite_add_tcase(s, t);
