@@ -20,7 +20,8 @@
  *   eta_I (wall stress): that error over eta_out phi;
  *   eta_I (strip): STRIP_NOISE (BOX_NOISE for the box) times the same bound for the region's
  *             area A (Var = 2 eta kT A / T of its integrated stress), over eta_out gamma_dot S0;
- *             the contour CONTOUR_OVER_STRIP times the strip's;
+ *             the contour CONTOUR_OVER_STRIP times the strip's (and its step CONTOUR_STEP_COST
+ *             times the strip's);
  *   eta_I (stresslet), Theta, A: err = rate / sqrt(T / tau_c), the rates measured on shipped
  *             scenes (RATES below names the run each comes from).
  */
@@ -68,6 +69,9 @@ static const struct {
 /* the contour (vesicle.strip_region = contour): its error over the strip's on the same trajectories,
  * 17 seeds of the paper case (0.297 against 0.343, docs/stresslet.md) */
 #define CONTOUR_OVER_STRIP 0.866
+/* ... and its step over the strip's: the weight's angle for each particle in its zone, in the
+ * particles' sum and the collision's levers (paper case, one rank, 5 pairs: median 1.20) */
+#define CONTOUR_STEP_COST 1.20
 
 /* The area of the vesicle's stress strip: the weight's width and height around the initial ellipse,
  * its long axis taken along x for the width and along y for the height (a tumbling vesicle stands
@@ -476,6 +480,8 @@ int plan_print(const mpc_comm *c, const mpc_scene *sc, int ranks, int ntargets,
                    (r == 0 ? owner : 0);
         tstep = t > tstep ? t : tstep;
     }
+    if (sc->has_vesicle && sc->strip_region == STRIP_REGION_CONTOUR)
+        tstep *= CONTOUR_STEP_COST;
     free(cols);
     printf("  cost model %s%s (%s, %s, %d rank%s): %.4g ns per particle step (%s%s), %.4g ns "
            "per bead substep\n", got > 0 ? "built in" : "from ", got > 0 ? "" : calibration_path,
