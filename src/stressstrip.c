@@ -4,8 +4,9 @@
 #include <math.h>
 
 /* The farthest point along each ray from the beads' centroid of the disks of radius margin around
- * them: each bead covers the rays within asin(margin / rho) of its own. 0 if a ray meets none (a
- * margin too small for the beads' spacing): the caller falls back to the box. */
+ * them: each bead covers the rays within asin(margin / rho) of its own polar angle, so within that
+ * of its diamond angle (dq/dtheta <= 1). 0 if a ray meets none (a shape that does not hold its
+ * centroid): the caller falls back to the box. */
 static int contour_reach(mpc_stress_strip *b, int n, const double *x, const double *y, double c,
                           double margin)
 {
@@ -17,11 +18,14 @@ static int contour_reach(mpc_stress_strip *b, int n, const double *x, const doub
     b->ox = ox;
     b->oy = oy;
     static double ray_cos[STRIP_RAYS], ray_sin[STRIP_RAYS];
-    const double per = STRIP_RAYS / (2 * M_PI);
+    const double per = STRIP_RAYS / 4.0;
     if (ray_cos[0] == 0)
-        for (int j = 0; j < STRIP_RAYS; j++) {
-            ray_cos[j] = cos(j / per);
-            ray_sin[j] = sin(j / per);
+        for (int j = 0; j < STRIP_RAYS; j++) { /* the direction of diamond angle q = j / per */
+            int quadrant = (int)(j / per);
+            double f = j / per - quadrant, u[4][2] = {{1 - f, f}, {-f, 1 - f}, {f - 1, -f}, {f, f - 1}};
+            double norm = hypot(u[quadrant][0], u[quadrant][1]);
+            ray_cos[j] = u[quadrant][0] / norm;
+            ray_sin[j] = u[quadrant][1] / norm;
         }
     for (int j = 0; j < STRIP_RAYS; j++)
         b->reach[j] = 0;
@@ -29,7 +33,7 @@ static int contour_reach(mpc_stress_strip *b, int n, const double *x, const doub
         double dx = x[i] - c - ox, dy = y[i] - oy, rho = hypot(dx, dy);
         int lo = 0, hi = STRIP_RAYS - 1;
         if (rho > margin) {
-            double t = atan2(dy, dx) * per, half = asin(margin / rho) * per;
+            double a, t = stress_strip_diamond(dx, dy, &a) * per, half = asin(margin / rho) * per;
             lo = (int)floor(t - half);
             hi = (int)ceil(t + half);
         }

@@ -9,7 +9,8 @@
  * along each wall (a box: the bands hold the walls' response to the vesicle, which the bulk between
  * does not carry), or 1 from wall to wall (a strip) where the box's ramps would meet the bands'.
  * A contour keeps the box's bands and, in its y-range, follows the beads instead: w = 1 out to
- * their set widened by the margin along each of STRIP_RAYS rays from their centroid, then the ramp.
+ * their set widened by the margin along each of STRIP_RAYS rays from their centroid (equally spaced
+ * in the diamond angle, stress_strip_diamond), then the ramp.
  * w_y = 1 at the walls either way, so integrating the strain by parts (u_x = +-v_wall at the walls,
  * as the wall stress's nominal shear rate assumes) gives
  *     Delta S_xy = int w sigma_xy dA - eta_out (2 v_wall int w_x dx - int (u_x dw/dy / s + u_y dw/dx) dA),
@@ -171,8 +172,19 @@ static inline double stress_strip_weight_y_integral(const mpc_stress_strip *b, d
            stress_strip_ramp_integral(y, b->ly - B, 1e300, r);
 }
 
-/* The contour region's weight at (x, y) and its gradient: 1 - (rho - R(theta)) / r on its ramp,
- * R linear in theta between the rays. */
+/* The rays' angle coordinate: the diamond angle q in [0, 4] of (dx, dy) != 0, monotone in the polar
+ * angle theta (dq/dtheta = rho^2 / a^2 in [1/2, 1], a = |dx| + |dy|) and cheaper than atan2; ray j
+ * lies at q = 4 j / STRIP_RAYS. Its gradient is (-dy, dx) / a^2 in every quadrant. */
+static inline double stress_strip_diamond(double dx, double dy, double *a)
+{
+    *a = fabs(dx) + fabs(dy);
+    if (dy >= 0)
+        return dx >= 0 ? dy / *a : 1 - dx / *a;
+    return dx < 0 ? 2 - dy / *a : 3 + dx / *a;
+}
+
+/* The contour region's weight at (x, y) and its gradient: 1 - (rho - R(q)) / r on its ramp, R
+ * linear in the diamond angle q between the rays. */
 static inline double stress_strip_contour_weight(const mpc_stress_strip *b, double x, double y,
                                                  double *dwdx, double *dwdy)
 {
@@ -182,9 +194,8 @@ static inline double stress_strip_contour_weight(const mpc_stress_strip *b, doub
         return 1;
     if (rho2 >= b->rout * b->rout)
         return 0;
-    double t = atan2(dy, dx) * (STRIP_RAYS / (2 * M_PI));
-    t += t < 0 ? STRIP_RAYS : 0;
-    t -= t >= STRIP_RAYS ? STRIP_RAYS : 0; /* a tiny negative angle rounds up to the full turn */
+    double a, t = stress_strip_diamond(dx, dy, &a) * (STRIP_RAYS / 4.0);
+    t -= t >= STRIP_RAYS ? STRIP_RAYS : 0; /* q = 4 just below the x-axis: the full turn */
     int j = (int)t;
     double f = t - j;
     int k = j + 1 < STRIP_RAYS ? j + 1 : 0;
@@ -194,9 +205,9 @@ static inline double stress_strip_contour_weight(const mpc_stress_strip *b, doub
     double rho = sqrt(rho2);
     if (rho >= R + b->r)
         return 0;
-    double dRdth = (b->reach[k] - b->reach[j]) * (STRIP_RAYS / (2 * M_PI));
-    *dwdx = -(dx / rho + dRdth * dy / rho2) / b->r;
-    *dwdy = -(dy / rho - dRdth * dx / rho2) / b->r;
+    double dRdq = (b->reach[k] - b->reach[j]) * (STRIP_RAYS / 4.0), a2 = a * a;
+    *dwdx = -(dx / rho + dRdq * dy / a2) / b->r;
+    *dwdy = -(dy / rho - dRdq * dx / a2) / b->r;
     return 1 - (rho - R) / b->r;
 }
 
