@@ -149,12 +149,7 @@ def main():
                    help="observable to analyse (repeatable): a name under observables/, or "
                         "NAME[k] for column k of a [T][k] series")
     args = p.parse_args()
-    for path in args.files:
-        with m.Run(path, args.discard) as run:
-            analyse(run, args.observable, m.out_path(args, path, "blocking.png",
-                                                     len(args.files) > 1))
-        if len(args.files) > 1:
-            print()
+    m.each_file(args, lambda run, out: analyse(run, args.observable, out("blocking.png")))
 
 
 if __name__ == "__main__":

@@ -443,6 +443,16 @@ def out_path(args, path, name, multi_inputs):
     return os.path.join(d, pre + name)
 
 
+def each_file(args, work):
+    """work(run, out) for each input file, out(name) the path of that file's PNG of that name."""
+    multi = len(args.files) > 1
+    for path in args.files:
+        with Run(path, args.discard) as run:
+            work(run, lambda name, path=path: out_path(args, path, name, multi))
+        if multi:
+            print()
+
+
 def guarded(main):
     """Run main(); a missing dataset or parameter ends with one line, not a traceback."""
     try:

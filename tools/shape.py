@@ -229,17 +229,16 @@ def main():
     p.add_argument("--instantaneous", type=int, default=6, metavar="K",
                    help="instantaneous shapes drawn in grey (default 6)")
     args = p.parse_args()
-    for path in args.files:
-        with m.Run(path, args.discard) as run:
-            if not run.has_vesicle or "particles/membrane/position" not in run.f:
-                raise SystemExit("shape.py: %s has no vesicle (no particles/membrane/position)"
-                                 % path)
-            run.header()
-            multi = len(args.files) > 1
-            shape_figure(run, args, m.out_path(args, path, "shape.png", multi))
-            spectrum_figure(run, m.out_path(args, path, "spectrum.png", multi))
-        if len(args.files) > 1:
-            print()
+
+    def figures(run, out):
+        if not run.has_vesicle or "particles/membrane/position" not in run.f:
+            raise SystemExit("shape.py: %s has no vesicle (no particles/membrane/position)"
+                             % run.path)
+        run.header()
+        shape_figure(run, args, out("shape.png"))
+        spectrum_figure(run, out("spectrum.png"))
+
+    m.each_file(args, figures)
 
 
 if __name__ == "__main__":

@@ -125,11 +125,7 @@ def analyse(run, png):
 def main():
     p = m.parser(__doc__)
     args = p.parse_args()
-    for path in args.files:
-        with m.Run(path, args.discard) as run:
-            analyse(run, m.out_path(args, path, "timeseries.png", len(args.files) > 1))
-        if len(args.files) > 1:
-            print()
+    m.each_file(args, lambda run, out: analyse(run, out("timeseries.png")))
 
 
 if __name__ == "__main__":
