@@ -56,6 +56,12 @@
 #define SWEEP_MAX_LINKED 8
 #define SWEEP_MAX_POINTS 100000
 #define SWEEP_PATH 4096
+/* What Open MPI prints when a srun without its PMI plugin starts it (the scripts' hint). */
+#define SWEEP_PMI_FAILURE "direct launched using|PMI support|PMIX ERROR|PMIx_Init"
+/* SLURM's SIGUSR1 comes this many seconds before --time, at most: after run.max_hours, which
+ * stops the points first (time_limit less a quarter of it, at most 10 minutes), so it is the
+ * second line (and the only one of a reference run). */
+#define SWEEP_SIGNAL_LEAD 300
 
 typedef struct {
     int nkeys, nvalues, line;
@@ -723,7 +729,7 @@ static void point_script(sweep_text *t, const char *mpcves)
              "    echo \"exit status $rc; see $dir/run.log\" > " SWEEP_FAILED "\n"
              "    echo \"point $id ($dir): failed with exit status $rc (see $here/$dir/run.log)\" >&2\n"
              "    # Open MPI started by a srun without its PMI plugin: one line on the fix\n"
-             "    if [ $# -gt 0 ] && tail -n +\"$first\" run.log | grep -Eq 'direct launched using|PMI support|PMIX ERROR|PMIx_Init'; then\n"
+             "    if [ $# -gt 0 ] && tail -n +\"$first\" run.log | grep -Eq '" SWEEP_PMI_FAILURE "'; then\n"
              "        hint=\"the launcher '$*' could not start the MPI ranks; under SLURM without MpiDefault=pmix "
              "set [sweep] launcher = srun --mpi=pmix (or MPCVES_LAUNCH)\"\n"
              "        echo \"$hint\" >> " SWEEP_FAILED "\n"
@@ -750,13 +756,23 @@ static void ref_script(sweep_text *t, const sweep_spec *sp, const char *mpcves)
     if (sp->reference_error > 0) /* [sweep] reference_error */
         text_add(t, "sets+=(--target-error %g)\n", sp->reference_error);
     text_add(t, "%s",
+             "first=1\n"
+             "[ -f \"$stem.log\" ] && first=$(($(wc -l < \"$stem.log\") + 1))\n"
              "\"$@\" \"$MPCVES\" reference ../scene.ini ${sets[@]+\"${sets[@]}\"} -o \"$file\" >> \"$stem.log\" 2>&1\n"
              "rc=$?\n"
              "# 3: --max-steps ended it above its target error; the file holds the error reached, which\n"
              "# enters the points' error bars\n"
              "if [ $rc -eq 3 ]; then echo \"reference $id ($file): above its target error (see refs/$stem.log)\"; rc=0; fi\n"
              "if [ $rc -eq 75 ]; then echo \"reference $id ($file): stopped with a checkpoint; run it again to continue\"; exit 75; fi\n"
-             "if [ $rc -ne 0 ]; then echo \"reference $id ($file): failed with exit status $rc (see $here/refs/$stem.log)\" >&2; exit $rc; fi\n"
+             "if [ $rc -ne 0 ]; then\n"
+             "    echo \"reference $id ($file): failed with exit status $rc (see $here/refs/$stem.log)\" >&2\n"
+             "    # Open MPI started by a srun without its PMI plugin: one line on the fix\n"
+             "    if [ $# -gt 0 ] && tail -n +\"$first\" \"$stem.log\" | grep -Eq '" SWEEP_PMI_FAILURE "'; then\n"
+             "        echo \"reference $id ($file): hint: the launcher '$*' could not start the MPI ranks; under SLURM "
+             "without MpiDefault=pmix set [sweep] launcher = srun --mpi=pmix (or MPCVES_LAUNCH)\" >&2\n"
+             "    fi\n"
+             "    exit $rc\n"
+             "fi\n"
              "date '+measured %F %T' > \"$stem.done\"\n"
              "echo \"reference $id ($file): measured\"\n");
 }
@@ -772,7 +788,10 @@ static void slurm_script(sweep_text *t, const sweep_spec *sp, int refs, int n, c
     text_add(t, "#SBATCH --ntasks=%d\n", sp->ranks);
     if (hms[0])
         text_add(t, "#SBATCH --time=%s\n", hms);
-    text_add(t, "#SBATCH --signal=USR1@300\n#SBATCH --requeue\n#SBATCH --open-mode=append\n");
+    /* an eighth of a short limit, so that the signal does not stop every leg at its start */
+    long lead = sp->time_limit > 0 ? (long)fmin(SWEEP_SIGNAL_LEAD, sp->time_limit * 3600 / 8) : SWEEP_SIGNAL_LEAD;
+    text_add(t, "#SBATCH --signal=USR1@%ld\n#SBATCH --requeue\n#SBATCH --open-mode=append\n",
+             lead > 1 ? lead : 1);
     /* #SBATCH lines take no quotes: a path with other characters relies on the submit directory */
     if (strspn(absdir, "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789/._+-") ==
         strlen(absdir))
@@ -790,7 +809,10 @@ static void slurm_script(sweep_text *t, const sweep_spec *sp, int refs, int n, c
                     "run.max_hours) requeues\n# itself and continues from the checkpoint; a finished "
                     "point ends at once.\n");
     text_add(t, "# MPCVES_LAUNCH (default: [sweep] launcher) starts the ranks, MPCVES the program. Written "
-                "by mpcves sweep.\nset -u\n# the sweep directory, single-quoted: nothing in it is "
+                "by mpcves sweep.\nset -u\n# SLURM sends its USR1 to the job steps (the ranks under srun); one sent to\n"
+                "# this shell too (scancel --full, --signal=B:USR1) must not end it: the run stops with its\n"
+                "# checkpoint, and this script requeues the task (srun, mpirun and mpcves set their own handlers)\n"
+                "trap '' USR1\n# the sweep directory, single-quoted: nothing in it is "
                 "expanded\n# shellcheck disable=SC2016\nhere=");
     text_quoted(t, absdir);
     text_add(t, "\nlaunch=(");
@@ -877,7 +899,8 @@ static int write_scripts(const char *dir, const sweep_spec *sp, int npoints, int
                  "    refjob=$(sbatch --parsable refs.slurm)\n"
                  "    refjob=${refjob%%;*}\n"
                  "    echo \"references: job $refjob\"\n"
-                 "    dependency=(--dependency=afterok:\"$refjob\")\n"
+                 "    # a reference that fails cancels the points instead of leaving them pending\n"
+                 "    dependency=(--dependency=afterok:\"$refjob\" --kill-on-invalid-dep=yes)\n"
                  "fi\n");
     text_add(&t, "%s", "sbatch ${dependency[@]+\"${dependency[@]}\"} slurm.sh\n");
     if (join(path, sizeof path, dir, "submit.sh") || write_file(path, t.s, t.len, 1, err, errlen))

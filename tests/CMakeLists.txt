@@ -80,6 +80,9 @@ set_tests_properties(corrupt PROPERTIES TIMEOUT 600 PROCESSORS 2 LABELS shell)
 # ... a full disk: one line, no .tmp, a readable output (skipped where no tmpfs can be mounted)
 add_test(NAME fullfs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fullfs.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE})
 set_tests_properties(fullfs PROPERTIES TIMEOUT 600 PROCESSORS 2 LABELS shell SKIP_RETURN_CODE 77)
+# The SLURM scripts under a real single-node SLURM; opt-in (MPCVES_SLURM_TEST=1): it starts daemons.
+add_test(NAME slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm PROPERTIES TIMEOUT 900 PROCESSORS 2 LABELS shell SKIP_RETURN_CODE 77)
 # ... signals to the ranks and to mpirun
 add_test(NAME signals COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/signals.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE})
 set_tests_properties(signals PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS shell)

@@ -174,6 +174,7 @@ if [ $rc -eq 0 ] && ! grep -q warning arr.txt && [ $syntax = 1 ] && grep -q "8 p
    grep -qx '#SBATCH --array=0-7' arr/slurm.sh && grep -qx '#SBATCH --ntasks=4' arr/slurm.sh &&
    grep -qx '#SBATCH --time=2:30:00' arr/slurm.sh && grep -qx '#SBATCH --signal=USR1@300' arr/slurm.sh &&
    grep -qx '#SBATCH --requeue' arr/slurm.sh && grep -qx '#SBATCH --array=0-1' arr/refs.slurm &&
+   grep -qx "trap '' USR1" arr/slurm.sh && grep -qx "trap '' USR1" arr/refs.slurm &&
    grep -qx 'run.max_hours=2.33333' arr/p0005/point.args &&
    grep -qx 'run.target_error=eta_intrinsic_stresslet:0.1, inclination:0.01' arr/p0005/point.args &&
    grep -qx 'vesicle.eta_out=../refs/r00.h5' arr/p0005/point.args &&
@@ -182,6 +183,14 @@ if [ $rc -eq 0 ] && ! grep -q warning arr.txt && [ $syntax = 1 ] && grep -q "8 p
     ok "job-array scripts pass bash -n; 8 points, 2 references (one per dt), limits and targets in point.args"
 else
     bad "job-array sweep (rc $rc, syntax $syntax)"; show arr.txt arr/slurm.sh arr/p0005/point.args
+fi
+# a short time limit: the signal an eighth of it before the end, not 300 s (every leg would stop)
+sed 's/^time_limit = 2.5$/time_limit = 0.05/' scripts.sweep > short.sweep
+"$mpcves" sweep short.sweep -o short > short.txt 2>&1
+if grep -qx '#SBATCH --signal=USR1@22' short/slurm.sh && grep -qx '#SBATCH --time=0:03:00' short/slurm.sh; then
+    ok "a 3-minute limit: SIGUSR1 22 s before it"
+else
+    bad "short time limit's signal"; grep SBATCH short/slurm.sh
 fi
 # references follow the effective dt: solvent.mach derives it from kappa, not from lambda
 printf '[sweep]\nbase = demo.ini\n[vary]\nsolvent.mach = 0.15\nvesicle.bending = 6.58, 10\nvesicle.viscosity_contrast = 1, 2\n' > mach.sweep
@@ -223,7 +232,7 @@ fi
 rm -f arr/refs/r01.done
 (cd arr && PATH=$work/fake:$PATH ./submit.sh > "$work/submit.txt" 2>&1)
 if [ "$(sed -n 1p sbatch.txt)" = "--parsable refs.slurm" ] &&
-   [ "$(sed -n 2p sbatch.txt)" = "--dependency=afterok:4242 slurm.sh" ]; then
+   [ "$(sed -n 2p sbatch.txt)" = "--dependency=afterok:4242 --kill-on-invalid-dep=yes slurm.sh" ]; then
     ok "submit.sh: references first, the array after them (afterok)"
 else
     bad "submit.sh"; show submit.txt sbatch.txt
