@@ -69,9 +69,9 @@ static const struct {
 /* the contour (vesicle.strip_region = contour): its error over the strip's on the same trajectories,
  * 17 seeds of the paper case (0.297 against 0.343, docs/stresslet.md) */
 #define CONTOUR_OVER_STRIP 0.866
-/* ... and its step over the strip's: the weight's angle for each particle in its zone, in the
- * particles' sum and the collision's levers (paper case, one rank, 5 pairs: median 1.20) */
-#define CONTOUR_STEP_COST 1.20
+/* ... and its step over the strip's: the weight for each particle in its zone, in the particles'
+ * sum and the collision's levers (paper case, one rank, 7 pairs of whole runs: median 1.10) */
+#define CONTOUR_STEP_COST 1.10
 
 /* The area of the vesicle's stress strip: the weight's width and height around the initial ellipse,
  * its long axis taken along x for the width and along y for the height (a tumbling vesicle stands

@@ -89,11 +89,11 @@ if awk '/^[0-9]/ { n++; if ($3 + 0 != (n == 1 ? 3e7 : 6e7) || !($4 > 0)) bad = 1
 else
     bad "grid_cost without targets"; cat gc.txt
 fi
-# the contour region's step: CONTOUR_STEP_COST (1.20) times the strip's
+# the contour region's step: CONTOUR_STEP_COST (1.10) times the strip's
 ms() { "$mpcves" plan "$src/input/paper_S0.80_k6.58.ini" --set vesicle.strip_region="$1" 2>&1 | awk '/predicted:/ { print $2 }'; }
 ms_strip=$(ms strip) ms_contour=$(ms contour)
-if awk -v a="$ms_strip" -v b="$ms_contour" 'BEGIN { exit !(a > 0 && b / a > 1.19 && b / a < 1.21) }'; then
-    ok "plan: the contour's step is 1.2 times the strip's ($ms_contour against $ms_strip ms)"
+if awk -v a="$ms_strip" -v b="$ms_contour" 'BEGIN { exit !(a > 0 && b / a > 1.09 && b / a < 1.11) }'; then
+    ok "plan: the contour's step is 1.1 times the strip's ($ms_contour against $ms_strip ms)"
 else
     bad "plan: the contour's step ($ms_contour against $ms_strip ms)"
 fi
