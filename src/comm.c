@@ -21,8 +21,12 @@ mpc_comm comm_world(void) { return comm_of(MPI_COMM_WORLD); }
 
 mpc_comm comm_self(void) { return comm_of(MPI_COMM_SELF); }
 
+static int job_rank(void);
+static void abort_job(const char *msg) __attribute__((noreturn));
+
 mpc_comm comm_of(MPI_Comm comm)
 {
+    mpc_error_hooks(job_rank, abort_job); /* MPI runs: MPC_DIE ends the whole job */
     mpc_comm c = {.comm = comm};
     MPI_Comm_rank(c.comm, &c.rank);
     MPI_Comm_size(c.comm, &c.size);
@@ -314,7 +318,7 @@ void comm_check_all(const mpc_comm *c, int local_failed, const char *msg)
 }
 
 /* error.h's MPC_DIE ends here: a local failure must still bring down every rank of the job. */
-void mpc_abort_job(const char *msg)
+static void abort_job(const char *msg)
 {
     int up = 0, down = 0;
     MPI_Initialized(&up);
@@ -326,7 +330,7 @@ void mpc_abort_job(const char *msg)
     exit(EXIT_FAILURE);
 }
 
-int mpc_job_rank(void)
+static int job_rank(void)
 {
     int up = 0, rank = -1;
     MPI_Initialized(&up);

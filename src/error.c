@@ -7,6 +7,15 @@
 #include <stdlib.h>
 #include <string.h>
 
+static int (*job_rank)(void);
+static void (*abort_job)(const char *msg);
+
+void mpc_error_hooks(int (*rank)(void), void (*abort_all)(const char *msg))
+{
+    job_rank = rank;
+    abort_job = abort_all;
+}
+
 void mpc_die_at(const char *file, int line, const char *fmt, ...)
 {
     char msg[2048];
@@ -14,9 +23,11 @@ void mpc_die_at(const char *file, int line, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
-    fprintf(stderr, "mpcves: fatal (rank %d, %s:%d): %s\n", mpc_job_rank(), file, line, msg);
+    fprintf(stderr, "mpcves: fatal (rank %d, %s:%d): %s\n", job_rank ? job_rank() : -1, file, line, msg);
     fflush(stderr);
-    mpc_abort_job(msg);
+    if (abort_job)
+        abort_job(msg);
+    exit(EXIT_FAILURE);
 }
 
 void *mpc_malloc(size_t bytes)

@@ -2,9 +2,10 @@
  * kernels which allocate stay free of it.
  *
  * MPC_DIE is for a local, unrecoverable condition (out of memory, an HDF5 library failure): it
- * prints rank, file and line, then brings the whole job down (mpc_abort_job, in comm.c, because
- * that needs MPI). Conditions every rank can see, or that must be reported by each failing rank,
- * go through comm_fail_all / comm_check_all (comm.h) instead, so that all ranks exit together.
+ * prints rank, file and line, then brings the whole job down through the hooks that comm.c
+ * installs when MPI runs (it needs MPI; before that, the process exits). Conditions every rank
+ * can see, or that must be reported by each failing rank, go through comm_fail_all /
+ * comm_check_all (comm.h) instead, so that all ranks exit together.
  */
 #ifndef MPC_ERROR_H
 #define MPC_ERROR_H
@@ -16,10 +17,10 @@ void mpc_die_at(const char *file, int line, const char *fmt, ...)
     __attribute__((noreturn, format(printf, 3, 4)));
 #define MPC_DIE(...) mpc_die_at(__FILE__, __LINE__, __VA_ARGS__)
 
-/* Defined in comm.c: the rank of this process in the job (-1 before MPI starts), and the abort of
- * every rank after the failure msg (already printed). */
-int mpc_job_rank(void);
-void mpc_abort_job(const char *msg) __attribute__((noreturn));
+/* Local. What MPC_DIE uses once MPI runs (comm.c installs them with its first communicator): the
+ * rank of this process in the job, and the abort of every rank after the failure msg (already
+ * printed). */
+void mpc_error_hooks(int (*job_rank)(void), void (*abort_job)(const char *msg));
 
 /* malloc/realloc that die with a message instead of returning NULL. */
 void *mpc_malloc(size_t bytes);
