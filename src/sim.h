@@ -39,7 +39,8 @@ typedef struct {
     double momentum_residual; /* |P_end - P_start - wall impulse - body-force impulse| / sqrt(N kT) */
     int samples;              /* samples entering the means */
     long long leaks_max;      /* vesicle scenes: the largest leak count seen at a sample */
-    long long scatter_events; /* ... in this leg of the run */
+    long long scatter_events; /* ... in this leg of the run (and in the sample window open at its
+                                 checkpoint, which a restart carries on) */
     long long found_across, sent_back; /* normal coupling, this leg: particles found on the wrong
                                           side of their nearest bond, and those flown back */
     long long box_wall_to_wall; /* vesicle.strip_region box or contour, this leg: the steps on
