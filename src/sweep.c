@@ -569,6 +569,10 @@ static void check_axes(sweep_spec *sp, const mpc_scene *base)
                         sweep_fail(sp, "%s:%d: [vary] %s is also set by [sweep] %s; keep one", sp->path,
                                    line, key, SWEEP_KEYS[OWN[o].sweep_key]);
                 }
+            if (!sp->failed && sp->reference && !strcmp(key, "vesicle.eta_out"))
+                sweep_fail(sp, "%s:%d: [vary] vesicle.eta_out is set by the sweep to each point's "
+                               "measured reference (reference = true, the default); set [sweep] "
+                               "reference = false to vary it", sp->path, line);
             for (int b = 0; b <= a && !sp->failed; b++)
                 for (int j = 0; j < (b == a ? k : sp->axis[b].nkeys); j++)
                     if (!strcmp(sp->axis[b].key[j], key))
@@ -636,6 +640,29 @@ static void text_quoted(sweep_text *t, const char *s)
     text_add(t, "'");
 }
 
+/* The shell functions of a claim on the file $claimfile, one runner per point or reference, as
+ * the ensemble claims a point (sweep.h): a claim whose process is gone from this host, or that an
+ * earlier run of this SLURM job left (a requeue), is stale and taken over. */
+#define CLAIM_FUNCTIONS \
+    "me=\"$(basename \"$0\") on $(hostname), pid $$${SLURM_JOB_ID:+, slurm job $SLURM_JOB_ID restart ${SLURM_RESTART_COUNT:-0}}\"\n" \
+    "claim() { (set -o noclobber; printf '%s\\n' \"$me\" > \"$claimfile\") 2> /dev/null; }\n" \
+    "stale() {\n" \
+    "    if [ -n \"${SLURM_JOB_ID:-}\" ] && [[ $1 =~ ,\\ slurm\\ job\\ ([^ ]+)\\ restart\\ ([0-9]+) ]] &&\n" \
+    "       [ \"${BASH_REMATCH[1]}\" = \"$SLURM_JOB_ID\" ] && [ \"${BASH_REMATCH[2]}\" != \"${SLURM_RESTART_COUNT:-0}\" ]; then\n" \
+    "        return 0\n" \
+    "    fi\n" \
+    "    [[ $1 =~ \\ on\\ ([^,]*),\\ pid\\ ([0-9]+) ]] && [ \"${BASH_REMATCH[1]}\" = \"$(hostname)\" ] &&\n" \
+    "        [ -d /proc/self ] || return 1\n" \
+    "    # gone, or a zombie (a rank killed by MPI_Abort, not reaped yet)\n" \
+    "    [ ! -d \"/proc/${BASH_REMATCH[2]}\" ] || [[ $(cat \"/proc/${BASH_REMATCH[2]}/stat\" 2> /dev/null) =~ \\)\\ Z ]]\n" \
+    "}\n" \
+    "take_stale() { # moved aside atomically, it must still be the claim that was read\n" \
+    "    mv \"$claimfile\" \"$claimfile.stale.$$\" 2> /dev/null || return 1\n" \
+    "    if [ \"$(head -n 1 \"$claimfile.stale.$$\")\" != \"$1\" ]; then mv \"$claimfile.stale.$$\" \"$claimfile\"; return 1; fi\n" \
+    "    rm -f \"$claimfile.stale.$$\"\n" \
+    "    claim\n" \
+    "}\n"
+
 /* The start of run_point.sh and run_ref.sh: the usage comment, the program, and the ID's entry of
  * TSV (column 2) in $VAR, which must match the pattern (a name inside the sweep directory); what
  * names the entries in messages. */
@@ -643,7 +670,7 @@ static void script_head(sweep_text *t, const char *usage, const char *mpcves, co
                         const char *what, const char *tsv, const char *var, const char *pattern)
 {
     text_add(t, "#!/usr/bin/env bash\n# %s\n# Written by mpcves sweep.\nset -u\n"
-                "here=$(cd \"$(dirname \"${BASH_SOURCE[0]}\")\" && pwd)\n"
+                "here=$(CDPATH='' cd -- \"$(dirname -- \"${BASH_SOURCE[0]}\")\" > /dev/null && pwd)\n"
                 "# the program's path, single-quoted: nothing in it is expanded\n"
                 "# shellcheck disable=SC2016\nprogram=", usage);
     text_quoted(t, mpcves);
@@ -670,26 +697,8 @@ static void point_script(sweep_text *t, const char *mpcves)
     text_add(t, "%s",
              "cd \"$here/$dir\" || exit 2\n"
              "if [ -f \"" SWEEP_DONE "\" ]; then echo \"point $id ($dir): finished before\"; exit 0; fi\n"
-             "# one runner per point, as the ensemble claims it: a claim whose process is gone from this\n"
-             "# host, or that an earlier run of this SLURM job left (a requeue), is stale\n"
-             "me=\"run_point.sh on $(hostname), pid $$${SLURM_JOB_ID:+, slurm job $SLURM_JOB_ID restart ${SLURM_RESTART_COUNT:-0}}\"\n"
-             "claim() { (set -o noclobber; printf '%s\\n' \"$me\" > " SWEEP_CLAIM ") 2> /dev/null; }\n"
-             "stale() {\n"
-             "    if [ -n \"${SLURM_JOB_ID:-}\" ] && [[ $1 =~ ,\\ slurm\\ job\\ ([^ ]+)\\ restart\\ ([0-9]+) ]] &&\n"
-             "       [ \"${BASH_REMATCH[1]}\" = \"$SLURM_JOB_ID\" ] && [ \"${BASH_REMATCH[2]}\" != \"${SLURM_RESTART_COUNT:-0}\" ]; then\n"
-             "        return 0\n"
-             "    fi\n"
-             "    [[ $1 =~ \\ on\\ ([^,]*),\\ pid\\ ([0-9]+) ]] && [ \"${BASH_REMATCH[1]}\" = \"$(hostname)\" ] &&\n"
-             "        [ -d /proc/self ] || return 1\n"
-             "    # gone, or a zombie (a rank killed by MPI_Abort, not reaped yet)\n"
-             "    [ ! -d \"/proc/${BASH_REMATCH[2]}\" ] || [[ $(cat \"/proc/${BASH_REMATCH[2]}/stat\" 2> /dev/null) =~ \\)\\ Z ]]\n"
-             "}\n"
-             "take_stale() { # moved aside atomically, it must still be the claim that was read\n"
-             "    mv " SWEEP_CLAIM " \"" SWEEP_CLAIM ".stale.$$\" 2> /dev/null || return 1\n"
-             "    if [ \"$(head -n 1 \"" SWEEP_CLAIM ".stale.$$\")\" != \"$1\" ]; then mv \"" SWEEP_CLAIM ".stale.$$\" " SWEEP_CLAIM "; return 1; fi\n"
-             "    rm -f \"" SWEEP_CLAIM ".stale.$$\"\n"
-             "    claim\n"
-             "}\n"
+             "claimfile=" SWEEP_CLAIM "\n"
+             CLAIM_FUNCTIONS
              "if ! claim; then\n"
              "    old=$(head -n 1 " SWEEP_CLAIM " 2> /dev/null)\n"
              "    if stale \"$old\" && take_stale \"$old\"; then\n"
@@ -700,12 +709,19 @@ static void point_script(sweep_text *t, const char *mpcves)
              "    fi\n"
              "fi\n"
              "trap 'rm -f " SWEEP_CLAIM "' EXIT\n"
+             "# a runner that finished it may have let go of its claim just before this one took it\n"
+             "if [ -f \"" SWEEP_DONE "\" ]; then echo \"point $id ($dir): finished before\"; exit 0; fi\n"
              "sets=()\n"
-             "while IFS= read -r line; do [ -n \"$line\" ] && sets+=(--set \"$line\"); done < point.args\n"
-             "while IFS= read -r ref; do\n"
+             "# (a last line without its newline counts too)\n"
+             "while IFS= read -r line || [ -n \"$line\" ]; do [ -n \"$line\" ] && sets+=(--set \"$line\"); done < point.args\n"
+             "while IFS= read -r ref || [ -n \"$ref\" ]; do\n"
              "    # auto or a number (a decimal real, as the scene reads it) names no file\n"
              "    [ \"$ref\" = auto ] && continue\n"
              "    [[ $ref =~ ^[+-]?([0-9]+\\.?[0-9]*|\\.[0-9]+)([eE][+-]?[0-9]+)?$ ]] && continue\n"
+             "    if [ ! -f \"$ref\" ] && [ -f \"${ref%.h5}.claim\" ]; then\n"
+             "        echo \"point $id ($dir): its reference $ref is being measured ($(head -n 1 \"${ref%.h5}.claim\")); run it after that\" >&2\n"
+             "        exit 73\n"
+             "    fi\n"
              "    if [ ! -f \"$ref\" ]; then\n"
              "        echo \"its reference $ref is missing; run run_ref.sh first\" > " SWEEP_FAILED "\n"
              "        echo \"point $id ($dir): its reference $ref is missing; run $here/run_ref.sh first\" >&2\n"
@@ -721,7 +737,8 @@ static void point_script(sweep_text *t, const char *mpcves)
              "rc=$?\n"
              "# a leg that wrote its stop line stopped with a checkpoint, whatever the launcher says\n"
              "# (Open MPI's mpirun exits 1 when it is itself sent the SIGTERM it passes on)\n"
-             "if tail -n +\"$first\" run.log | grep -q '^" SWEEP_STOPPED_LINE "'; then\n"
+             "# (anywhere in the line: a launcher may tag each line, as mpirun --tag-output and srun --label do)\n"
+             "if tail -n +\"$first\" run.log | grep -q '" SWEEP_STOPPED_LINE "'; then\n"
              "    echo \"point $id ($dir): stopped with a checkpoint; run it again to continue\"\n"
              "    exit 75\n"
              "fi\n"
@@ -745,14 +762,28 @@ static void ref_script(sweep_text *t, const sweep_spec *sp, const char *mpcves)
 {
     script_head(t, "run_ref.sh ID [LAUNCHER...]: the reference run ID of refs.tsv (mpcves reference: eta_out of\n"
                    "# the points' solvent), in refs/. Exit status 0 when refs/rNN.h5 is written, 75 when a\n"
-                   "# signal stopped it with a checkpoint (run it again to continue).",
+                   "# signal stopped it with a checkpoint (run it again to continue), 73 when another runner\n"
+                   "# measures it (its claim refs/rNN.claim).",
                 mpcves, "run_ref.sh", "reference", "refs.tsv", "file", "^r[0-9]+\\.h5$");
     text_add(t, "%s",
              "cd \"$here/refs\" || exit 2\n"
              "stem=${file%.h5}\n"
              "if [ -f \"$stem.done\" ]; then echo \"reference $id ($file): measured before\"; exit 0; fi\n"
+             "claimfile=$stem.claim\n"
+             CLAIM_FUNCTIONS
+             "if ! claim; then\n"
+             "    old=$(head -n 1 \"$claimfile\" 2> /dev/null)\n"
+             "    if stale \"$old\" && take_stale \"$old\"; then\n"
+             "        echo \"reference $id ($file): took over the stale claim '$old' (its process is gone)\"\n"
+             "    else\n"
+             "        echo \"reference $id ($file): measured by $old (if that job is gone, remove $here/refs/$claimfile)\" >&2\n"
+             "        exit 73\n"
+             "    fi\n"
+             "fi\n"
+             "trap 'rm -f \"$claimfile\"' EXIT\n"
+             "if [ -f \"$stem.done\" ]; then echo \"reference $id ($file): measured before\"; exit 0; fi\n"
              "sets=()\n"
-             "while IFS= read -r line; do [ -n \"$line\" ] && sets+=(--set \"$line\"); done < \"$stem.args\"\n");
+             "while IFS= read -r line || [ -n \"$line\" ]; do [ -n \"$line\" ] && sets+=(--set \"$line\"); done < \"$stem.args\"\n");
     if (sp->reference_error > 0) /* [sweep] reference_error */
         text_add(t, "sets+=(--target-error %g)\n", sp->reference_error);
     text_add(t, "%s",
@@ -834,8 +865,9 @@ static void slurm_script(sweep_text *t, const sweep_spec *sp, int refs, int n, c
         text_add(t, "%s", "\"$here/run_ref.sh\" \"$id\" \"${launch[@]}\"\n"
                           "rc=$?\n"
                           "if [ $rc -eq 75 ]; then\n"
-                          "    scontrol requeue \"${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}\"\n"
-                          "    exit 0\n"
+                          "    scontrol requeue \"${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}\" && exit 0\n"
+                          "    echo \"refs.slurm: scontrol requeue failed; run submit.sh again to continue\" >&2\n"
+                          "    exit 1\n"
                           "fi\n"
                           "exit $rc\n");
     } else {
@@ -843,8 +875,9 @@ static void slurm_script(sweep_text *t, const sweep_spec *sp, int refs, int n, c
                  "\"$here/run_point.sh\" \"$id\" \"${launch[@]}\"\n"
                  "rc=$?\n"
                  "if [ $rc -eq 75 ]; then\n"
-                 "    scontrol requeue \"${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}\"\n"
-                 "    exit 0\n"
+                 "    scontrol requeue \"${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}\" && exit 0\n"
+                 "    echo \"slurm.sh: scontrol requeue failed; run submit.sh again to continue\" >&2\n"
+                 "    exit 1\n"
                  "fi\n"
                  "# 73: another runner holds the point; it finishes it\n"
                  "[ $rc -eq 73 ] && exit 0\n"
@@ -913,7 +946,7 @@ static int write_scripts(const char *dir, const sweep_spec *sp, int npoints, int
                  "# to continue the points that stopped. Unbound: Open MPI binds a small job to the first cores,\n"
                  "# so two runners side by side would share them. Written by mpcves sweep.\n"
                  "set -u\n"
-                 "here=$(cd \"$(dirname \"${BASH_SOURCE[0]}\")\" && pwd)\n"
+                 "here=$(CDPATH='' cd -- \"$(dirname -- \"${BASH_SOURCE[0]}\")\" > /dev/null && pwd)\n"
                  "RANKS=${RANKS:-%d}\n", sp->ranks, sp->ranks);
     text_add(&t, "%s",
              "read -r -a mpirun <<< \"${MPIRUN:-mpirun --bind-to none}\"\n"
@@ -922,7 +955,8 @@ static int write_scripts(const char *dir, const sweep_spec *sp, int npoints, int
              "mapfile -t refs < <(awk -F'\\t' 'NR > 1 { print $1 }' \"$here/refs.tsv\")\n"
              "mapfile -t points < <(awk -F'\\t' 'NR > 1 { print $1 }' \"$here/points.tsv\")\n"
              "for id in ${refs[@]+\"${refs[@]}\"}; do\n"
-             "    \"$here/run_ref.sh\" \"$id\" \"${mpirun[@]}\" -n \"$RANKS\" || failed=$((failed + 1))\n"
+             "    \"$here/run_ref.sh\" \"$id\" \"${mpirun[@]}\" -n \"$RANKS\"\n"
+             "    case $? in 0 | 73) ;; *) failed=$((failed + 1)) ;; esac # 73: another runner measures it\n"
              "done\n"
              "for id in \"${points[@]}\"; do\n"
              "    \"$here/run_point.sh\" \"$id\" \"${mpirun[@]}\" -n \"$RANKS\"\n"
@@ -1302,8 +1336,8 @@ static int write_point_dirs(const sweep_build *b, const char *dir, int *kept, in
         join(f, sizeof f, pd, SWEEP_DONE);
         if (exists(f)) {
             char ck[SWEEP_PATH];
-            /* run control changed: the next leg continues, unless the run is already past the new
-             * run.steps (a restart would refuse it) */
+            /* run control changed: the next leg continues, unless the run is already at or past the
+             * new run.steps (it has nothing left to run) */
             if (old && strcmp(old, t.s) &&
                 (join(ck, sizeof ck, pd, "out.ckpt.h5") || checkpoint_step(ck) < b->pts[i].steps)) {
                 unlink(f);
@@ -1313,9 +1347,9 @@ static int write_point_dirs(const sweep_build *b, const char *dir, int *kept, in
             }
         }
         free(old);
+        /* the claim stays: a runner may hold it now (an ensemble started with the sweep file rewrites
+         * a directory that another job works on); a stale one is taken over by the next runner */
         join(f, sizeof f, pd, SWEEP_FAILED);
-        unlink(f);
-        join(f, sizeof f, pd, SWEEP_CLAIM);
         unlink(f);
         bad = join(f, sizeof f, pd, "scene.ini") || write_file(f, b->base_text, b->base_len, 0, err, errlen);
     }

@@ -146,7 +146,8 @@ cat > fake/srun <<'EOF'
 echo "FAKE $(basename "$0") $*"
 prev=
 for a in "$@"; do [ "$prev" = -o ] && : > "$a"; prev=$a; done
-[ -n "${FAKE_STOP:-}" ] && echo "stopped at step 10 of 20 (SIGUSR1); checkpoint out.ckpt.h5; continue with: ..."
+# (FAKE_TAG: each line tagged, as mpirun --tag-output does)
+[ -n "${FAKE_STOP:-}" ] && echo "${FAKE_TAG:-}stopped at step 10 of 20 (SIGUSR1); checkpoint out.ckpt.h5; continue with: ..."
 exit "${FAKE_RC:-0}"
 EOF
 cp fake/srun fake/mpirun
@@ -280,6 +281,37 @@ if [ $rc -eq 75 ] && [ ! -f num/p0000/failed ] && grep -q "stopped with a checkp
 else
     bad "run_point.sh: a stopped leg under a launcher exiting 1 (rc $rc)"; show stop_rc.txt
 fi
+# ... and when the launcher tags its lines (mpirun --tag-output, srun --label)
+rm -f num/p0000/done
+PATH=$work/fake:$PATH FAKE_STOP=1 FAKE_TAG='[1,0]<stdout>:' num/run_point.sh 0 mpirun --tag-output -n 1 > stop_tag.txt 2>&1
+rc=$?
+if [ $rc -eq 75 ] && [ ! -f num/p0000/done ] && grep -q "stopped with a checkpoint" stop_tag.txt; then
+    ok "run_point.sh: a stopped leg is 75 under a launcher that tags its lines"
+else
+    bad "run_point.sh: a stopped leg with tagged lines (rc $rc)"; show stop_tag.txt
+fi
+# --- a reference another runner measures (its claim): the reference and its points are busy (73),
+# not failed ---
+rm -f arr/refs/r00.done arr/refs/r00.h5 arr/p0000/done
+sleep 300 &
+holder=$!
+printf 'run_ref.sh on %s, pid %s\n' "$(hostname)" "$holder" > arr/refs/r00.claim
+PATH=$work/fake:$PATH arr/run_ref.sh 0 mpirun -n 1 > ref_busy.txt 2>&1
+rc_ref=$?
+PATH=$work/fake:$PATH arr/run_point.sh 0 mpirun -n 1 > point_busy.txt 2>&1
+rc_point=$?
+kill $holder
+wait $holder 2> /dev/null
+# its process gone, the claim is stale and taken over
+PATH=$work/fake:$PATH arr/run_ref.sh 0 mpirun -n 1 > ref_stale.txt 2>&1
+rc_stale=$?
+if [ $rc_ref -eq 73 ] && grep -q "measured by run_ref.sh on" ref_busy.txt && [ $rc_point -eq 73 ] &&
+   grep -q "its reference ../refs/r00.h5 is being measured" point_busy.txt && [ ! -f arr/p0000/failed ] &&
+   [ $rc_stale -eq 0 ] && grep -q "took over the stale claim" ref_stale.txt && [ ! -e arr/refs/r00.claim ]; then
+    ok "run_ref.sh: a reference claimed by a live runner is busy (73), and so are its points; a stale claim is taken over"
+else
+    bad "run_ref.sh's claim (rc $rc_ref, $rc_point, $rc_stale)"; show ref_busy.txt point_busy.txt ref_stale.txt
+fi
 
 # --- the sweep file's errors: one line each, naming file, line and fix ---
 check_error() { # FILE-TEXT EXPECTED
@@ -294,6 +326,8 @@ check_error() { # FILE-TEXT EXPECTED
 }
 check_error $'[sweep]\nbase = demo.ini\nrank = 2' \
     "bad.sweep:3: unknown key 'rank' in [sweep]; the keys of [sweep] are: base, ranks,"
+check_error $'[sweep]\nbase = demo.ini\n[vary]\nvesicle.eta_out = 24, 30' \
+    "bad.sweep:4: [vary] vesicle.eta_out is set by the sweep to each point's measured reference"
 check_error $'[sweep]\nbase = demo.ini\n[vary]\nvesicle.viscosity = 1, 2' \
     "bad.sweep:4: [vary] 'vesicle.viscosity' is not a scene key"
 check_error $'[sweep]\nbase = demo.ini\n[vary]\nvesicle.bending solvent.dt = 6.58 0.015, 10' \
