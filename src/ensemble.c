@@ -362,6 +362,16 @@ static int run_point(const mpc_comm *m, const char *dir, const char *pdir, int m
          reference_resolve(m, scene_path, text, nover, over, &sc, why, whylen)) ||
         sweep_check_point(&sc, m->size, why, whylen))
         goto back;
+    if (sc.max_hours > 0) { /* the sweep's run.max_hours is the job's: less what it has used */
+        double used = 0;
+        if (m->rank == 0) {
+            struct timespec now;
+            clock_gettime(CLOCK_REALTIME, &now);
+            used = ((double)(now.tv_sec - job_start.tv_sec) + 1e-9 * (double)(now.tv_nsec - job_start.tv_nsec)) / 3600;
+        }
+        comm_bcast(m, &used, sizeof used, 0);
+        sc.max_hours = fmax(sc.max_hours - used, 1e-9);
+    }
 
     int saved = -1;
     long offset = 0;
@@ -501,8 +511,8 @@ static int print_summary(const char *dir, char **pdirs, int npoints, double *row
                        "remove %s/%s/%s and run again)\n", i, pdirs[i], line, dir, pdirs[i],
                        SWEEP_CLAIM);
             else
-                printf("point %d (%s) not run: the ensemble stopped before it (a signal), or "
-                       "another runner had it; run the ensemble again to continue\n", i, pdirs[i]);
+                printf("point %d (%s) not run: the ensemble stopped before it (a signal, or the job's "
+                       "run.max_hours), or another runner had it; run the ensemble again to continue\n", i, pdirs[i]);
         }
     }
     fflush(stdout);
@@ -651,15 +661,16 @@ static void ensemble_check_references(const mpc_comm *world, const char *dir, ch
                              "%s/refs.tsv first (or set [sweep] reference = false)", missing, dir, dir);
 }
 
-/* Member `member` (of mc) claims and runs points until none is left or a signal came; each row it
- * ran goes into rows (on mc's rank 0) and mine[i] is set. Returns whether one of them failed. */
+/* Member `member` (of mc) claims and runs points until none is left, a signal came or a run
+ * stopped at the job's time; each row it ran goes into rows (on mc's rank 0) and mine[i] is set.
+ * Returns whether one of them failed. */
 static int ensemble_work(const mpc_comm *mc, int member, const char *dir, char **pdirs, int npoints,
                          const char *session, double *rows, int *mine)
 {
-    int next = 0, failed = 0;
+    int next = 0, failed = 0, out_of_time = 0;
     for (;;) {
         int i = -1;
-        if (mc->rank == 0 && !ensemble_signal)
+        if (mc->rank == 0 && !ensemble_signal && !out_of_time)
             i = claim_next(dir, pdirs, npoints, &next, session, member);
         comm_bcast(mc, &i, sizeof i, 0);
         if (i < 0)
@@ -681,6 +692,7 @@ static int ensemble_work(const mpc_comm *mc, int member, const char *dir, char *
         int st = run_point(mc, dir, pdirs[i], member, row, why, sizeof why);
         comm_on_fail(NULL);
         failed |= st == ST_FAILED;
+        out_of_time |= st == ST_STOPPED; /* a signal, or the job's time (run.max_hours) */
         if (mc->rank == 0) {
             memcpy(rows + (size_t)i * NROW, row, sizeof row);
             if (st == ST_FAILED)

@@ -70,6 +70,22 @@ else
     bad "ensemble (rc $rc)"; show ens.txt ens.err grid/p0001/run.log
 fi
 
+# --- the sweep's run.max_hours is the ensemble job's: one member, three long points, a limit of
+# 7.2 s (max_hours 5.4 s): the first point stops at it with its checkpoint, the others are not
+# started (before, each point got the whole 5.4 s) ---
+printf '[sweep]\nbase = demo.ini\nreference = false\ntime_limit = 0.002\n[vary]\nrun.steps = 2000000\nvesicle.viscosity_contrast = 1, 2, 3\n' > tl.sweep
+start=$(date +%s)
+timeout 120 "$mpiexec" -n 1 "$mpcves" ensemble tl.sweep --ranks-per-member 1 -o tl > tl.txt 2>&1
+rc=$?
+took=$(($(date +%s) - start))
+if [ $rc -eq 0 ] && grep -Eq "^0 +p0000 +stopped " tl.txt && grep -Eq "^1 +p0001 +pending" tl.txt &&
+   grep -Eq "^2 +p0002 +pending" tl.txt && [ -s tl/p0000/out.ckpt.h5 ] && [ ! -e tl/p0001/out.h5 ] &&
+   [ $took -lt 20 ]; then
+    ok "ensemble: the sweep's run.max_hours is the job's (one point stopped at it, the rest not started, ${took} s)"
+else
+    bad "ensemble's job time (rc $rc, $took s)"; show tl.txt
+fi
+
 # --- a rerun keeps the finished points ---
 lines=$(wc -l < grid/p0000/run.log)
 "$mpcves" sweep tiny.sweep -o grid > sweep2.txt 2>&1
