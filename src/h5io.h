@@ -104,5 +104,9 @@ void h5io_sibling(const char *output, const char *suffix, char *buf, size_t len)
 const char *h5io_base_name(const char *path);
 /* The directory of path into buf ("dir/run.h5" -> "dir", "/run.h5" -> "/", "run.h5" -> "."). */
 void h5io_directory(const char *path, char *buf, size_t len);
+/* fsync of a file or a directory where the file system allows it: a file written and closed goes
+ * to the disk before a rename puts it in its final place (best effort: a failure leaves the write
+ * as safe as the file system makes it anyway). */
+void h5io_sync(const char *path);
 
 #endif
