@@ -248,7 +248,7 @@ typedef struct {
 /* The command line into j. */
 static void reference_args(const mpc_comm *comm, int argc, char **argv, ref_job *j)
 {
-    j->target = 0.003;
+    j->target = REFERENCE_DEFAULT_TARGET;
     j->v_opt = NAN;
     j->over = mpc_calloc((size_t)argc + 1, sizeof *j->over);
     for (int i = 2; i < argc; i++) {

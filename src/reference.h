@@ -4,7 +4,7 @@
  *                    [--wall-velocity V] [--max-steps N] [--quiet]
  * runs the scene's solvent alone (its n, kT, dt, channel and collision rule; no vesicle, walls on)
  * at the fastest wall speed the limits allow until the wall-stress viscosity reaches the relative
- * error E (0.003), and writes REF.h5: eta_out, eta_out_error and the solvent keys it belongs to.
+ * error E (REFERENCE_DEFAULT_TARGET), and writes REF.h5: eta_out, eta_out_error and the solvent keys it belongs to.
  * `vesicle.eta_out = REF.h5` then takes it (reference_apply).
  */
 #ifndef MPC_REFERENCE_H
@@ -12,6 +12,9 @@
 
 #include "comm.h"
 #include "scene.h"
+
+/* The relative error of eta_out that `mpcves reference` aims at without --target-error. */
+#define REFERENCE_DEFAULT_TARGET 0.003
 
 /* Collective: every rank gets the text of the file at path (NUL-terminated; its length, NULs
  * included, in *length), or every rank stops. */

@@ -1266,6 +1266,32 @@ static void check_existing_points(sweep_build *b, const char *sweep_path, const 
     }
 }
 
+/* A reference measured before to a looser target than the sweep now asks (reference_error) is
+ * measured again: its done marker goes, and run_ref.sh runs it. */
+static void tighter_reference(const sweep_build *b, const char *dir, int r)
+{
+    char name[32], file[SWEEP_PATH], done[SWEEP_PATH];
+    snprintf(name, sizeof name, "refs/r%02d.h5", r);
+    if (join(file, sizeof file, dir, name))
+        return;
+    snprintf(name, sizeof name, "refs/r%02d.done", r);
+    if (join(done, sizeof done, dir, name) || !exists(done))
+        return;
+    double want = b->sp.reference_error > 0 ? b->sp.reference_error : REFERENCE_DEFAULT_TARGET, had = 0;
+    hid_t f;
+    H5E_BEGIN_TRY { f = H5Fopen(file, H5F_ACC_RDONLY, H5P_DEFAULT); }
+    H5E_END_TRY;
+    if (f < 0)
+        return;
+    int got = !h5io_read_attr_double(f, "target_error", &had);
+    H5Fclose(f);
+    if (got && had > want * (1 + 1e-9)) {
+        unlink(done);
+        printf("reference %d (r%02d.h5): measured to %g, the sweep asks %g: run_ref.sh measures it "
+               "again\n", r, r, had, want);
+    }
+}
+
 /* DIR's own files: the base scene, the sweep file, logs/, refs/ with each reference's
  * overrides, points.tsv and refs.tsv. */
 static int write_tables(const sweep_build *b, const char *dir, char *err, size_t errlen)
@@ -1304,6 +1330,8 @@ static int write_tables(const sweep_build *b, const char *dir, char *err, size_t
         snprintf(name, sizeof name, "refs/r%02d.args", r);
         bad = join(path, sizeof path, dir, name) || write_file(path, args.s, args.len, 0, err, errlen);
         free(args.s);
+        if (!bad)
+            tighter_reference(b, dir, r);
     }
     bad = bad || join(path, sizeof path, dir, "refs.tsv") || write_file(path, t.s, t.len, 0, err, errlen);
     free(t.s);

@@ -86,6 +86,20 @@ else
     bad "ensemble's job time (rc $rc, $took s)"; show tl.txt
 fi
 
+# --- a tighter reference_error on a rerun measures the reference again; the same one keeps it ---
+printf '[sweep]\nbase = demo.ini\nreference_error = 0.3\n[vary]\nrun.steps = 400\nvesicle.viscosity_contrast = 1, 2\n' > rr.sweep
+"$mpcves" sweep rr.sweep -o rr > /dev/null 2>&1 && rr/run_ref.sh 0 > rr1.txt 2>&1
+"$mpcves" sweep rr.sweep -o rr > rr2.txt 2>&1
+same=$([ -f rr/refs/r00.done ] && echo 1)
+sed -i 's/reference_error = 0.3/reference_error = 0.1/' rr.sweep
+"$mpcves" sweep rr.sweep -o rr > rr3.txt 2>&1
+if [ "$same" = 1 ] && ! grep -q "measures it again" rr2.txt && [ ! -f rr/refs/r00.done ] &&
+   grep -q "reference 0 (r00.h5): measured to 0.3, the sweep asks 0.1: run_ref.sh measures it again" rr3.txt; then
+    ok "a tighter reference_error measures the reference again"
+else
+    bad "tighter reference_error"; show rr1.txt rr2.txt rr3.txt
+fi
+
 # --- a rerun keeps the finished points ---
 lines=$(wc -l < grid/p0000/run.log)
 "$mpcves" sweep tiny.sweep -o grid > sweep2.txt 2>&1
