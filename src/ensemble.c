@@ -359,9 +359,16 @@ static int run_point(const mpc_comm *m, const char *dir, const char *pdir, int m
     }
     if (scene_parse_text(scene_path, text, (size_t)tlen, nover, over, &sc, why, whylen) ||
         (sc.eta_out_file[0] &&
-         reference_resolve(m, scene_path, text, nover, over, &sc, why, whylen)) ||
-        sweep_check_point(&sc, m->size, why, whylen))
+         reference_resolve(m, scene_path, text, nover, over, &sc, why, whylen)))
         goto back;
+    /* the memory check reads each node's own memory: the member's ranks must agree */
+    int refused = sweep_check_point(&sc, m->size, why, whylen) != 0;
+    if (comm_any(m, refused)) {
+        if (!refused)
+            snprintf(why, whylen, "refused on another rank of its member: the memory check reads each "
+                                  "node's own memory, and one of its nodes has too little for the point");
+        goto back;
+    }
     if (sc.max_hours > 0) { /* the sweep's run.max_hours is the job's: less what it has used */
         double used = 0;
         if (m->rank == 0) {
