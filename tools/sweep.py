@@ -15,6 +15,9 @@ A file that cannot be read (e.g. not yet written) is reported and left out; chec
 
 example:  tools/sweep.py runs/lambda_*.h5 -o plots/
 
+With one argument that is a CSV of sweep directories (a DIR/sweep.csv, or --csv's file): the
+figures again from it, without the runs.
+
 With one argument that is a sweep directory (written by `mpcves sweep`, it holds points.tsv): one
 CSV row per point (DIR/sweep.csv), finished or not, with its status, overrides, the simulated time
 in tau_c, the core-hours (ranks x the loop's wall time of every leg, from the point's run.log) and
@@ -562,6 +565,33 @@ def main_dir(dirs, args):
         print("wrote %s" % path)
 
 
+def main_csv(path, args):
+    """The figures of sweep directories again from the CSV tools/sweep.py wrote of them (their
+    raw runs may be gone), into OUTDIR (default: the CSV's directory)."""
+    with open(path, newline="") as fh:
+        table = list(csv.reader(fh))
+    if not table or table[0] != DIR_COLUMNS:
+        raise SystemExit("sweep.py: %s is not the CSV of sweep directories that tools/sweep.py "
+                         "writes (its columns differ)" % path)
+    rows = []
+    for values in table[1:]:
+        r = {}
+        for c, v in zip(DIR_COLUMNS, values):
+            if c in ("directory", "status", "overrides"):
+                r[c] = v
+            elif c == "id":
+                r[c] = int(v)
+            else:
+                r[c] = float(v) if v != "" else float("nan")
+        rows.append(r)
+    outdir = args.outdir or os.path.dirname(os.path.abspath(path))
+    os.makedirs(outdir, exist_ok=True)
+    print("%d points from %s, %d finished" % (len(rows), path,
+                                              sum(1 for r in rows if r["status"] == "finished")))
+    for png in plot_dir(rows, outdir, args.strip_only):
+        print("wrote %s" % png)
+
+
 def main():
     p = m.parser(__doc__, multi=True)
     p.add_argument("--csv", default=None, metavar="PATH",
@@ -570,6 +600,8 @@ def main():
                    help="sweep directories: fig. 2 with the strip's eta_I alone (the recommended "
                         "estimator), not beside the wall stress and the stresslet")
     args = p.parse_args()
+    if len(args.files) == 1 and args.files[0].endswith(".csv"):
+        return main_csv(args.files[0], args)
     if any(os.path.isdir(f) for f in args.files):
         for f in args.files:
             if not os.path.exists(os.path.join(f, "points.tsv")):
