@@ -164,6 +164,21 @@ EOF
     else
         bad "tools/sweep.py DIR (rc $rc, rows $csv_ok)"; show agg.txt
     fi
+    # the figures again from that CSV alone, as the project's campaign redraws them; a CSV of other
+    # columns is refused with one line
+    "$src/tools/sweep.py" grid/sweep.csv -o fromcsv > fromcsv.txt 2>&1
+    rc=$?
+    printf 'a,b\n1,2\n' > other.csv
+    "$src/tools/sweep.py" other.csv -o fromcsv2 > other.txt 2>&1
+    rc2=$?
+    if [ $rc -eq 0 ] && grep -q "3 points from grid/sweep.csv, 3 finished" fromcsv.txt &&
+       for f in fig02_eta_I fig04_theta fig06_asphericity fig07_eigenvalues fig08_sigma_eigenvalues fig10_sigma_cm; do
+           [ -s "fromcsv/$f.png" ] || exit 1; done &&
+       [ $rc2 -ne 0 ] && [ "$(grep -c . other.txt)" = 1 ] && grep -q "is not the CSV of sweep directories" other.txt; then
+        ok "tools/sweep.py CSV: the 6 figures again from the CSV; another CSV refused"
+    else
+        bad "tools/sweep.py CSV (rc $rc, $rc2)"; show fromcsv.txt other.txt
+    fi
 else
     echo "skipped: tools/sweep.py DIR (/usr/bin/python3 lacks numpy, h5py or matplotlib)"
 fi
