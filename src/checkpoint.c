@@ -172,10 +172,8 @@ void ckpt_fault_exit(const mpc_comm *c, void (*cleanup)(void))
     if (cleanup)
         cleanup();
     comm_max_int(c, &stuck, 1);
-    if (stuck) {
-        fflush(NULL);
-        _exit(EXIT_FAILURE);
-    }
+    if (stuck)
+        comm_exit_now(c, c->rank == speaker ? line : NULL);
     comm_exit_failure(c, c->rank == speaker ? line : NULL);
 }
 

@@ -4,6 +4,7 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <unistd.h>
 
 #include "error.h"
 
@@ -288,6 +289,18 @@ void comm_exit_failure(const mpc_comm *c, const char *msg)
     MPI_Barrier(c->comm);
     MPI_Finalize();
     exit(EXIT_FAILURE);
+}
+
+void comm_exit_now(const mpc_comm *c, const char *msg)
+{
+    (void)c;
+    fflush(NULL);
+    if (fail_hook) {
+        if (msg)
+            fail_hook(msg);
+        MPI_Abort(MPI_COMM_WORLD, EXIT_FAILURE);
+    }
+    _exit(EXIT_FAILURE);
 }
 
 void comm_fail_all(const mpc_comm *c, const char *fmt, ...)

@@ -108,6 +108,10 @@ void comm_fail_all(const mpc_comm *c, const char *fmt, ...)
     __attribute__((noreturn, format(printf, 2, 3)));
 void comm_check_all(const mpc_comm *c, int local_failed, const char *msg);
 void comm_exit_failure(const mpc_comm *c, const char *msg) __attribute__((noreturn));
+/* Leaves at once, without MPI_Finalize or the exit handlers (HDF5 1.10 crashes in them on a file
+ * whose close failed): inside an ensemble member through its hook (msg on the rank that reports,
+ * NULL on the others) and MPI_Abort, so that the other members do not wait; else _exit(1). */
+void comm_exit_now(const mpc_comm *c, const char *msg) __attribute__((noreturn));
 typedef void (*comm_fail_hook)(const char *msg);
 /* Local. Sets the hook (NULL: none). */
 void comm_on_fail(comm_fail_hook hook);
