@@ -202,16 +202,7 @@ int ckpt_commit(mpc_ckpt **ckp)
             fprintf(stderr, "mpcves: test: stopping between the checkpoint write and the rename\n");
         MPI_Abort(c->comm, 9);
     }
-    /* on the disk before it replaces the last one, and the rename with it: a node that crashes
-     * just after must not leave an empty checkpoint in the old one's place */
-    if (c->rank == 0)
-        h5io_sync(ck->tmp);
-    int failed = c->rank == 0 && rename(ck->tmp, ck->path) != 0;
-    if (c->rank == 0 && !failed) {
-        char dir[sizeof ck->path];
-        h5io_directory(ck->path, dir, sizeof dir);
-        h5io_sync(dir);
-    }
+    int failed = c->rank == 0 && h5io_replace(ck->tmp, ck->path) != 0;
     if (comm_any(c, failed)) {
         if (c->rank == 0)
             remove(ck->tmp);

@@ -525,13 +525,25 @@ const char *h5io_base_name(const char *path)
     return s ? s + 1 : path;
 }
 
-void h5io_sync(const char *path)
+/* fsync, best effort: a failure leaves the write as safe as the file system makes it anyway */
+static void sync_path(const char *path)
 {
     int fd = open(path, O_RDONLY);
     if (fd >= 0) {
         (void)fsync(fd);
         close(fd);
     }
+}
+
+int h5io_replace(const char *tmp, const char *path)
+{
+    sync_path(tmp);
+    if (rename(tmp, path))
+        return -1;
+    char dir[4096];
+    h5io_directory(path, dir, sizeof dir);
+    sync_path(dir);
+    return 0;
 }
 
 void h5io_directory(const char *path, char *buf, size_t len)

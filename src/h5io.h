@@ -104,9 +104,10 @@ void h5io_sibling(const char *output, const char *suffix, char *buf, size_t len)
 const char *h5io_base_name(const char *path);
 /* The directory of path into buf ("dir/run.h5" -> "dir", "/run.h5" -> "/", "run.h5" -> "."). */
 void h5io_directory(const char *path, char *buf, size_t len);
-/* fsync of a file or a directory where the file system allows it: a file written and closed goes
- * to the disk before a rename puts it in its final place (best effort: a failure leaves the write
- * as safe as the file system makes it anyway). */
-void h5io_sync(const char *path);
+/* Puts the written and closed file tmp in path's place (rename), on the disk first and the rename
+ * after it (fsync of the file, then of the directory, where the file system allows it): a node
+ * that crashes just after must not leave an empty file in the last good one's place. 0, or -1
+ * with errno from the rename. */
+int h5io_replace(const char *tmp, const char *path);
 
 #endif

@@ -425,9 +425,7 @@ static void reference_finish(const mpc_comm *comm, const ref_job *j, const char 
             remove(j->tmp);
         ckpt_fault_exit(comm, NULL); /* names the file and the checkpoint that holds the legs */
     }
-    if (comm->rank == 0)
-        h5io_sync(j->tmp);
-    int renamed = comm->rank != 0 || !rename(j->tmp, j->out), why = errno;
+    int renamed = comm->rank != 0 || !h5io_replace(j->tmp, j->out), why = errno;
     if (comm_any(comm, !renamed))
         comm_fail_all(comm, "cannot rename %s to %s: %s; the measurement is kept in %s: run the "
                             "same command again to write it", j->tmp, j->out, strerror(why), j->ckpt);

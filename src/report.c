@@ -131,16 +131,16 @@ void report_summary(const mpc_sim *s, const mpc_run_record *r)
             printf("; %lld particles found across their bond, %lld flown back", r->found_across,
                    r->sent_back);
         printf("\n");
-        if (sc->strip_region != STRIP_REGION_STRIP)
+        if (sc->strip_region != STRIP_REGION_STRIP) {
             printf("  strip %s: wall to wall on %lld of the %lld steps of this leg (where the box's "
                    "ramps would meet the walls' bands)",
                    sc->strip_region == STRIP_REGION_BOX ? "box" : "contour", r->box_wall_to_wall,
                    (long long)(r->step - s->start_step));
-        if (sc->strip_region == STRIP_REGION_CONTOUR)
-            printf("; the box on %lld (where the box spans the period, or a ray from the beads' "
-                   "centroid meets no bead's disk)", r->contour_as_box);
-        if (sc->strip_region != STRIP_REGION_STRIP)
+            if (sc->strip_region == STRIP_REGION_CONTOUR)
+                printf("; the box on %lld (where the box spans the period, or a ray from the beads' "
+                       "centroid meets no bead's disk)", r->contour_as_box);
             printf("\n");
+        }
     }
     printf("self-check: particles %lld -> %lld (%s); momentum balance residual %.2e sqrt(N kT) (%s)",
            r->particles_start, r->particles_end,

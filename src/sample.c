@@ -198,7 +198,7 @@ static void sample_strip(mpc_sim *s, const mpc_stresslet *p)
         s->contour_as_box += !s->strip.full_y && !s->strip.contour;
     stress_strip_particles(&s->strip, &s->sol, sc->derived.eta_out, sc->bulk_slope, sc->density, part);
     if (p) { /* the owner: the membrane, and the walls' part of the velocity term */
-        part[STRIP_MEMBRANE] += stresslet_strip_part(&v->mem, p);
+        part[STRIP_MEMBRANE] += stresslet_strip_part(p);
         part[STRIP_VISCOUS] -= sc->derived.eta_out * 2 * sc->derived.wall_velocity * stress_strip_width(&s->strip);
     }
 }

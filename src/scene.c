@@ -678,6 +678,11 @@ static int given(const parse_state *ps, const char *section, const char *name)
     return k >= 0 && ps->value[k] && !strstr(ps->origin[k], "(default)");
 }
 
+double scene_lightest_mass(const mpc_scene *sc)
+{
+    return sc->has_vesicle && sc->viscosity_contrast < 1 ? sc->viscosity_contrast : 1.0;
+}
+
 double scene_formula_viscosity(const mpc_scene *sc, double dt, double m)
 {
     const double n = sc->density, kT = sc->kT;
@@ -830,9 +835,9 @@ static void vesicle_checks(parse_state *ps, mpc_scene *sc)
                         "at least one Verlet substep); use coupling_checks <= %d or more substeps",
                     p, sc->derived.coupling_checks, sc->substeps, sc->substeps);
     /* The particles the membrane's owner scatters lie within about COUPLE_RETURN_REACH r_v + r0/2
-     * of the beads, plus a step's flight (6 thermal speeds of the lighter species): the strip's
-     * weight must be 1 there, as its corrections for them assume (stressstrip.h). */
-    double flight = 6 * sqrt(sc->kT / fmin(1.0, sc->viscosity_contrast)) * sc->derived.dt;
+     * of the beads, plus a step's flight (MPC_FAST_SPEEDS thermal speeds of the lighter species):
+     * the strip's weight must be 1 there, as its corrections for them assume (stressstrip.h). */
+    double flight = MPC_FAST_SPEEDS * sqrt(sc->kT / scene_lightest_mass(sc)) * sc->derived.dt;
     double layer = COUPLE_RETURN_REACH * sc->derived.rv + 0.5 * sc->derived.r0 + flight;
     if (sc->strip_margin < layer)
         FAIL_RETURN(ps, "%s: [vesicle] strip_margin = %g cells lies inside the layer of particles the "
@@ -890,7 +895,7 @@ static void check_limits(parse_state *ps, mpc_scene *sc)
     const double dt = sc->derived.dt, kT = sc->kT, ly = sc->cells_y, lx = sc->cells_x;
     /* mean free path of each species (m = 1 outside, viscosity_contrast inside) */
     double m_heavy = sc->has_vesicle && sc->viscosity_contrast > 1 ? sc->viscosity_contrast : 1.0;
-    double m_light = sc->has_vesicle && sc->viscosity_contrast < 1 ? sc->viscosity_contrast : 1.0;
+    double m_light = scene_lightest_mass(sc);
     double lam_min = dt * sqrt(kT / m_heavy), lam_max = dt * sqrt(kT / m_light);
     if (!(lam_min >= MPC_MIN_MEAN_FREE_PATH))
         FAIL_RETURN(ps, "%s: [solvent] dt = %g gives a mean free path dt sqrt(kT/m) = %.3g cells%s, "

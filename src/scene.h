@@ -185,6 +185,11 @@ int scene_fingerprint(const mpc_scene *scene, char *buf, size_t len);
 
 /* The formula viscosity of the scene's collision rule at time step dt for particles of mass m. */
 double scene_formula_viscosity(const mpc_scene *sc, double dt, double m);
+/* The lighter solvent species' mass, so the faster one: the inner fluid's (lambda) when lambda < 1
+ * in a vesicle scene, else the outer's (1). */
+double scene_lightest_mass(const mpc_scene *sc);
+/* Thermal speeds sqrt(kT/m) that a particle's speed is taken not to exceed in a step's reach. */
+#define MPC_FAST_SPEEDS 6.0
 
 /* The scene file's syntax, for the other INI readers (sweep files): a line with its inline
  * comment ('#' or ';' after whitespace) and surrounding blanks removed, in place; a number as a

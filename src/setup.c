@@ -24,9 +24,7 @@ int setup_max_columns_per_step(const mpc_scene *sc)
     double umax = fabs(sc->derived.wall_velocity);
     if (sc->body_force != 0)
         umax += fabs(sc->body_force) * sc->density * sc->cells_y * sc->cells_y / (8 * sc->derived.eta_formula);
-    /* the lighter species is the faster: the inner fluid when lambda < 1 (its mass is lambda) */
-    double m_light = sc->has_vesicle ? fmin(1.0, sc->viscosity_contrast) : 1.0;
-    double reach = sc->derived.dt * (6.0 * sqrt(sc->kT / m_light) + umax) +
+    double reach = sc->derived.dt * (MPC_FAST_SPEEDS * sqrt(sc->kT / scene_lightest_mass(sc)) + umax) +
                    0.5 * fabs(sc->body_force) * sc->derived.dt * sc->derived.dt;
     return (int)ceil(reach + 1.0);
 }

@@ -11,7 +11,7 @@ mpc_stresslet stresslet_parts(const mpc_membrane *m)
         ux += m->vx[i] / n;
         uy += m->vy[i] / n;
     }
-    mpc_stresslet p = {0, 0, 0};
+    mpc_stresslet p = {.drift = -n * m->mass * ux * uy};
     /* orientation: the outward normal of bond b = r_i - r_{i-1} is (b_y, -b_x)/|b| on a
      * counter-clockwise ring (positive signed area), the opposite on a clockwise one */
     const double orient = polygon_area(n, m->x, m->y) >= 0 ? 1.0 : -1.0;
@@ -28,15 +28,7 @@ mpc_stresslet stresslet_parts(const mpc_membrane *m)
     return p;
 }
 
-double stresslet_strip_part(const mpc_membrane *m, const mpc_stresslet *p)
-{
-    double ux = 0, uy = 0;
-    for (int i = 0; i < m->n; i++) {
-        ux += m->vx[i];
-        uy += m->vy[i];
-    }
-    return p->virial + p->kinetic - m->mass * ux * uy / m->n;
-}
+double stresslet_strip_part(const mpc_stresslet *p) { return p->virial + p->kinetic + p->drift; }
 
 double stresslet_xy(const mpc_stresslet *p, double eta_difference)
 {

@@ -20,6 +20,8 @@ typedef struct {
     double virial;  /* -sum (x F_y + y F_x) / 2 */
     double kinetic; /* -sum m v_x v_y */
     double contour; /* oint (u_x n_y + u_y n_x) dl, to be multiplied by eta_in - eta_out */
+    double drift;   /* -N m U_x U_y, U the ring's mean velocity: the lab frame's kinetic term less
+                       the relative one above (the strip holds it, the stresslet does not) */
 } mpc_stresslet;
 
 /* The three parts for the ring m (forces fx, fy of its current positions). */
@@ -27,8 +29,7 @@ mpc_stresslet stresslet_parts(const mpc_membrane *m);
 /* S_xy for a viscosity difference eta_in - eta_out. */
 double stresslet_xy(const mpc_stresslet *p, double eta_difference);
 /* The membrane's part of the strip's Irving-Kirkwood stress (stressstrip.h): its virial and the
- * beads' kinetic term in the lab frame, as the solvent's; p = stresslet_parts(m), whose kinetic
- * term is relative to the ring's mean velocity U and so lacks -N m U_x U_y. */
-double stresslet_strip_part(const mpc_membrane *m, const mpc_stresslet *p);
+ * beads' kinetic term in the lab frame, as the solvent's. */
+double stresslet_strip_part(const mpc_stresslet *p);
 
 #endif

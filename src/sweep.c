@@ -56,8 +56,11 @@
 #define SWEEP_MAX_LINKED 8
 #define SWEEP_MAX_POINTS 100000
 #define SWEEP_PATH 4096
-/* What Open MPI prints when a srun without its PMI plugin starts it (the scripts' hint). */
+/* What Open MPI prints when a srun without its PMI plugin starts it, and the scripts' hint then
+ * (a shell string: $* the launcher). */
 #define SWEEP_PMI_FAILURE "direct launched using|PMI support|PMIX ERROR|PMIx_Init"
+#define SWEEP_PMI_HINT "the launcher '$*' could not start the MPI ranks; under SLURM without " \
+                       "MpiDefault=pmix set [sweep] launcher = srun --mpi=pmix (or MPCVES_LAUNCH)"
 /* SLURM's SIGUSR1 comes this many seconds before --time, at most: after run.max_hours, which
  * stops the points first (time_limit less a quarter of it, at most 10 minutes), so it is the
  * second line (and the only one of a reference run). */
@@ -661,6 +664,18 @@ static void text_quoted(sweep_text *t, const char *s)
     "    if [ \"$(head -n 1 \"$claimfile.stale.$$\")\" != \"$1\" ]; then mv \"$claimfile.stale.$$\" \"$claimfile\"; return 1; fi\n" \
     "    rm -f \"$claimfile.stale.$$\"\n" \
     "    claim\n" \
+    "}\n" \
+    "take_claim() { # $1 names the point or reference, $2 what its holder does: exit 73 if one holds it\n" \
+    "    if ! claim; then\n" \
+    "        old=$(head -n 1 \"$claimfile\" 2> /dev/null)\n" \
+    "        if stale \"$old\" && take_stale \"$old\"; then\n" \
+    "            echo \"$1: took over the stale claim '$old' (its process is gone)\"\n" \
+    "        else\n" \
+    "            echo \"$1: $2 by $old; it runs there (if that job is gone, remove $PWD/$claimfile)\" >&2\n" \
+    "            exit 73\n" \
+    "        fi\n" \
+    "    fi\n" \
+    "    trap 'rm -f \"$claimfile\"' EXIT\n" \
     "}\n"
 
 /* The start of run_point.sh and run_ref.sh: the usage comment, the program, and the ID's entry of
@@ -699,16 +714,7 @@ static void point_script(sweep_text *t, const char *mpcves)
              "if [ -f \"" SWEEP_DONE "\" ]; then echo \"point $id ($dir): finished before\"; exit 0; fi\n"
              "claimfile=" SWEEP_CLAIM "\n"
              CLAIM_FUNCTIONS
-             "if ! claim; then\n"
-             "    old=$(head -n 1 " SWEEP_CLAIM " 2> /dev/null)\n"
-             "    if stale \"$old\" && take_stale \"$old\"; then\n"
-             "        echo \"point $id ($dir): took over the stale claim '$old' (its process is gone)\"\n"
-             "    else\n"
-             "        echo \"point $id ($dir): claimed by $old; it runs there (if that job is gone, remove $here/$dir/" SWEEP_CLAIM ")\" >&2\n"
-             "        exit 73\n"
-             "    fi\n"
-             "fi\n"
-             "trap 'rm -f " SWEEP_CLAIM "' EXIT\n"
+             "take_claim \"point $id ($dir)\" \"claimed\"\n"
              "# a runner that finished it may have let go of its claim just before this one took it\n"
              "if [ -f \"" SWEEP_DONE "\" ]; then echo \"point $id ($dir): finished before\"; exit 0; fi\n"
              "sets=()\n"
@@ -747,8 +753,7 @@ static void point_script(sweep_text *t, const char *mpcves)
              "    echo \"point $id ($dir): failed with exit status $rc (see $here/$dir/run.log)\" >&2\n"
              "    # Open MPI started by a srun without its PMI plugin: one line on the fix\n"
              "    if [ $# -gt 0 ] && tail -n +\"$first\" run.log | grep -Eq '" SWEEP_PMI_FAILURE "'; then\n"
-             "        hint=\"the launcher '$*' could not start the MPI ranks; under SLURM without MpiDefault=pmix "
-             "set [sweep] launcher = srun --mpi=pmix (or MPCVES_LAUNCH)\"\n"
+             "        hint=\"" SWEEP_PMI_HINT "\"\n"
              "        echo \"$hint\" >> " SWEEP_FAILED "\n"
              "        echo \"point $id ($dir): hint: $hint\" >&2\n"
              "    fi\n"
@@ -771,16 +776,7 @@ static void ref_script(sweep_text *t, const sweep_spec *sp, const char *mpcves)
              "if [ -f \"$stem.done\" ]; then echo \"reference $id ($file): measured before\"; exit 0; fi\n"
              "claimfile=$stem.claim\n"
              CLAIM_FUNCTIONS
-             "if ! claim; then\n"
-             "    old=$(head -n 1 \"$claimfile\" 2> /dev/null)\n"
-             "    if stale \"$old\" && take_stale \"$old\"; then\n"
-             "        echo \"reference $id ($file): took over the stale claim '$old' (its process is gone)\"\n"
-             "    else\n"
-             "        echo \"reference $id ($file): measured by $old (if that job is gone, remove $here/refs/$claimfile)\" >&2\n"
-             "        exit 73\n"
-             "    fi\n"
-             "fi\n"
-             "trap 'rm -f \"$claimfile\"' EXIT\n"
+             "take_claim \"reference $id ($file)\" \"measured\"\n"
              "if [ -f \"$stem.done\" ]; then echo \"reference $id ($file): measured before\"; exit 0; fi\n"
              "sets=()\n"
              "while IFS= read -r line || [ -n \"$line\" ]; do [ -n \"$line\" ] && sets+=(--set \"$line\"); done < \"$stem.args\"\n");
@@ -799,8 +795,7 @@ static void ref_script(sweep_text *t, const sweep_spec *sp, const char *mpcves)
              "    echo \"reference $id ($file): failed with exit status $rc (see $here/refs/$stem.log)\" >&2\n"
              "    # Open MPI started by a srun without its PMI plugin: one line on the fix\n"
              "    if [ $# -gt 0 ] && tail -n +\"$first\" \"$stem.log\" | grep -Eq '" SWEEP_PMI_FAILURE "'; then\n"
-             "        echo \"reference $id ($file): hint: the launcher '$*' could not start the MPI ranks; under SLURM "
-             "without MpiDefault=pmix set [sweep] launcher = srun --mpi=pmix (or MPCVES_LAUNCH)\" >&2\n"
+             "        echo \"reference $id ($file): hint: " SWEEP_PMI_HINT "\" >&2\n"
              "    fi\n"
              "    exit $rc\n"
              "fi\n"

@@ -47,7 +47,7 @@ void vesicle_init(mpc_vesicle *v, const mpc_scene *sc, const mpc_comm *comm, gsl
     if (v->coupling == MPC_COUPLING_NORMAL) {
         v->back_counts = mpc_calloc((size_t)comm->size, sizeof *v->back_counts);
         solvent_init(&v->near, 0);
-        double mlight = sc->viscosity_contrast < 1 ? sc->viscosity_contrast : 1.0;
+        double mlight = scene_lightest_mass(sc);
         v->vcap = 4 * sqrt(sc->kT / mlight) + fabs(sc->derived.wall_velocity);
         v->event_gain = 2.0 * v->checks * sc->bead_mass / mlight;
     }

@@ -77,8 +77,8 @@ START_TEST(strip_part_keeps_the_drift)
     double lab = 0;
     for (int i = 0; i < N; i++)
         lab -= m.mass * m.vx[i] * m.vy[i];
-    ck_assert_double_eq_tol(stresslet_strip_part(&m, &p), p.virial + lab, 1e-10);
-    ck_assert_double_eq_tol(stresslet_strip_part(&m, &p) - p.virial - p.kinetic, -N * m.mass * ux * uy, 1e-10);
+    ck_assert_double_eq_tol(stresslet_strip_part(&p), p.virial + lab, 1e-10);
+    ck_assert_double_eq_tol(stresslet_strip_part(&p) - p.virial - p.kinetic, -N * m.mass * ux * uy, 1e-10);
     membrane_destroy(&m);
 }
 END_TEST
