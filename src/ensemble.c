@@ -210,37 +210,44 @@ static void first_line(const char *dir, const char *pdir, const char *name, char
     line[strcspn(line, "\n")] = '\0';
 }
 
-/* Member rank 0: takes over the stale claim at path (text old), unless another process did
- * first: the claim is moved aside atomically and must still be the one that was read. */
+/* Member rank 0: takes over the stale claim at path (text old), unless another process did first.
+ * One takeover at a time, under a lock (mkdir is atomic, on network file systems too): the claim
+ * must still be the one that was read. The lock is held for a read and two calls; one that a
+ * killed process left is cleared after a minute. The scripts' take_stale does the same (sweep.c). */
 static int take_stale(const char *path, const char *old, const char *session, int member,
                       int point, const char *pdir)
 {
-    char aside[ENSEMBLE_PATH + 32], now[1024] = "";
-    pathf(aside, sizeof aside, "%s.stale.%ld", path, (long)getpid());
-    if (rename(path, aside))
-        return -1;
-    FILE *f = fopen(aside, "r");
+    char lock[ENSEMBLE_PATH + 16], now[1024] = "";
+    pathf(lock, sizeof lock, "%s.takeover", path);
+    if (mkdir(lock, 0755)) {
+        struct stat st;
+        if (errno != EEXIST || stat(lock, &st) || time(NULL) - st.st_mtime <= 60 || rmdir(lock) ||
+            mkdir(lock, 0755))
+            return -1;
+    }
+    FILE *f = fopen(path, "r");
     if (f) {
         if (!fgets(now, sizeof now, f))
             now[0] = '\0';
         fclose(f);
     }
     now[strcspn(now, "\n")] = '\0';
-    if (strcmp(now, old)) { /* a fresh claim of another runner: give it back */
-        if (rename(aside, path))
-            perror(path);
-        return -1;
+    int taken = -1;
+    if (!strcmp(now, old)) {
+        unlink(path);
+        int fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0644);
+        if (fd >= 0) {
+            if (write(fd, session, strlen(session)) < 0)
+                perror(path);
+            close(fd);
+            taken = 0;
+        }
     }
-    unlink(aside);
-    int fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0644);
-    if (fd < 0)
-        return -1;
-    if (write(fd, session, strlen(session)) < 0)
-        perror(path);
-    close(fd);
-    printf("member %d: point %d (%s): took over the stale claim '%s' (its process is gone)\n",
-           member, point, pdir, old);
-    return 0;
+    rmdir(lock);
+    if (!taken)
+        printf("member %d: point %d (%s): took over the stale claim '%s' (its process is gone)\n",
+               member, point, pdir, old);
+    return taken;
 }
 
 /* When this ensemble job started (world rank 0's clock, the same on every member). */

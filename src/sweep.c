@@ -659,11 +659,18 @@ static void text_quoted(sweep_text *t, const char *s)
     "    # gone, or a zombie (a rank killed by MPI_Abort, not reaped yet)\n" \
     "    [ ! -d \"/proc/${BASH_REMATCH[2]}\" ] || [[ $(cat \"/proc/${BASH_REMATCH[2]}/stat\" 2> /dev/null) =~ \\)\\ Z ]]\n" \
     "}\n" \
-    "take_stale() { # moved aside atomically, it must still be the claim that was read\n" \
-    "    mv \"$claimfile\" \"$claimfile.stale.$$\" 2> /dev/null || return 1\n" \
-    "    if [ \"$(head -n 1 \"$claimfile.stale.$$\")\" != \"$1\" ]; then mv \"$claimfile.stale.$$\" \"$claimfile\"; return 1; fi\n" \
-    "    rm -f \"$claimfile.stale.$$\"\n" \
-    "    claim\n" \
+    "# One takeover at a time, under a lock (mkdir is atomic): the claim must still be the one that\n" \
+    "# was read. The lock is held for two commands; one that a killed runner left is cleared after a\n" \
+    "# minute.\n" \
+    "take_stale() {\n" \
+    "    if ! mkdir \"$claimfile.takeover\" 2> /dev/null; then\n" \
+    "        [ -n \"$(find \"$claimfile.takeover\" -maxdepth 0 -mmin +1 2> /dev/null)\" ] &&\n" \
+    "            rmdir \"$claimfile.takeover\" 2> /dev/null && mkdir \"$claimfile.takeover\" 2> /dev/null || return 1\n" \
+    "    fi\n" \
+    "    local taken=1\n" \
+    "    if [ \"$(head -n 1 \"$claimfile\" 2> /dev/null)\" = \"$1\" ]; then rm -f \"$claimfile\"; claim && taken=0; fi\n" \
+    "    rmdir \"$claimfile.takeover\"\n" \
+    "    return $taken\n" \
     "}\n" \
     "take_claim() { # $1 names the point or reference, $2 what its holder does: exit 73 if one holds it\n" \
     "    if ! claim; then\n" \

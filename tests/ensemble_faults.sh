@@ -59,14 +59,16 @@ if [ -n "$pid" ] && [ $rc -ne 0 ] && [ $rc -ne 124 ] && [ "$took" -lt 30 ] && [ 
 else
     bad "crashed member (pid '$pid', rc $rc, ${took} s)"; show c.out c.err
 fi
+# and a takeover lock that a runner killed while taking over p0000's claim left, two minutes ago
+mkdir crash/p0000/claim.takeover && touch -d '2 minutes ago' crash/p0000/claim.takeover
 ensemble crash > c2.out 2> c2.err
 rc=$?
 # the killed member's claim, or (when the job's abort reached the other member first) its
 # partner's: some claim of the crashed job is taken over
 stale=$(grep -c "took over the stale claim 'mpcves ensemble on [^']*' (its process is gone)" c2.out)
-if [ $rc -eq 0 ] && [ "$stale" -ge 1 ] &&
+if [ $rc -eq 0 ] && [ "$stale" -ge 1 ] && [ ! -e crash/p0000/claim.takeover ] &&
    [ "$(ls crash/p000*/done | wc -l)" = 3 ] && ! ls crash/p*/claim > /dev/null 2>&1; then
-    ok "the next ensemble took over the stale claim and finished every point"
+    ok "the next ensemble took over the stale claim (clearing a killed runner's old lock) and finished every point"
 else
     bad "stale claim (rc $rc)"; show c2.out c2.err
 fi

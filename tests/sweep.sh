@@ -347,12 +347,24 @@ PATH=$work/fake:$PATH arr/run_point.sh 0 mpirun -n 1 > point_busy.txt 2>&1
 rc_point=$?
 kill $holder
 wait $holder 2> /dev/null
-# its process gone, the claim is stale and taken over
+# its process gone, the claim is stale; while another runner takes it over (its lock), it is busy
+stale_claim=$(cat arr/refs/r00.claim)
+mkdir arr/refs/r00.claim.takeover
+PATH=$work/fake:$PATH arr/run_ref.sh 0 mpirun -n 1 > ref_locked.txt 2>&1
+rc_locked=$?
+if [ $rc_locked -eq 73 ] && [ "$(cat arr/refs/r00.claim)" = "$stale_claim" ] && [ -d arr/refs/r00.claim.takeover ]; then
+    ok "run_ref.sh: a stale claim that another runner is taking over (its lock) is left to it (73)"
+else
+    bad "run_ref.sh beside a takeover lock (rc $rc_locked)"; show ref_locked.txt
+fi
+# a lock left by a killed runner is cleared after a minute, and the stale claim taken over
+touch -d '2 minutes ago' arr/refs/r00.claim.takeover
 PATH=$work/fake:$PATH arr/run_ref.sh 0 mpirun -n 1 > ref_stale.txt 2>&1
 rc_stale=$?
 if [ $rc_ref -eq 73 ] && grep -q "measured by run_ref.sh on" ref_busy.txt && [ $rc_point -eq 73 ] &&
    grep -q "its reference ../refs/r00.h5 is being measured" point_busy.txt && [ ! -f arr/p0000/failed ] &&
-   [ $rc_stale -eq 0 ] && grep -q "took over the stale claim" ref_stale.txt && [ ! -e arr/refs/r00.claim ]; then
+   [ $rc_stale -eq 0 ] && grep -q "took over the stale claim" ref_stale.txt && [ ! -e arr/refs/r00.claim ] &&
+   [ ! -e arr/refs/r00.claim.takeover ]; then
     ok "run_ref.sh: a reference claimed by a live runner is busy (73), and so are its points; a stale claim is taken over"
 else
     bad "run_ref.sh's claim (rc $rc_ref, $rc_point, $rc_stale)"; show ref_busy.txt point_busy.txt ref_stale.txt
