@@ -119,6 +119,7 @@ mpc_ckpt *ckpt_create(const mpc_comm *c, const char *path, const mpc_scene *sc, 
     h5io_attr_string(ck->file, "generator", generator);
     h5io_attr_string(ck->file, "run_id", run_id);
     h5io_attr_llong(ck->file, "step", step);
+    h5io_attr_llong(ck->file, "steps", sc->steps); /* the run's goal: below it, a stopped run */
     h5io_attr_llong(ck->file, "ranks", c->size);
     h5io_attr_llong(ck->file, "seed", sc->seed);
     h5io_attr_llong(ck->file, "header_crc32", header_crc(run_id, step, c->size));

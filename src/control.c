@@ -169,8 +169,7 @@ static void control_check_output_run(mpc_sim *s, const char *ckpt)
     char msg[1600] = "";
     if (s->rank == 0 && strcmp(sc->output, "none") && access(sc->output, F_OK) == 0) {
         hid_t f;
-        H5E_BEGIN_TRY { f = H5Fopen(sc->output, H5F_ACC_RDONLY, H5P_DEFAULT); }
-        H5E_END_TRY;
+        f = h5io_open_read(sc->output);
         if (f >= 0) {
             char *theirs = NULL;
             hid_t g;
@@ -363,6 +362,56 @@ static int control_lock(const char *path, char *why, size_t len)
     return -1;
 }
 
+/* Rank 0, a run from the start: whether it would overwrite what it must not, with the one line in
+ * msg. An existing output must be an mpcves output (a finished run's is replaced, as a rerun
+ * expects), and a checkpoint of a run that stopped before its run.steps is kept for --restart. */
+static int control_would_lose(const mpc_sim *s, char *msg, size_t len)
+{
+    const mpc_scene *sc = &s->sc;
+    struct stat st;
+    if (strcmp(sc->output, "none") && !stat(sc->output, &st)) {
+        hid_t f = -1;
+        char *creator = NULL;
+        if (S_ISREG(st.st_mode)) {
+            f = h5io_open_read(sc->output);
+        }
+        int ours = 0;
+        if (f >= 0) {
+            hid_t g = -1;
+            H5E_BEGIN_TRY { g = H5Gopen(f, "h5md/creator", H5P_DEFAULT); }
+            H5E_END_TRY;
+            ours = g >= 0 && !h5io_read_attr_string(g, "name", &creator) && !strcmp(creator, "mpcves");
+            if (g >= 0)
+                H5Gclose(g);
+            H5Fclose(f);
+        }
+        free(creator);
+        if (!ours) {
+            snprintf(msg, len, "%s: [run] output = %s exists and is not an mpcves output; it is left as "
+                               "it is: pass another -o PATH or remove it",
+                     sc->path, sc->output);
+            return -1;
+        }
+    }
+    if (!strcmp(sc->checkpoint, "none") || stat(sc->checkpoint, &st) || !S_ISREG(st.st_mode))
+        return 0;
+    hid_t f;
+    f = h5io_open_read(sc->checkpoint);
+    if (f < 0)
+        return 0; /* not a checkpoint: it holds no run to lose */
+    long long step = -1, steps = -1;
+    int found = !h5io_read_attr_llong(f, "step", &step);
+    if (found && h5io_read_attr_llong(f, "steps", &steps))
+        steps = sc->steps; /* written before the run's goal was kept */
+    H5Fclose(f);
+    if (!found || step >= steps)
+        return 0;
+    snprintf(msg, len, "%s: [run] checkpoint = %s holds a run stopped at step %lld of %lld; continue it "
+                       "with --restart %s, or remove it to start again",
+             sc->path, sc->checkpoint, step, steps, sc->checkpoint);
+    return -1;
+}
+
 /* Rank 0: the checks of control_preflight; writes the one line into msg and returns -1 on a
  * refusal. */
 static int control_check_files(const mpc_sim *s, const char *restart, char *msg, size_t len)
@@ -397,6 +446,8 @@ static int control_check_files(const mpc_sim *s, const char *restart, char *msg,
     }
     if (restart)
         control_identify(&f[n++], "--restart", restart);
+    if (sc->eta_out_file[0])
+        control_identify(&f[n++], "vesicle.eta_out", sc->eta_out_file);
     for (int i = 0; i < n; i++)
         for (int j = i + 1; j < n; j++) {
             /* restarting from the checkpoint this run goes on writing is the usual case */
@@ -434,6 +485,9 @@ static int control_check_files(const mpc_sim *s, const char *restart, char *msg,
                 return -1;
             }
         }
+    /* with the locks held: another run's files are refused above as in use, not misread here */
+    if (!restart && control_would_lose(s, msg, len))
+        return -1;
     if (output)
         control_make_reserve(sc->output);
     return 0;

@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <sys/statvfs.h>
 #include <unistd.h>
 
@@ -554,4 +555,21 @@ void h5io_directory(const char *path, char *buf, size_t len)
         *(slash == buf ? slash + 1 : slash) = '\0';
     else
         snprintf(buf, len, ".");
+}
+
+hid_t h5io_open_read(const char *path)
+{
+    struct stat st;
+    if (stat(path, &st))
+        return -1;
+    if (!S_ISREG(st.st_mode)) {
+        errno = S_ISDIR(st.st_mode) ? EISDIR : EINVAL;
+        return -1;
+    }
+    hid_t f;
+    H5E_BEGIN_TRY { f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT); }
+    H5E_END_TRY;
+    if (f < 0)
+        errno = EIO;
+    return f;
 }

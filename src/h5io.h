@@ -47,6 +47,10 @@ void h5io_attr_vlstring(hid_t loc, const char *name, const char *value);
 /* One-dimensional attributes of n values; the strings take the length of the longest. */
 void h5io_attr_int_array(hid_t loc, const char *name, int n, const int *values);
 void h5io_attr_string_array(hid_t loc, const char *name, int n, const char *const *values);
+/* Local: opens a file to read with HDF5's messages off, or returns -1 with errno set: ENOENT,
+ * EISDIR, EINVAL for anything not a regular file (a FIFO would block the open), or EIO for a file
+ * that HDF5 cannot open. */
+hid_t h5io_open_read(const char *path);
 /* 0, H5IO_MISSING or H5IO_READ. The string comes back in *value (free it), NULL on failure. */
 int h5io_read_attr_llong(hid_t loc, const char *name, long long *value);
 int h5io_read_attr_double(hid_t loc, const char *name, double *value);

@@ -28,6 +28,8 @@
 #include "plan.h"
 
 #include <errno.h>
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -165,6 +167,11 @@ static int parse_cost(const char *v, double *out, int required)
  * calibration that mpcves bench wrote or holds a value that is not a cost. */
 static int read_calibration(const char *path, calibration *cal, char *why, size_t len)
 {
+    struct stat st; /* before the open: opening a FIFO would wait for a writer */
+    if (!stat(path, &st) && !S_ISREG(st.st_mode)) {
+        snprintf(why, len, "cannot read the calibration %s: it is not a regular file", path);
+        return -1;
+    }
     FILE *f = fopen(path, "r");
     if (!f && errno == ENOENT)
         return 1;
@@ -235,9 +242,23 @@ static int read_calibration(const char *path, calibration *cal, char *why, size_
 /* Rank 0: whether bench may write path: a new file, or a calibration (why says why not). */
 static int may_overwrite(const char *path, char *why, size_t len)
 {
+    struct stat st;
+    if (!stat(path, &st) && !S_ISREG(st.st_mode)) {
+        snprintf(why, len, "%s is not a regular file; give bench --calibration a file's path", path);
+        return 0;
+    }
     FILE *f = fopen(path, "r");
-    if (!f)
+    if (!f) { /* a new file: its directory must take it, checked before the measurement */
+        int fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0644);
+        if (fd < 0) {
+            snprintf(why, len, "bench: cannot create the calibration %s (%s); give a writable "
+                               "path with --calibration FILE", path, strerror(errno));
+            return 0;
+        }
+        close(fd);
+        unlink(path);
         return 1;
+    }
     char line[64] = "";
     int ours = fgets(line, sizeof line, f) &&
                !strncmp(line, CALIBRATION_HEADER, strlen(CALIBRATION_HEADER));
@@ -328,8 +349,8 @@ int plan_bench(const mpc_comm *c, const char *path)
         snprintf(cal.host, sizeof cal.host, "unknown");
     FILE *f = fopen(path, "w");
     if (!f) {
-        fprintf(stderr, "mpcves: error: cannot write the calibration %s; give a writable path with "
-                        "--calibration FILE\n", path);
+        fprintf(stderr, "mpcves: error: cannot write the calibration %s (%s); give a writable path "
+                        "with --calibration FILE\n", path, strerror(errno));
         return 1;
     }
     fprintf(f, "# mpcves calibration (calibrate on an idle node: the costs are wall-clock times)\n");

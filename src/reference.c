@@ -95,8 +95,7 @@ static void check_output(const char *out, const char *tmp, const char *scene, ch
         hid_t f = -1;
         char *kind = NULL;
         if (S_ISREG(so.st_mode)) {
-            H5E_BEGIN_TRY { f = H5Fopen(out, H5F_ACC_RDONLY, H5P_DEFAULT); }
-            H5E_END_TRY;
+            f = h5io_open_read(out);
         }
         int ours = f >= 0 && !h5io_read_attr_string(f, "kind", &kind) && !strcmp(kind, REFERENCE_KIND);
         free(kind);
@@ -129,8 +128,7 @@ static long long checkpoint_step(const char *ckpt, const mpc_scene *leg)
 {
     hid_t f;
     long long step = -1;
-    H5E_BEGIN_TRY { f = H5Fopen(ckpt, H5F_ACC_RDONLY, H5P_DEFAULT); }
-    H5E_END_TRY;
+    f = h5io_open_read(ckpt);
     if (f < 0)
         return -1;
     char *theirs = NULL, *ours = mpc_malloc(65536);
@@ -507,10 +505,12 @@ int reference_command(const mpc_comm *comm, int argc, char **argv, reference_rea
 static void read_reference(const char *file, ref_values *rv)
 {
     hid_t f;
-    H5E_BEGIN_TRY { f = H5Fopen(file, H5F_ACC_RDONLY, H5P_DEFAULT); }
-    H5E_END_TRY;
+    f = h5io_open_read(file);
     if (f < 0) {
-        snprintf(rv->why, sizeof rv->why, "it is neither auto, a number nor a readable HDF5 file");
+        snprintf(rv->why, sizeof rv->why, "it is neither auto, a number nor a readable HDF5 file (%s)",
+                 errno == EIO      ? "not HDF5, or damaged"
+                 : errno == EINVAL ? "not a regular file"
+                                   : strerror(errno));
         return;
     }
     char *kind = NULL, *coll = NULL;

@@ -146,16 +146,16 @@ static void text_add(sweep_text *t, const char *fmt, ...)
  * for a device or pipe, which is no sweep file or scene either). */
 static char *read_file(const char *path, size_t *len)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
+    /* checked before the open: opening a FIFO would wait for a writer */
     struct stat st;
-    int bad = fstat(fileno(f), &st) ? errno : S_ISDIR(st.st_mode) ? EISDIR : S_ISREG(st.st_mode) ? 0 : EINVAL;
+    int bad = stat(path, &st) ? errno : S_ISDIR(st.st_mode) ? EISDIR : S_ISREG(st.st_mode) ? 0 : EINVAL;
     if (bad) {
-        fclose(f);
         errno = bad;
         return NULL;
     }
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
     sweep_text t = {0};
     text_add(&t, "%s", "");
     char buf[65536];
@@ -1099,8 +1099,7 @@ static long long checkpoint_step(const char *path)
 {
     hid_t f;
     long long step = -1;
-    H5E_BEGIN_TRY { f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT); }
-    H5E_END_TRY;
+    f = h5io_open_read(path);
     if (f >= 0) {
         if (h5io_read_attr_llong(f, "step", &step))
             step = -1;
@@ -1129,7 +1128,7 @@ static int read_sweep(sweep_build *b, const char *sweep_path)
     b->text = read_file(sweep_path, &b->len);
     if (!b->text) {
         snprintf(sp->err, sp->errlen, "cannot read sweep file %s: %s; give the path of a .sweep file "
-                                      "(see input/)", sweep_path, strerror(errno));
+                                      "(see input/)", sweep_path, errno == EINVAL ? "not a regular file" : strerror(errno));
         sp->failed = 1;
         return -1;
     }
@@ -1145,7 +1144,7 @@ static int read_sweep(sweep_build *b, const char *sweep_path)
         b->base_text = read_file(sp->base, &b->base_len);
         if (!b->base_text)
             sweep_fail(sp, "%s:%d: [sweep] base = %s cannot be read: %s", sweep_path,
-                       sp->line[SK_BASE], sp->base, strerror(errno));
+                       sp->line[SK_BASE], sp->base, errno == EINVAL ? "not a regular file" : strerror(errno));
         else if (scene_parse_text(sp->base, b->base_text, b->base_len, 0, NULL, &b->sc, why, sizeof why))
             sweep_fail(sp, "%s:%d: [sweep] base: %s", sweep_path, sp->line[SK_BASE], why);
     }
@@ -1281,8 +1280,7 @@ static void tighter_reference(const sweep_build *b, const char *dir, int r)
         return;
     double want = b->sp.reference_error > 0 ? b->sp.reference_error : REFERENCE_DEFAULT_TARGET, had = 0;
     hid_t f;
-    H5E_BEGIN_TRY { f = H5Fopen(file, H5F_ACC_RDONLY, H5P_DEFAULT); }
-    H5E_END_TRY;
+    f = h5io_open_read(file);
     if (f < 0)
         return;
     int got = !h5io_read_attr_double(f, "target_error", &had);

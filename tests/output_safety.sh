@@ -116,5 +116,27 @@ refused "plan --calibration a file that is no calibration" "cal.ini is not a cal
     cal.ini -- "$mpcves" plan demo.ini --calibration cal.ini
 refused "run -o the scene" "and the scene file (chan.ini) are the same file" chan.ini -- "$mpcves" run chan.ini -o chan.ini
 
+# run from the start: a file that is no mpcves output, the reference it reads, a stopped run's checkpoint
+refused "run -o a file that is no mpcves output" "output = notes.h5 exists and is not an mpcves output" \
+    notes.h5 -- "$mpcves" run chan.ini -o notes.h5
+"$mpcves" reference demo.ini -o dref.h5 --target-error 0.3 --max-steps 2000 > dref.txt 2>&1
+refused "run -o the reference it reads" "vesicle.eta_out (dref.h5) and run.output (dref.h5) are the same file" \
+    dref.h5 -- "$mpcves" run demo.ini --set vesicle.eta_out=dref.h5 -o dref.h5
+"$mpcves" run chan.ini --set run.steps=400000 --set run.max_hours=0.0003 -o stopped.h5 > stopped.txt 2>&1
+if grep -q "(run.max_hours); checkpoint stopped.ckpt.h5" stopped.txt; then
+    refused "run from the start over a stopped run's checkpoint" \
+        "checkpoint = stopped.ckpt.h5 holds a run stopped at step" stopped.h5 stopped.ckpt.h5 -- \
+        "$mpcves" run chan.ini --set run.steps=400000 -o stopped.h5
+else
+    bad "a run stopped by run.max_hours"; show stopped.txt
+fi
+# FIFOs are refused, not waited on
+mkfifo fifo.sweep fifo.h5
+refused "sweep FIFO" "cannot read sweep file fifo.sweep: not a regular file" -- timeout 20 "$mpcves" sweep fifo.sweep -o f
+refused "run with vesicle.eta_out = FIFO" "eta_out = fifo.h5: it is neither auto, a number nor a readable HDF5 file (not a regular file)" -- \
+    timeout 20 "$mpcves" run demo.ini --set vesicle.eta_out=fifo.h5 -o none
+refused "plan --calibration FIFO" "cannot read the calibration fifo.h5: it is not a regular file" -- \
+    timeout 20 "$mpcves" plan demo.ini --calibration fifo.h5
+
 echo "output_safety: $fails failed"
 [ $fails -eq 0 ]
