@@ -33,7 +33,8 @@
 #include "sweep.h"
 
 /* Each command's usage, what it does and where it is documented: `mpcves --help` prints every
- * usage, `mpcves COMMAND --help` one command's entry, and a wrong argument every usage. */
+ * usage, `mpcves COMMAND --help` one command's entry; a wrong argument gets one line that points
+ * to them. */
 typedef struct {
     const char *name, *usage, *what, *doc;
 } command_help;
@@ -184,6 +185,9 @@ static void parse_options(const mpc_comm *comm, int argc, char **argv, int comma
         } else if (!strcmp(a, "-o") && command == OPT_RUN) {
             if (!has_value)
                 comm_fail_all(comm, "-o needs an output path, e.g. -o run.h5");
+            if (o->output_override)
+                comm_fail_all(comm, "-o is given twice (%s and %s); give one output", o->output_override + 11,
+                              argv[i + 1]);
             size_t n = strlen(argv[i + 1]) + 16;
             o->output_override = mpc_malloc(n);
             snprintf(o->output_override, n, "run.output=%s", argv[++i]);
@@ -209,13 +213,14 @@ static void parse_options(const mpc_comm *comm, int argc, char **argv, int comma
                 comm_fail_all(comm, "--calibration needs a file, e.g. --calibration calib.ini");
             o->calibration = argv[++i];
         } else if (a[0] == '-' || o->path || command == OPT_BENCH) {
-            comm_fail_all(comm, "unexpected argument '%s'\n%s", a, usage_text());
+            comm_fail_all(comm, "unexpected argument '%s'; `mpcves %s --help` shows the usage", a, argv[1]);
         } else {
             o->path = a;
         }
     }
     if (!o->path && command != OPT_BENCH)
-        comm_fail_all(comm, "no scene file given\n%s", usage_text());
+        comm_fail_all(comm, "no scene file given: mpcves %s SCENE.ini ... (`mpcves %s --help` shows the usage)",
+                      argv[1], argv[1]);
     if (o->output_override)
         o->over[o->nover++] = o->output_override;
 }
@@ -242,13 +247,15 @@ static char *load_scene(const mpc_comm *comm, const options *o, mpc_scene *sc)
 
 static int cmd_run(const mpc_comm *comm, int argc, char **argv)
 {
+    /* SIGUSR1 / SIGTERM (SLURM: --signal=USR1@120, or scancel): finish the step, checkpoint, exit 0.
+     * Set first: a signal while the scene and its reference are read stops the run at its first
+     * check, with a checkpoint, instead of killing the ranks. */
+    signal(SIGUSR1, sim_request_stop);
+    signal(SIGTERM, sim_request_stop);
     options o;
     parse_options(comm, argc, argv, OPT_RUN, &o);
     mpc_scene sc;
     char *text = load_scene(comm, &o, &sc);
-    /* SIGUSR1 / SIGTERM (SLURM: --signal=USR1@120, or scancel): finish the step, checkpoint, exit 0 */
-    signal(SIGUSR1, sim_request_stop);
-    signal(SIGTERM, sim_request_stop);
     mpc_sim *sim = sim_create(comm, &sc, text, o.nover, o.over, o.verbose, o.restart);
     mpc_run_record res;
     sim_run(sim, &res);
@@ -308,6 +315,9 @@ int main(int argc, char **argv)
         rc = sweep_command(&world, argc, argv);
     } else if (argc >= 2 && !strcmp(argv[1], "ensemble")) {
         rc = ensemble_command(&world, argc, argv);
+    } else if (argc > 2 && (!strcmp(argv[1], "keys") || !strcmp(argv[1], "observables") ||
+                            !strcmp(argv[1], "--version"))) {
+        comm_fail_all(&world, "unexpected argument '%s': `mpcves %s` takes none", argv[2], argv[1]);
     } else if (argc >= 2 && !strcmp(argv[1], "keys")) {
         if (rank == 0)
             scene_print_keys(stdout);
@@ -322,8 +332,10 @@ int main(int argc, char **argv)
             fputs(usage_text(), stdout);
     } else {
         if (argc >= 2)
-            comm_fail_all(&world, "unknown command '%s'\n%s", argv[1], usage_text());
-        comm_fail_all(&world, "no command given\n%s", usage_text());
+            comm_fail_all(&world, "unknown command '%s'; the commands are run, plan, bench, reference, "
+                                  "sweep, ensemble, keys and observables (`mpcves --help`)", argv[1]);
+        comm_fail_all(&world, "no command given: mpcves COMMAND ..., COMMAND one of run, plan, bench, "
+                              "reference, sweep, ensemble, keys and observables (`mpcves --help`)");
     }
     MPI_Finalize();
     return rc;

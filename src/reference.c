@@ -38,13 +38,14 @@
 /* The most steps a reference may run (--max-steps, or what its target error asks for): far
  * beyond any machine, and far below a long's range. */
 #define REFERENCE_MAX_STEPS 1e15
+/* The most particle updates the first leg may ask for: about 900 core-hours at 3e7 updates/s a
+ * core (the paper channel on one core of the development machine). A target error that needs
+ * more is a typo or a box to split into sweep points. */
+#define REFERENCE_MAX_UPDATES 1e14
+#define REFERENCE_UPDATES_PER_CORE_SECOND 3e7
 /* Exit status of a run stopped by a signal with its checkpoint (sysexits' EX_TEMPFAIL, as the
  * sweep scripts take it). */
 #define REFERENCE_STOPPED 75
-
-static const char USAGE[] =
-    "usage: mpcves reference SCENE.ini [--set section.key=value]... [-o REF.h5] [--target-error E]\n"
-    "                        [--wall-velocity V] [--max-steps N] [--quiet]\n";
 
 /* What a reference file holds, as rank 0 read it (broadcast as bytes). */
 typedef struct {
@@ -259,7 +260,7 @@ static void reference_args(const mpc_comm *comm, int argc, char **argv, ref_job 
         } else if (!strcmp(a, "-o") || !strcmp(a, "--target-error") || !strcmp(a, "--wall-velocity") ||
                    !strcmp(a, "--max-steps")) {
             if (!has)
-                comm_fail_all(comm, "%s needs a value\n%s", a, USAGE);
+                comm_fail_all(comm, "%s needs a value; `mpcves reference --help` shows the usage", a);
             const char *val = argv[++i];
             if (!strcmp(a, "-o"))
                 j->out_opt = val;
@@ -272,13 +273,14 @@ static void reference_args(const mpc_comm *comm, int argc, char **argv, ref_job 
         } else if (!strcmp(a, "--quiet")) {
             j->quiet = 1;
         } else if (a[0] == '-' || j->path) {
-            comm_fail_all(comm, "unexpected argument '%s'\n%s", a, USAGE);
+            comm_fail_all(comm, "unexpected argument '%s'; `mpcves reference --help` shows the usage", a);
         } else {
             j->path = a;
         }
     }
     if (!j->path)
-        comm_fail_all(comm, "no scene file given\n%s", USAGE);
+        comm_fail_all(comm, "no scene file given: mpcves reference SCENE.ini ... (`mpcves reference --help` "
+                            "shows the usage)");
 }
 
 /* The wall velocity and the first leg: the Green-Kubo bound, at least REFERENCE_MIN_RELAXATIONS
@@ -303,6 +305,13 @@ static void reference_plan(const mpc_comm *comm, ref_job *j)
         comm_fail_all(comm, "--target-error %g at v_wall = %.4g needs a first leg of about %.3g steps, "
                             "beyond the limit of %.3g; give a larger target error or a faster wall",
                       j->target, j->v, first, REFERENCE_MAX_STEPS / REFERENCE_CAP_FACTOR);
+    double updates = first * sc->density * sc->cells_x * sc->cells_y;
+    if (!(updates <= REFERENCE_MAX_UPDATES))
+        comm_fail_all(comm, "--target-error %g at v_wall = %.4g needs a first leg of about %.3g steps "
+                            "(%.3g particle updates, some %.3g core-hours), beyond the limit of %.0e "
+                            "updates; give a larger target error or a faster wall",
+                      j->target, j->v, first, updates,
+                      updates / REFERENCE_UPDATES_PER_CORE_SECOND / 3600, REFERENCE_MAX_UPDATES);
     j->cap = j->cap_opt ? j->cap_opt : REFERENCE_CAP_FACTOR * (long)ceil(first);
     first = fmin(first, (double)j->cap);
     j->every = (long)fmax(10, ceil(first / REFERENCE_SAMPLES));
@@ -448,6 +457,9 @@ static void reference_finish(const mpc_comm *comm, const ref_job *j, const char 
 
 int reference_command(const mpc_comm *comm, int argc, char **argv, reference_read_fn read)
 {
+    /* first: a signal while the scene is read stops the first leg at once, with its checkpoint */
+    signal(SIGUSR1, sim_request_stop);
+    signal(SIGTERM, sim_request_stop);
     ref_job j = {0};
     reference_args(comm, argc, argv, &j);
     size_t len;
@@ -457,6 +469,9 @@ int reference_command(const mpc_comm *comm, int argc, char **argv, reference_rea
         comm_fail_all(comm, "%s", err);
     if (j.out_opt)
         snprintf(j.out, sizeof j.out, "%s", j.out_opt);
+    else if (!strcmp(j.sc.output, "none"))
+        comm_fail_all(comm, "%s: [run] output = none names no reference file; give one with -o REF.h5",
+                      j.path);
     else
         h5io_sibling(j.sc.output, ".ref.h5", j.out, sizeof j.out);
     h5io_sibling(j.out, ".ckpt.h5", j.ckpt, sizeof j.ckpt);
@@ -482,9 +497,6 @@ int reference_command(const mpc_comm *comm, int argc, char **argv, reference_rea
     if (comm->rank == 0 && !j.quiet && resumed >= 0)
         printf("  continuing from %s at step %lld\n", j.ckpt, resumed);
     fflush(stdout); /* a log being followed shows the start at once */
-    /* SIGUSR1 / SIGTERM (SLURM: --signal=USR1@300, scancel): the leg stops with its checkpoint */
-    signal(SIGUSR1, sim_request_stop);
-    signal(SIGTERM, sim_request_stop);
     ref_result r = {.v = j.v, .target = j.target, .ranks = comm->size};
     int rc = reference_legs(comm, &j, text, plan, resumed, &r);
     if (rc == 0) {

@@ -548,7 +548,8 @@ static void describe_range(const key_spec *ks, char *buf, size_t len)
 
 static int parse_real(const char *s, double *out)
 {
-    if (!*s)
+    /* decimal only: strtod also reads hexadecimal (0x10 = 16) */
+    if (!*s || strpbrk(s, "xX"))
         return -1;
     char *end;
     errno = 0;
@@ -1054,11 +1055,25 @@ int scene_parse_reference(const char *path, const char *text, size_t len, int no
             }
         if (ps.failed)
             break;
-        char section[64], name[64];
-        snprintf(section, sizeof section, "%.*s", (int)(dot - o), o);
-        snprintf(name, sizeof name, "%.*s", (int)(eq - dot - 1), dot + 1);
+        /* blanks around the key and the value are dropped, as in a scene file
+         * (--set "solvent.dt = 0.05") */
+        char section[64], name[64], value[1024];
+        const char *s0 = o, *s1 = dot, *n0 = dot + 1, *n1 = eq, *v0 = eq + 1, *v1 = eq + strlen(eq);
+        while (s0 < s1 && isspace((unsigned char)*s0)) s0++;
+        while (n0 < n1 && isspace((unsigned char)*n0)) n0++;
+        while (n1 > n0 && isspace((unsigned char)n1[-1])) n1--;
+        while (v0 < v1 && isspace((unsigned char)*v0)) v0++;
+        while (v1 > v0 && isspace((unsigned char)v1[-1])) v1--;
+        snprintf(section, sizeof section, "%.*s", (int)(s1 - s0), s0);
+        snprintf(name, sizeof name, "%.*s", (int)(n1 - n0), n0);
+        if (v1 - v0 >= (long)sizeof value || s1 - s0 >= (long)sizeof section || n1 - n0 >= (long)sizeof name) {
+            fail(&ps, "--set %.*s: the key or its value is too long (at most %zu characters); give a "
+                      "shorter one", (int)(eq - o > 80 ? 80 : eq - o), o, sizeof value - 1);
+            break;
+        }
+        snprintf(value, sizeof value, "%.*s", (int)(v1 - v0), v0);
         snprintf(origin, sizeof origin, "--set %s.%s", section, name);
-        set_value(&ps, section, name, eq + 1, origin);
+        set_value(&ps, section, name, value, origin);
     }
 
     for (int k = 0; k < NKEYS && !ps.failed; k++) {

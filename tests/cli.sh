@@ -52,6 +52,7 @@ expect_fail missing-key 2 "missing.ini: required key 'cells_y' is missing from \
 expect_fail unknown-key 2 "unknown key 'dtt' in \[solvent\]" run good.ini --set solvent.dtt=1
 expect_fail replaced-key 2 "key 'strip_box' in \[vesicle\] was replaced by vesicle.strip_region" run good.ini --set vesicle.strip_box=true
 expect_fail bad-number 2 "solvent.dt: \[solvent\] dt = '0.1.2' is not a number" run good.ini --set solvent.dt=0.1.2
+expect_fail set-blanks 2 "unknown key 'dtt' in \[solvent\]" run good.ini --set "solvent.dtt = 1"   # blanks around key and value dropped
 expect_fail out-of-range 2 "density = -3 is out of range" run good.ini --set solvent.density=-3
 expect_fail bad-enum 2 "collision = 'dpd' is not allowed" run good.ini --set solvent.collision=dpd
 expect_fail bad-output 2 "output = /nonexistent/x.h5 cannot be created" run good.ini -o /nonexistent/x.h5

@@ -3,7 +3,8 @@
 # (NAME.args, one argument per line; @SCENE@ stands for NAME.ini) with its expected first line of
 # stderr (NAME.expect). Each runs through the real binary on 2 ranks in a fresh directory and must
 # end within LIMIT seconds, exit non-zero (not by a signal: rc < 124), print exactly the expected
-# first line, and leave every file that was there untouched (sha256 before and after).
+# first line and no other (mpirun's own report of the exit after it aside), and leave every file
+# that was there untouched (sha256 before and after).
 # NAME.pending marks a case whose right message needs the driver side (sim.c, main.c,
 # checkpoint.c); it must still end in time without a crash and without touching a file, and its
 # message is reported, not required.
@@ -42,6 +43,8 @@ for ini in "$dir"/*.ini; do
         problem="crash (rc $rc)"; crashes=$((crashes + 1))
     elif [ $rc -eq 0 ]; then
         problem="accepted (rc 0)"
+    elif [ "$(awk '/^-----/ { exit } NF { n++ } END { print n + 0 }' "$run/stderr.txt")" -gt 1 ]; then
+        problem="more than one line on stderr (before mpirun's own report)"
     fi
     if [ -z "$problem" ] && [ "$before" != "$after" ]; then
         # only new files written by a refused run are allowed to be absent; any change is a finding

@@ -116,6 +116,8 @@ refused "plan --calibration a file that is no calibration" "cal.ini is not a cal
     cal.ini -- "$mpcves" plan demo.ini --calibration cal.ini
 refused "run -o the scene" "and the scene file (chan.ini) are the same file" chan.ini -- "$mpcves" run chan.ini -o chan.ini
 
+refused "reference with a target error of decades" "beyond the limit of 1e+14 updates; give a larger target error" -- \
+    timeout 20 "$mpcves" reference chan.ini --target-error 1e-6 -o big.h5
 # run from the start: a file that is no mpcves output, the reference it reads, a stopped run's checkpoint
 refused "run -o a file that is no mpcves output" "output = notes.h5 exists and is not an mpcves output" \
     notes.h5 -- "$mpcves" run chan.ini -o notes.h5
