@@ -92,15 +92,22 @@ static void print_word(const char *w)
 void control_report_stop(const mpc_sim *s, int why)
 {
     const mpc_scene *sc = &s->sc;
+    const char *cause =
+        why == SIGTERM ? "SIGTERM" : why == SIGUSR1 ? "SIGUSR1" : why > 0 ? "signal" : "run.max_hours";
+    int saved = strcmp(sc->checkpoint, "none") != 0;
     if (why == CONTROL_TARGETS_MET) {
-        printf("target errors reached at step %ld of %ld (%s); checkpoint %s\n", s->step, sc->steps,
-               s->target_line, sc->checkpoint);
+        printf("target errors reached at step %ld of %ld (%s); %s%s\n", s->step, sc->steps,
+               s->target_line, saved ? "checkpoint " : "no checkpoint (run.checkpoint = none)",
+               saved ? sc->checkpoint : "");
+        return;
+    }
+    if (!saved) {
+        printf("stopped at step %ld of %ld (%s); nothing saved (run.checkpoint = none): it cannot be "
+               "continued\n", s->step, sc->steps, cause);
         return;
     }
     printf("stopped at step %ld of %ld (%s); checkpoint %s; continue with: mpcves run ", s->step,
-           sc->steps,
-           why == SIGTERM ? "SIGTERM" : why == SIGUSR1 ? "SIGUSR1" : why > 0 ? "signal" : "run.max_hours",
-           sc->checkpoint);
+           sc->steps, cause, sc->checkpoint);
     print_word(sc->path);
     for (int k = 0; k < s->noverrides; k++) { /* the same overrides (-o is run.output=...) */
         printf(" --set ");
@@ -362,12 +369,22 @@ static int control_lock(const char *path, char *why, size_t len)
     return -1;
 }
 
+static int control_has_hdf5_signature(const char *path)
+{
+    static const unsigned char signature[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+    unsigned char head[8];
+    FILE *f = fopen(path, "rb");
+    int yes = f && fread(head, 1, sizeof head, f) == sizeof head && !memcmp(head, signature, sizeof head);
+    if (f)
+        fclose(f);
+    return yes;
+}
+
 /* Rank 0, a run from the start: whether it would overwrite what it must not, with the one line in
  * msg. An existing output must be an mpcves output (a finished run's is replaced, as a rerun
  * expects), and a checkpoint of a run that stopped before its run.steps is kept for --restart. */
-static int control_would_lose(const mpc_sim *s, char *msg, size_t len)
+static int control_would_lose(const mpc_scene *sc, char *msg, size_t len)
 {
-    const mpc_scene *sc = &s->sc;
     struct stat st;
     if (strcmp(sc->output, "none") && !stat(sc->output, &st)) {
         hid_t f = -1;
@@ -375,7 +392,10 @@ static int control_would_lose(const mpc_sim *s, char *msg, size_t len)
         if (S_ISREG(st.st_mode)) {
             f = h5io_open_read(sc->output);
         }
-        int ours = 0;
+        /* an empty file, or one HDF5 cannot open but that starts with its signature, is taken for
+         * the output of a run killed before its first flush (HDF5 writes the signature first) */
+        int ours = f < 0 && S_ISREG(st.st_mode) &&
+                   (st.st_size == 0 || control_has_hdf5_signature(sc->output));
         if (f >= 0) {
             hid_t g = -1;
             H5E_BEGIN_TRY { g = H5Gopen(f, "h5md/creator", H5P_DEFAULT); }
@@ -387,9 +407,9 @@ static int control_would_lose(const mpc_sim *s, char *msg, size_t len)
         }
         free(creator);
         if (!ours) {
-            snprintf(msg, len, "%s: [run] output = %s exists and is not an mpcves output; it is left as "
-                               "it is: pass another -o PATH or remove it",
-                     sc->path, sc->output);
+            snprintf(msg, len, "%s: [run] output = %s exists and is not %s; it is left as it is: pass "
+                               "another -o PATH or remove it",
+                     sc->path, sc->output, S_ISREG(st.st_mode) ? "an mpcves output" : "a file");
             return -1;
         }
     }
@@ -412,11 +432,11 @@ static int control_would_lose(const mpc_sim *s, char *msg, size_t len)
     return -1;
 }
 
-/* Rank 0: the checks of control_preflight; writes the one line into msg and returns -1 on a
- * refusal. */
-static int control_check_files(const mpc_sim *s, const char *restart, char *msg, size_t len)
+/* Rank 0: the checks of control_preflight (no two paths the same file, each creatable, with lock
+ * set not in use by another run and then locked, nothing lost); writes the one line into msg and
+ * returns -1 on a refusal. */
+static int control_check_files(const mpc_scene *sc, const char *restart, int lock, char *msg, size_t len)
 {
-    const mpc_scene *sc = &s->sc;
     const int output = strcmp(sc->output, "none") != 0;
     const int ckpt = strcmp(sc->checkpoint, "none") != 0;
     const int fields = output && sc->fields_every > 0;
@@ -460,7 +480,8 @@ static int control_check_files(const mpc_sim *s, const char *restart, char *msg,
                 return -1;
             }
         }
-    /* The two files a run writes: each must be creatable, then not in use by another run. */
+    /* The two files a run writes: each must be creatable (then, in control_check_files, not in use
+     * by another run). */
     const struct {
         int used;
         const char *key, *path, *fix_dir, *fix_busy;
@@ -477,7 +498,7 @@ static int control_check_files(const mpc_sim *s, const char *restart, char *msg,
             if (!made[k].used)
                 continue;
             int bad = pass == 0 ? control_probe_directory(made[k].path, why, sizeof why)
-                                : control_lock(made[k].path, why, sizeof why);
+                                : lock && control_lock(made[k].path, why, sizeof why);
             if (bad) {
                 snprintf(msg, len, "%s: [run] %s = %s %s (%s); %s", sc->path, made[k].key,
                          made[k].path, pass == 0 ? "cannot be created" : "is in use by another run",
@@ -486,11 +507,12 @@ static int control_check_files(const mpc_sim *s, const char *restart, char *msg,
             }
         }
     /* with the locks held: another run's files are refused above as in use, not misread here */
-    if (!restart && control_would_lose(s, msg, len))
-        return -1;
-    if (output)
-        control_make_reserve(sc->output);
-    return 0;
+    return !restart && control_would_lose(sc, msg, len) ? -1 : 0;
+}
+
+int control_check_point_files(const mpc_scene *sc, const char *restart, char *why, size_t len)
+{
+    return control_check_files(sc, restart, 0, why, len);
 }
 
 /* 64 random bits from the seed, the time and the process (splitmix64's finaliser). */
@@ -509,7 +531,9 @@ static unsigned long long control_new_run_id(long seed)
 void control_preflight(mpc_sim *s, const char *restart)
 {
     char msg[4096] = "";
-    int failed = s->rank == 0 && control_check_files(s, restart, msg, sizeof msg);
+    int failed = s->rank == 0 && control_check_files(&s->sc, restart, 1, msg, sizeof msg);
+    if (s->rank == 0 && !failed && strcmp(s->sc.output, "none"))
+        control_make_reserve(s->sc.output);
     comm_bcast(&s->comm, &failed, sizeof failed, 0);
     if (failed)
         comm_fail_all(&s->comm, "%s", msg);

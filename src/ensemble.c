@@ -376,6 +376,13 @@ static int run_point(const mpc_comm *m, const char *dir, const char *pdir, int m
                                   "node's own memory, and one of its nodes has too little for the point");
         goto back;
     }
+    /* the output's and checkpoint's paths, checked here: sim_create would stop every member */
+    refused = m->rank == 0 && control_check_point_files(&sc, restart ? "out.ckpt.h5" : NULL, why, whylen);
+    if (comm_any(m, refused)) {
+        if (m->rank)
+            snprintf(why, whylen, "its output or checkpoint is refused (member rank 0 names it)");
+        goto back;
+    }
     if (sc.max_hours > 0) { /* the sweep's run.max_hours is the job's: less what it has used */
         double used = 0;
         if (m->rank == 0) {

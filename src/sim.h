@@ -63,6 +63,10 @@ typedef struct mpc_sim mpc_sim;
  * 1 the end-of-run summary and timers, 2 also the start banner and progress lines. */
 mpc_sim *sim_create(const mpc_comm *comm, const mpc_scene *sc, const char *scene_text, int noverrides,
                     char *const *overrides, int verbose, const char *restart);
+/* Local (one rank): the checks of its output and checkpoint paths that sim_create makes, without
+ * taking their locks; -1 with the one line in why on a refusal. For the ensemble, which marks such
+ * a point failed and goes on, where sim_create would stop every member. */
+int control_check_point_files(const mpc_scene *sc, const char *restart, char *why, size_t len);
 /* Local. The stages scene sc runs on `ranks` ranks, in the order of a step (timer ids into ids, at
  * most TIMER_COUNT); returns their number. */
 int sim_stages(const mpc_scene *sc, int ranks, int *ids);

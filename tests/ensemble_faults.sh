@@ -44,6 +44,20 @@ else
     bad "rerun after the failure (rc $rc)"; show f2.out f2.err
 fi
 
+# --- a point whose output cannot be written (a directory in its place) fails alone: the other
+# members go on and finish theirs ---
+sweep outdir 400
+mkdir outdir/p0001/out.h5
+ensemble outdir > o.out 2> o.err
+rc=$?
+if [ $rc -eq 1 ] && grep -q "out.h5 exists and is not a file" outdir/p0001/failed &&
+   [ -f outdir/p0000/done ] && [ -f outdir/p0002/done ] && [ ! -e outdir/p0001/claim ] &&
+   ! grep -q "MPI_ABORT" o.err; then
+    ok "a point whose output is a directory failed alone; the other points finished (no abort)"
+else
+    bad "point with a directory for its output (rc $rc)"; show o.out o.err
+fi
+
 # --- a crashed member: the job ends, the next ensemble takes over its stale claim ---
 sweep crash 3000
 ensemble crash > c.out 2> c.err &

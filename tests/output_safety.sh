@@ -132,6 +132,12 @@ if grep -q "(run.max_hours); checkpoint stopped.ckpt.h5" stopped.txt; then
 else
     bad "a run stopped by run.max_hours"; show stopped.txt
 fi
+"$mpcves" run chan.ini --set run.steps=400000 --set run.max_hours=0.0003 --set run.checkpoint=none -o none > nockpt.txt 2>&1
+if grep -q "^stopped at step [0-9]* of 400000 (run.max_hours); nothing saved (run.checkpoint = none): it cannot be continued" nockpt.txt; then
+    ok "a stop without a checkpoint says that nothing can be continued"
+else
+    bad "a stop with run.checkpoint = none"; show nockpt.txt
+fi
 # FIFOs are refused, not waited on
 mkfifo fifo.sweep fifo.h5
 refused "sweep FIFO" "cannot read sweep file fifo.sweep: not a regular file" -- timeout 20 "$mpcves" sweep fifo.sweep -o f
