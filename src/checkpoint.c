@@ -263,9 +263,15 @@ mpc_ckpt *ckpt_open(const mpc_comm *c, const char *path, const mpc_scene *sc, co
     char *ours = mpc_malloc(65536);
     scene_fingerprint(sc, ours, 65536);
     if (h5io_read_attr_string(ck->file, "fingerprint", &theirs) || strcmp(theirs, ours)) {
-        char diff[1200], msg[1400];
+        char diff[1200], msg[2200];
         first_difference(theirs ? theirs : "", ours, diff, sizeof diff);
-        snprintf(msg, sizeof msg, "comes from another scene (%s)", diff);
+        /* vesicle.eta_out = REF.h5 sets the wall's speed from that file's eta_out */
+        int from_reference = sc->eta_out_file[0] && strstr(diff, "walls.velocity=");
+        snprintf(msg, sizeof msg, "comes from another scene (%s)%s%s%s", diff,
+                 from_reference ? "; the wall velocity follows from vesicle.eta_out = " : "",
+                 from_reference ? sc->eta_out_file : "",
+                 from_reference ? ", which now holds another eta_out: restart with the reference "
+                                  "file the run started with" : "");
         ckpt_refuse(ck, msg);
     }
     free(theirs);

@@ -167,16 +167,21 @@ void control_checkpoint(mpc_sim *s)
     timer_stop(&s->timers, TIMER_CHECKPOINT);
 }
 
-/* A restart appends to the output of the run that wrote the checkpoint, never to another's: an
- * existing output must carry the checkpoint's run id (one that cannot be opened is left to
- * open_output's message). */
+/* A restart appends to the output of the run that wrote the checkpoint, never to another's: the
+ * output must be there, open, and carry the checkpoint's run id. */
 static void control_check_output_run(mpc_sim *s, const char *ckpt)
 {
     const mpc_scene *sc = &s->sc;
     char msg[1600] = "";
-    if (s->rank == 0 && strcmp(sc->output, "none") && access(sc->output, F_OK) == 0) {
-        hid_t f;
-        f = h5io_open_read(sc->output);
+    if (s->rank == 0 && strcmp(sc->output, "none")) {
+        hid_t f = h5io_open_read(sc->output);
+        if (f < 0)
+            snprintf(msg, sizeof msg, "%s: [run] output = %s cannot be reopened to continue: %s; a "
+                                      "restart appends to the output of the run that wrote the "
+                                      "checkpoint (-o PATH)", sc->path, sc->output,
+                     errno == ENOENT ? "it is missing"
+                     : errno == EIO  ? "HDF5 cannot open it (damaged or truncated)"
+                                     : "it is not a regular file");
         if (f >= 0) {
             char *theirs = NULL;
             hid_t g;

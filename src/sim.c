@@ -35,9 +35,11 @@ static void open_output(mpc_sim *s, const char *scene_text, int nover, char *con
     if (s->rank == 0 && !append && !failed) /* a restart checks that its output carries it */
         h5io_attr_string(s->out.parameters, "run_id", s->run_id);
     comm_bcast(&s->comm, &failed, sizeof failed, 0);
+    /* a missing or unreadable output of a restart is refused before (control_check_output_run) */
     if (failed)
         comm_fail_all(&s->comm,
-                      append ? "%s: [run] output = %s cannot be reopened to continue; restart with the "
+                      append ? "%s: [run] output = %s cannot be reopened to continue: HDF5 cannot open "
+                               "it for writing (check its permissions); a restart appends to the "
                                "output of the run that wrote the checkpoint (-o PATH)"
                              : "%s: [run] output = %s cannot be created; check that its directory "
                                "exists and is writable, or pass -o PATH",

@@ -124,11 +124,26 @@ refused "run -o a file that is no mpcves output" "output = notes.h5 exists and i
 "$mpcves" reference demo.ini -o dref.h5 --target-error 0.3 --max-steps 2000 > dref.txt 2>&1
 refused "run -o the reference it reads" "vesicle.eta_out (dref.h5) and run.output (dref.h5) are the same file" \
     dref.h5 -- "$mpcves" run demo.ini --set vesicle.eta_out=dref.h5 -o dref.h5
+# a restart whose reference file was replaced: the message names vesicle.eta_out, not only the wall
+"$mpcves" reference demo.ini -o dref2.h5 --target-error 0.3 --max-steps 2000 --set run.seed=5 > dref2.txt 2>&1
+cp dref.h5 cur.h5
+"$mpcves" run demo.ini --set vesicle.eta_out=cur.h5 --set run.steps=400000 --set run.max_hours=0.0003 -o evs.h5 > evs.txt 2>&1
+cp dref2.h5 cur.h5
+refused "restart after its reference file was replaced" \
+    "the wall velocity follows from vesicle.eta_out = cur.h5, which now holds another eta_out" evs.h5 evs.ckpt.h5 -- \
+    "$mpcves" run demo.ini --set vesicle.eta_out=cur.h5 --set run.steps=400000 -o evs.h5 --restart evs.ckpt.h5
 "$mpcves" run chan.ini --set run.steps=400000 --set run.max_hours=0.0003 -o stopped.h5 > stopped.txt 2>&1
 if grep -q "(run.max_hours); checkpoint stopped.ckpt.h5" stopped.txt; then
     refused "run from the start over a stopped run's checkpoint" \
         "checkpoint = stopped.ckpt.h5 holds a run stopped at step" stopped.h5 stopped.ckpt.h5 -- \
         "$mpcves" run chan.ini --set run.steps=400000 -o stopped.h5
+    # its output damaged, then gone: the restart names which
+    head -c 3000 stopped.h5 > cut.h5 && mv cut.h5 stopped.h5
+    refused "restart into a truncated output" "output = stopped.h5 cannot be reopened to continue: HDF5 cannot open it" \
+        stopped.h5 stopped.ckpt.h5 -- "$mpcves" run chan.ini --set run.steps=400000 -o stopped.h5 --restart stopped.ckpt.h5
+    rm stopped.h5
+    refused "restart without its output" "output = stopped.h5 cannot be reopened to continue: it is missing" \
+        stopped.ckpt.h5 -- "$mpcves" run chan.ini --set run.steps=400000 -o stopped.h5 --restart stopped.ckpt.h5
 else
     bad "a run stopped by run.max_hours"; show stopped.txt
 fi
