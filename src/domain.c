@@ -33,9 +33,10 @@ int domain_split(int cells_x, int size, int min_cols, double owner_load, int *co
     if (size > 1 && narrowest < min_cols) {
         snprintf(err, errlen,
                  "box.cells_x = %d split over %d ranks gives slabs of %d columns, but a particle can "
-                 "cross up to %d columns in one step; use at most %d ranks, a longer box or a "
+                 "cross up to %d columns in one step; use at most %d rank%s, a longer box or a "
                  "smaller solvent.dt",
-                 cells_x, size, narrowest, min_cols, cells_x / min_cols > 0 ? cells_x / min_cols : 1);
+                 cells_x, size, narrowest, min_cols, cells_x / min_cols > 0 ? cells_x / min_cols : 1,
+                 cells_x / min_cols > 1 ? "s" : "");
         return -1;
     }
     return 0;

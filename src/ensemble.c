@@ -454,7 +454,10 @@ static const char *cell(double mean, double err, char *buf, size_t len)
 {
     if (!isfinite(mean))
         return "-";
-    snprintf(buf, len, "%.4g +- %.2g", mean, err);
+    if (isfinite(err))
+        snprintf(buf, len, "%.4g +- %.2g", mean, err);
+    else /* as the run's summary says: too short a run for an error bar */
+        snprintf(buf, len, "%.4g (short)", mean);
     return buf;
 }
 

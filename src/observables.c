@@ -202,7 +202,7 @@ static int width_of(width_kind w, const mpc_scene *sc, int nmodes)
 
 int obs_nmodes(const mpc_scene *sc)
 {
-    return sc->has_vesicle ? (sc->modes < sc->beads / 2 ? sc->modes : sc->beads / 2) : 0;
+    return sc->has_vesicle ? sc->modes : 0; /* scene.c keeps modes <= beads / 2 */
 }
 
 int obs_kept_per_sample(const mpc_scene *sc)
@@ -644,6 +644,12 @@ int obs_targets_parse(mpc_observables *o, const char *spec, char *err, size_t le
                                "keeps: %s", name, dot ? "." : "", dot ? dot + 1 : "", kept);
             return -1;
         }
+        for (int t = 0; t < o->ntargets; t++)
+            if (o->target[t].id == id && o->target[t].k == k) {
+                snprintf(err, len, "[run] target_error: '%s' is named twice; give each mean one target",
+                         item);
+                return -1;
+            }
         if (o->ntargets == OBS_MAX_TARGETS) {
             snprintf(err, len, "[run] target_error: at most %d targets", OBS_MAX_TARGETS);
             return -1;

@@ -731,6 +731,9 @@ static void vesicle_size(parse_state *ps, mpc_scene *sc)
                         "R0/N_p = %.3g cells for radius %g); use beads >= %d (r0 <= %g cells and at "
                         "least %d beads)", p, sc->beads, sc->derived.r0, R0, need, MPC_MAX_BEAD_SPACING,
                     MPC_MIN_BEADS);
+    if (sc->modes > sc->beads / 2)
+        FAIL_RETURN(ps, "%s: [vesicle] modes = %d exceeds what %d beads resolve (N_p/2 = %d); use "
+                        "modes <= %d", p, sc->modes, sc->beads, sc->beads / 2, sc->beads / 2);
     sc->derived.s0 = sc->reduced_area * M_PI * R0 * R0;
 }
 
@@ -958,8 +961,8 @@ static void derive(parse_state *ps, mpc_scene *sc)
                  "over each sample window, so use profile_every <= sample_every",
              p, sc->profile_every, sc->sample_every);
     if (sc->sample_every > sc->steps)
-        fail(ps, "%s: [run] sample_every = %ld exceeds steps = %ld; nothing would be sampled", p,
-             sc->sample_every, sc->steps);
+        fail(ps, "%s: [run] sample_every = %ld exceeds steps = %ld; nothing would be sampled: lower "
+                 "sample_every or raise steps", p, sc->sample_every, sc->steps);
     if (sc->fields_every && sc->fields_every % sc->sample_every)
         fail(ps, "%s: [run] fields_every = %ld must be a multiple of sample_every = %ld (so that each "
                  "field slice has a membrane sample beside it)", p, sc->fields_every, sc->sample_every);
