@@ -41,6 +41,11 @@ set_tests_properties(restart PROPERTIES TIMEOUT 900 PROCESSORS 2 LABELS shell)
 add_test(NAME tools COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE})
 # tools.sh exits 77 when /usr/bin/python3 (or $MPCVES_PYTHON) lacks numpy, h5py or matplotlib.
 set_tests_properties(tools PROPERTIES TIMEOUT 600 PROCESSORS 2 LABELS shell SKIP_RETURN_CODE 77)
+# ... and on bad input (short runs without error bars, runs that are not replicas, a run not past its
+# discard point, options out of range, a directory or FIFO for a file): one line, no traceback; 77
+# likewise.
+add_test(NAME tools_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_input.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE})
+set_tests_properties(tools_input PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS shell SKIP_RETURN_CODE 77)
 # The output through the readers users have (issue 14): pyh5md (the venv tools/setup makes) and
 # ParaView's three XDMF readers (pvpython); exits 77 when one is missing.
 add_test(NAME readers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readers.sh $<TARGET_FILE:mpcves> ${MPIEXEC_EXECUTABLE})

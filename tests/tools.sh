@@ -55,6 +55,8 @@ run() {
 run ves "$input/vesicle_demo.ini" --set run.steps=3000 --set run.sample_every=100 \
     --set run.fields_every=1000
 run sol "$input/demo.ini" --set run.steps=2000 --set run.fields_every=500
+# a replica of ves (another seed; without fields, which replicas may differ in)
+run ves2 "$input/vesicle_demo.ini" --set run.steps=3000 --set run.sample_every=100 --set run.seed=2
 for name in ves sol; do
     if [ -s "$work/$name.fields.h5" ]; then
         pass
@@ -193,17 +195,19 @@ else
     pass
 fi
 
-# replicas.py on two copies of one run: its table has every estimator, and a zero scatter.
-if timeout 120 "${launch[@]}" "$tools/replicas.py" "$work/ves.h5" "$work/ves.h5" > replicas.txt 2>&1 &&
+# replicas.py on two seeds of one run: its table has every estimator, with a scatter (a file given
+# twice, or runs that are not replicas, are refused: tools_input.sh).
+if timeout 120 "${launch[@]}" "$tools/replicas.py" "$work/ves.h5" "$work/ves2.h5" > replicas.txt 2>&1 &&
    grep -q "^eta_I strip " replicas.txt && grep -q "^eta_I stresslet " replicas.txt &&
-   grep -Eq "^<Theta> +[0-9.e+-]+ +0 " replicas.txt; then
+   grep -Eq "^<Theta> +[0-9.e+-]+ +[0-9.e+-]+ " replicas.txt &&
+   ! grep -Eq "^<Theta> +[0-9.e+-]+ +0 " replicas.txt; then
     pass
 else
-    fail "replicas.py on two copies of one run" replicas.txt
+    fail "replicas.py on two seeds of one run" replicas.txt
 fi
 
 # Every tool answers --help.
-for t in timeseries blocking shape profile sweep fields accuracy replicas; do
+for t in timeseries blocking shape profile sweep fields accuracy replicas paper_figures; do
     if "${launch[@]}" "$tools/$t.py" --help > help.txt 2>&1 && grep -q usage help.txt; then
         pass
     else

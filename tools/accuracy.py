@@ -53,6 +53,8 @@ def log_timing(path):
     the self-check's with --quiet), core-seconds = ranks (the timer table's header) x the loop's
     seconds.  A leg still running (a banner and progress lines after the last finished leg): its
     last progress line's step and mean rate (updates/s over all ranks) with the banner's ranks."""
+    if not os.path.isfile(path):  # none, or a directory or FIFO (which open would wait on)
+        return None
     try:
         with open(path, errors="replace") as fh:
             text = fh.read()
@@ -151,24 +153,36 @@ def analyse(path, log_arg, per_step, discard):
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                epilog=__doc__.split("\n\n", 1)[1],
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = m.ArgumentParser(description=__doc__.split("\n\n")[0],
+                         epilog=__doc__.split("\n\n", 1)[1],
+                         formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("files", nargs="+", metavar="OUT.h5|POINT_DIR", help="mpcves outputs")
     p.add_argument("-o", "--output", required=True, metavar="FIG.png", help="the figure to write")
     p.add_argument("--log", action="append", default=[], metavar="FILE",
                    help="the run's stdout (one per input, in order)")
-    p.add_argument("--core-seconds-per-step", type=float, default=None, metavar="X",
-                   help="the cost of a step, for every input (instead of the logs)")
-    p.add_argument("--discard", type=float, default=None, metavar="F",
-                   help="leading fraction left out (default: the run's run.discard)")
-    p.add_argument("--target", type=float, action="append", default=[], metavar="E",
+    p.add_argument("--core-seconds-per-step", type=m.positive, default=None, metavar="X",
+                   help="the cost of a step (a number > 0), for every input (instead of the logs)")
+    p.add_argument("--discard", type=m.fraction, default=None, metavar="F",
+                   help="leading fraction left out, in [0, 1) (default: the run's run.discard)")
+    p.add_argument("--target", type=m.positive, action="append", default=[], metavar="E",
                    help="print the core-hours each estimator needs for the error E (repeatable)")
     p.add_argument("--title", default=None, help="the figure's title")
     a = p.parse_intermixed_args()  # FILE --log LOG FILE --log LOG ...
+    plt = m.setup_matplotlib()
+    probe = plt.figure()
+    kinds = probe.canvas.get_supported_filetypes()
+    plt.close(probe)
+    ext = os.path.splitext(a.output)[1][1:].lower()
+    if ext not in kinds:
+        p.error("argument -o/--output: %s: %s; give FIG.png (or another of %s)"
+                % (a.output, "no file type" if not ext else "matplotlib writes no .%s" % ext,
+                   ", ".join("." + k for k in sorted(kinds))))
+    m.make_dir(os.path.dirname(os.path.abspath(a.output)), "-o")
     if a.log and len(a.log) != len(a.files):
         raise SystemExit("accuracy.py: %d --log for %d inputs; give one per input, in order"
                          % (len(a.log), len(a.files)))
+    for log in a.log:
+        m.check_file(log, "the run's stdout (a text file) as --log")
     runs = []
     for i, f in enumerate(a.files):
         try:
@@ -194,7 +208,6 @@ def main():
                 print("  %s: +- %g needs about %.3g core-hours (%.3g tau_c) at 1/sqrt(T) from the "
                       "last point" % (label, e, ch * (err / e) ** 2, ttc * (err / e) ** 2))
 
-    plt = m.setup_matplotlib()
     fig, ax = plt.subplots(figsize=(6.4, 4.6))
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for i, r in enumerate(runs):
@@ -217,8 +230,6 @@ def main():
     ax.set_title(a.title or r"error of $\langle\eta_I\rangle$ against cost; lines: $1/\sqrt{T}$")
     ax.legend(fontsize=7, ncol=1 if len(runs) < 4 else 2)
     fig.tight_layout()
-    d = os.path.dirname(os.path.abspath(a.output))
-    os.makedirs(d, exist_ok=True)
     fig.savefig(a.output)
     print("wrote %s" % a.output)
 

@@ -108,10 +108,10 @@ def analyse(run, names, png):
         de = np.array([r[4] for r in rows])
         used = np.array([r[5] for r in rows])
         if used.any():
-            ax.errorbar(k[used], e[used], de[used], fmt="o-", color="C0", ms=4, capsize=2)
+            m.errorbar(ax, k[used], e[used], de[used], fmt="o-", color="C0", ms=4, capsize=2)
         if (~used).any():
-            ax.errorbar(k[~used], e[~used], de[~used], fmt="o", color="0.6", mfc="white", ms=4,
-                        capsize=2)
+            m.errorbar(ax, k[~used], e[~used], de[~used], fmt="o", color="0.6", mfc="white", ms=4,
+                       capsize=2)
         ax.axhline(err, color="C3", ls="--", lw=1.1)
         ax.set_ylim(bottom=0, top=max(np.nanmax(e + de), err) * 1.15 if np.isfinite(e).any()
                     else None)

@@ -43,6 +43,7 @@ from shape import unwrap_ring  # noqa: E402
 
 FIT_SKIP_ROWS = 2  # rows next to each wall left out of the bulk fit, as src/sim.c and profile.py
 FIELD_SUFFIX = ".fields.h5"
+FIELDS_FILE = "a fields file RUN.fields.h5 (mpcves run --set run.fields_every=N)"
 
 
 def file_pair(path):
@@ -68,11 +69,7 @@ class Fields:
 
     def __init__(self, run, path):
         self.path = path
-        try:
-            f = m.h5py.File(path, "r")
-        except OSError as e:
-            raise SystemExit("%s: cannot open as HDF5 (%s)" % (path, e))
-        with f:
+        with m.open_h5(path, FIELDS_FILE) as f:
             g = f.get("fields")
             if g is None or "step" not in g or "density" not in g:
                 raise SystemExit("%s: not an mpcves fields file (no fields/step, fields/density)"
@@ -310,8 +307,8 @@ def profile_figure(run, fl, vw, tot, err, coef, ratio_txt, curved, png):
     nominal = vw * (2 * y / ly - 1)
     fig, (ax, ax2) = plt.subplots(1, 2, figsize=(9.0, 4.6), sharey=True,
                                   gridspec_kw={"width_ratios": [1.25, 1]})
-    ax.errorbar(tot, y, xerr=err, fmt="o", color="C0", ms=4, capsize=2,
-                label=r"fields, $x$-averaged (s.e. over %d slices)" % fl.n)
+    m.errorbar(ax, tot, y, xerr=err, fmt="o", color="C0", ms=4, capsize=2,
+               label=r"fields, $x$-averaged (s.e. over %d slices)" % fl.n)
     yy = np.linspace(0, ly, 200)
     if run.walls:
         ax.plot(vw * (2 * yy / ly - 1), yy, "-", color="k", lw=1.0,
@@ -329,7 +326,7 @@ def profile_figure(run, fl, vw, tot, err, coef, ratio_txt, curved, png):
     ax.set_ylabel(r"$y$  [$a$]")
     ax.legend(loc="upper left", fontsize=7.5)
     ax.set_title("%s\n%s" % (run.short_title(), fl.describe()), fontsize=8.5, loc="left")
-    ax2.errorbar(tot - nominal, y, xerr=err, fmt="o", color="C0", ms=4, capsize=2)
+    m.errorbar(ax2, tot - nominal, y, xerr=err, fmt="o", color="C0", ms=4, capsize=2)
     ax2.axvline(0, color="k", lw=1.0)
     ax2.xaxis.set_major_locator(MaxNLocator(5))
     ax2.set_xlabel(r"$\langle u_x\rangle_x - v_w(2y/L_y-1)$  [$a/t$]")
@@ -347,6 +344,7 @@ def analyse(path, args, multi):
             raise SystemExit("fields.py: %s: no fields file %s (run mpcves with --set "
                              "run.fields_every=N, a multiple of run.sample_every)"
                              % (path, fields_path))
+        m.check_file(fields_path, FIELDS_FILE)  # before the header: a FIFO, a directory
         run.header()
         fl = Fields(run, fields_path)
         lx, ly = run.cells_x, run.cells_y

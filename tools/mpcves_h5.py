@@ -21,7 +21,9 @@ import sys
 os.environ.setdefault("HDF5_USE_FILE_LOCKING", "FALSE")  # read files that are still being written
 
 import argparse  # noqa: E402
+import math  # noqa: E402
 import signal  # noqa: E402
+import stat  # noqa: E402
 
 import numpy as np  # noqa: E402
 
@@ -176,23 +178,75 @@ class Series:
         return self.value[self.kept]
 
 
+def one_line(e):
+    """An OSError (h5py's, or the system's) as one short line: the system's words for its errno,
+    else its text with the line breaks of HDF5's dumps removed."""
+    errno = getattr(e, "errno", None)
+    if isinstance(errno, int) and errno > 0:
+        return os.strerror(errno)
+    return " ".join(str(e).split()) or type(e).__name__
+
+
+def check_file(path, what="an mpcves output file (.h5)"):
+    """Stop with one line unless path is an existing regular file (a directory or a FIFO is
+    refused before anything opens it: opening a FIFO would wait for a writer)."""
+    try:
+        st = os.stat(path)
+    except OSError as e:
+        raise SystemExit("%s: %s; give %s" % (path, one_line(e), what))
+    if stat.S_ISDIR(st.st_mode):
+        raise SystemExit("%s: a directory, not a file; give %s" % (path, what))
+    if not stat.S_ISREG(st.st_mode):
+        if stat.S_ISFIFO(st.st_mode):
+            kind = "a FIFO"
+        elif stat.S_ISSOCK(st.st_mode):
+            kind = "a socket"
+        elif stat.S_ISCHR(st.st_mode) or stat.S_ISBLK(st.st_mode):
+            kind = "a device"
+        else:
+            kind = "something"
+        raise SystemExit("%s: %s, not a regular file; give %s" % (path, kind, what))
+
+
+def open_h5(path, what="an mpcves output file (.h5)"):
+    """h5py.File(path, "r"), or one line naming path when it is not a readable HDF5 file."""
+    check_file(path, what)
+    try:
+        return h5py.File(path, "r")
+    except OSError as e:
+        raise SystemExit("%s: cannot open as HDF5 (%s); give %s" % (path, one_line(e), what))
+
+
+def open_text(path, what):
+    """open(path) of a text file (a CSV, a table, a log), or one line naming it."""
+    check_file(path, what)
+    try:
+        return open(path, newline="", errors="replace")
+    except OSError as e:
+        raise SystemExit("%s: cannot read (%s); give %s" % (path, one_line(e), what))
+
+
 class Run:
     """An open mpcves output file."""
 
     def __init__(self, path, discard=None):
         self.path = path
-        try:
-            self.f = h5py.File(path, "r")
-        except OSError as e:
-            raise SystemExit("%s: cannot open as HDF5 (%s)" % (path, e))
+        self.f = open_h5(path)
         if "observables" not in self.f and "rng" in self.f and "root" in self.f:
             raise SystemExit("%s: a checkpoint (for mpcves run --restart), not an output file"
                              % path)
         if "observables" not in self.f or "parameters" not in self.f:
             raise SystemExit("%s: not an mpcves output file (no observables/ or parameters/)"
                              % path)
-        self.discard = float(self.param("run", "discard", 0.1)) if discard is None else discard
+        if discard is None:
+            discard = self.pnum("run", "discard", 0.1)
+            if not 0 <= discard < 1:
+                self.f.close()
+                raise SystemExit("%s: parameters/run discard = %s is not a fraction in [0, 1); "
+                                 "give --discard F" % (path, self.param("run", "discard")))
+        self.discard = discard
         self.steps = self.param("run", "steps", None)
+        self.fallback = False  # kept_mask left out a leading fraction of the rows present instead
         self._fallback_warned = False
         self._rewind_warned = False
 
@@ -359,6 +413,7 @@ class Run:
             kept = step > self.discard * float(self.steps)
             if kept.any() or len(step) == 0:
                 return kept
+        self.fallback = True
         if not self._fallback_warned:
             print("warning: %s: no sample past the discard point yet; leaving out the first %g of "
                   "the %d samples present" % (self.path, self.discard, len(step)), file=sys.stderr)
@@ -366,7 +421,49 @@ class Run:
         return np.arange(len(step)) >= int(np.ceil(self.discard * len(step)))
 
     def discard_step(self):
+        """The nominal discard point, discard x run.steps (a run not yet past it keeps samples
+        before it: see kept_start)."""
         return self.discard * float(self.steps) if self.steps is not None else 0.0
+
+    def kept_start(self, s):
+        """The time at which the kept samples of the Series s begin: the time of the last sample
+        left out (each sample covers the sample_every steps before its time), which is discard x
+        run.steps x dt for a run past its discard point; for a run not yet past it (kept_mask's
+        fallback) a time inside the samples present, never after the last.  NaN if none is
+        kept."""
+        idx = np.flatnonzero(s.kept)
+        if len(idx) == 0:
+            return float("nan")
+        i = idx[0]
+        if i > 0:
+            return float(s.time[i - 1])
+        if len(s) >= 2:
+            return max(0.0, float(s.time[0] - (s.time[1] - s.time[0])))
+        return 0.0
+
+    def kept_span(self, s):
+        """The time the kept samples of s cover (NaN if none is kept)."""
+        return float(s.time[-1]) - self.kept_start(s) if s.kept.any() else float("nan")
+
+    def incomplete(self):
+        """One line when the samples stop short of run.steps (the run is still being written, or
+        it stopped or was killed before its end), else None."""
+        if "observables/temperature" not in self.f or self.steps is None:
+            return None
+        steps, every = float(self.steps), self.pnum("run", "sample_every")
+        g = self.f["observables/temperature/step"]
+        last = int(g[len(g) - 1]) if len(g) else 0
+        if not (np.isfinite(steps) and np.isfinite(every) and every > 0) or last + every > steps:
+            return None
+        target = str(self.param("run", "target_error", "none"))
+        ckpt = str(self.param("run", "checkpoint", "none"))
+        why = ("still running, or stopped before its end: "
+               + ("continue it with mpcves run SCENE --restart %s" % ckpt
+                  if ckpt.lower() != "none" else "it writes no checkpoint (run.checkpoint = none)"))
+        if target.lower() != "none":
+            why = "stopped at its run.target_error = %s, or %s" % (target, why)
+        return ("note: %s: an incomplete run: its last sample is at step %d of run.steps = %d (%s)"
+                % (self.path, last, steps, why))
 
     # time axis ---------------------------------------------------------------------------------
     def time_axis(self, time):
@@ -395,9 +492,19 @@ class Run:
             print("overrides: " + ov, file=out)
         if "observables/temperature" in self.f:
             s = self.series("temperature")
-            print("samples: %d, %d kept (step > %g = discard %g x %s steps)"
-                  % (len(s), int(s.kept.sum()), self.discard_step(), self.discard,
-                     "%d" % float(self.steps) if self.steps is not None else "?"), file=out)
+            if self.fallback and s.kept.any():
+                print("samples: %d, %d kept (from step %d: none is past the discard point, step "
+                      "%g = discard %g x %d steps, so the first %g of the samples present are "
+                      "left out)" % (len(s), int(s.kept.sum()), s.step[s.kept][0],
+                                     self.discard_step(), self.discard, float(self.steps),
+                                     self.discard), file=out)
+            else:
+                print("samples: %d, %d kept (step > %g = discard %g x %s steps)"
+                      % (len(s), int(s.kept.sum()), self.discard_step(), self.discard,
+                         "%d" % float(self.steps) if self.steps is not None else "?"), file=out)
+        note = self.incomplete()
+        if note:
+            print(note, file=out)
 
     def short_title(self):
         name = os.path.basename(self.path)
@@ -412,9 +519,65 @@ class Run:
 # ----------------------------------------------------------------------------------------------
 # Command line helpers
 
+class ArgumentParser(argparse.ArgumentParser):
+    """argparse's parser whose mistakes are one line that points to --help (as mpcves's own
+    command line), not the usage and then the error."""
+
+    def error(self, message):
+        self.exit(2, "%s: error: %s (see %s --help)\n" % (self.prog, message, self.prog))
+
+
+def _number(text):
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError("'%s' is not a number" % text)
+    if not math.isfinite(v):
+        raise argparse.ArgumentTypeError("'%s' is not a finite number" % text)
+    return v
+
+
+def fraction(text):
+    """argparse type of --discard: a finite number in [0, 1)."""
+    v = _number(text)
+    if not 0 <= v < 1:
+        raise argparse.ArgumentTypeError("%s is not a fraction in [0, 1), such as 0.1" % text)
+    return v
+
+
+def positive(text):
+    """argparse type: a finite number > 0."""
+    v = _number(text)
+    if not v > 0:
+        raise argparse.ArgumentTypeError("%s is not a positive number" % text)
+    return v
+
+
+def nonnegative(text):
+    """argparse type: a finite number >= 0."""
+    v = _number(text)
+    if not v >= 0:
+        raise argparse.ArgumentTypeError("%s is not a number >= 0" % text)
+    return v
+
+
+def integer(lo, hi):
+    """argparse type: an integer in [lo, hi]."""
+    def check(text):
+        try:
+            v = int(text, 10)
+        except ValueError:
+            raise argparse.ArgumentTypeError("'%s' is not an integer" % text)
+        if not lo <= v <= hi:
+            raise argparse.ArgumentTypeError("%d is not in [%d, %d]" % (v, lo, hi))
+        return v
+    check.__name__ = "integer"
+    return check
+
+
 def parser(description, multi=False):
-    p = argparse.ArgumentParser(description=description,
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = ArgumentParser(description=description,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
     if multi:
         p.add_argument("files", nargs="+", metavar="FILE.h5", help="mpcves output files")
     else:
@@ -425,15 +588,25 @@ def parser(description, multi=False):
                    help="directory for the PNGs (default: the directory of the (first) input file)")
     p.add_argument("--prefix", default=None,
                    help="text put before each output file name (default: none for one input file)")
-    p.add_argument("--discard", type=float, default=None, metavar="F",
-                   help="leading fraction of the run left out of the statistics "
+    p.add_argument("--discard", type=fraction, default=None, metavar="F",
+                   help="leading fraction of the run left out of the statistics, in [0, 1) "
                         "(default: parameters/run discard of the file, as the C summary)")
     return p
 
 
+def make_dir(d, option="-o"):
+    """os.makedirs(d), or one line naming d and the option that gave it."""
+    try:
+        os.makedirs(d, exist_ok=True)
+    except OSError as e:
+        raise SystemExit("%s: cannot make the output directory (%s); give %s a directory"
+                         % (d, "a file of that name exists" if os.path.exists(d) and
+                            not os.path.isdir(d) else one_line(e), option))
+
+
 def out_path(args, path, name, multi_inputs):
     d = args.outdir or os.path.dirname(os.path.abspath(path))
-    os.makedirs(d, exist_ok=True)
+    make_dir(d)
     if args.prefix is not None:
         pre = args.prefix
     elif multi_inputs:
@@ -454,11 +627,16 @@ def each_file(args, work):
 
 
 def guarded(main):
-    """Run main(); a missing dataset or parameter ends with one line, not a traceback."""
+    """Run main(); a missing dataset or parameter, or a file that cannot be read or written, ends
+    with one line, not a traceback."""
+    tool = os.path.basename(sys.argv[0])
     try:
         main()
     except KeyError as e:
-        sys.exit("%s: %s" % (os.path.basename(sys.argv[0]), e.args[0] if e.args else e))
+        sys.exit("%s: %s" % (tool, e.args[0] if e.args else e))
+    except OSError as e:
+        name = getattr(e, "filename", None)
+        sys.exit("%s: %s%s" % (tool, "%s: " % name if name else "", one_line(e)))
 
 
 def setup_matplotlib():
@@ -469,3 +647,23 @@ def setup_matplotlib():
                          "axes.grid": True, "grid.alpha": 0.3, "legend.fontsize": 8,
                          "legend.framealpha": 0.85})
     return plt
+
+
+def bars(err):
+    """An error-bar argument for matplotlib's errorbar: the errors with each missing one (not
+    finite, or negative) as NaN, which matplotlib leaves undrawn, or None when none is left (an
+    all-NaN yerr stops matplotlib itself); None stays None."""
+    if err is None:
+        return None
+    e = np.array(err, dtype=float)
+    with np.errstate(invalid="ignore"):
+        bad = ~np.isfinite(e) | (e < 0)
+    if bad.all():
+        return None
+    e[bad] = np.nan
+    return e
+
+
+def errorbar(ax, x, y, yerr=None, xerr=None, **kw):
+    """ax.errorbar, a point without a finite error drawn without a bar (a short run has none)."""
+    return ax.errorbar(x, y, bars(yerr), bars(xerr), **kw)

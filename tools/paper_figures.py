@@ -39,7 +39,7 @@ def points(dirs):
         tsv = os.path.join(d, "points.tsv")
         if not os.path.exists(tsv):
             raise SystemExit("paper_figures.py: %s is not a sweep directory (no points.tsv)" % d)
-        with open(tsv, newline="") as fh:
+        with m.open_text(tsv, "the points.tsv that mpcves sweep writes") as fh:
             rows = list(csv.reader(fh, delimiter="\t"))[1:]
         for r in rows:
             if len(r) < 2:
@@ -109,13 +109,14 @@ def time_figure(pts, lambdas, name, series, ylabel, width, outdir, title, centre
                         t, _ = run.time_axis(s.time)
                         v = s.value / (run.cells_y if centre_line else 1.0)
                         tw, vw = window_means(t, v, width)
-                        tdis = run.discard_step() * run.dt / run.tau_c
+                        tdis = run.kept_start(s) / run.tau_c  # where the kept samples begin
                 except (SystemExit, OSError, KeyError) as e:
                     print("warning: %s left out: %s" % (hit[0][3], e), file=sys.stderr)
                     continue
                 ax.plot(tw, vw, styles[li % 4], color=colors[li % 4], lw=1.2,
                         label=r"$\lambda$ = %g" % lam)
-                ax.axvspan(0, tdis, color="0.9", zorder=0)
+                if np.isfinite(tdis) and tdis > 0:
+                    ax.axvspan(0, tdis, color="0.9", zorder=0)
                 drawn += 1
             if centre_line:
                 ax.axhline(0.5, color="k", lw=0.8)
@@ -196,16 +197,26 @@ def shape_figure(pts, outdir):
     return path
 
 
+def lambda_list(text):
+    """argparse type of --lambdas: numbers >= 0 separated by commas."""
+    try:
+        return [m.nonnegative(x.strip()) for x in text.split(",")]
+    except argparse.ArgumentTypeError as e:
+        raise argparse.ArgumentTypeError("'%s': %s (give e.g. 1,7,15)" % (text, e))
+
+
 def main():
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = m.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("dirs", nargs="+", help="sweep directories")
     p.add_argument("-o", "--outdir", default=".", help="directory of the figures (default: .)")
-    p.add_argument("--lambdas", default="1,7,15", help="lambda of the lines (default 1,7,15)")
-    p.add_argument("--smooth", type=float, default=2.0,
-                   help="eta_I window in tau_c (default 2; the paper: ~10 over > 100 tau_c)")
+    p.add_argument("--lambdas", type=lambda_list, default=lambda_list("1,7,15"), metavar="L,L,...",
+                   help="lambda of the lines, numbers >= 0 separated by commas (default 1,7,15)")
+    p.add_argument("--smooth", type=m.positive, default=2.0, metavar="T",
+                   help="eta_I window in tau_c, a number > 0 (default 2; the paper: ~10 over > 100 "
+                        "tau_c)")
     a = p.parse_args()
-    lambdas = [float(x) for x in a.lambdas.split(",")]
-    os.makedirs(a.outdir, exist_ok=True)
+    lambdas = a.lambdas
+    m.make_dir(a.outdir)
     pts = points(a.dirs)
     if not pts:
         raise SystemExit("paper_figures.py: no vesicle point with an output file in %s" % a.dirs)

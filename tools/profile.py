@@ -83,8 +83,8 @@ def analyse(run, png):
 
     fig, (ax, ax2) = plt.subplots(1, 2, figsize=(9.0, 4.6), sharey=True,
                                   gridspec_kw={"width_ratios": [1.25, 1]})
-    ax.errorbar(umean, y, xerr=uerr, fmt="o", color="C0", ms=4, capsize=2,
-                label="measured (block errors)")
+    m.errorbar(ax, umean, y, xerr=uerr, fmt="o", color="C0", ms=4, capsize=2,
+               label="measured (block errors)")
     yy = np.linspace(0, ly, 200)
     if run.walls:
         ax.plot(vw * (2 * yy / ly - 1), yy, "-", color="k", lw=1.0,
@@ -109,7 +109,7 @@ def analyse(run, png):
     ax.legend(loc="best", fontsize=7.5)
     ax.set_title(run.short_title() + "\n%d samples after discard" % len(u), fontsize=9)
 
-    ax2.errorbar(umean - nominal, y, xerr=uerr, fmt="o", color="C0", ms=4, capsize=2)
+    m.errorbar(ax2, umean - nominal, y, xerr=uerr, fmt="o", color="C0", ms=4, capsize=2)
     if coef is not None:
         ax2.plot(fb - vw * (2 * yb / ly - 1), yb, "--", color="C3", lw=1.2)
     ax2.axvline(0, color="k", lw=1.0)

@@ -10,6 +10,14 @@ for 8), so ratios within 0.7-1.4 are consistent with 1 at N = 8. Also the mean o
 the independent samples, and how many runs call the mean too short for an error bar. The error of
 the replicas' common mean is the scatter over sqrt(N) (as tools/sweep.py combines replicas).
 
+The runs must be replicas: each file's parameters (parameters/<section>, the scene with its
+overrides as the run resolved them) equal to the first file's, with or without a vesicle alike,
+but for run.seed, which must differ, and the keys that do not change the physics: run.steps,
+run.output, run.checkpoint, run.checkpoint_every, run.max_hours, run.min_steps,
+run.target_error, run.progress_interval, run.fields_every, run.profile_every, and the derived
+particle count and ranks; run.discard too when --discard is given.  Otherwise it stops with one
+line naming the first key that differs and the two files (a file given twice, likewise).
+
 example:  tools/replicas.py seeds/s*.h5
 """
 
@@ -34,12 +42,88 @@ QUANTITIES = [
 ]
 
 
+# parameters that may differ between replicas: the seed (checked apart), the run's length and
+# files, and what only its bookkeeping or output depends on
+FREE = {("run", k) for k in ("seed", "steps", "output", "checkpoint", "checkpoint_every",
+                             "max_hours", "min_steps", "target_error", "progress_interval",
+                             "fields_every", "profile_every")} | \
+       {("derived", "particles"), ("derived", "ranks")}  # the initial fill draws on the seed
+SECTIONS = ("box", "solvent", "walls", "vesicle", "run", "derived")  # the order they are checked
+
+
+def parameters(run):
+    """{(section, key): value} of parameters/<section> (every group under parameters/)."""
+    out = {}
+    g = run.f["parameters"]
+    names = [s for s in SECTIONS if s in g] + sorted(s for s in g if s not in SECTIONS)
+    for sec in names:
+        if isinstance(g[sec], m.h5py.Group):
+            for key in sorted(g[sec].attrs):
+                v = m._decode(g[sec].attrs[key])
+                out[(sec, key)] = v.tolist() if isinstance(v, m.np.ndarray) else v
+    return out
+
+
+def shown(v):
+    return "%.10g" % v if isinstance(v, float) else str(v).lower() if isinstance(v, bool) else \
+        "'%s'" % v if isinstance(v, str) and v != "(absent)" else str(v)
+
+
+def same(a, b):
+    if isinstance(a, float) and isinstance(b, float) and a != a and b != b:
+        return True  # NaN in both
+    return type(a) is type(b) and a == b or (isinstance(a, (int, float)) and
+                                              isinstance(b, (int, float)) and a == b)
+
+
+def check_replicas(runs, free):
+    """Stop with one line unless the runs are distinct files of one scene with distinct seeds."""
+    seen = {}
+    for r in runs:
+        try:
+            st = os.stat(r.path)
+            ident = (st.st_dev, st.st_ino)
+        except OSError:
+            ident = os.path.realpath(r.path)
+        if ident in seen:
+            sys.exit("replicas.py: %s and %s are the same file; give each replica once"
+                     % (seen[ident], r.path))
+        seen[ident] = r.path
+    first, ref = runs[0], parameters(runs[0])
+    for r in runs[1:]:
+        if r.has_vesicle != first.has_vesicle:
+            sys.exit("replicas.py: %s and %s are not replicas: %s has a vesicle, %s has none"
+                     % (first.path, r.path, *((first.path, r.path) if first.has_vesicle
+                                              else (r.path, first.path))))
+        par = parameters(r)
+        for key in list(ref) + [k for k in par if k not in ref]:
+            if key in free:
+                continue
+            a, b = ref.get(key, "(absent)"), par.get(key, "(absent)")
+            if not same(a, b):
+                sys.exit("replicas.py: %s and %s are not replicas: %s.%s is %s in %s, %s in %s "
+                         "(replicas differ only in run.seed%s)"
+                         % (first.path, r.path, key[0], key[1], shown(a), first.path, shown(b),
+                            r.path,
+                            "; give --discard F to use one fraction for all"
+                            if key == ("run", "discard") else ""))
+    seeds = {}
+    for r in runs:
+        seed = r.param("run", "seed", None)
+        if seed in seeds:
+            sys.exit("replicas.py: %s and %s have the same run.seed %s: not independent replicas "
+                     "(run each with its own --set run.seed=N)" % (seeds[seed], r.path, seed))
+        seeds[seed] = r.path
+
+
 def main():
     p = m.parser(__doc__, multi=True)
     args = p.parse_args()
     if len(args.files) < 2:
         sys.exit("replicas.py: give at least two replicas (runs of one scene, other seeds)")
     runs = [m.Run(f, args.discard) for f in args.files]
+    free = FREE | ({("run", "discard")} if args.discard is not None else set())
+    check_replicas(runs, free)
     print("%d replicas: %s" % (len(runs), ", ".join(os.path.basename(f) for f in args.files)))
     hdr = "%-18s %12s %11s %11s %7s %9s %8s %6s %13s" % (
         "observable", "mean of N", "scatter", "quoted rms", "ratio", "tau_int", "indep.",
@@ -71,4 +155,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    m.guarded(main)

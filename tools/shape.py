@@ -201,8 +201,8 @@ def spectrum_figure(run, png):
                  theory[k] if k >= 2 else np.nan, means[k] / theory[k] if k >= 2 else np.nan))
     fig, ax = plt.subplots(figsize=(6.0, 4.4))
     sel = n >= 2
-    ax.errorbar(n[sel], means[sel], errs[sel], fmt="o", color="C0", ms=4, capsize=2,
-                label=r"measured $\langle (a_n^2+b_n^2)/2\rangle$")
+    m.errorbar(ax, n[sel], means[sel], errs[sel], fmt="o", color="C0", ms=4, capsize=2,
+               label=r"measured $\langle (a_n^2+b_n^2)/2\rangle$")
     nt = np.linspace(2, nm - 1, 200)
     ax.plot(nt, kT * R0 / (np.pi * kappa * (nt ** 2 - 1) ** 2), "-", color="C3", lw=1.2,
             label=r"$k_BT R_0/[\pi\kappa (n^2-1)^2]$")
@@ -225,9 +225,11 @@ def spectrum_figure(run, png):
 
 def main():
     p = m.parser(__doc__)
-    p.add_argument("--bins", type=int, default=180, help="angle bins of r(phi) (default 180)")
-    p.add_argument("--instantaneous", type=int, default=6, metavar="K",
-                   help="instantaneous shapes drawn in grey (default 6)")
+    p.add_argument("--bins", type=m.integer(4, 100000), default=180, metavar="N",
+                   help="angle bins of r(phi), an integer in [4, 100000] (default 180)")
+    p.add_argument("--instantaneous", type=m.integer(0, 1000), default=6, metavar="K",
+                   help="instantaneous shapes drawn in grey, an integer in [0, 1000] (default 6; "
+                        "0: none)")
     args = p.parse_args()
 
     def figures(run, out):

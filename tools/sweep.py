@@ -76,7 +76,7 @@ def row_of(path, discard):
                 r["samples"] = n
             s = run.series("inclination")
             if s.kept.any():
-                r["span_tau_c"] = (s.time[-1] - run.discard_step() * run.dt) / run.tau_c
+                r["span_tau_c"] = run.kept_span(s) / run.tau_c
         return r
 
 
@@ -161,8 +161,8 @@ def plot(rows, png):
                 shift = 0.015 * (gi - 0.5 * (ng - 1))
                 xs = [lam * (1 + shift) if logx else lam + shift * (lam_all[-1] - lam_all[0] or 1)
                       for lam in lams]
-                ax.errorbar(xs, [p[0] for p in pts], [p[1] for p in pts], fmt="o-", ms=4,
-                            capsize=3, color="C%d" % gi, label=label)
+                m.errorbar(ax, xs, [p[0] for p in pts], [p[1] for p in pts], fmt="o-", ms=4,
+                           capsize=3, color="C%d" % gi, label=label)
         axes[0].set_ylabel(r"$\langle\eta_I\rangle$")
         axes[0].axhline(0, color="k", lw=0.6)
         axes[1].set_ylabel(r"$\langle\Theta\rangle$  [rad]")
@@ -189,9 +189,9 @@ def plot(rows, png):
         fig, ax = plt.subplots(figsize=(6.0, 4.3))
         if sol:
             sol = sorted(sol, key=lambda r: r["dt"])
-            ax.errorbar([r["dt"] for r in sol], [r["eta"] for r in sol],
-                        [r["eta_err"] for r in sol], fmt="o", ms=4, capsize=3, color="C0",
-                        label="measured (wall stress)")
+            m.errorbar(ax, [r["dt"] for r in sol], [r["eta"] for r in sol],
+                       [r["eta_err"] for r in sol], fmt="o", ms=4, capsize=3, color="C0",
+                       label="measured (wall stress)")
             ax.plot([r["dt"] for r in sol], [r["eta_formula"] for r in sol], "s--", ms=3,
                     color="C3", lw=1.0, label="formula")
             dts = sorted({r["dt"] for r in sol})
@@ -267,6 +267,8 @@ def log_core_hours(path):
     """Core-hours of the legs in a run.log: ranks (banner) x the loop's seconds (timer line). A leg
     killed without a summary (no SIGTERM) counts from its last progress line: its steps since the
     leg began, times the particles, over the rate that line gives."""
+    if not os.path.isfile(path):  # none yet, or not a regular file (open would wait on a FIFO)
+        return float("nan"), 0
     try:
         with open(path, errors="replace") as fh:
             text = fh.read()
@@ -393,19 +395,29 @@ def point_row(d, pid, pdir, overrides, discard):
             v = np.sqrt(np.clip(g.kept_value()[:, k], 0, None))
             r[q], r[q + "_err"], _ = m.mean_err(v)
             r[sd], r[sd + "_err"] = rms_err(v)
-        t = run.series("inclination").time
-        if len(t) and run.tau_c > 0:
-            r["tau_c_simulated"] = t[-1] / run.tau_c
-            r["tau_c_kept"] = (t[-1] - run.discard_step() * run.dt) / run.tau_c
+        s = run.series("inclination")
+        if len(s) and run.tau_c > 0:
+            r["tau_c_simulated"] = s.time[-1] / run.tau_c
+            r["tau_c_kept"] = run.kept_span(s) / run.tau_c
     return r
 
 
 def read_points(d):
-    with open(os.path.join(d, "points.tsv"), newline="") as fh:
+    path = os.path.join(d, "points.tsv")
+    with m.open_text(path, "the points.tsv that mpcves sweep writes") as fh:
         rows = list(csv.reader(fh, delimiter="\t"))
     if not rows or rows[0][:2] != ["id", "directory"]:
-        raise SystemExit("sweep.py: %s/points.tsv is not a table of mpcves sweep" % d)
-    return [(r[0], r[1], r[2] if len(r) > 2 else "") for r in rows[1:] if r]
+        raise SystemExit("sweep.py: %s is not a table of mpcves sweep (write it again with "
+                         "mpcves sweep SWEEP -o %s)" % (path, d))
+    out = []
+    for n, r in enumerate(rows[1:], 2):
+        if not r:
+            continue
+        if len(r) < 2 or not r[0].isdigit() or not r[1]:
+            raise SystemExit("sweep.py: %s:%d: not a point's row (id, directory, overrides); "
+                             "write the table again with mpcves sweep SWEEP -o %s" % (path, n, d))
+        out.append((r[0], r[1], r[2] if len(r) > 2 else ""))
+    return out
 
 
 # (quantity, ylabel, error-bar column or None) per figure; the second entry an open-symbol series
@@ -467,9 +479,9 @@ def plot_dir(rows, outdir, strip_only=False):
                     label = r"$\kappa^*$ = %g" % kappa + (", $S^*$ = %g" % sv if one_panel else "")
                     if len(series) > 1:
                         label += ", " + qlabel
-                    ax.errorbar(lams, [p[0] for p in pts], [p[1] for p in pts],
-                                fmt=("o-", "s--", "^:")[si % 3], ms=4, capsize=3, color=color,
-                                mfc=color if si == 0 else "none", label=label)
+                    m.errorbar(ax, lams, [p[0] for p in pts], [p[1] for p in pts],
+                               fmt=("o-", "s--", "^:")[si % 3], ms=4, capsize=3, color=color,
+                               mfc=color if si == 0 else "none", label=label)
                     # a point not finished (running or stopped): an open marker over its mean so far
                     running = [(lam, p[0]) for lam, p in zip(lams, pts)
                                if all(r["status"] != "finished" for r in rs
@@ -485,11 +497,11 @@ def plot_dir(rows, outdir, strip_only=False):
                                np.isfinite(r[rms])] for lam in lams]
                         sd = [float(np.mean(v)) if v else 0.0 for v in sd]  # none: no bar
                         if any(sd):
-                            ax.errorbar(lams, [p[0] for p in pts], sd, fmt="none", elinewidth=4,
-                                        alpha=0.2, color=color,
-                                        label=("rms of 1 $\\tau_c$ means" if q == "eta_I_strip"
-                                               else "rms") + " (the paper's bars)"
-                                        if gi == 0 and si == 0 else None)
+                            m.errorbar(ax, lams, [p[0] for p in pts], sd, fmt="none", elinewidth=4,
+                                       alpha=0.2, color=color,
+                                       label=("rms of 1 $\\tau_c$ means" if q == "eta_I_strip"
+                                              else "rms") + " (the paper's bars)"
+                                       if gi == 0 and si == 0 else None)
                 if name == "fig10_sigma_cm":  # the paper's TT-regime finding, sqrt(kT R0/kappa)
                     ax.axhline(np.sqrt(1.0 / kappa), color=color, lw=0.8, ls=":")
             for sv in (s_values if one_panel else [s_star]):
@@ -528,7 +540,7 @@ def main_dir(dirs, args):
                 r["directory"] = os.path.join(name, pdir)
             rows.append(r)
     outdir = args.outdir or dirs[0]
-    os.makedirs(outdir, exist_ok=True)
+    m.make_dir(outdir)
     csv_path = args.csv or os.path.join(outdir, (args.prefix or "") + "sweep.csv")
     with open(csv_path, "w", newline="") as fh:
         w = csv.writer(fh)
@@ -568,24 +580,31 @@ def main_dir(dirs, args):
 def main_csv(path, args):
     """The figures of sweep directories again from the CSV tools/sweep.py wrote of them (their
     raw runs may be gone), into OUTDIR (default: the CSV's directory)."""
-    with open(path, newline="") as fh:
+    with m.open_text(path, "a CSV that tools/sweep.py wrote of sweep directories") as fh:
         table = list(csv.reader(fh))
     if not table or table[0] != DIR_COLUMNS:
         raise SystemExit("sweep.py: %s is not the CSV of sweep directories that tools/sweep.py "
                          "writes (its columns differ)" % path)
     rows = []
-    for values in table[1:]:
+    for n, values in enumerate(table[1:], 2):
+        if len(values) != len(DIR_COLUMNS):
+            raise SystemExit("sweep.py: %s:%d: %d columns, not the header's %d (write the CSV again "
+                             "with tools/sweep.py DIR)" % (path, n, len(values), len(DIR_COLUMNS)))
         r = {}
         for c, v in zip(DIR_COLUMNS, values):
-            if c in ("directory", "status", "overrides"):
-                r[c] = v
-            elif c == "id":
-                r[c] = int(v)
-            else:
-                r[c] = float(v) if v != "" else float("nan")
+            try:
+                if c in ("directory", "status", "overrides"):
+                    r[c] = v
+                elif c == "id":
+                    r[c] = int(v)
+                else:
+                    r[c] = float(v) if v != "" else float("nan")
+            except ValueError:
+                raise SystemExit("sweep.py: %s:%d: column %s: '%s' is not a number (write the CSV "
+                                 "again with tools/sweep.py DIR)" % (path, n, c, v))
         rows.append(r)
     outdir = args.outdir or os.path.dirname(os.path.abspath(path))
-    os.makedirs(outdir, exist_ok=True)
+    m.make_dir(outdir)
     print("%d points from %s, %d finished" % (len(rows), path,
                                               sum(1 for r in rows if r["status"] == "finished")))
     for png in plot_dir(rows, outdir, args.strip_only):

@@ -72,7 +72,9 @@ def analyse(run, png):
     height = 1.2 + 1.9 * n
     fig, axes = plt.subplots(n, 1, figsize=(7.5, height), sharex=True, squeeze=False)
     axes = axes[:, 0]
-    t_discard, _ = run.time_axis(run.discard_step() * run.dt)
+    # the discarded start: up to where the kept samples begin (for a run not yet past its discard
+    # point, inside the samples present, not at discard x run.steps)
+    t_discard, _ = run.time_axis(run.kept_start(rows[0][3]) if rows[0][3].kept.any() else 0.0)
     print("%-16s %28s %8s" % ("quantity", "mean +- error", "samples"))
     tlabel = ""
     for ax, (name, ylabel, sym, s, scale, ref, refname) in zip(axes, rows):
@@ -92,7 +94,7 @@ def analyse(run, png):
             if refname in ("formula", "$k_BT$"):
                 title += "   (%s = %.4g)" % (refname, ref)
         ax.set_title(title, loc="right", fontsize=9, pad=3)
-        if len(t) and t_discard > 0:
+        if len(t) and np.isfinite(t_discard) and t_discard > 0:
             ax.axvspan(0, t_discard, color="0.85", alpha=0.6, lw=0)
         ax.set_ylabel(ylabel)
         ax.margins(x=0.01)
@@ -117,8 +119,7 @@ def analyse(run, png):
     if run.has_vesicle:
         s = run.series("inclination")
         if s.kept.any():
-            span = (s.time[-1] - run.discard_step() * run.dt) / run.tau_c
-            print("kept span: %.4g tau_c" % span)
+            print("kept span: %.4g tau_c" % (run.kept_span(s) / run.tau_c))
     print("wrote %s" % png)
 
 
