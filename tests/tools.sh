@@ -11,18 +11,7 @@ if [ $# -ne 2 ]; then
     exit 2
 fi
 mpcves=$1 mpiexec=$2
-py=${MPCVES_PYTHON-/usr/bin/python3}
-# How the tools are started: as themselves (#!/usr/bin/python3), or through $MPCVES_PYTHON.
-launch=()
-[ "$py" = /usr/bin/python3 ] || launch=("$py")
-if [ -z "$py" ] || ! "$py" -c 'import numpy, h5py, matplotlib' > /dev/null 2>&1; then
-    echo "skipped: ${py:-no python} lacks numpy, h5py or matplotlib (on Debian: apt-get install" \
-        "python3-numpy python3-h5py python3-matplotlib)"
-    exit 77
-fi
-here=$(cd "$(dirname "$0")" && pwd)
-input=$here/../input
-tools=$here/../tools
+. "$(dirname "$0")/python_tools.sh"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 export HDF5_USE_FILE_LOCKING=FALSE
 work=$(mktemp -d)
