@@ -93,7 +93,7 @@ static long long header_crc(const char *run_id, long long step, long long ranks)
     return (long long)crc32_of(h, (size_t)n);
 }
 
-mpc_ckpt *ckpt_create(const mpc_comm *c, const char *path, const mpc_scene *sc, long step,
+mpc_ckpt *ckpt_create(const mpc_comm *c, const char *path, const mpc_scene *sc, long step, long goal,
                       const char *generator, const char *run_id)
 {
     mpc_ckpt *ck = mpc_calloc(1, sizeof *ck);
@@ -119,7 +119,7 @@ mpc_ckpt *ckpt_create(const mpc_comm *c, const char *path, const mpc_scene *sc, 
     h5io_attr_string(ck->file, "generator", generator);
     h5io_attr_string(ck->file, "run_id", run_id);
     h5io_attr_llong(ck->file, "step", step);
-    h5io_attr_llong(ck->file, "steps", sc->steps); /* the run's goal: below it, a stopped run */
+    h5io_attr_llong(ck->file, "steps", goal);
     h5io_attr_llong(ck->file, "ranks", c->size);
     h5io_attr_llong(ck->file, "seed", sc->seed);
     h5io_attr_llong(ck->file, "header_crc32", header_crc(run_id, step, c->size));

@@ -28,8 +28,10 @@ typedef enum { CKPT_DOUBLE, CKPT_LLONG, CKPT_UCHAR } mpc_ckpt_type;
 
 typedef struct mpc_ckpt mpc_ckpt;
 
-/* Creates PATH.tmp for writing at step. Stops every rank with a message if it cannot. */
-mpc_ckpt *ckpt_create(const mpc_comm *c, const char *path, const mpc_scene *sc, long step,
+/* Creates PATH.tmp for writing at step, of a run that was to reach step goal (its attribute
+ * steps: above step, a run stopped before its end, kept for --restart). Stops every rank with a
+ * message if it cannot. */
+mpc_ckpt *ckpt_create(const mpc_comm *c, const char *path, const mpc_scene *sc, long step, long goal,
                       const char *generator, const char *run_id);
 /* Closes the file and renames PATH.tmp over PATH; returns 0. If an HDF5 write failed on any rank
  * (h5io_failed), renames nothing and returns -1: the caller closes its files and calls

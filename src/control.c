@@ -149,14 +149,14 @@ static void fields_load(mpc_sim *s, mpc_ckpt *ck)
     free(fa);
 }
 
-void control_checkpoint(mpc_sim *s)
+void control_checkpoint(mpc_sim *s, long goal)
 {
     if (!strcmp(s->sc.checkpoint, "none"))
         return;
     timer_start(&s->timers, TIMER_CHECKPOINT);
     if (s->rank == 0 && s->have_output)
         h5md_flush(&s->out);
-    mpc_ckpt *ck = ckpt_create(&s->comm, s->sc.checkpoint, &s->sc, s->step, rng_generator_name(),
+    mpc_ckpt *ck = ckpt_create(&s->comm, s->sc.checkpoint, &s->sc, s->step, goal, rng_generator_name(),
                                s->run_id);
     state_save(s, ck);
     sample_save(s, ck);

@@ -317,13 +317,15 @@ void sim_run(mpc_sim *s, mpc_run_record *res)
     while (s->step < sc->steps) {
         step(s);
         if (sc->checkpoint_every && s->step % sc->checkpoint_every == 0 && s->step < sc->steps)
-            control_checkpoint(s);
+            control_checkpoint(s, sc->steps);
         if (s->step % STOP_CHECK == 0 && s->step < sc->steps && control_must_stop(s, &why)) {
             stopped = 1;
             break;
         }
     }
-    control_checkpoint(s);
+    /* a run that met its run.target_error has ended: only a signal or run.max_hours leave it to
+     * --restart */
+    control_checkpoint(s, stopped && why != CONTROL_TARGETS_MET ? sc->steps : s->step);
     if (stopped && s->rank == 0 && s->verbose)
         control_report_stop(s, why);
     sample_summarize(s, res, comm_time() - s->t0);

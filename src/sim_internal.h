@@ -122,7 +122,8 @@ void report_summary(const mpc_sim *s, const mpc_run_record *r);
 /* control.c; a stop is for a signal (its number), or: */
 enum { CONTROL_TIME_LIMIT = -1, CONTROL_TARGETS_MET = -2 };
 int control_must_stop(mpc_sim *s, int *why); /* collective */
-void control_checkpoint(mpc_sim *s);       /* collective */
+/* Collective. goal: the step the run is to reach (below it, the run stopped before its end). */
+void control_checkpoint(mpc_sim *s, long goal);
 void control_restart(mpc_sim *s, const char *path);
 /* Collective, before anything is allocated or created: refuses a run whose files coincide (scene,
  * output, fields, XDMF, checkpoint, its .tmp, the restart file), whose output or checkpoint
