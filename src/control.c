@@ -392,11 +392,8 @@ static int control_would_lose(const mpc_scene *sc, char *msg, size_t len)
 {
     struct stat st;
     if (strcmp(sc->output, "none") && !stat(sc->output, &st)) {
-        hid_t f = -1;
+        hid_t f = h5io_open_read(sc->output);
         char *creator = NULL;
-        if (S_ISREG(st.st_mode)) {
-            f = h5io_open_read(sc->output);
-        }
         /* an empty file, or one HDF5 cannot open but that starts with its signature, is taken for
          * the output of a run killed before its first flush (HDF5 writes the signature first) */
         int ours = f < 0 && S_ISREG(st.st_mode) &&
@@ -420,8 +417,7 @@ static int control_would_lose(const mpc_scene *sc, char *msg, size_t len)
     }
     if (!strcmp(sc->checkpoint, "none") || stat(sc->checkpoint, &st) || !S_ISREG(st.st_mode))
         return 0;
-    hid_t f;
-    f = h5io_open_read(sc->checkpoint);
+    hid_t f = h5io_open_read(sc->checkpoint);
     if (f < 0)
         return 0; /* not a checkpoint: it holds no run to lose */
     long long step = -1, steps = -1;

@@ -163,12 +163,19 @@ static int parse_cost(const char *v, double *out, int required)
     return end != v && !*end && isfinite(*out) && (required ? *out > 0 : *out >= 0) ? 0 : -1;
 }
 
+/* Whether path is a regular file or nothing: checked before an open, since opening a FIFO would
+ * wait for a writer. */
+static int regular_or_missing(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) || S_ISREG(st.st_mode);
+}
+
 /* 0, or 1 when there is no file at path, or -1 with the line in why when it is not a
  * calibration that mpcves bench wrote or holds a value that is not a cost. */
 static int read_calibration(const char *path, calibration *cal, char *why, size_t len)
 {
-    struct stat st; /* before the open: opening a FIFO would wait for a writer */
-    if (!stat(path, &st) && !S_ISREG(st.st_mode)) {
+    if (!regular_or_missing(path)) {
         snprintf(why, len, "cannot read the calibration %s: it is not a regular file", path);
         return -1;
     }
@@ -242,8 +249,7 @@ static int read_calibration(const char *path, calibration *cal, char *why, size_
 /* Rank 0: whether bench may write path: a new file, or a calibration (why says why not). */
 static int may_overwrite(const char *path, char *why, size_t len)
 {
-    struct stat st;
-    if (!stat(path, &st) && !S_ISREG(st.st_mode)) {
+    if (!regular_or_missing(path)) {
         snprintf(why, len, "%s is not a regular file; give bench --calibration a file's path", path);
         return 0;
     }

@@ -93,11 +93,8 @@ static void check_output(const char *out, const char *tmp, const char *scene, ch
     struct stat so, ss;
     why[0] = '\0';
     if (!stat(out, &so)) {
-        hid_t f = -1;
+        hid_t f = h5io_open_read(out); /* -1 for anything but a regular file */
         char *kind = NULL;
-        if (S_ISREG(so.st_mode)) {
-            f = h5io_open_read(out);
-        }
         int ours = f >= 0 && !h5io_read_attr_string(f, "kind", &kind) && !strcmp(kind, REFERENCE_KIND);
         free(kind);
         if (f >= 0)
@@ -127,9 +124,8 @@ static void check_output(const char *out, const char *tmp, const char *scene, ch
  * none, -2 if it holds a run of another solvent scene (leg: the one this run would continue). */
 static long long checkpoint_step(const char *ckpt, const mpc_scene *leg)
 {
-    hid_t f;
     long long step = -1;
-    f = h5io_open_read(ckpt);
+    hid_t f = h5io_open_read(ckpt);
     if (f < 0)
         return -1;
     char *theirs = NULL, *ours = mpc_malloc(65536);
@@ -516,8 +512,7 @@ int reference_command(const mpc_comm *comm, int argc, char **argv, reference_rea
 /* Rank 0: fills rv, or rv->why with the reason it cannot. */
 static void read_reference(const char *file, ref_values *rv)
 {
-    hid_t f;
-    f = h5io_open_read(file);
+    hid_t f = h5io_open_read(file);
     if (f < 0) {
         snprintf(rv->why, sizeof rv->why, "it is neither auto, a number nor a readable HDF5 file (%s)",
                  errno == EIO      ? "not HDF5, or damaged"

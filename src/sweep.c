@@ -144,6 +144,9 @@ static void text_add(sweep_text *t, const char *fmt, ...)
 
 /* The whole file (NUL-terminated; *len its length), or NULL with errno set (EISDIR, or EINVAL
  * for a device or pipe, which is no sweep file or scene either). */
+/* read_file's errno in words */
+static const char *read_error(int err) { return err == EINVAL ? "not a regular file" : strerror(err); }
+
 static char *read_file(const char *path, size_t *len)
 {
     /* checked before the open: opening a FIFO would wait for a writer */
@@ -1097,9 +1100,8 @@ static void check_target_dir(sweep_spec *sp, const char *dir)
 /* The step of a point's checkpoint, -1 if there is none to read. */
 static long long checkpoint_step(const char *path)
 {
-    hid_t f;
     long long step = -1;
-    f = h5io_open_read(path);
+    hid_t f = h5io_open_read(path);
     if (f >= 0) {
         if (h5io_read_attr_llong(f, "step", &step))
             step = -1;
@@ -1128,7 +1130,7 @@ static int read_sweep(sweep_build *b, const char *sweep_path)
     b->text = read_file(sweep_path, &b->len);
     if (!b->text) {
         snprintf(sp->err, sp->errlen, "cannot read sweep file %s: %s; give the path of a .sweep file "
-                                      "(see input/)", sweep_path, errno == EINVAL ? "not a regular file" : strerror(errno));
+                                      "(see input/)", sweep_path, read_error(errno));
         sp->failed = 1;
         return -1;
     }
@@ -1144,7 +1146,7 @@ static int read_sweep(sweep_build *b, const char *sweep_path)
         b->base_text = read_file(sp->base, &b->base_len);
         if (!b->base_text)
             sweep_fail(sp, "%s:%d: [sweep] base = %s cannot be read: %s", sweep_path,
-                       sp->line[SK_BASE], sp->base, errno == EINVAL ? "not a regular file" : strerror(errno));
+                       sp->line[SK_BASE], sp->base, read_error(errno));
         else if (scene_parse_text(sp->base, b->base_text, b->base_len, 0, NULL, &b->sc, why, sizeof why))
             sweep_fail(sp, "%s:%d: [sweep] base: %s", sweep_path, sp->line[SK_BASE], why);
     }
@@ -1279,8 +1281,7 @@ static void tighter_reference(const sweep_build *b, const char *dir, int r)
     if (join(done, sizeof done, dir, name) || !exists(done))
         return;
     double want = b->sp.reference_error > 0 ? b->sp.reference_error : REFERENCE_DEFAULT_TARGET, had = 0;
-    hid_t f;
-    f = h5io_open_read(file);
+    hid_t f = h5io_open_read(file);
     if (f < 0)
         return;
     int got = !h5io_read_attr_double(f, "target_error", &had);
