@@ -159,6 +159,7 @@ static char *read_scene(const mpc_comm *comm, const char *path, size_t *length)
 /* The command line after the command: the scene and the flags a command allows. */
 typedef struct {
     const char *path, *restart, *calibration;
+    const char *calibration_named_by; /* "--calibration" or "MPCVES_CALIBRATION"; NULL: the default name */
     int verbose, nover, ranks, ntargets;
     char **over, **targets;
     char *output_override;
@@ -171,8 +172,11 @@ static void parse_options(const mpc_comm *comm, int argc, char **argv, int comma
     memset(o, 0, sizeof *o);
     o->verbose = 2;
     o->ranks = comm->size;
-    o->calibration = getenv("MPCVES_CALIBRATION") ? getenv("MPCVES_CALIBRATION")
-                                                  : "mpcves-calibration.ini";
+    o->calibration = "mpcves-calibration.ini";
+    if (getenv("MPCVES_CALIBRATION")) {
+        o->calibration = getenv("MPCVES_CALIBRATION");
+        o->calibration_named_by = "MPCVES_CALIBRATION";
+    }
     o->over = mpc_calloc((size_t)argc + 1, sizeof *o->over);
     o->targets = mpc_calloc((size_t)argc + 1, sizeof *o->targets);
     for (int i = 2; i < argc; i++) {
@@ -212,6 +216,7 @@ static void parse_options(const mpc_comm *comm, int argc, char **argv, int comma
             if (!has_value)
                 comm_fail_all(comm, "--calibration needs a file, e.g. --calibration calib.ini");
             o->calibration = argv[++i];
+            o->calibration_named_by = "--calibration";
         } else if (a[0] == '-' || o->path || command == OPT_BENCH) {
             comm_fail_all(comm, "unexpected argument '%s'; `mpcves %s --help` shows the usage", a, argv[1]);
         } else {
@@ -273,7 +278,8 @@ static int cmd_plan(const mpc_comm *comm, int argc, char **argv)
     parse_options(comm, argc, argv, OPT_PLAN, &o);
     mpc_scene sc;
     char *text = load_scene(comm, &o, &sc);
-    int rc = plan_print(comm, &sc, o.ranks, o.ntargets, o.targets, o.calibration);
+    int rc = plan_print(comm, &sc, o.ranks, o.ntargets, o.targets, o.calibration,
+                        o.calibration_named_by);
     comm_bcast(comm, &rc, sizeof rc, 0);
     free(text);
     free_options(&o);

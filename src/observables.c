@@ -602,15 +602,19 @@ int obs_targets_parse(mpc_observables *o, const char *spec, char *err, size_t le
     o->ntargets = 0;
     if (!strcmp(spec, "none"))
         return 0;
-    const char *p = spec;
-    while (*p) {
-        p += strspn(p, " \t,");
-        if (!*p)
-            break;
+    for (const char *p = spec;; p++) { /* items between commas, blanks around each dropped */
         size_t n = strcspn(p, ",");
+        const char *b = p, *e = p + n;
+        while (b < e && isspace((unsigned char)*b)) b++;
+        while (e > b && isspace((unsigned char)e[-1])) e--;
+        if (b == e) {
+            snprintf(err, len, "[run] target_error: '%s' has an empty entry (a comma too many?); "
+                               "separate the targets by single commas, e.g. "
+                               "\"eta_intrinsic_strip:0.1, inclination:0.01\"", spec);
+            return -1;
+        }
         char item[128], name[96];
-        snprintf(item, sizeof item, "%.*s", (int)(n < 127 ? n : 127), p);
-        p += n;
+        snprintf(item, sizeof item, "%.*s", (int)(e - b < 127 ? e - b : 127), b);
         char *colon = strchr(item, ':'), *end;
         double target = colon ? strtod(colon + 1, &end) : NAN;
         if (!colon || end == colon + 1 || *end || !(target > 0) || !isfinite(target)) {
@@ -655,8 +659,10 @@ int obs_targets_parse(mpc_observables *o, const char *spec, char *err, size_t le
             return -1;
         }
         o->target[o->ntargets++] = (mpc_obs_target){id, k, target};
+        p += n;
+        if (!*p)
+            return 0;
     }
-    return 0;
 }
 
 int obs_targets_met(const mpc_observables *o, char *line, size_t len)

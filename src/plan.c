@@ -442,7 +442,7 @@ static void predict_errors(const mpc_scene *sc, double area, double tstep, int r
 }
 
 int plan_print(const mpc_comm *c, const mpc_scene *sc, int ranks, int ntargets,
-               char *const *targets, const char *calibration_path)
+               char *const *targets, const char *calibration_path, const char *named_by)
 {
     if (c->rank)
         return 0;
@@ -453,6 +453,12 @@ int plan_print(const mpc_comm *c, const mpc_scene *sc, int ranks, int ntargets,
     int got = read_calibration(calibration_path, &cal, why, sizeof why);
     if (got < 0) {
         fprintf(stderr, "mpcves: error: %s\n", why);
+        return 1;
+    }
+    if (got > 0 && named_by) {
+        fprintf(stderr, "mpcves: error: the calibration %s (%s) does not exist; make it with `mpcves bench "
+                        "--calibration %s`, or name none to plan with the built-in costs\n",
+                calibration_path, named_by, calibration_path);
         return 1;
     }
     const mpc_derived *d = &sc->derived;

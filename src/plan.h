@@ -10,8 +10,10 @@
  * calibration to path (rank 0). Returns the exit code. */
 int plan_bench(const mpc_comm *c, const char *path);
 /* Rank 0 prints the plan of scene sc on `ranks` ranks, with the run each "name:error" target of
- * targets needs. Returns the exit code (non-zero when the scene cannot run on that many ranks). */
+ * targets needs. Without a file at calibration_path it predicts with built-in costs, unless
+ * named_by ("--calibration", "MPCVES_CALIBRATION") named that path: then it is refused (a typo).
+ * Returns the exit code (non-zero when the scene cannot run on that many ranks). */
 int plan_print(const mpc_comm *c, const mpc_scene *sc, int ranks, int ntargets,
-               char *const *targets, const char *calibration_path);
+               char *const *targets, const char *calibration_path, const char *named_by);
 
 #endif

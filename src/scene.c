@@ -384,9 +384,16 @@ static void set_value(parse_state *ps, const char *section, const char *name, co
              section, ps->line[k]);
         return;
     }
+    char *v = mpc_strdup(value);
+    scene_strip_line(v);
+    /* one pair of quotes around the whole value is not part of it (output = "run 1.h5") */
+    size_t n = strlen(v);
+    if (n >= 2 && (v[0] == '"' || v[0] == '\'') && v[n - 1] == v[0]) {
+        memmove(v, v + 1, n - 2);
+        v[n - 2] = '\0';
+    }
     free(ps->value[k]);
-    ps->value[k] = mpc_strdup(value);
-    scene_strip_line(ps->value[k]);
+    ps->value[k] = v;
     ps->line[k] = ps->cur_line;
     snprintf(ps->origin[k], sizeof ps->origin[k], "%s", origin);
 }

@@ -6,14 +6,32 @@ set -u
 mpcves=$1 mpiexec=$2 src=$3
 . "$(dirname "$0")/lib.sh"
 
+# (no calibration here: the built-in costs, said on a line)
+unset MPCVES_CALIBRATION
 for scene in "$src"/input/*.ini; do
     name=$(basename "$scene")
-    if timeout 60 "$mpcves" plan "$scene" --ranks 2 --calibration none.ini > out.txt 2> err.txt &&
+    if timeout 60 "$mpcves" plan "$scene" --ranks 2 > out.txt 2> err.txt &&
        grep -q "^plan for $scene on 2 ranks" out.txt && grep -q "stages: " out.txt &&
-       grep -q "no calibration in none.ini" out.txt && [ ! -s err.txt ]; then
+       grep -q "no calibration in mpcves-calibration.ini" out.txt && [ ! -s err.txt ]; then
         ok "plan $name"
     else
         bad "plan $name"; cat out.txt err.txt | head -5
+    fi
+done
+# a calibration named on the command line or in MPCVES_CALIBRATION that is not there is a typo
+for how in "--calibration missing.ini" "MPCVES_CALIBRATION=missing.ini"; do
+    if [ "${how%%=*}" = MPCVES_CALIBRATION ]; then
+        MPCVES_CALIBRATION=missing.ini timeout 60 "$mpcves" plan "$src/input/demo.ini" > out.txt 2> err.txt
+    else
+        timeout 60 "$mpcves" plan "$src/input/demo.ini" --calibration missing.ini > out.txt 2> err.txt
+    fi
+    rc=$?
+    if [ $rc -ne 0 ] && [ "$(wc -l < err.txt)" -eq 1 ] && [ ! -s out.txt ] &&
+       grep -q "^mpcves: error: the calibration missing.ini (${how%%[ =]*})" err.txt &&
+       grep -q "does not exist; make it with \`mpcves bench --calibration missing.ini\`" err.txt; then
+        ok "refuses a missing calibration named by ${how%%[ =]*}"
+    else
+        bad "missing calibration by $how (rc $rc)"; cat out.txt err.txt | head -5
     fi
 done
 if grep -q "Pe = 82.7," <(timeout 60 "$mpcves" plan "$src/input/paper_S0.80_k6.58.ini" 2>&1); then

@@ -59,7 +59,8 @@ refused() {
     fi
 }
 
-# --- 1. a sweep of runs too short for an error bar: the figures, without the bars ---
+# --- 1. a sweep of runs too short for an error bar: the figures, without the bars; the table
+# says "(no error bar)", never "+- nan" ---
 sed -e 's/^steps = .*/steps = 20/' -e 's/^sample_every = .*/sample_every = 10/' \
     "$input/vesicle_demo.ini" > ok.ini
 printf '[sweep]\nbase = ok.ini\nreference = false\n[vary]\nvesicle.viscosity_contrast = 1, 2\n' \
@@ -74,8 +75,8 @@ for f in fig02_eta_I fig04_theta fig06_asphericity fig07_eigenvalues fig08_sigma
     [ -s "g/$f.png" ] || figs_ok=0
 done
 if [ $rc -eq 0 ] && [ $figs_ok = 1 ] && ! grep -q Traceback sweep-dir.txt &&
-   grep -q ' +- nan ' sweep-dir.txt; then
-    ok "sweep.py DIR on runs without error bars: the 6 figures"
+   grep -q ' (no error bar)' sweep-dir.txt && ! grep -q 'nan' sweep-dir.txt; then
+    ok "sweep.py DIR on runs without error bars: the 6 figures, the table says so"
 else
     bad "sweep.py DIR on runs without error bars (rc $rc)"; show g-run.txt sweep-dir.txt
 fi

@@ -123,11 +123,14 @@ def running_mean(v):
 
 
 def fmt(mean, err, digits=2):
-    """'mean +- err' with the mean given to the error's precision (plus one digit)."""
+    """'mean +- err' with the mean given to the error's precision (plus one digit); a mean without
+    a finite error bar (too short a run) says so instead of printing '+- nan'."""
     if not np.isfinite(mean):
         return "nan"
-    if not np.isfinite(err) or err <= 0:
-        return "%.6g +- %s" % (mean, "nan" if not np.isfinite(err) else "0")
+    if not np.isfinite(err):
+        return "%.6g (no error bar)" % mean
+    if err <= 0:
+        return "%.6g +- 0" % mean
     lead = int(np.floor(np.log10(err)))
     dec = max(0, digits - 1 - lead)
     if dec > 12:

@@ -515,7 +515,8 @@ def plot_dir(rows, outdir, strip_only=False):
             if not one_panel:
                 ax.set_title("$S^*$ = %g" % s_star, fontsize=10)
             ax.legend(loc="best")
-        fig.suptitle(title + " (means after discard, bars: errors of the mean%s)"
+        # two lines: one panel is too narrow for the title and its key on one
+        fig.suptitle(title + "\n(means after discard, bars: errors of the mean%s)"
                      % ("; dotted: $\\sqrt{k_BT R_0/\\kappa}$" if name == "fig10_sigma_cm" else ""),
                      fontsize=10)
         fig.tight_layout()
