@@ -178,7 +178,7 @@ static int process_alive(long pid)
     return !(paren && paren[1] == ' ' && paren[2] == 'Z');
 }
 
-/* Whether a claim's text (sweep.h: "... on HOST, pid PID[, slurm job J restart R]") is stale: its
+/* Whether a claim's text (sweep_scripts.h: "... on HOST, pid PID[, slurm job J restart R]") is stale: its
  * process was on this host and is gone, or it was an earlier run of this SLURM job (requeued). */
 static int claim_is_stale(const char *claim)
 {
@@ -213,7 +213,7 @@ static void first_line(const char *dir, const char *pdir, const char *name, char
 /* Member rank 0: takes over the stale claim at path (text old), unless another process did first.
  * One takeover at a time, under a lock (mkdir is atomic, on network file systems too): the claim
  * must still be the one that was read. The lock is held for a read and two calls; one that a
- * killed process left is cleared after a minute. The scripts' take_stale does the same (sweep.c). */
+ * killed process left is cleared after a minute. The scripts' take_stale does the same (sweep_scripts.c). */
 static int take_stale(const char *path, const char *old, const char *session, int member,
                       int point, const char *pdir)
 {

@@ -1,31 +1,21 @@
-/* sweep.c — sweep files and the directories `mpcves sweep` writes (see sweep.h, docs/sweeps.md).
- *
- * The sweep file is INI, read by the small strict parser below in the manner of the scene parser
- * (scene.c): lines end in LF, CRLF or CR; '#' or ';' at the start or after whitespace starts a
- * comment; every bad line is refused with FILE:LINE and the fix. [sweep] holds the run settings
- * of every point, [vary] the axes: `key = v1, v2, ...` for one scene key, or
- * `key1 key2 = a1 a2, b1 b2, ...` for keys that change together (one axis). The points are the
- * Cartesian product of the axes in file order, the last axis fastest, then the replicas (seeds
- * 1..N) fastest of all.
+/* sweep.c — the directories `mpcves sweep` writes (see sweep.h, docs/sweeps.md), from a sweep
+ * file (sweep_file.c parses it). The points are the Cartesian product of the axes in file order,
+ * the last axis fastest, then the replicas (seeds 1..N) fastest of all.
  *
  * Every point is checked here as `mpcves run` would take it in its directory (the scene parser,
  * a reference file it names, the split on [sweep] ranks, the target names), so that a point that
  * cannot run is refused before anything is written, and so that the references follow the
  * effective solvent of each point (dt may follow from solvent.mach and the vesicle keys): one
  * reference run per distinct (n, kT, dt, channel, collision rule). -o DIR must be new, empty or
- * a sweep's own. The scripts hold paths single-quoted, so that no character of them is run. A point keeps its directory across rewrites of the sweep: its run is kept when
+ * a sweep's own. A point keeps its directory across rewrites of the sweep: its run is kept when
  * the scene and the overrides that are not run control (run.steps, run.target_error,
  * run.min_steps, run.max_hours, run.checkpoint_every) are unchanged; when only the run control
  * changed, its "done" marker is dropped so that the next leg continues from the checkpoint with
- * the new settings; a directory with a run of other physics is refused, never overwritten.
+ * the new settings; a directory with a run of other physics is refused, never overwritten. The
+ * job scripts are sweep_scripts.c's.
  *
  * The files are written by one process, so this module needs no MPI (a reference file is read
  * on comm_self).
- *
- * Why it is over 1000 lines: the sweep file's strict parser, the points' Cartesian product with
- * linked axes, the references by effective solvent, and the writers of the point directories and
- * of three job scripts; splitting the parser and the script writers into files of their own is the
- * next clean-up.
  */
 #include "sweep.h"
 
@@ -51,52 +41,9 @@
 #include "reference.h"
 #include "scene.h"
 #include "setup.h"
-
-#define SWEEP_MAX_AXES 32
-#define SWEEP_MAX_LINKED 8
-#define SWEEP_MAX_POINTS 100000
-#define SWEEP_PATH 4096
-/* What Open MPI prints when a srun without its PMI plugin starts it, and the scripts' hint then
- * (a shell string: $* the launcher). */
-#define SWEEP_PMI_FAILURE "direct launched using|PMI support|PMIX ERROR|PMIx_Init"
-#define SWEEP_PMI_HINT "the launcher '$*' could not start the MPI ranks; under SLURM without " \
-                       "MpiDefault=pmix set [sweep] launcher = srun --mpi=pmix (or MPCVES_LAUNCH)"
-/* SLURM's SIGUSR1 comes this many seconds before --time, at most: after run.max_hours, which
- * stops the points first (time_limit less a quarter of it, at most 10 minutes), so it is the
- * second line (and the only one of a reference run). */
-#define SWEEP_SIGNAL_LEAD 300
-
-typedef struct {
-    int nkeys, nvalues, line;
-    char *key[SWEEP_MAX_LINKED];
-    char **value; /* nvalues rows of nkeys */
-} sweep_axis;
-
-enum { SK_BASE, SK_RANKS, SK_TIME, SK_TARGET, SK_MIN_STEPS, SK_REPLICAS, SK_REFERENCE, SK_CKPT,
-       SK_REF_ERROR, SK_LAUNCHER, SK_COUNT };
-static const char *const SWEEP_KEYS[SK_COUNT] = {"base",     "ranks",      "time_limit",
-                                                 "target_error", "min_steps", "replicas",
-                                                 "reference", "checkpoint_every", "reference_error",
-                                                 "launcher"};
-static const char SWEEP_KEY_LIST[] = "base, ranks, time_limit, target_error, min_steps, replicas, "
-                                     "reference, checkpoint_every, reference_error, launcher";
-
-typedef struct {
-    const char *path;
-    char base[SWEEP_PATH];
-    int ranks, replicas, reference;
-    double time_limit;     /* hours per job; 0: no limit */
-    double reference_error; /* relative target of the reference runs; 0: mpcves reference's own */
-    char target_error[512];
-    char launcher[512];    /* the SLURM scripts' command that starts the ranks */
-    long min_steps, checkpoint_every;
-    int line[SK_COUNT];    /* line that gave each [sweep] key, 0: default */
-    int naxes;
-    sweep_axis axis[SWEEP_MAX_AXES];
-    char *err;
-    size_t errlen;
-    int failed;
-} sweep_spec;
+#include "sweep_file.h"
+#include "sweep_scripts.h"
+#include "textfile.h"
 
 /* One point: its overrides (the axes' and the seed), then the run settings of the sweep. */
 typedef struct {
@@ -106,120 +53,6 @@ typedef struct {
     int ref;         /* reference index, -1 for none */
     long steps;      /* its run.steps */
 } sweep_point;
-
-static void sweep_fail(sweep_spec *sp, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static void sweep_fail(sweep_spec *sp, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    mpc_keep_first_error(&sp->failed, sp->err, sp->errlen, fmt, ap);
-    va_end(ap);
-}
-
-/* A growing text. */
-typedef struct {
-    char *s;
-    size_t len, cap;
-} sweep_text;
-
-static void text_add(sweep_text *t, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static void text_add(sweep_text *t, const char *fmt, ...)
-{
-    for (;;) {
-        va_list ap;
-        va_start(ap, fmt);
-        size_t room = t->cap - t->len;
-        int n = vsnprintf(t->s ? t->s + t->len : NULL, t->s ? room : 0, fmt, ap);
-        va_end(ap);
-        if (n < 0)
-            MPC_DIE("vsnprintf failed");
-        if (t->s && (size_t)n < room) {
-            t->len += (size_t)n;
-            return;
-        }
-        t->cap = 2 * (t->len + (size_t)n + 64);
-        t->s = mpc_realloc(t->s, t->cap);
-    }
-}
-
-/* The whole file (NUL-terminated; *len its length), or NULL with errno set (EISDIR, or EINVAL
- * for a device or pipe, which is no sweep file or scene either). */
-/* read_file's errno in words */
-static const char *read_error(int err) { return err == EINVAL ? "not a regular file" : strerror(err); }
-
-static char *read_file(const char *path, size_t *len)
-{
-    /* checked before the open: opening a FIFO would wait for a writer */
-    struct stat st;
-    int bad = stat(path, &st) ? errno : S_ISDIR(st.st_mode) ? EISDIR : S_ISREG(st.st_mode) ? 0 : EINVAL;
-    if (bad) {
-        errno = bad;
-        return NULL;
-    }
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    sweep_text t = {0};
-    text_add(&t, "%s", "");
-    char buf[65536];
-    size_t n;
-    while ((n = fread(buf, 1, sizeof buf, f)) > 0) {
-        if (t.len + n + 1 > t.cap) {
-            t.cap = 2 * (t.len + n + 1);
-            t.s = mpc_realloc(t.s, t.cap);
-        }
-        memcpy(t.s + t.len, buf, n);
-        t.len += n;
-        t.s[t.len] = '\0';
-    }
-    bad = ferror(f);
-    fclose(f);
-    if (bad) {
-        free(t.s);
-        errno = EIO;
-        return NULL;
-    }
-    if (len)
-        *len = t.len;
-    return t.s;
-}
-
-/* Writes path through path.tmp and a rename: a script that a runner is executing when the sweep is
- * written again keeps its old text (bash reads a script as it goes; a rewrite in place would feed
- * it the new file from the old offset), and a crash leaves the old file or the new one. */
-static int write_file(const char *path, const char *data, size_t len, int executable, char *err,
-                      size_t errlen)
-{
-    char tmp[4200];
-    if (snprintf(tmp, sizeof tmp, "%s.tmp", path) >= (int)sizeof tmp) {
-        snprintf(err, errlen, "%s: path too long", path);
-        return -1;
-    }
-    FILE *f = fopen(tmp, "wb");
-    int bad = !f;
-    if (f) {
-        bad = fwrite(data, 1, len, f) != len;
-        bad |= fclose(f) != 0;
-    }
-    if (bad) {
-        snprintf(err, errlen, "cannot write %s: %s; check that the directory is writable", tmp,
-                 strerror(errno));
-        if (f)
-            remove(tmp);
-        return -1;
-    }
-    if (executable && chmod(tmp, 0755)) {
-        snprintf(err, errlen, "cannot make %s executable: %s", tmp, strerror(errno));
-        remove(tmp);
-        return -1;
-    }
-    if (rename(tmp, path)) {
-        snprintf(err, errlen, "cannot rename %s to %s: %s", tmp, path, strerror(errno));
-        remove(tmp);
-        return -1;
-    }
-    return 0;
-}
 
 static int exists(const char *path)
 {
@@ -256,250 +89,6 @@ static int pathf(char *out, size_t len, const char *fmt, ...)
 static int join(char *out, size_t len, const char *a, const char *b)
 {
     return pathf(out, len, "%s/%s", a, b);
-}
-
-/* A [sweep] number in [min, max], in the scene's syntax. */
-static int parse_long(const char *s, long min, long max, long *out)
-{
-    double v;
-    if (scene_parse_number(s, 1, &v) || v < (double)min || v > (double)max)
-        return -1;
-    *out = (long)v;
-    return 0;
-}
-
-static int parse_real(const char *s, double min, double max, double *out)
-{
-    double v;
-    if (scene_parse_number(s, 0, &v) || v < min || v > max)
-        return -1;
-    *out = v;
-    return 0;
-}
-
-static void set_sweep_key(sweep_spec *sp, const char *key, const char *value, int line)
-{
-    const char *p = sp->path;
-    int k = 0;
-    while (k < SK_COUNT && strcmp(SWEEP_KEYS[k], key))
-        k++;
-    if (k == SK_COUNT) {
-        sweep_fail(sp, "%s:%d: unknown key '%.60s' in [sweep]; the keys of [sweep] are: %s", p, line,
-                   key, SWEEP_KEY_LIST);
-        return;
-    }
-    if (sp->line[k]) {
-        sweep_fail(sp, "%s:%d: key '%s' appears twice in [sweep] (first at line %d); keep one", p, line,
-                   key, sp->line[k]);
-        return;
-    }
-    sp->line[k] = line;
-    if (!*value) {
-        sweep_fail(sp, "%s:%d: [sweep] %s has no value; write '%s = ...'", p, line, key, key);
-        return;
-    }
-    long l = 0;
-    switch (k) {
-    case SK_BASE:
-        if (value[0] == '/' || !strchr(sp->path, '/')) {
-            if (pathf(sp->base, sizeof sp->base, "%s", value))
-                sweep_fail(sp, "%s:%d: [sweep] base is too long", p, line);
-        } else {
-            const char *slash = strrchr(sp->path, '/');
-            if (pathf(sp->base, sizeof sp->base, "%.*s/%s", (int)(slash - sp->path), sp->path, value))
-                sweep_fail(sp, "%s:%d: [sweep] base is too long", p, line);
-        }
-        break;
-    case SK_RANKS:
-        if (parse_long(value, 1, 1 << 20, &l))
-            sweep_fail(sp, "%s:%d: [sweep] ranks = '%.60s' is not a whole number of ranks in [1, %d]; "
-                           "e.g. ranks = 8", p, line, value, 1 << 20);
-        sp->ranks = (int)l;
-        break;
-    case SK_TIME:
-        if (parse_real(value, 0, 1e5, &sp->time_limit))
-            sweep_fail(sp, "%s:%d: [sweep] time_limit = '%.60s' is not a number of hours in [0, 1e5] "
-                           "(0: no limit); e.g. time_limit = 24", p, line, value);
-        break;
-    case SK_TARGET:
-        if (snprintf(sp->target_error, sizeof sp->target_error, "%s", value) >=
-            (int)sizeof sp->target_error)
-            sweep_fail(sp, "%s:%d: [sweep] target_error is longer than %zu characters", p, line,
-                       sizeof sp->target_error - 1);
-        break;
-    case SK_MIN_STEPS:
-    case SK_CKPT:
-        if (parse_long(value, 0, 1000000000000000L, &l))
-            sweep_fail(sp, "%s:%d: [sweep] %s = '%.60s' is not a whole number of steps >= 0", p, line,
-                       key, value);
-        *(k == SK_CKPT ? &sp->checkpoint_every : &sp->min_steps) = l;
-        break;
-    case SK_REPLICAS:
-        if (parse_long(value, 1, 10000, &l))
-            sweep_fail(sp, "%s:%d: [sweep] replicas = '%.60s' is not a whole number in [1, 10000] (runs "
-                           "of each point with seeds 1..N)", p, line, value);
-        sp->replicas = (int)l;
-        break;
-    case SK_REF_ERROR:
-        if (parse_real(value, 1e-6, 0.5, &sp->reference_error))
-            sweep_fail(sp, "%s:%d: [sweep] reference_error = '%.60s' is not a relative error in "
-                           "[1e-6, 0.5]; e.g. reference_error = 0.003 (0.3 %%)", p, line, value);
-        break;
-    case SK_LAUNCHER:
-        if (snprintf(sp->launcher, sizeof sp->launcher, "%s", value) >= (int)sizeof sp->launcher)
-            sweep_fail(sp, "%s:%d: [sweep] launcher is longer than %zu characters", p, line,
-                       sizeof sp->launcher - 1);
-        break;
-    case SK_REFERENCE:
-        if (!strcmp(value, "true"))
-            sp->reference = 1;
-        else if (!strcmp(value, "false"))
-            sp->reference = 0;
-        else
-            sweep_fail(sp, "%s:%d: [sweep] reference = '%.60s' is not true or false", p, line, value);
-        break;
-    }
-}
-
-/* `k1 [k2 ...] = entry, entry, ...`: one axis. */
-static void add_axis(sweep_spec *sp, char *keys, char *values, int line)
-{
-    const char *p = sp->path;
-    if (sp->naxes == SWEEP_MAX_AXES) {
-        sweep_fail(sp, "%s:%d: more than %d [vary] lines; join keys that change together", p, line,
-                   SWEEP_MAX_AXES);
-        return;
-    }
-    sweep_axis *ax = &sp->axis[sp->naxes];
-    memset(ax, 0, sizeof *ax);
-    ax->line = line;
-    for (char *tok = strtok(keys, " \t"); tok; tok = strtok(NULL, " \t")) {
-        if (ax->nkeys == SWEEP_MAX_LINKED) {
-            sweep_fail(sp, "%s:%d: more than %d keys on one [vary] line", p, line, SWEEP_MAX_LINKED);
-            return;
-        }
-        ax->key[ax->nkeys++] = mpc_strdup(tok);
-    }
-    sp->naxes++; /* owned from here on, freed with the spec */
-    if (!*values) {
-        sweep_fail(sp, "%s:%d: [vary] %s has no values; write e.g. '%s = 1, 2, 3'", p, line,
-                   ax->key[0], ax->key[0]);
-        return;
-    }
-    int entries = 1;
-    for (const char *c = values; *c; c++)
-        entries += *c == ',';
-    ax->value = mpc_calloc((size_t)entries * (size_t)ax->nkeys, sizeof *ax->value);
-    char *save = values;
-    for (int e = 0; e < entries; e++) {
-        char *comma = strchr(save, ',');
-        if (comma)
-            *comma = '\0';
-        char *entry = save;
-        save = comma ? comma + 1 : save + strlen(save);
-        scene_strip_line(entry);
-        if (!*entry) {
-            sweep_fail(sp, "%s:%d: [vary] %s: value %d of the list is empty (two commas, or one at "
-                           "an end?)", p, line, ax->key[0], e + 1);
-            return;
-        }
-        int got = 0;
-        char *tokens = entry;
-        for (char *tok = strtok(tokens, " \t"); tok; tok = strtok(NULL, " \t")) {
-            if (got < ax->nkeys)
-                ax->value[e * ax->nkeys + got] = mpc_strdup(tok);
-            got++;
-        }
-        if (got != ax->nkeys) {
-            if (ax->nkeys == 1)
-                sweep_fail(sp, "%s:%d: [vary] %s: value %d has spaces in it; separate the values with "
-                               "commas", p, line, ax->key[0], e + 1);
-            else
-                sweep_fail(sp, "%s:%d: [vary] value %d gives %d value%s for the %d keys of the line "
-                               "(one each, separated by spaces; the entries by commas)", p, line, e + 1,
-                           got, got == 1 ? "" : "s", ax->nkeys);
-            return;
-        }
-        ax->nvalues++;
-    }
-}
-
-static void parse_sweep(sweep_spec *sp, char *text, size_t len)
-{
-    const char *p = sp->path;
-    char section[16] = "";
-    char *s = text, *end = text + len;
-    if (len >= 3 && !memcmp(s, "\xEF\xBB\xBF", 3))
-        s += 3;
-    for (int n = 1; s < end && !sp->failed; n++) {
-        char *e = s;
-        while (e < end && *e != '\n' && *e != '\r')
-            e++;
-        char *next = e + (e < end && *e == '\r' && e + 1 < end && e[1] == '\n' ? 2 : 1);
-        for (char *q = s; q < e; q++)
-            if (((unsigned char)*q < 0x20 && *q != '\t') || *q == 0x7F) {
-                sweep_fail(sp, "%s:%d: control character 0x%02X at column %d; the sweep file must be "
-                               "plain text", p, n, (unsigned char)*q, (int)(q - s) + 1);
-                return;
-            }
-        *e = '\0';
-        scene_strip_line(s);
-        if (!*s) {
-            s = next;
-            continue;
-        }
-        if (s[0] == '[') {
-            char *close = strchr(s, ']');
-            if (!close || close[1]) {
-                sweep_fail(sp, "%s:%d: '%.60s' is not a section header; write [sweep] or [vary] on a "
-                               "line of its own", p, n, s);
-                return;
-            }
-            *close = '\0';
-            char *name = s + 1;
-            scene_strip_line(name);
-            if (strcmp(name, "sweep") && strcmp(name, "vary")) {
-                sweep_fail(sp, "%s:%d: unknown section [%.60s]; a sweep file has [sweep] and [vary]",
-                           p, n, name);
-                return;
-            }
-            snprintf(section, sizeof section, "%s", name);
-            s = next;
-            continue;
-        }
-        char *eq = strchr(s, '=');
-        if (!eq) {
-            sweep_fail(sp, "%s:%d: '%.60s' is not a 'key = value' line, a [section] header or a "
-                           "comment (# or ;)", p, n, s);
-            return;
-        }
-        *eq = '\0';
-        char *key = s, *value = eq + 1;
-        scene_strip_line(key);
-        scene_strip_line(value);
-        if (!*key)
-            sweep_fail(sp, "%s:%d: '= %.60s' has no key; write 'key = value'", p, n, value);
-        else if (!*section)
-            sweep_fail(sp, "%s:%d: key '%.60s' comes before any [section] header; put it under [sweep] "
-                           "or [vary]", p, n, key);
-        else if (!strcmp(section, "sweep"))
-            set_sweep_key(sp, key, value, n);
-        else
-            add_axis(sp, key, value, n);
-        s = next;
-    }
-}
-
-static void free_spec(sweep_spec *sp)
-{
-    for (int a = 0; a < sp->naxes; a++) {
-        sweep_axis *ax = &sp->axis[a];
-        for (int k = 0; k < ax->nkeys; k++)
-            free(ax->key[k]);
-        for (int v = 0; ax->value && v < ax->nvalues * ax->nkeys; v++)
-            free(ax->value[v]);
-        free(ax->value);
-    }
 }
 
 /* The keys a scene has, "section.key\n" each, for checking the [vary] keys. */
@@ -547,7 +136,7 @@ static void check_duplicates(sweep_spec *sp)
 /* The [vary] keys: scene keys, not twice, none that the sweep sets itself. */
 static void check_axes(sweep_spec *sp, const mpc_scene *base)
 {
-    sweep_text keys = {0};
+    mpc_text keys = {0};
     scene_visit(base, collect_key, &keys);
     static const struct {
         const char *key;
@@ -629,360 +218,6 @@ static const char *first_missing(const char *a, const char *b, char *buf, size_t
             return buf;
     }
     return NULL;
-}
-
-static void format_hms(double hours, char *buf, size_t len)
-{
-    long minutes = (long)ceil(hours * 60 - 1e-9);
-    snprintf(buf, len, "%ld:%02ld:00", minutes / 60, minutes % 60);
-}
-
-/* s as one shell word in single quotes (a ' as '\''): nothing in it is expanded or run. */
-static void text_quoted(sweep_text *t, const char *s)
-{
-    text_add(t, "'");
-    for (; *s; s++)
-        text_add(t, *s == '\'' ? "'\\''" : "%c", *s);
-    text_add(t, "'");
-}
-
-/* The shell functions of a claim on the file $claimfile, one runner per point or reference, as
- * the ensemble claims a point (sweep.h): a claim whose process is gone from this host, or that an
- * earlier run of this SLURM job left (a requeue), is stale and taken over. */
-#define CLAIM_FUNCTIONS \
-    "me=\"$(basename \"$0\") on $(hostname), pid $$${SLURM_JOB_ID:+, slurm job $SLURM_JOB_ID restart ${SLURM_RESTART_COUNT:-0}}\"\n" \
-    "claim() { (set -o noclobber; printf '%s\\n' \"$me\" > \"$claimfile\") 2> /dev/null; }\n" \
-    "stale() {\n" \
-    "    if [ -n \"${SLURM_JOB_ID:-}\" ] && [[ $1 =~ ,\\ slurm\\ job\\ ([^ ]+)\\ restart\\ ([0-9]+) ]] &&\n" \
-    "       [ \"${BASH_REMATCH[1]}\" = \"$SLURM_JOB_ID\" ] && [ \"${BASH_REMATCH[2]}\" != \"${SLURM_RESTART_COUNT:-0}\" ]; then\n" \
-    "        return 0\n" \
-    "    fi\n" \
-    "    [[ $1 =~ \\ on\\ ([^,]*),\\ pid\\ ([0-9]+) ]] && [ \"${BASH_REMATCH[1]}\" = \"$(hostname)\" ] &&\n" \
-    "        [ -d /proc/self ] || return 1\n" \
-    "    # gone, or a zombie (a rank killed by MPI_Abort, not reaped yet)\n" \
-    "    [ ! -d \"/proc/${BASH_REMATCH[2]}\" ] || [[ $(cat \"/proc/${BASH_REMATCH[2]}/stat\" 2> /dev/null) =~ \\)\\ Z ]]\n" \
-    "}\n" \
-    "# One takeover at a time, under a lock (mkdir is atomic): the claim must still be the one that\n" \
-    "# was read. The lock is held for two commands; one that a killed runner left is cleared after a\n" \
-    "# minute.\n" \
-    "take_stale() {\n" \
-    "    if ! mkdir \"$claimfile.takeover\" 2> /dev/null; then\n" \
-    "        [ -n \"$(find \"$claimfile.takeover\" -maxdepth 0 -mmin +1 2> /dev/null)\" ] &&\n" \
-    "            rmdir \"$claimfile.takeover\" 2> /dev/null && mkdir \"$claimfile.takeover\" 2> /dev/null || return 1\n" \
-    "    fi\n" \
-    "    local taken=1\n" \
-    "    if [ \"$(head -n 1 \"$claimfile\" 2> /dev/null)\" = \"$1\" ]; then rm -f \"$claimfile\"; claim && taken=0; fi\n" \
-    "    rmdir \"$claimfile.takeover\"\n" \
-    "    return $taken\n" \
-    "}\n" \
-    "take_claim() { # $1 names the point or reference, $2 what its holder does: exit 73 if one holds it\n" \
-    "    if ! claim; then\n" \
-    "        old=$(head -n 1 \"$claimfile\" 2> /dev/null)\n" \
-    "        if stale \"$old\" && take_stale \"$old\"; then\n" \
-    "            echo \"$1: took over the stale claim '$old' (its process is gone)\"\n" \
-    "        else\n" \
-    "            echo \"$1: $2 by $old; it runs there (if that job is gone, remove $PWD/$claimfile)\" >&2\n" \
-    "            exit 73\n" \
-    "        fi\n" \
-    "    fi\n" \
-    "    trap 'rm -f \"$claimfile\"' EXIT\n" \
-    "}\n"
-
-/* The start of run_point.sh and run_ref.sh: the usage comment, the program, and the ID's entry of
- * TSV (column 2) in $VAR, which must match the pattern (a name inside the sweep directory); what
- * names the entries in messages. */
-static void script_head(sweep_text *t, const char *usage, const char *mpcves, const char *script,
-                        const char *what, const char *tsv, const char *var, const char *pattern)
-{
-    text_add(t, "#!/usr/bin/env bash\n# %s\n# Written by mpcves sweep.\nset -u\n"
-                "here=$(CDPATH='' cd -- \"$(dirname -- \"${BASH_SOURCE[0]}\")\" > /dev/null && pwd)\n"
-                "# the program's path, single-quoted: nothing in it is expanded\n"
-                "# shellcheck disable=SC2016\nprogram=", usage);
-    text_quoted(t, mpcves);
-    text_add(t, "\nMPCVES=${MPCVES:-$program}\n"
-                "if [ $# -lt 1 ]; then echo \"usage: $0 ID [LAUNCHER...]\" >&2; exit 2; fi\n"
-                "id=$1\nshift\n"
-                "%s=$(awk -F'\\t' -v id=\"$id\" 'NR > 1 && $1 == id { print $2 }' \"$here/%s\")\n"
-                "if [ -z \"$%s\" ]; then echo \"%s: no %s $id in $here/%s\" >&2; exit 2; fi\n"
-                "if ! [[ $%s =~ %s ]]; then\n"
-                "    echo \"%s: $here/%s: %s $id names '$%s', not a name inside the sweep; write the "
-                "directory again with mpcves sweep\" >&2\n    exit 2\nfi\n",
-             var, tsv, var, script, what, tsv, var, pattern, script, tsv, what, var);
-}
-
-/* run_point.sh: the claim the ensemble takes too (sweep.h), then one leg of the point. */
-static void point_script(sweep_text *t, const char *mpcves)
-{
-    script_head(t, "run_point.sh ID [LAUNCHER...]: runs point ID of points.tsv in its directory with\n"
-                   "# LAUNCHER (srun; mpirun -n 8; nothing for one process): its first leg, or the next one from\n"
-                   "# its checkpoint. Exit status: 0 finished (marker 'done'), 75 stopped with a checkpoint to\n"
-                   "# continue from (a signal or run.max_hours), 73 another runner holds the point's claim,\n"
-                   "# other: failed (marker 'failed' says why).",
-                mpcves, "run_point.sh", "point", "points.tsv", "dir", "^p[0-9]+$");
-    text_add(t, "%s",
-             "cd \"$here/$dir\" || exit 2\n"
-             "if [ -f \"" SWEEP_DONE "\" ]; then echo \"point $id ($dir): finished before\"; exit 0; fi\n"
-             "claimfile=" SWEEP_CLAIM "\n"
-             CLAIM_FUNCTIONS
-             "take_claim \"point $id ($dir)\" \"claimed\"\n"
-             "# a runner that finished it may have let go of its claim just before this one took it\n"
-             "if [ -f \"" SWEEP_DONE "\" ]; then echo \"point $id ($dir): finished before\"; exit 0; fi\n"
-             "sets=()\n"
-             "# (a last line without its newline counts too)\n"
-             "while IFS= read -r line || [ -n \"$line\" ]; do [ -n \"$line\" ] && sets+=(--set \"$line\"); done < point.args\n"
-             "while IFS= read -r ref || [ -n \"$ref\" ]; do\n"
-             "    # auto or a number (a decimal real, as the scene reads it) names no file\n"
-             "    [ \"$ref\" = auto ] && continue\n"
-             "    [[ $ref =~ ^[+-]?([0-9]+\\.?[0-9]*|\\.[0-9]+)([eE][+-]?[0-9]+)?$ ]] && continue\n"
-             "    if [ ! -f \"$ref\" ] && [ -f \"${ref%.h5}.claim\" ]; then\n"
-             "        echo \"point $id ($dir): its reference $ref is being measured ($(head -n 1 \"${ref%.h5}.claim\")); run it after that\" >&2\n"
-             "        exit 73\n"
-             "    fi\n"
-             "    if [ ! -f \"$ref\" ]; then\n"
-             "        echo \"its reference $ref is missing; run run_ref.sh first\" > " SWEEP_FAILED "\n"
-             "        echo \"point $id ($dir): its reference $ref is missing; run $here/run_ref.sh first\" >&2\n"
-             "        exit 2\n"
-             "    fi\n"
-             "done < <(sed -n 's/^vesicle\\.eta_out=//p' point.args)\n"
-             "restart=()\n"
-             "[ -f out.ckpt.h5 ] && restart=(--restart out.ckpt.h5)\n"
-             "first=1\n"
-             "[ -f run.log ] && first=$(($(wc -l < run.log) + 1))\n"
-             "rm -f " SWEEP_FAILED "\n"
-             "\"$@\" \"$MPCVES\" run scene.ini \"${sets[@]}\" ${restart[@]+\"${restart[@]}\"} >> run.log 2>&1\n"
-             "rc=$?\n"
-             "# a leg that wrote its stop line stopped with a checkpoint, whatever the launcher says\n"
-             "# (Open MPI's mpirun exits 1 when it is itself sent the SIGTERM it passes on)\n"
-             "# (anywhere in the line: a launcher may tag each line, as mpirun --tag-output and srun --label do)\n"
-             "if tail -n +\"$first\" run.log | grep -q '" SWEEP_STOPPED_LINE "'; then\n"
-             "    echo \"point $id ($dir): stopped with a checkpoint; run it again to continue\"\n"
-             "    exit 75\n"
-             "fi\n"
-             "if [ $rc -ne 0 ]; then\n"
-             "    echo \"exit status $rc; see $dir/run.log\" > " SWEEP_FAILED "\n"
-             "    echo \"point $id ($dir): failed with exit status $rc (see $here/$dir/run.log)\" >&2\n"
-             "    # Open MPI started by a srun without its PMI plugin: one line on the fix\n"
-             "    if [ $# -gt 0 ] && tail -n +\"$first\" run.log | grep -Eq '" SWEEP_PMI_FAILURE "'; then\n"
-             "        hint=\"" SWEEP_PMI_HINT "\"\n"
-             "        echo \"$hint\" >> " SWEEP_FAILED "\n"
-             "        echo \"point $id ($dir): hint: $hint\" >&2\n"
-             "    fi\n"
-             "    exit $rc\n"
-             "fi\n"
-             "date '+finished %F %T' > \"" SWEEP_DONE "\"\n"
-             "echo \"point $id ($dir): finished\"\n");
-}
-
-static void ref_script(sweep_text *t, const sweep_spec *sp, const char *mpcves)
-{
-    script_head(t, "run_ref.sh ID [LAUNCHER...]: the reference run ID of refs.tsv (mpcves reference: eta_out of\n"
-                   "# the points' solvent), in refs/. Exit status 0 when refs/rNN.h5 is written, 75 when a\n"
-                   "# signal stopped it with a checkpoint (run it again to continue), 73 when another runner\n"
-                   "# measures it (its claim refs/rNN.claim).",
-                mpcves, "run_ref.sh", "reference", "refs.tsv", "file", "^r[0-9]+\\.h5$");
-    text_add(t, "%s",
-             "cd \"$here/refs\" || exit 2\n"
-             "stem=${file%.h5}\n"
-             "if [ -f \"$stem.done\" ]; then echo \"reference $id ($file): measured before\"; exit 0; fi\n"
-             "claimfile=$stem.claim\n"
-             CLAIM_FUNCTIONS
-             "take_claim \"reference $id ($file)\" \"measured\"\n"
-             "if [ -f \"$stem.done\" ]; then echo \"reference $id ($file): measured before\"; exit 0; fi\n"
-             "sets=()\n"
-             "while IFS= read -r line || [ -n \"$line\" ]; do [ -n \"$line\" ] && sets+=(--set \"$line\"); done < \"$stem.args\"\n");
-    if (sp->reference_error > 0) /* [sweep] reference_error */
-        text_add(t, "sets+=(--target-error %g)\n", sp->reference_error);
-    text_add(t, "%s",
-             "first=1\n"
-             "[ -f \"$stem.log\" ] && first=$(($(wc -l < \"$stem.log\") + 1))\n"
-             "\"$@\" \"$MPCVES\" reference ../scene.ini ${sets[@]+\"${sets[@]}\"} -o \"$file\" >> \"$stem.log\" 2>&1\n"
-             "rc=$?\n"
-             "# 3: --max-steps ended it above its target error; the file holds the error reached, which\n"
-             "# enters the points' error bars\n"
-             "if [ $rc -eq 3 ]; then echo \"reference $id ($file): above its target error (see refs/$stem.log)\"; rc=0; fi\n"
-             "if [ $rc -eq 75 ]; then echo \"reference $id ($file): stopped with a checkpoint; run it again to continue\"; exit 75; fi\n"
-             "if [ $rc -ne 0 ]; then\n"
-             "    echo \"reference $id ($file): failed with exit status $rc (see $here/refs/$stem.log)\" >&2\n"
-             "    # Open MPI started by a srun without its PMI plugin: one line on the fix\n"
-             "    if [ $# -gt 0 ] && tail -n +\"$first\" \"$stem.log\" | grep -Eq '" SWEEP_PMI_FAILURE "'; then\n"
-             "        echo \"reference $id ($file): hint: " SWEEP_PMI_HINT "\" >&2\n"
-             "    fi\n"
-             "    exit $rc\n"
-             "fi\n"
-             "date '+measured %F %T' > \"$stem.done\"\n"
-             "echo \"reference $id ($file): measured\"\n");
-}
-
-/* slurm.sh (the points) or refs.slurm: one array task per entry, the same resources per task. The
- * directory's absolute path is written in, so that sbatch may be called from anywhere. */
-static void slurm_script(sweep_text *t, const sweep_spec *sp, int refs, int n, const char *hms,
-                         const char *absdir)
-{
-    text_add(t, "#!/bin/bash\n");
-    text_add(t, "#SBATCH --job-name=%s\n", refs ? "mpcves-refs" : "mpcves-sweep");
-    text_add(t, "#SBATCH --array=0-%d\n", n - 1);
-    text_add(t, "#SBATCH --ntasks=%d\n", sp->ranks);
-    if (hms[0])
-        text_add(t, "#SBATCH --time=%s\n", hms);
-    /* an eighth of a short limit, so that the signal does not stop every leg at its start */
-    long lead = sp->time_limit > 0 ? (long)fmin(SWEEP_SIGNAL_LEAD, sp->time_limit * 3600 / 8) : SWEEP_SIGNAL_LEAD;
-    text_add(t, "#SBATCH --signal=USR1@%ld\n#SBATCH --requeue\n#SBATCH --open-mode=append\n",
-             lead > 1 ? lead : 1);
-    /* #SBATCH lines take no quotes: a path with other characters relies on the submit directory */
-    if (strspn(absdir, "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789/._+-") ==
-        strlen(absdir))
-        text_add(t, "#SBATCH --chdir=%s\n", absdir);
-    else
-        text_add(t, "# (no --chdir: the sweep's path has characters an #SBATCH line cannot hold; "
-                    "submit from the sweep directory, as submit.sh does)\n");
-    text_add(t, "#SBATCH --output=logs/%s-%%A_%%a.out\n", refs ? "ref" : "point");
-    if (refs)
-        text_add(t, "# One task per reference run of refs.tsv (submit.sh submits it before the "
-                    "points).\n");
-    else
-        text_add(t, "# One task per point of points.tsv (submit.sh makes it wait for the references). "
-                    "A task\n# whose run stops with a checkpoint (SIGUSR1 300 s before --time, or "
-                    "run.max_hours) requeues\n# itself and continues from the checkpoint; a finished "
-                    "point ends at once.\n");
-    text_add(t, "# MPCVES_LAUNCH (default: [sweep] launcher) starts the ranks, MPCVES the program. Written "
-                "by mpcves sweep.\nset -u\n# SLURM sends its USR1 to the job steps (the ranks under srun); one sent to\n"
-                "# this shell too (scancel --full, --signal=B:USR1) must not end it: the run stops with its\n"
-                "# checkpoint, and this script requeues the task (srun, mpirun and mpcves set their own handlers)\n"
-                "trap '' USR1\n# the sweep directory, single-quoted: nothing in it is "
-                "expanded\n# shellcheck disable=SC2016\nhere=");
-    text_quoted(t, absdir);
-    text_add(t, "\nlaunch=(");
-    char words[sizeof sp->launcher];
-    snprintf(words, sizeof words, "%s", sp->launcher);
-    for (char *w = strtok(words, " \t"), *first = w; w; w = strtok(NULL, " \t")) {
-        text_add(t, "%s", w == first ? "" : " ");
-        text_quoted(t, w);
-    }
-    text_add(t, ")\n");
-    text_add(t, "%s",
-             "if [ -n \"${MPCVES_LAUNCH:-}\" ]; then read -r -a launch <<< \"$MPCVES_LAUNCH\"; fi\n"
-             "id=${SLURM_ARRAY_TASK_ID:?this is a job array script: submit it with submit.sh or sbatch}\n");
-    text_add(t, "if [ ! -f \"$here/%s\" ]; then echo \"%s: $here/%s is missing (was the sweep "
-                "directory moved? write it again with mpcves sweep)\" >&2; exit 2; fi\n",
-             refs ? "refs.tsv" : "points.tsv", refs ? "refs.slurm" : "slurm.sh",
-             refs ? "refs.tsv" : "points.tsv");
-    if (refs) {
-        text_add(t, "%s", "\"$here/run_ref.sh\" \"$id\" \"${launch[@]}\"\n"
-                          "rc=$?\n"
-                          "if [ $rc -eq 75 ]; then\n"
-                          "    scontrol requeue \"${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}\" && exit 0\n"
-                          "    echo \"refs.slurm: scontrol requeue failed; run submit.sh again to continue\" >&2\n"
-                          "    exit 1\n"
-                          "fi\n"
-                          "exit $rc\n");
-    } else {
-        text_add(t, "%s",
-                 "\"$here/run_point.sh\" \"$id\" \"${launch[@]}\"\n"
-                 "rc=$?\n"
-                 "if [ $rc -eq 75 ]; then\n"
-                 "    scontrol requeue \"${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}\" && exit 0\n"
-                 "    echo \"slurm.sh: scontrol requeue failed; run submit.sh again to continue\" >&2\n"
-                 "    exit 1\n"
-                 "fi\n"
-                 "# 73: another runner holds the point; it finishes it\n"
-                 "[ $rc -eq 73 ] && exit 0\n"
-                 "exit $rc\n");
-    }
-}
-
-/* The SLURM scripts and the plain runner (docs/sweeps.md describes them). */
-static int write_scripts(const char *dir, const sweep_spec *sp, int npoints, int nrefs,
-                         const char *mpcves, char *err, size_t errlen)
-{
-    char path[SWEEP_PATH], hms[32] = "", absdir[PATH_MAX];
-    if (sp->time_limit > 0)
-        format_hms(sp->time_limit, hms, sizeof hms);
-    if (!realpath(dir, absdir)) {
-        snprintf(err, errlen, "%s: %s", dir, strerror(errno));
-        return -1;
-    }
-    sweep_text t = {0};
-    point_script(&t, mpcves);
-    if (join(path, sizeof path, dir, "run_point.sh") || write_file(path, t.s, t.len, 1, err, errlen))
-        goto fail;
-    t.len = 0;
-    ref_script(&t, sp, mpcves);
-    if (join(path, sizeof path, dir, "run_ref.sh") || write_file(path, t.s, t.len, 1, err, errlen))
-        goto fail;
-    for (int refs = 0; refs < 2; refs++) {
-        if (refs && !nrefs)
-            break;
-        t.len = 0;
-        slurm_script(&t, sp, refs, refs ? nrefs : npoints, hms, absdir);
-        if (join(path, sizeof path, dir, refs ? "refs.slurm" : "slurm.sh") ||
-            write_file(path, t.s, t.len, 1, err, errlen))
-            goto fail;
-    }
-
-    t.len = 0;
-    text_add(&t, "%s",
-             "#!/usr/bin/env bash\n"
-             "# Submits the sweep to SLURM: the reference runs not measured yet (refs.slurm), then the job\n"
-             "# array of the points (slurm.sh), which waits until every reference has succeeded. Written by\n"
-             "# mpcves sweep.\n"
-             "set -eu\n"
-             "cd \"$(dirname \"$0\")\"\n"
-             "mkdir -p logs\n"
-             "dependency=()\n");
-    if (nrefs)
-        text_add(&t, "%s",
-                 "missing=0\n"
-                 "for a in refs/*.args; do [ -f \"${a%.args}.done\" ] || missing=1; done\n"
-                 "if [ $missing -eq 1 ]; then\n"
-                 "    refjob=$(sbatch --parsable refs.slurm)\n"
-                 "    refjob=${refjob%%;*}\n"
-                 "    echo \"references: job $refjob\"\n"
-                 "    # a reference that fails cancels the points instead of leaving them pending\n"
-                 "    dependency=(--dependency=afterok:\"$refjob\" --kill-on-invalid-dep=yes)\n"
-                 "fi\n");
-    text_add(&t, "%s", "sbatch ${dependency[@]+\"${dependency[@]}\"} slurm.sh\n");
-    if (join(path, sizeof path, dir, "submit.sh") || write_file(path, t.s, t.len, 1, err, errlen))
-        goto fail;
-
-    t.len = 0;
-    text_add(&t, "#!/usr/bin/env bash\n"
-                 "# Runs the whole sweep on this machine: the references, then every point not finished yet,\n"
-                 "# each on RANKS ranks started with MPIRUN (defaults: %d, mpirun --bind-to none). Run it again\n"
-                 "# to continue the points that stopped. Unbound: Open MPI binds a small job to the first cores,\n"
-                 "# so two runners side by side would share them. Written by mpcves sweep.\n"
-                 "set -u\n"
-                 "here=$(CDPATH='' cd -- \"$(dirname -- \"${BASH_SOURCE[0]}\")\" > /dev/null && pwd)\n"
-                 "RANKS=${RANKS:-%d}\n", sp->ranks, sp->ranks);
-    text_add(&t, "%s",
-             "read -r -a mpirun <<< \"${MPIRUN:-mpirun --bind-to none}\"\n"
-             "finished=0 stopped=0 busy=0 failed=0\n"
-             "# the lists are read first: mpirun passes its standard input to the ranks\n"
-             "mapfile -t refs < <(awk -F'\\t' 'NR > 1 { print $1 }' \"$here/refs.tsv\")\n"
-             "mapfile -t points < <(awk -F'\\t' 'NR > 1 { print $1 }' \"$here/points.tsv\")\n"
-             "for id in ${refs[@]+\"${refs[@]}\"}; do\n"
-             "    \"$here/run_ref.sh\" \"$id\" \"${mpirun[@]}\" -n \"$RANKS\"\n"
-             "    case $? in 0 | 73) ;; *) failed=$((failed + 1)) ;; esac # 73: another runner measures it\n"
-             "done\n"
-             "for id in \"${points[@]}\"; do\n"
-             "    \"$here/run_point.sh\" \"$id\" \"${mpirun[@]}\" -n \"$RANKS\"\n"
-             "    case $? in\n"
-             "    0) finished=$((finished + 1)) ;;\n"
-             "    75) stopped=$((stopped + 1)) ;;\n"
-             "    73) busy=$((busy + 1)) ;;\n"
-             "    *) failed=$((failed + 1)) ;;\n"
-             "    esac\n"
-             "done\n"
-             "echo \"run_all.sh: $finished points finished, $stopped stopped (run again to continue), $busy run by another runner, $failed failed\"\n"
-             "[ $failed -eq 0 ]\n");
-    if (join(path, sizeof path, dir, "run_all.sh") || write_file(path, t.s, t.len, 1, err, errlen))
-        goto fail;
-    free(t.s);
-    return 0;
-fail:
-    if (!err[0])
-        snprintf(err, errlen, "%s: path too long", dir);
-    free(t.s);
-    return -1;
 }
 
 static void add_override(sweep_point *pt, int cap, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
@@ -1087,7 +322,7 @@ static void check_target_dir(sweep_spec *sp, const char *dir)
     if (d)
         closedir(d);
     char path[SWEEP_PATH];
-    char *tsv = entries && !join(path, sizeof path, dir, "points.tsv") ? read_file(path, NULL) : NULL;
+    char *tsv = entries && !join(path, sizeof path, dir, "points.tsv") ? text_read(path, NULL) : NULL;
     int ours = tsv && !strncmp(tsv, SWEEP_POINTS_HEADER "\n", strlen(SWEEP_POINTS_HEADER) + 1) &&
                !join(path, sizeof path, dir, "source.sweep") && exists(path);
     free(tsv);
@@ -1127,26 +362,26 @@ typedef struct {
 static int read_sweep(sweep_build *b, const char *sweep_path)
 {
     sweep_spec *sp = &b->sp;
-    b->text = read_file(sweep_path, &b->len);
+    b->text = text_read(sweep_path, &b->len);
     if (!b->text) {
         snprintf(sp->err, sp->errlen, "cannot read sweep file %s: %s; give the path of a .sweep file "
-                                      "(see input/)", sweep_path, read_error(errno));
+                                      "(see input/)", sweep_path, text_read_error(errno));
         sp->failed = 1;
         return -1;
     }
     if (memchr(b->text, '\0', b->len))
         sweep_fail(sp, "%s: holds a NUL byte; the sweep file must be plain text", sweep_path);
     else
-        parse_sweep(sp, b->text, b->len);
+        sweep_parse(sp, b->text, b->len);
     if (!sp->failed && !sp->line[SK_BASE])
         sweep_fail(sp, "%s: required key 'base' is missing from [sweep]; add 'base = SCENE.ini' (a "
                        "path relative to the sweep file)", sweep_path);
     char why[MPC_SCENE_ERRLEN];
     if (!sp->failed) {
-        b->base_text = read_file(sp->base, &b->base_len);
+        b->base_text = text_read(sp->base, &b->base_len);
         if (!b->base_text)
             sweep_fail(sp, "%s:%d: [sweep] base = %s cannot be read: %s", sweep_path,
-                       sp->line[SK_BASE], sp->base, read_error(errno));
+                       sp->line[SK_BASE], sp->base, text_read_error(errno));
         else if (scene_parse_text(sp->base, b->base_text, b->base_len, 0, NULL, &b->sc, why, sizeof why))
             sweep_fail(sp, "%s:%d: [sweep] base: %s", sweep_path, sp->line[SK_BASE], why);
     }
@@ -1249,8 +484,8 @@ static void check_existing_points(sweep_build *b, const char *sweep_path, const 
         }
         if (!exists(out_path) && !exists(ck_path))
             continue;
-        char *old = read_file(args_path, NULL), *old_scene = read_file(scene_path, NULL);
-        sweep_text now = {0};
+        char *old = text_read(args_path, NULL), *old_scene = text_read(scene_path, NULL);
+        mpc_text now = {0};
         for (int k = 0; k < b->pts[i].nover; k++)
             text_add(&now, "%s\n", b->pts[i].over[k]);
         const char *diff = NULL;
@@ -1298,11 +533,11 @@ static void tighter_reference(const sweep_build *b, const char *dir, int r)
 static int write_tables(const sweep_build *b, const char *dir, char *err, size_t errlen)
 {
     char path[SWEEP_PATH];
-    sweep_text t = {0};
+    mpc_text t = {0};
     int bad = join(path, sizeof path, dir, "scene.ini") ||
-              write_file(path, b->base_text, b->base_len, 0, err, errlen) ||
+              text_write(path, b->base_text, b->base_len, 0, err, errlen) ||
               join(path, sizeof path, dir, "source.sweep") ||
-              write_file(path, b->text, b->len, 0, err, errlen) ||
+              text_write(path, b->text, b->len, 0, err, errlen) ||
               join(path, sizeof path, dir, "logs") || make_dir(path, err, errlen) ||
               join(path, sizeof path, dir, "refs") || make_dir(path, err, errlen);
     text_add(&t, SWEEP_POINTS_HEADER "\n");
@@ -1312,7 +547,7 @@ static int write_tables(const sweep_build *b, const char *dir, char *err, size_t
             text_add(&t, "%s%s", k ? " " : "", b->pts[i].over[k]);
         text_add(&t, "\n");
     }
-    bad = bad || join(path, sizeof path, dir, "points.tsv") || write_file(path, t.s, t.len, 0, err, errlen);
+    bad = bad || join(path, sizeof path, dir, "points.tsv") || text_write(path, t.s, t.len, 0, err, errlen);
     t.len = 0;
     text_add(&t, "id\tfile\toverrides\n");
     for (int r = 0; r < b->nrefs && !bad; r++) {
@@ -1320,7 +555,7 @@ static int write_tables(const sweep_build *b, const char *dir, char *err, size_t
         while (b->pts[first].ref != r)
             first++;
         text_add(&t, "%d\tr%02d.h5\t", r, r);
-        sweep_text args = {0};
+        mpc_text args = {0};
         text_add(&args, "%s", "");
         for (int k = 0; k < b->pts[first].nvary; k++) {
             text_add(&t, "%s%s", k ? " " : "", b->pts[first].over[k]);
@@ -1329,12 +564,12 @@ static int write_tables(const sweep_build *b, const char *dir, char *err, size_t
         text_add(&t, "\n");
         char name[32];
         snprintf(name, sizeof name, "refs/r%02d.args", r);
-        bad = join(path, sizeof path, dir, name) || write_file(path, args.s, args.len, 0, err, errlen);
+        bad = join(path, sizeof path, dir, name) || text_write(path, args.s, args.len, 0, err, errlen);
         free(args.s);
         if (!bad)
             tighter_reference(b, dir, r);
     }
-    bad = bad || join(path, sizeof path, dir, "refs.tsv") || write_file(path, t.s, t.len, 0, err, errlen);
+    bad = bad || join(path, sizeof path, dir, "refs.tsv") || text_write(path, t.s, t.len, 0, err, errlen);
     free(t.s);
     return bad ? -1 : 0;
 }
@@ -1344,7 +579,7 @@ static int write_tables(const sweep_build *b, const char *dir, char *err, size_t
 static int write_point_dirs(const sweep_build *b, const char *dir, int *kept, int *reset, char *err,
                             size_t errlen)
 {
-    sweep_text t = {0};
+    mpc_text t = {0};
     int bad = 0;
     for (long i = 0; i < b->npoints && !bad; i++) {
         char pdir[64], pd[SWEEP_PATH], f[SWEEP_PATH];
@@ -1356,8 +591,8 @@ static int write_point_dirs(const sweep_build *b, const char *dir, int *kept, in
         t.len = 0;
         for (int k = 0; k < b->pts[i].nover; k++)
             text_add(&t, "%s\n", b->pts[i].over[k]);
-        char *old = join(f, sizeof f, pd, "point.args") ? NULL : read_file(f, NULL);
-        if (write_file(f, t.s, t.len, 0, err, errlen)) {
+        char *old = join(f, sizeof f, pd, "point.args") ? NULL : text_read(f, NULL);
+        if (text_write(f, t.s, t.len, 0, err, errlen)) {
             free(old);
             bad = 1;
             break;
@@ -1380,7 +615,7 @@ static int write_point_dirs(const sweep_build *b, const char *dir, int *kept, in
          * a directory that another job works on); a stale one is taken over by the next runner */
         join(f, sizeof f, pd, SWEEP_FAILED);
         unlink(f);
-        bad = join(f, sizeof f, pd, "scene.ini") || write_file(f, b->base_text, b->base_len, 0, err, errlen);
+        bad = join(f, sizeof f, pd, "scene.ini") || text_write(f, b->base_text, b->base_len, 0, err, errlen);
     }
     free(t.s);
     return bad ? -1 : 0;
@@ -1401,9 +636,12 @@ int sweep_write(const char *sweep_path, const char *dir, const char *mpcves, cha
         check_target_dir(sp, dir);
     if (!sp->failed)
         check_existing_points(&b, sweep_path, dir);
+    sweep_settings settings = {.ranks = sp->ranks, .time_limit = sp->time_limit,
+                               .reference_error = sp->reference_error, .launcher = sp->launcher};
     if (!sp->failed && (make_dir(dir, err, errlen) || write_tables(&b, dir, err, errlen) ||
                         write_point_dirs(&b, dir, &kept, &reset, err, errlen) ||
-                        write_scripts(dir, sp, (int)b.npoints, b.nrefs, mpcves, err, errlen)))
+                        sweep_write_scripts(dir, &settings, (int)b.npoints, b.nrefs, mpcves, err,
+                                            errlen)))
         sp->failed = 1;
     if (!sp->failed) {
         printf("wrote %s: %ld point%s, %d reference run%s", dir, b.npoints, b.npoints == 1 ? "" : "s",
@@ -1425,7 +663,7 @@ int sweep_write(const char *sweep_path, const char *dir, const char *mpcves, cha
     free(b.sigs);
     free(b.base_text);
     free(b.text);
-    free_spec(sp);
+    sweep_spec_free(sp);
     return sp->failed ? -1 : 0;
 }
 

@@ -15,20 +15,10 @@
 
 #include "comm.h"
 #include "scene.h"
+#include "sweep_scripts.h" /* the markers of a point directory */
 
-/* Markers a point's directory holds (besides scene.ini, point.args, out.h5, out.ckpt.h5, run.log):
- * "done" when a run ended with exit 0 and did not stop early for a signal or run.max_hours,
- * "failed" (with the reason) when its last attempt failed, "claim" while an ensemble or
- * run_point.sh runs it. A claim is created with O_EXCL (noclobber in the script) and holds one
- * line "RUNNER on HOST, pid PID[, slurm job J restart R]": a claim whose process is gone from
- * this host, or that an earlier run of this SLURM job left (a requeue), is stale and taken over. */
-#define SWEEP_DONE "done"
-#define SWEEP_FAILED "failed"
-#define SWEEP_CLAIM "claim"
 /* The first line of points.tsv; the rows are ID, pNNNN, the overrides. */
 #define SWEEP_POINTS_HEADER "id\tdirectory\toverrides"
-/* The line `mpcves run` prints when it stops with a checkpoint to continue from (control.c). */
-#define SWEEP_STOPPED_LINE "stopped at step "
 
 /* Local (one process). Reads the sweep file sweep_path and writes directory dir, or refreshes it:
  * points already finished with the same scene and overrides are kept; a point directory that holds
