@@ -173,7 +173,7 @@ static void parse_options(const mpc_comm *comm, int argc, char **argv, int comma
     o->verbose = 2;
     o->ranks = comm->size;
     o->calibration = "mpcves-calibration.ini";
-    if (getenv("MPCVES_CALIBRATION")) {
+    if (getenv("MPCVES_CALIBRATION") && *getenv("MPCVES_CALIBRATION")) { /* empty: unset */
         o->calibration = getenv("MPCVES_CALIBRATION");
         o->calibration_named_by = "MPCVES_CALIBRATION";
     }

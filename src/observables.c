@@ -600,7 +600,10 @@ mpc_series *obs_kept_series(mpc_observables *o, int i, char *name, size_t len)
 int obs_targets_parse(mpc_observables *o, const char *spec, char *err, size_t len)
 {
     o->ntargets = 0;
-    if (!strcmp(spec, "none"))
+    size_t lead = strspn(spec, " \t"), spec_len = strlen(spec + lead);
+    while (spec_len && isspace((unsigned char)spec[lead + spec_len - 1]))
+        spec_len--;
+    if (spec_len == 4 && !strncmp(spec + lead, "none", 4))
         return 0;
     for (const char *p = spec;; p++) { /* items between commas, blanks around each dropped */
         size_t n = strcspn(p, ",");
@@ -614,7 +617,12 @@ int obs_targets_parse(mpc_observables *o, const char *spec, char *err, size_t le
             return -1;
         }
         char item[128], name[96];
-        snprintf(item, sizeof item, "%.*s", (int)(e - b < 127 ? e - b : 127), b);
+        if (e - b >= (long)sizeof item) {
+            snprintf(err, len, "[run] target_error: '%.40s...' is longer than %zu characters; give "
+                               "name:error, e.g. eta_intrinsic_strip:0.1", b, sizeof item - 1);
+            return -1;
+        }
+        snprintf(item, sizeof item, "%.*s", (int)(e - b), b);
         char *colon = strchr(item, ':'), *end;
         double target = colon ? strtod(colon + 1, &end) : NAN;
         if (!colon || end == colon + 1 || *end || !(target > 0) || !isfinite(target)) {

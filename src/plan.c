@@ -457,7 +457,7 @@ int plan_print(const mpc_comm *c, const mpc_scene *sc, int ranks, int ntargets,
     }
     if (got > 0 && named_by) {
         fprintf(stderr, "mpcves: error: the calibration %s (%s) does not exist; make it with `mpcves bench "
-                        "--calibration %s`, or name none to plan with the built-in costs\n",
+                        "--calibration %s`, or name no calibration to plan with the built-in costs\n",
                 calibration_path, named_by, calibration_path);
         return 1;
     }

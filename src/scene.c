@@ -332,17 +332,36 @@ static const char *shown(const char *v, char *buf, size_t len)
 
 void scene_strip_line(char *s)
 {
-    /* inline comment: '#' or ';' after whitespace (or at the start) */
-    for (char *p = s; *p; p++)
-        if ((*p == '#' || *p == ';') && (p == s || isspace((unsigned char)p[-1]))) {
+    /* inline comment: '#' or ';' after whitespace (or at the start), outside quotes
+     * (output = "run #1.h5") */
+    char quote = 0;
+    for (char *p = s; *p; p++) {
+        if (quote) {
+            quote = *p == quote ? 0 : quote;
+        } else if ((*p == '"' || *p == '\'') && (p == s || isspace((unsigned char)p[-1]) || p[-1] == '=')) {
+            quote = *p;
+        } else if ((*p == '#' || *p == ';') && (p == s || isspace((unsigned char)p[-1]))) {
             *p = '\0';
             break;
         }
+    }
     size_t n = strlen(s);
     while (n && isspace((unsigned char)s[n - 1]))
         s[--n] = '\0';
     size_t lead = strspn(s, " \t");
     memmove(s, s + lead, strlen(s + lead) + 1);
+}
+
+int scene_unquote(char *v)
+{
+    size_t n = strlen(v);
+    if (!n || (v[0] != '"' && v[0] != '\''))
+        return 0;
+    if (n < 2 || v[n - 1] != v[0])
+        return -1;
+    memmove(v, v + 1, n - 2);
+    v[n - 2] = '\0';
+    return 0;
 }
 
 /* Keys that a later key replaced: the error names the one to use. */
@@ -386,11 +405,11 @@ static void set_value(parse_state *ps, const char *section, const char *name, co
     }
     char *v = mpc_strdup(value);
     scene_strip_line(v);
-    /* one pair of quotes around the whole value is not part of it (output = "run 1.h5") */
-    size_t n = strlen(v);
-    if (n >= 2 && (v[0] == '"' || v[0] == '\'') && v[n - 1] == v[0]) {
-        memmove(v, v + 1, n - 2);
-        v[n - 2] = '\0';
+    if (scene_unquote(v)) {
+        fail(ps, "%s: [%s] %s = %s opens a quote that it does not close; close it (%c...%c) or drop "
+                 "it", origin, section, name, v, v[0], v[0]);
+        free(v);
+        return;
     }
     free(ps->value[k]);
     ps->value[k] = v;

@@ -192,9 +192,12 @@ double scene_lightest_mass(const mpc_scene *sc);
 #define MPC_FAST_SPEEDS 6.0
 
 /* The scene file's syntax, for the other INI readers (sweep files): a line with its inline
- * comment ('#' or ';' after whitespace) and surrounding blanks removed, in place; a number as a
- * scene value reads it (integer: also in exponent form when integral). 0 on success. */
+ * comment ('#' or ';' after whitespace, not inside quotes that open after a blank, an '=' or at the
+ * start) and surrounding blanks removed, in place; a value without the one pair of quotes around
+ * it ("..." or '...'), in place: 0, or -1 when it opens a quote that it does not close; a number as
+ * a scene value reads it (integer: also in exponent form when integral). 0 on success. */
 void scene_strip_line(char *s);
+int scene_unquote(char *v);
 int scene_parse_number(const char *s, int integer, double *out);
 
 /* Prints the key table (markdown) for the README and `mpcves keys`. */

@@ -247,6 +247,9 @@ void sweep_parse(sweep_spec *sp, char *text, size_t len)
         else if (!*section)
             sweep_fail(sp, "%s:%d: key '%.60s' comes before any [section] header; put it under [sweep] "
                            "or [vary]", p, n, key);
+        else if (!strcmp(section, "sweep") && scene_unquote(value)) /* as a scene value */
+            sweep_fail(sp, "%s:%d: [sweep] %s = %.60s opens a quote that it does not close; close it "
+                           "or drop it", p, n, key, value);
         else if (!strcmp(section, "sweep"))
             set_sweep_key(sp, key, value, n);
         else

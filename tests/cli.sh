@@ -53,11 +53,11 @@ expect_fail unknown-key 2 "unknown key 'dtt' in \[solvent\]" run good.ini --set 
 expect_fail replaced-key 2 "key 'strip_box' in \[vesicle\] was replaced by vesicle.strip_region" run good.ini --set vesicle.strip_box=true
 expect_fail bad-number 2 "solvent.dt: \[solvent\] dt = '0.1.2' is not a number" run good.ini --set solvent.dt=0.1.2
 expect_fail set-blanks 2 "unknown key 'dtt' in \[solvent\]" run good.ini --set "solvent.dtt = 1"   # blanks around key and value dropped
-# one pair of quotes around a value is not part of it, in a file and in --set; a second --set of
-# a key wins (a wrapper's default overridden)
-sed 's/^output = good.h5/output = "quoted run.h5"/' good.ini > quoted.ini
+# one pair of quotes around a value is not part of it, in a file and in --set, and a '#' inside
+# them starts no comment; a second --set of a key wins (a wrapper's default overridden)
+sed 's/^output = good.h5/output = "quoted #1.h5" # a comment after the quotes/' good.ini > quoted.ini
 if timeout 120 "$mpiexec" -n 2 "$mpcves" run quoted.ini --set run.steps=4000 --set run.steps=40 \
-       --set "run.sample_every='20'" --quiet > quoted.txt 2>&1 && [ -f "quoted run.h5" ] && grep -q "^summary over 2 samples" quoted.txt &&
+       --set "run.sample_every='20'" --quiet > quoted.txt 2>&1 && [ -f "quoted #1.h5" ] && grep -q "^summary over 2 samples" quoted.txt &&
    ! ls | grep -q "[\"']"; then passes=$((passes + 1))
 else echo "FAIL quoted values:"; ls; cat quoted.txt; fails=$((fails + 1)); fi
 expect_fail out-of-range 2 "density = -3 is out of range" run good.ini --set solvent.density=-3

@@ -107,6 +107,14 @@ if awk '/^[0-9]/ { n++; if ($3 + 0 != (n == 1 ? 3e7 : 6e7) || !($4 > 0)) bad = 1
 else
     bad "grid_cost without targets"; cat gc.txt
 fi
+# a calibration that is not there: one line, before any row (plan's refusal is not swallowed)
+MPCVES=$mpcves timeout 120 "$src/tools/grid_cost" nt.sweep typo.ini > gc.txt 2>&1
+rc=$?
+if [ $rc -ne 0 ] && [ "$(wc -l < gc.txt)" -eq 1 ] && grep -q "^grid_cost: the calibration typo.ini does not exist" gc.txt; then
+    ok "grid_cost refuses a missing calibration"
+else
+    bad "grid_cost with a missing calibration (rc $rc)"; cat gc.txt
+fi
 # the contour region's step: CONTOUR_STEP_COST (1.10) times the strip's
 ms() { "$mpcves" plan "$src/input/paper_S0.80_k6.58.ini" --set vesicle.strip_region="$1" 2>&1 | awk '/predicted:/ { print $2 }'; }
 ms_strip=$(ms strip) ms_contour=$(ms contour)

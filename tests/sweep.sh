@@ -395,6 +395,16 @@ check_error $'[sweep]\nbase = demo.ini\n[vary]\nvesicle.bending = 6.58,, 10' \
     "bad.sweep:4: [vary] vesicle.bending: value 2 of the list is empty"
 check_error $'[vary]\nvesicle.bending = 1' \
     "bad.sweep: required key 'base' is missing from [sweep]"
+check_error $'[sweep]\nbase = "demo.ini\n[vary]\nvesicle.bending = 1, 2' \
+    "bad.sweep:2: [sweep] base = \"demo.ini opens a quote that it does not close"
+# a [sweep] value in quotes, as a scene value (a '#' inside them starts no comment)
+printf '[sweep]\nbase = "demo #1.ini" # the base\nreference = false\n[vary]\nvesicle.viscosity_contrast = 1, 2\n' > quoted.sweep
+cp demo.ini "demo #1.ini"
+if "$mpcves" sweep quoted.sweep -o quoted > quoted.txt 2>&1 && grep -q "^wrote quoted: 2 points" quoted.txt; then
+    ok "a quoted [sweep] base"
+else
+    bad "a quoted [sweep] base"; show quoted.txt
+fi
 
 [ $fails -eq 0 ] && echo "sweep: all passed" || echo "sweep: $fails failed"
 [ $fails -eq 0 ]

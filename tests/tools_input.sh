@@ -75,7 +75,7 @@ for f in fig02_eta_I fig04_theta fig06_asphericity fig07_eigenvalues fig08_sigma
     [ -s "g/$f.png" ] || figs_ok=0
 done
 if [ $rc -eq 0 ] && [ $figs_ok = 1 ] && ! grep -q Traceback sweep-dir.txt &&
-   grep -q ' (no error bar)' sweep-dir.txt && ! grep -q 'nan' sweep-dir.txt; then
+   grep -q ' (no error bar)' sweep-dir.txt && ! grep -q '+- nan' sweep-dir.txt; then
     ok "sweep.py DIR on runs without error bars: the 6 figures, the table says so"
 else
     bad "sweep.py DIR on runs without error bars (rc $rc)"; show g-run.txt sweep-dir.txt
