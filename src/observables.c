@@ -531,6 +531,13 @@ static void print_eta_i_line(const mpc_observables *o, int id, FILE *out, const 
     }
     if (OBS[id].note)
         fprintf(out, "    (%s)\n", OBS[id].note);
+    double ratio = o->sc->derived.stress_ratio;
+    if (id == OBS_ETA_INTRINSIC_STRIP && ratio > MPC_COMPRESSION_NOTE)
+        fprintf(out, "    (but the flow's viscous stress is %.2g of the pressure, eta_out gamma_dot / (n kT): it "
+                "compresses the solvent around the vesicle and thins it farther out, which lifts this "
+                "estimator above the wall stress, by 0.58 at 0.28 and 0.17 at 0.11; there read the wall "
+                "stress, which the compression moves by -0.1 at 0.28; a denser solvent or a larger R0 "
+                "lowers the ratio; docs/stresslet.md)\n", ratio);
 }
 
 /* The components of a sum in units of eta_out gamma_dot S0, named by the entry's columns. */

@@ -48,6 +48,10 @@ void report_banner(const mpc_sim *s)
                sc->derived.gamma_dot, sc->derived.wall_velocity);
         printf("  Re = %.4f, Ma = %.4f, Pe = %.4g, tau_c = %.5g = %.0f steps, phi = %.4f\n",
                sc->derived.reynolds, sc->derived.mach, sc->derived.peclet, sc->derived.tau_c, sc->derived.tau_c / sc->derived.dt, sc->derived.phi);
+        printf("  viscous stress / pressure eta_out gamma_dot / (n kT) = %.3g%s\n", sc->derived.stress_ratio,
+               sc->derived.stress_ratio > MPC_COMPRESSION_NOTE
+                   ? ": the flow compresses the solvent near the vesicle (the summary says what it does to eta_I)"
+                   : "");
         printf("  membrane: dt_p = dt/%d, fastest mode %s omega = %.4g, omega dt_p = %.3f\n",
                sc->substeps, sc->derived.omega_mode, sc->derived.omega_max, sc->derived.omega_dtp);
         if (sc->coupling == MPC_COUPLING_PAPER)

@@ -806,6 +806,7 @@ static void vesicle_shear(parse_state *ps, mpc_scene *sc)
     sc->derived.mach = sc->derived.wall_velocity / sqrt(2 * kT);
     sc->derived.tau_c = sc->derived.eta_out * R3 / sc->derived.kappa;
     sc->derived.reynolds = sc->derived.gamma_dot * n * R0 * R0 / sc->derived.eta_out;
+    sc->derived.stress_ratio = sc->derived.eta_out * sc->derived.gamma_dot / (n * kT);
     sc->derived.peclet = 4 * M_PI * sc->reduced_shear_rate * sc->bending;
     sc->derived.phi = sc->derived.s0 / (sc->cells_x * ly);
     sc->derived.x0 = isnan(sc->x0) ? 0.5 * sc->cells_x : sc->x0;
@@ -1177,6 +1178,7 @@ void scene_visit_derived(const mpc_scene *sc, scene_derived_fn fn, void *user)
     fn(user, "dt", d->dt, 0, 0);
     fn(user, "tau_c", d->tau_c, 0, 0);
     fn(user, "reynolds", d->reynolds, 0, 0);
+    fn(user, "stress_ratio", d->stress_ratio, 0, 0);
     fn(user, "peclet", d->peclet, 0, 0);
     fn(user, "phi", d->phi, 0, 0);
     fn(user, "r0", d->r0, 0, 0);

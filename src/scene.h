@@ -36,6 +36,9 @@ typedef struct {
     int eta_out_from_formula;
     const char *bulk_slope_source; /* "key", "reference" or NULL: vesicle.bulk_slope's default, 1 */
     double tau_c, reynolds, peclet, phi; /* tau_c = eta_out R0^3/kappa; phi = S0/(L_x L_y) */
+    /* eta_out gamma_dot / (n kT) = gamma_dot* kappa / (R0^3 n kT): the viscous stress over the
+     * pressure, about the fraction by which the flow compresses the solvent near the vesicle */
+    double stress_ratio;
     double r0, rv, s0, l0; /* bond length L0/N_p, disk radius r_v, area S0, contour L0 */
     double omega_max, omega_dtp; /* fastest membrane mode and omega * dt_p */
     double x0, y0;               /* the initial centre (vesicle.x0, y0 or their auto values) */
@@ -143,6 +146,9 @@ int scene_parse_reference(const char *path, const char *text, size_t len, int no
 /* The paper's Mach limit v_wall / sqrt(2 kT / m_out) of a vesicle scene (accept_limits lifts it);
  * `mpcves reference` shears at it. */
 #define MPC_MAX_MACH 0.25
+/* above this eta_out gamma_dot / (n kT) the summary says that the flow compresses the solvent
+ * enough to move eta_I (strip) off the wall stress (0.17 at 0.11, 0.58 at 0.28: docs/stresslet.md) */
+#define MPC_COMPRESSION_NOTE 0.05
 #define MPC_MAX_WALL_STEP 1.0
 #define MPC_MAX_BEAD_SPACING 0.5
 #define MPC_MIN_BEADS 32

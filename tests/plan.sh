@@ -34,10 +34,19 @@ for how in "--calibration missing.ini" "MPCVES_CALIBRATION=missing.ini"; do
         bad "missing calibration by $how (rc $rc)"; cat out.txt err.txt | head -5
     fi
 done
-if grep -q "Pe = 82.7," <(timeout 60 "$mpcves" plan "$src/input/paper_S0.80_k6.58.ini" 2>&1); then
-    ok "paper case Pe = 82.7"
+if timeout 60 "$mpcves" plan "$src/input/paper_S0.80_k6.58.ini" > out.txt 2>&1 && grep -q "Pe = 82.7," out.txt &&
+   grep -qx "  viscous stress / pressure eta_out gamma_dot / (n kT) = 0.0114" out.txt; then
+    ok "paper case Pe = 82.7, viscous stress / pressure 0.0114 without a note"
 else
-    bad "paper case Pe"
+    bad "paper case Pe or stress ratio"; grep "Pe =\|pressure" out.txt
+fi
+# gamma_dot* kappa / (R0^3 n kT) = 164.5 * 7.6 / (7.6^3 * 10): the note that eta_I (strip) is lifted
+if timeout 60 "$mpcves" plan "$src/input/paper_S0.80_k6.58.ini" --set vesicle.bending=164.5 \
+       --set solvent.dt=0.0018 --set vesicle.accept_limits=true > out.txt 2>&1 &&
+   grep -q "(n kT) = 0.285: above 0.05 the flow compresses the solvent enough to lift eta_I (strip)" out.txt; then
+    ok "kappa = 164.5: viscous stress / pressure 0.285 with its note"
+else
+    bad "kappa = 164.5 stress ratio"; grep "pressure" out.txt
 fi
 
 # the same refusals as run: a bad value, an unknown key, a paper limit, too many ranks

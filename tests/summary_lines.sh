@@ -67,6 +67,19 @@ check poiseuille always walls "body force" -- "$src/input/demo.ini" --set run.st
     --set walls.velocity=0 --set solvent.body_force=0.001 --set run.output=none
 check vesicle always "walls in motion" walls vesicle -- "$src/input/vesicle_demo.ini" \
     --set run.steps=2000 --set run.output=none
+# the demo vesicle (R0 = 3) has viscous stress / pressure gamma_dot* kappa/(kT R0) / (n R0^2) =
+# 6.58 / 90 = 0.073, above 0.05: the banner and a note under the strip's line say so; at n = 20,
+# 0.037, neither
+if grep -qx "  viscous stress / pressure eta_out gamma_dot / (n kT) = 0.0731: the flow compresses the solvent near the vesicle (the summary says what it does to eta_I)" vesicle.txt &&
+   grep -A2 "^<eta_I> (strip)" vesicle.summary | grep -q "^(but the flow's viscous stress is 0.073 of the pressure" &&
+   timeout 300 "$mpiexec" -n 1 "$mpcves" run "$src/input/vesicle_demo.ini" --set run.steps=2000 \
+       --set run.output=none --set solvent.density=20 > dense.txt 2>&1 &&
+   grep -qx "  viscous stress / pressure eta_out gamma_dot / (n kT) = 0.0366" dense.txt &&
+   ! grep -q "compresses" dense.txt; then
+    ok "viscous stress / pressure: 0.073 with the banner's and the strip's notes, 0.037 (n = 20) without"
+else
+    bad "viscous stress / pressure notes"; grep -h "pressure\|compresses" vesicle.txt dense.txt
+fi
 # derived NAME with|without DERIVED INPUTS... -- RUN ARGS: a line derived from others' means (a
 # ratio of means) has an error bar exactly when every line it comes from has one; the run is long
 # enough for them (with) or too short (without), so that both cases are seen
