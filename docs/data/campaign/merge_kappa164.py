@@ -2,7 +2,7 @@
 """Puts the finished points of the kappa = 164.5 half of campaign piece (d), rerun as its own sweep
 (kappa164: input/paper_kappa_lambda.sweep with the kappa = 65.8 line dropped, so that its point k is
 kappa_lambda's point 24 + k), into the campaign's CSV, checking that the two rows name the same
-overrides.
+overrides (in any order).
 usage: merge_kappa164.py KAPPA164_CSV CAMPAIGN_CSV   (the first from tools/sweep.py kappa164 --csv)"""
 import csv, sys
 
@@ -20,7 +20,8 @@ def main():
             continue
         name = "kappa_lambda/p%04d" % (24 + int(r["directory"][1:]))
         old = at.get(name)
-        if old is None or old["overrides"] != r["overrides"]:
+        # the same overrides in any order (the sweep file of 2026-12-25 09:49 lists bending first)
+        if old is None or sorted(old["overrides"].split()) != sorted(r["overrides"].split()):
             raise SystemExit("%s: no row %s with the overrides '%s'" % (sys.argv[2], name, r["overrides"]))
         for k in fields:
             if k not in ("id", "directory"):
