@@ -121,7 +121,7 @@ static const obs_spec OBS[OBS_COUNT] = {
                                  "Delta S_xy / (eta_out gamma_dot S0) from the strip's stress (or its "
                                  "box's or contour's: vesicle.strip_region), window mean: the eta_I to read", NULL, 0, 0,
                                  "the Irving-Kirkwood stress of a strip around the vesicle: "
-                                 "complete, read this one; docs/stresslet.md"},
+                                 "complete; read this one unless a note below names the wall stress; docs/stresslet.md"},
     [OBS_INCLINATION] = {"inclination", W_SCALAR, WHEN_VESICLE, 1, 1, SUM_MEAN_SD, -1,
                          "<Theta> [rad]", "rad", "observe", RED_OWNER,
                          "angle of the gyration tensor's main axis to the flow"},
@@ -533,11 +533,12 @@ static void print_eta_i_line(const mpc_observables *o, int id, FILE *out, const 
         fprintf(out, "    (%s)\n", OBS[id].note);
     double ratio = o->sc->derived.stress_ratio;
     if (id == OBS_ETA_INTRINSIC_STRIP && ratio > MPC_COMPRESSION_NOTE)
-        fprintf(out, "    (but the flow's viscous stress is %.2g of the pressure, eta_out gamma_dot / (n kT): it "
+        fprintf(out, "    (but the flow's viscous stress is %.3g of the pressure, eta_out gamma_dot / (n kT): it "
                 "compresses the solvent around the vesicle and thins it farther out, which lifts this "
-                "estimator above the wall stress, by 0.58 at 0.28 and 0.17 at 0.11; there read the wall "
-                "stress, which the compression moves by -0.1 at 0.28; a denser solvent or a larger R0 "
-                "lowers the ratio; docs/stresslet.md)\n", ratio);
+                "estimator above the wall stress; in the paper's channel (R0 = 7.6, the default strip) by "
+                "0.58 at 0.28 and 0.13 at 0.11; read the wall stress, which the compression moved by "
+                "-0.08 at 0.28; a denser solvent or a larger R0 lowers the ratio; docs/stresslet.md)\n",
+                ratio);
 }
 
 /* The components of a sum in units of eta_out gamma_dot S0, named by the entry's columns. */

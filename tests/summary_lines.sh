@@ -71,7 +71,7 @@ check vesicle always "walls in motion" walls vesicle -- "$src/input/vesicle_demo
 # 6.58 / 90 = 0.073, above 0.05: the banner and a note under the strip's line say so; at n = 20,
 # 0.037, neither
 if grep -qx "  viscous stress / pressure eta_out gamma_dot / (n kT) = 0.0731: the flow compresses the solvent near the vesicle (the summary says what it does to eta_I)" vesicle.txt &&
-   grep -A2 "^<eta_I> (strip)" vesicle.summary | grep -q "^(but the flow's viscous stress is 0.073 of the pressure" &&
+   grep -A2 "^<eta_I> (strip)" vesicle.summary | grep -q "^(but the flow's viscous stress is 0.0731 of the pressure" &&
    timeout 300 "$mpiexec" -n 1 "$mpcves" run "$src/input/vesicle_demo.ini" --set run.steps=2000 \
        --set run.output=none --set solvent.density=20 > dense.txt 2>&1 &&
    grep -qx "  viscous stress / pressure eta_out gamma_dot / (n kT) = 0.0366" dense.txt &&

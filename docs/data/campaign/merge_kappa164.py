@@ -24,7 +24,7 @@ def main():
         if old is None or sorted(old["overrides"].split()) != sorted(r["overrides"].split()):
             raise SystemExit("%s: no row %s with the overrides '%s'" % (sys.argv[2], name, r["overrides"]))
         for k in fields:
-            if k not in ("id", "directory"):
+            if k not in ("id", "directory", "overrides"):  # the old text: one order down the CSV
                 old[k] = r.get(k, "")
         merged += 1
     with open(sys.argv[2], "w", newline="") as f:

@@ -1,17 +1,23 @@
 #!/usr/bin/python3
 """The strip's eta_I against the wall stress's, point by point, from the campaign's CSV.
-At kappa/(kT R0) = 164.5 both are first recomputed at one eta_out (default 181.68, the mean of the
-three references of 2026-12-25; the CSV's rows used 178.87 for pieces (a) and (c), 182.04 for (d)):
+At kappa/(kT R0) = 65.8 and 164.5 both are first recomputed at one eta_out per kappa (72.76, the
+reference of 2026-12-24, and 181.68, the mean of the three of 2026-12-25; the CSV's rows used 73.13
+or 72.76, and 178.87 or 182.04); 6.58 keeps each row's own:
   wall:  eta_I = (eta - eta_out) / (eta_out phi), phi = S* pi R0^2 / (L_x L_y);
-  strip: eta_I moves by -(eta_I + A_strip/S0) / eta_out per unit of eta_out (A_strip/S0 about 8;
-         the correction is below 0.14 here, its uncertainty below 0.02).
-The gap's error is sqrt(err_wall^2 - err_strip^2): the strip's noise is the part of the wall
-stress's that comes from the strip's area, and the two share the trajectory.
-usage: strip_vs_wall.py CSV [ETA_OUT_164] [--plot PNG]   (PNG: both estimators against lambda at
-kappa = 65.8 and 164.5, one panel per S*)"""
+  strip: eta_I moves by -(eta_I + A_strip/S0) / eta_out per unit of eta_out, A_strip the default
+         strip's area, about 23 columns x L_y at R0 = 7.6 (the strip's viscous part of one run:
+         22.8 columns); the correction is below 0.14 here.
+The gap's error is sqrt(err_wall^2 - err_strip^2), at least err_wall / 2: the strip's noise is the
+part of the wall stress's that comes from the strip's area, and the two share the trajectory. Where
+the errors are those of short runs (kappa = 6.58, 8.7 tau_c) the weighted mean is not to be trusted:
+its chi^2 says so, and the plain mean's scatter is the error to read.
+usage: strip_vs_wall.py CSV [--plot PNG]   (PNG: both estimators against lambda at kappa = 65.8
+and 164.5, one panel per S*)"""
 import csv, math, sys
 
-R0, LX, LY, A_STRIP = 7.6, 144, 44, 8.0
+R0, LX, LY, STRIP_COLUMNS = 7.6, 144, 44, 23.0
+# one eta_out per kappa (see above); a kappa not named keeps each row's own
+ETA_OUT = {65.8: 72.76, 164.5: 181.68}
 
 def main():
     args = sys.argv[1:]
@@ -22,9 +28,8 @@ def main():
             raise SystemExit(__doc__)
         png = args[k + 1]
         del args[k:k + 2]
-    if len(args) not in (1, 2):
+    if len(args) != 1:
         raise SystemExit(__doc__)
-    eta164 = float(args[1]) if len(args) == 2 else 181.68
     rows = [r for r in csv.DictReader(open(args[0], newline="")) if r["status"] == "finished"]
     points = []
     by_kappa = {}
@@ -35,13 +40,14 @@ def main():
         phi = S * math.pi * R0 ** 2 / (LX * LY)
         eta, eta_err, eta_out = float(r["eta"]), float(r["eta_err"]), float(r["eta_out"])
         strip, strip_err = float(r["eta_I_strip"]), float(r["eta_I_strip_err"])
-        new = eta164 if kappa > 100 else eta_out
+        new = ETA_OUT.get(kappa, eta_out)
+        a_strip = STRIP_COLUMNS * LY / (phi * LX * LY)
         wall = (eta - new) / (new * phi)
         wall_err = eta_err / (new * phi)
-        strip -= (strip + A_STRIP) / eta_out * (new - eta_out)
+        strip -= (strip + a_strip) / eta_out * (new - eta_out)
         gap, gap_err = wall - strip, math.sqrt(max(wall_err ** 2 - strip_err ** 2, 0.25 * wall_err ** 2))
         # the gap's change per unit of eta_out: the wall's -1/(eta_out phi), the strip's as above
-        slope = (-1 / phi + strip + A_STRIP) / new
+        slope = (-1 / phi + strip + a_strip) / new
         by_kappa.setdefault(kappa, []).append((gap, gap_err, slope))
         points.append((kappa, S, float(r["viscosity_contrast"]), strip, strip_err, wall, wall_err))
         if kappa > 100:

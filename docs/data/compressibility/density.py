@@ -1,65 +1,74 @@
 #!/usr/bin/python3
 """How the flow redistributes the solvent around a vesicle, and what that does to eta_I.
-Reads OUTPUT.fields.h5 (run.fields_every) and OUTPUT.h5 of one vesicle run, averages the field slices
-that end after step FROM, and prints the outer solvent's density against the distance |dx| from the
-vesicle's centre (column means, wall to wall), its excess inside a strip of half-width HALF and
-the deficit outside it, and the stress that deficit takes from the far fluid against eta_out 2E:
-  d eta / d n = eta_out * DLN   (DLN = d ln eta / d n; default 1 / (n - 1.4), the slope of AT+a's
-  collision viscosity m (n - 1.4) / (24 dt); two references at n and n - 0.5 measure it)
-  far stress change = sum over the cells outside the strip of d eta/d n * (n_cell - n) * 2 E_cell,
-where 2E = du_x/dy + du_y/dx from the same fields, in units of eta_out gamma_dot S0, so that it
-reads as the wall stress's eta_I minus the strip's.
-usage: density.py OUTPUT FROM HALF ETA_OUT [N [DLN]]   (OUTPUT without .h5; N the scene's density, 10)"""
+Reads OUTPUT.fields.h5 (run.fields_every) and OUTPUT.h5 of one vesicle run and averages the field
+slices that end after step FROM. It prints
+  * the outer solvent's mean density in rings r about the vesicle's centre (cells that hold no inner
+    particles) and in the columns outside the default strip (|dx| >= HALF cells), and the inner
+    fluid's in the cells that hold no outer particles;
+  * the outer particles in the strip's columns and outside them, against n times their area;
+  * the far fluid's missing stress against eta_out 2E, d eta/dn * sum over the cells outside the strip
+    of (n_cell - n) * 2E_cell (2E = du_x/dy + du_y/dx from the same fields; also with the mean shear
+    rate in place of 2E), and the same over every cell without inner particles with 2E - gamma_dot:
+    the first is the wall stress's eta_I minus the strip's that the compression predicts, the last
+    how far the compression moves the wall stress; all in units of eta_out gamma_dot S0 (from the
+    output's parameters/derived).
+d eta/dn = eta_out * DLN, DLN = d ln eta / dn: by default 1 / (n - 1.4), the slope of AT+a's
+collision viscosity m (n - 1.4) / (24 dt); two references at n and n - 0.5 measure it.
+usage: density.py OUTPUT FROM HALF [DLN]   (OUTPUT without .h5)"""
 import sys, h5py, numpy as np
 
+
 def main():
-    if len(sys.argv) not in (5, 6, 7):
+    if len(sys.argv) not in (4, 5):
         raise SystemExit(__doc__)
-    out, start, half, eta = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
-    n0 = float(sys.argv[5]) if len(sys.argv) >= 6 else 10.0
-    dln = float(sys.argv[6]) if len(sys.argv) == 7 else 1 / (n0 - 1.4)
+    out, start, half = sys.argv[1], int(sys.argv[2]), float(sys.argv[3])
+    run = h5py.File(out + ".h5", "r")
+    derived = run["parameters/derived"].attrs
+    eta, gamma, s0 = derived["eta_out"], derived["gamma_dot"], derived["s0"]
+    n0 = float(run["parameters/solvent"].attrs["density"])
+    dln = float(sys.argv[4]) if len(sys.argv) == 5 else 1 / (n0 - 1.4)
+    unit = eta * gamma * s0
     f = h5py.File(out + ".fields.h5", "r")["fields"]
     keep = f["step"][:] > start
     if not keep.any():
         raise SystemExit("%s.fields.h5: no slice ends after step %d" % (out, start))
-    rho = f["density"][keep].mean(axis=0)            # [x][y], outer particles per cell
-    rho_in = f["density_inner"][keep].mean(axis=0)
+    total = f["density"][keep].mean(axis=0)          # [x][y]: particles per cell, both species
+    inner = f["density_inner"][keep].mean(axis=0)
+    outer = total - inner
     ux, uy = f["velocity_x"][keep].mean(axis=0), f["velocity_y"][keep].mean(axis=0)
-    lx, ly = rho.shape
-    o = h5py.File(out + ".h5", "r")["observables"]
-    s = o["center_of_mass"]["step"][:]
-    cm = o["center_of_mass"]["value"][:][s > start]
-    cx, drift = cm[:, 0].mean() % lx, cm[:, 0].std()
-    print("%s: %d slices after step %d; vesicle centre x = %.2f (spread %.2f cells), y = %.2f" % (
-        out, keep.sum(), start, cx, drift, cm[:, 1].mean()))
-    dx = (np.arange(lx) + 0.5 - cx + lx / 2) % lx - lx / 2
-    vesicle_cols = np.abs(dx) < half
-    # wall velocities from the profile's ends give the nominal shear rate
-    gamma = (ux[:, -1].mean() - ux[:, 0].mean()) / (ly - 1)
-    print("shear rate of the mean field (rows 1/2 .. L_y - 1/2): %.6g" % gamma)
-    print("| \\|dx\\| [cells] | outer density (column mean, outer cells only) |")
-    print("|---|---|")
-    outer_cells = rho_in < 1e-3 * n0
-    for lo, hi in ((0, 10), (10, 15), (15, 20), (20, 30), (30, 40), (40, 50), (50, 60), (60, lx / 2)):
-        sel = (np.abs(dx) >= lo) & (np.abs(dx) < hi)
-        cells = outer_cells[sel]
-        print("| %g-%g | %.4f |" % (lo, hi, rho[sel][cells].mean()))
-    total_out = rho.sum()
-    print("outer particles %.0f; inner %.0f (mean inner density over its cells %.3f)" % (
-        total_out, rho_in.sum(), rho_in[rho_in > 0.5 * n0].mean()))
-    far = ~vesicle_cols
-    deficit = (rho[far] - n0).sum()
-    print("outside |dx| < %g: %d cells, mean density %.4f, %+.0f particles against n = %g" % (
-        half, far.sum() * ly, rho[far].mean(), deficit, n0))
-    # 2E on the cell grid (central differences; y one-sided at the walls)
-    duy_dx = (np.roll(uy, -1, axis=0) - np.roll(uy, 1, axis=0)) / 2
-    dux_dy = np.gradient(ux, axis=1)
-    twoE = dux_dy + duy_dx
+    lx, ly = outer.shape
+    com = run["observables/center_of_mass"]
+    cm = com["value"][:][com["step"][:] > start]
+    cx, cy = cm[:, 0].mean() % lx, cm[:, 1].mean()
+    print("%s: %d slices after step %d; vesicle centre (%.2f, %.2f), x spread %.2f cells; "
+          "n = %g, d ln eta/dn = %.3f, eta_out gamma_dot S0 = %.1f" % (
+              out, keep.sum(), start, cx, cy, cm[:, 0].std(), n0, dln, unit))
+    X, Y = np.meshgrid(np.arange(lx) + 0.5, np.arange(ly) + 0.5, indexing="ij")
+    dx = (X - cx + lx / 2) % lx - lx / 2
+    r = np.hypot(dx, Y - cy)
+    pure_out, pure_in = inner < 1e-3 * n0, outer < 1e-3 * n0
+    strip = np.abs(dx) < half
+    print("| where | cells | outer density |")
+    print("|---|---|---|")
+    for lo, hi in ((5, 7), (7, 9), (9, 11), (11, 14), (14, 18), (18, 25)):
+        s = (r >= lo) & (r < hi) & pure_out
+        print("| r = %g-%g | %d | %.3f |" % (lo, hi, s.sum(), outer[s].mean()))
+    print("| \\|dx\\| >= %g | %d | %.4f |" % (half, (~strip).sum(), outer[~strip].mean()))
+    print("inner fluid (cells without outer particles, %d): %.3f" % (pure_in.sum(), inner[pure_in].mean()))
+    area_ring = (inner > 0.5 * n0).sum()
+    print("outer particles: strip %+.0f, outside %+.0f against n times their area (the ring's "
+          "about %d cells taken out of the strip's)" % (
+              outer[strip].sum() - n0 * (strip.sum() - area_ring),
+              outer[~strip].sum() - n0 * (~strip).sum(), area_ring))
+    two_e = np.gradient(ux, axis=1) + (np.roll(uy, -1, axis=0) - np.roll(uy, 1, axis=0)) / 2
     slope = eta * dln
-    change = (slope * (rho - n0) * twoE)[far].sum()
-    uniform = (slope * (rho - n0) * gamma)[far].sum()
-    print("far stress change: %.1f (with the field's 2E), %.1f (with the mean shear rate)" % (change, uniform))
-    return change, uniform, gamma
+    d = outer - n0
+    far = (slope * d * two_e)[~strip].sum() / unit
+    far_mean = (slope * d * gamma)[~strip].sum() / unit
+    wall = (slope * d * (two_e - gamma))[pure_out].sum() / unit
+    print("far fluid's missing stress (wall - strip): %.3f (with the field's 2E), %.3f (with the "
+          "mean shear rate); the wall stress's own shift: %.3f" % (far, far_mean, wall))
+
 
 if __name__ == "__main__":
     main()
