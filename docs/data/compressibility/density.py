@@ -14,13 +14,69 @@ slices that end after step FROM. It prints
     output's parameters/derived).
 d eta/dn = eta_out * DLN, DLN = d ln eta / dn: by default 1 / (n - 1.4), the slope of AT+a's
 collision viscosity m (n - 1.4) / (24 dt); two references at n and n - 0.5 measure it.
-usage: density.py OUTPUT FROM HALF [DLN]   (OUTPUT without .h5)"""
+A vesicle off the centre line drifts along x, and a lab-frame mean then smears it: --comoving takes
+each slice about the vesicle's centre at its end (run.fields_every = sample_every, short slices)
+and averages the slices' rings and columns; it gives the far fluid's stress with the mean shear
+rate only (one short slice's 2E is noise).
+usage: density.py [--comoving] OUTPUT FROM HALF [DLN]   (OUTPUT without .h5)"""
 import sys, h5py, numpy as np
 
 
+RINGS = ((5, 7), (7, 9), (9, 11), (11, 14), (14, 18), (18, 25))
+
+
+def comoving(out, start, half, run, n0, dln, unit, gamma, eta):
+    """The slices one by one, each about the vesicle's centre at its end."""
+    f = h5py.File(out + ".fields.h5", "r")["fields"]
+    steps = f["step"][:]
+    com = run["observables/center_of_mass"]
+    cstep, cval = com["step"][:], com["value"][:]
+    sums, cells, far, used = np.zeros(len(RINGS)), np.zeros(len(RINGS)), [], 0
+    for t in np.nonzero(steps > start)[0]:
+        k = np.searchsorted(cstep, steps[t])
+        if k >= len(cstep) or cstep[k] != steps[t]:
+            continue  # no centre sampled at this slice's end
+        inner = f["density_inner"][t]
+        outer = f["density"][t] - inner
+        lx, ly = outer.shape
+        cx, cy = cval[k, 0] % lx, cval[k, 1]
+        X, Y = np.meshgrid(np.arange(lx) + 0.5, np.arange(ly) + 0.5, indexing="ij")
+        dx = (X - cx + lx / 2) % lx - lx / 2
+        r = np.hypot(dx, Y - cy)
+        pure = inner < 1e-3 * n0
+        for i, (lo, hi) in enumerate(RINGS):
+            sel = (r >= lo) & (r < hi) & pure
+            sums[i] += outer[sel].sum()
+            cells[i] += sel.sum()
+        strip = np.abs(dx) < half
+        far.append(outer[~strip].sum() - n0 * (~strip).sum())
+        used += 1
+    if not used:
+        raise SystemExit("%s: no slice after step %d has a centre sample at its end" % (out, start))
+    far = np.array(far)
+    print("%s: %d slices after step %d, each about the vesicle's centre (comoving)" % (out, used, start))
+    print("| where | outer density |")
+    print("|---|---|")
+    for i, (lo, hi) in enumerate(RINGS):
+        print("| r = %g-%g | %.3f |" % (lo, hi, sums[i] / cells[i]))
+    # the slices are correlated: the error from 8 blocks of them (none below 16 slices)
+    err = float("nan")
+    if len(far) >= 16:
+        b = far[:len(far) // 8 * 8].reshape(8, -1).mean(axis=1)
+        err = b.std(ddof=1) / np.sqrt(8)
+    print("outer particles outside |dx| < %g: %+.0f +- %.0f against n times their area" % (half, far.mean(), err))
+    print("far fluid's missing stress (wall - strip), with the mean shear rate: %.3f +- %.3f" % (
+        eta * dln * gamma * far.mean() / unit, eta * dln * gamma * err / unit))
+
+
 def main():
-    if len(sys.argv) not in (4, 5):
+    args = sys.argv[1:]
+    moving = "--comoving" in args
+    if moving:
+        args.remove("--comoving")
+    if len(args) not in (3, 4):
         raise SystemExit(__doc__)
+    sys.argv[1:] = args
     out, start, half = sys.argv[1], int(sys.argv[2]), float(sys.argv[3])
     run = h5py.File(out + ".h5", "r")
     derived = run["parameters/derived"].attrs
@@ -28,6 +84,8 @@ def main():
     n0 = float(run["parameters/solvent"].attrs["density"])
     dln = float(sys.argv[4]) if len(sys.argv) == 5 else 1 / (n0 - 1.4)
     unit = eta * gamma * s0
+    if moving:
+        return comoving(out, start, half, run, n0, dln, unit, gamma, eta)
     f = h5py.File(out + ".fields.h5", "r")["fields"]
     keep = f["step"][:] > start
     if not keep.any():
@@ -50,11 +108,12 @@ def main():
     strip = np.abs(dx) < half
     print("| where | cells | outer density |")
     print("|---|---|---|")
-    for lo, hi in ((5, 7), (7, 9), (9, 11), (11, 14), (14, 18), (18, 25)):
+    for lo, hi in RINGS:
         s = (r >= lo) & (r < hi) & pure_out
         print("| r = %g-%g | %d | %.3f |" % (lo, hi, s.sum(), outer[s].mean()))
     print("| \\|dx\\| >= %g | %d | %.4f |" % (half, (~strip).sum(), outer[~strip].mean()))
-    print("inner fluid (cells without outer particles, %d): %.3f" % (pure_in.sum(), inner[pure_in].mean()))
+    if pure_in.any():
+        print("inner fluid (cells without outer particles, %d): %.3f" % (pure_in.sum(), inner[pure_in].mean()))
     area_ring = (inner > 0.5 * n0).sum()
     print("outer particles: strip %+.0f, outside %+.0f against n times their area (the ring's "
           "about %d cells taken out of the strip's)" % (
