@@ -5,7 +5,8 @@
 # input/paper_kappa_lambda.sweep with only the kappa = 164.5 line, so that its point k is
 # kappa_lambda's point 24 + k. It runs the reference, then the points whose rows in
 # docs/data/campaign_sweep.csv are not yet "finished", from their checkpoints where they have them.
-# Afterwards docs/data/campaign/merge_kappa164.py puts the finished rows into the CSV.
+# Afterwards docs/data/campaign/update_kappa164.sh merges the finished rows into the CSV and redraws
+# the figures and tables made from it.
 # usage: docs/data/campaign/kappa164.sh [DIR [MPCVES]]   (defaults: /work/runs/campaign, build/mpcves)
 set -eu
 src=$(cd "$(dirname "$0")/../../.." && pwd)
