@@ -536,7 +536,7 @@ static void print_eta_i_line(const mpc_observables *o, int id, FILE *out, const 
         fprintf(out, "    (but the flow's viscous stress is %.3g of the pressure, eta_out gamma_dot / (n kT): it "
                 "compresses the solvent around the vesicle and thins it farther out, which lifts this "
                 "estimator above the wall stress; in the paper's channel (R0 = 7.6, the default strip) by "
-                "0.58 at 0.28 and 0.13 at 0.11; read the wall stress, which the compression moved by "
+                "about 0.6 at 0.28 and 0.13 at 0.11; read the wall stress, which the compression moved by "
                 "-0.08 at 0.28; a denser solvent or a larger R0 lowers the ratio; docs/stresslet.md)\n",
                 ratio);
 }

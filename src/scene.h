@@ -148,7 +148,7 @@ int scene_parse_reference(const char *path, const char *text, size_t len, int no
 #define MPC_MAX_MACH 0.25
 /* above this eta_out gamma_dot / (n kT) the summary says that the flow compresses the solvent
  * enough to move eta_I (strip) off the wall stress: 0.02 at 0.011 (from the solvent's density), 0.13
- * at 0.11 and 0.58 at 0.28 (measured; docs/stresslet.md); no ratio between 0.011 and 0.11 was run */
+ * at 0.11 and about 0.6 at 0.28 (measured; docs/stresslet.md); no ratio between 0.011 and 0.11 was run */
 #define MPC_COMPRESSION_NOTE 0.05
 #define MPC_MAX_WALL_STEP 1.0
 #define MPC_MAX_BEAD_SPACING 0.5
