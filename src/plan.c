@@ -494,12 +494,13 @@ int plan_print(const mpc_comm *c, const mpc_scene *sc, int ranks, int ntargets,
                "(%s mode; stable below 2, accurate below 0.5: margin %.2fx)\n",
                d->reynolds, d->mach, d->peclet, d->tau_c, d->tau_c / sc->derived.dt, d->omega_dtp,
                d->omega_mode, 0.5 / d->omega_dtp);
-    if (sc->has_vesicle && d->stress_ratio > MPC_COMPRESSION_NOTE)
-        printf("  viscous stress / pressure eta_out gamma_dot / (n kT) = %.3g: above %g the flow "
-               "compresses the solvent enough to lift eta_I (strip) above the wall stress "
-               "(docs/stresslet.md)\n", d->stress_ratio, MPC_COMPRESSION_NOTE);
-    else if (sc->has_vesicle)
-        printf("  viscous stress / pressure eta_out gamma_dot / (n kT) = %.3g\n", d->stress_ratio);
+    if (sc->has_vesicle) {
+        char note[160] = "";
+        if (d->stress_ratio > MPC_COMPRESSION_NOTE)
+            snprintf(note, sizeof note, ": above %g the flow compresses the solvent enough to lift "
+                     "eta_I (strip) above the wall stress (docs/stresslet.md)", MPC_COMPRESSION_NOTE);
+        printf("  viscous stress / pressure eta_out gamma_dot / (n kT) = %.3g%s\n", d->stress_ratio, note);
+    }
 
     if (got > 0) {
         printf("  no calibration in %s: the times below are the built-in costs of the development "
